@@ -1,0 +1,24 @@
+cmake_minimum_required(VERSION 3.18)
+project(visp_active VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_package(VISP REQUIRED COMPONENTS visp_core visp_visual_features)
+
+option(VISP_ACTIVE_BUILD_TESTS "Build the C++ tests (ctest)" ON)
+option(VISP_ACTIVE_BUILD_PYTHON "Build the pybind11 module" OFF)
+
+add_subdirectory(visp_active)
+
+if(VISP_ACTIVE_BUILD_PYTHON OR SKBUILD)
+  add_subdirectory(python)
+endif()
+
+if(VISP_ACTIVE_BUILD_TESTS AND NOT SKBUILD)
+  enable_testing()
+  add_subdirectory(tests/cpp)
+endif()

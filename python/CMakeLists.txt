@@ -1,0 +1,19 @@
+find_package(Python 3.11 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 CONFIG REQUIRED)
+
+pybind11_add_module(_core
+  src/module.cpp
+  src/bind_activation_criterion.cpp
+  src/bind_active_cost.cpp
+  src/bind_alignment_task.cpp
+  src/bind_case_simulation.cpp
+  src/bind_interaction_matrix.cpp
+  src/bind_norm_task.cpp
+  src/bind_observer.cpp
+  src/bind_scenario.cpp
+  src/bind_second_order_ibvs.cpp
+  src/bind_sfm_model.cpp
+  src/bind_switching_phases.cpp
+)
+target_link_libraries(_core PRIVATE visp_active)
+install(TARGETS _core LIBRARY DESTINATION visp_active COMPONENT python)

@@ -1,0 +1,25 @@
+#include "casters.h"
+
+#include <visp_active/ActivationCriterion.h>
+
+namespace py = pybind11;
+using visp_active::ActivationCriterion;
+
+void bindActivationCriterion(py::module_ &m)
+{
+  py::class_<ActivationCriterion> cls(m, "ActivationCriterion", "When the active term is on");
+  py::enum_<ActivationCriterion::Mode>(cls, "Mode")
+      .value("EXCITATION", ActivationCriterion::Mode::Excitation)
+      .value("ORACLE", ActivationCriterion::Mode::Oracle)
+      .value("ALWAYS", ActivationCriterion::Mode::Always);
+  cls.def(py::init<ActivationCriterion::Mode, double, double>(), py::arg("mode"), py::arg("threshold"),
+          py::arg("alpha"))
+      .def("update", &ActivationCriterion::update, py::arg("sigma_squared"), py::arg("dt"),
+           py::arg("chi") = vpColVector(), py::arg("chi_hat") = vpColVector())
+      .def_property_readonly("active", &ActivationCriterion::active)
+      .def_property_readonly("indicator", &ActivationCriterion::indicator)
+      .def_property_readonly("mode", &ActivationCriterion::mode)
+      .def_property_readonly("threshold", &ActivationCriterion::threshold)
+      .def_static("mode_name", &ActivationCriterion::modeName, py::arg("mode"))
+      .def_static("mode_from_name", &ActivationCriterion::modeFromName, py::arg("name"));
+}

@@ -1,0 +1,20 @@
+#include "casters.h"
+
+#include <visp_active/ActiveCost.h>
+
+namespace py = pybind11;
+using visp_active::ActiveCost;
+
+void bindActiveCost(py::module_ &m)
+{
+  py::class_<ActiveCost>(m, "ActiveCost", "V(u) = k_sigma gamma log((gamma + sigma^2)/gamma) - k_d/2 |u|^2, r = k grad V")
+      .def(py::init<double, double, double, double>(), py::arg("k"), py::arg("k_sigma"), py::arg("gamma"),
+           py::arg("k_d"))
+      .def("value", &ActiveCost::value, py::arg("s"), py::arg("u"))
+      .def("gradient", &ActiveCost::gradient, py::arg("s"), py::arg("u"))
+      .def("term", &ActiveCost::term, py::arg("s"), py::arg("u"), py::arg("active"))
+      .def_property_readonly("k", &ActiveCost::k)
+      .def_property_readonly("k_sigma", &ActiveCost::kSigma)
+      .def_property_readonly("gamma", &ActiveCost::gamma)
+      .def_property_readonly("k_d", &ActiveCost::kd);
+}

@@ -1,0 +1,52 @@
+#include "casters.h"
+
+#include <visp_active/CaseSimulation.h>
+
+namespace py = pybind11;
+using visp_active::Case;
+using visp_active::CaseLog;
+using visp_active::CaseSimulation;
+using visp_active_py::samples;
+
+void bindCaseSimulation(py::module_ &m)
+{
+  py::enum_<Case>(m, "Case")
+      .value("ACTIVE", Case::Active)
+      .value("OBSERVER", Case::Observer)
+      .value("CONSTANT", Case::Constant)
+      .value("TRUTH", Case::Truth);
+  m.def("case_name", &visp_active::caseName, py::arg("case"));
+
+  py::class_<CaseLog>(m, "CaseLog", "Time histories of one run, one row per control step (copies as numpy)")
+      .def_readonly("point_count", &CaseLog::pointCount)
+      .def_property_readonly("t", [](const CaseLog &l) { return samples(l.t); })
+      .def_property_readonly("nu", [](const CaseLog &l) { return samples(l.nu); })
+      .def_property_readonly("z_norm", [](const CaseLog &l) { return samples(l.zNorm); })
+      .def_property_readonly("phase", [](const CaseLog &l) { return samples(l.phase); })
+      .def_property_readonly("active", [](const CaseLog &l) { return samples(l.active); })
+      .def_property_readonly("indicator", [](const CaseLog &l) { return samples(l.indicator); })
+      .def_property_readonly("u", [](const CaseLog &l) { return samples(l.u, 6); })
+      .def_property_readonly("s", [](const CaseLog &l) { return samples(l.s, 2 * l.pointCount); })
+      .def_property_readonly("chi", [](const CaseLog &l) { return samples(l.chi, l.pointCount); })
+      .def_property_readonly("chi_hat", [](const CaseLog &l) { return samples(l.chiHat, l.pointCount); })
+      .def_property_readonly("pose", [](const CaseLog &l) { return samples(l.pose, 6); })
+      .def_readonly("status", &CaseLog::status)
+      .def_readonly("message", &CaseLog::message)
+      .def_readonly("t_switch", &CaseLog::tSwitch)
+      .def_readonly("t_classical", &CaseLog::tClassical)
+      .def_readonly("alignment_forced", &CaseLog::alignmentForced)
+      .def("__len__", &CaseLog::size);
+
+  py::class_<CaseSimulation>(m, "CaseSimulation", "One of the paper's four cases, exact projection, loop in C++")
+      .def(py::init<const visp_active::Scenario &, Case>(), py::arg("scenario"), py::arg("case"))
+      .def("step", &CaseSimulation::step, "one control step; False once ended")
+      .def("run", &CaseSimulation::run, py::return_value_policy::reference_internal,
+           py::call_guard<py::gil_scoped_release>(), "run to the end (GIL released)")
+      .def_property_readonly("log", &CaseSimulation::log, py::return_value_policy::reference_internal)
+      .def_property_readonly("scenario", &CaseSimulation::scenario)
+      .def_property_readonly("case", &CaseSimulation::caseId)
+      .def_property_readonly("desired_features", &CaseSimulation::desiredFeatures)
+      .def_property_readonly("pose", &CaseSimulation::pose)
+      .def_property_readonly("twist", &CaseSimulation::twist)
+      .def_property_readonly("step_count", &CaseSimulation::stepCount);
+}

@@ -1,0 +1,125 @@
+// numpy <-> ViSP conversions: vpColVector and vpRowVector are 1-D arrays, vpMatrix a 2-D array,
+// vpHomogeneousMatrix a 4x4 array. Wrong shapes raise ValueError naming the expected shape.
+#pragma once
+
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <visp3/core/vpColVector.h>
+#include <visp3/core/vpHomogeneousMatrix.h>
+#include <visp3/core/vpMatrix.h>
+#include <visp3/core/vpRowVector.h>
+
+namespace visp_active_py
+{
+namespace py = pybind11;
+using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+inline std::string shapeOf(const py::array &a)
+{
+  std::ostringstream out;
+  out << "(";
+  for (py::ssize_t i = 0; i < a.ndim(); ++i)
+    out << (i ? ", " : "") << a.shape(i);
+  out << (a.ndim() == 1 ? ",)" : ")");
+  return out.str();
+}
+
+/*! Converts src to a C-contiguous float64 array of ndim dimensions or raises ValueError. */
+inline DoubleArray requireArray(py::handle src, py::ssize_t ndim, const char *what)
+{
+  DoubleArray arr = DoubleArray::ensure(src);
+  if (!arr)
+    throw py::type_error(std::string(what) + ": expected an array of numbers");
+  if (arr.ndim() != ndim)
+    throw py::value_error(std::string(what) + ": expected a " + std::to_string(ndim) + "-D array, got shape " +
+                          shapeOf(arr));
+  return arr;
+}
+
+/*! A copy of row-major samples as an array of shape (size / cols, cols), or (size,) when cols == 0. */
+template <typename T> py::array_t<T> samples(const std::vector<T> &v, size_t cols = 0)
+{
+  std::vector<py::ssize_t> shape;
+  if (cols == 0)
+    shape = {static_cast<py::ssize_t>(v.size())};
+  else
+    shape = {static_cast<py::ssize_t>(v.size() / cols), static_cast<py::ssize_t>(cols)};
+  py::array_t<T> out(shape);
+  std::copy(v.begin(), v.end(), out.mutable_data());
+  return out;
+}
+} // namespace visp_active_py
+
+namespace pybind11
+{
+namespace detail
+{
+template <typename Vector> struct vector_caster {
+  bool loadVector(Vector &value, handle src, const char *what)
+  {
+    auto arr = visp_active_py::requireArray(src, 1, what);
+    value.resize(static_cast<unsigned int>(arr.shape(0)));
+    std::copy(arr.data(), arr.data() + arr.shape(0), value.data);
+    return true;
+  }
+  static handle castVector(const Vector &v)
+  {
+    array_t<double> out(static_cast<ssize_t>(v.size()));
+    std::copy(v.data, v.data + v.size(), out.mutable_data());
+    return out.release();
+  }
+};
+
+template <> struct type_caster<vpColVector> : vector_caster<vpColVector> {
+  PYBIND11_TYPE_CASTER(vpColVector, const_name("numpy.ndarray[float64[n]]"));
+  bool load(handle src, bool) { return loadVector(value, src, "vpColVector"); }
+  static handle cast(const vpColVector &v, return_value_policy, handle) { return castVector(v); }
+};
+
+template <> struct type_caster<vpRowVector> : vector_caster<vpRowVector> {
+  PYBIND11_TYPE_CASTER(vpRowVector, const_name("numpy.ndarray[float64[n]]"));
+  bool load(handle src, bool) { return loadVector(value, src, "vpRowVector"); }
+  static handle cast(const vpRowVector &v, return_value_policy, handle) { return castVector(v); }
+};
+
+template <typename Matrix> handle castMatrix(const Matrix &m)
+{
+  array_t<double> out({static_cast<ssize_t>(m.getRows()), static_cast<ssize_t>(m.getCols())});
+  std::copy(m.data, m.data + m.size(), out.mutable_data());
+  return out.release();
+}
+
+template <> struct type_caster<vpMatrix> {
+  PYBIND11_TYPE_CASTER(vpMatrix, const_name("numpy.ndarray[float64[m, n]]"));
+  bool load(handle src, bool)
+  {
+    auto arr = visp_active_py::requireArray(src, 2, "vpMatrix");
+    value.resize(static_cast<unsigned int>(arr.shape(0)), static_cast<unsigned int>(arr.shape(1)));
+    std::copy(arr.data(), arr.data() + arr.size(), value.data);
+    return true;
+  }
+  static handle cast(const vpMatrix &m, return_value_policy, handle) { return castMatrix(m); }
+};
+
+template <> struct type_caster<vpHomogeneousMatrix> {
+  PYBIND11_TYPE_CASTER(vpHomogeneousMatrix, const_name("numpy.ndarray[float64[4, 4]]"));
+  bool load(handle src, bool)
+  {
+    auto arr = visp_active_py::requireArray(src, 2, "vpHomogeneousMatrix");
+    if (arr.shape(0) != 4 || arr.shape(1) != 4)
+      throw value_error("vpHomogeneousMatrix: expected a 4x4 array, got shape " + visp_active_py::shapeOf(arr));
+    std::copy(arr.data(), arr.data() + 16, value.data);
+    if (!value.isAnHomogeneousMatrix())
+      throw value_error("vpHomogeneousMatrix: not a rigid transformation (rotation not orthonormal or last row "
+                        "not (0, 0, 0, 1))");
+    return true;
+  }
+  static handle cast(const vpHomogeneousMatrix &m, return_value_policy, handle) { return castMatrix(m); }
+};
+} // namespace detail
+} // namespace pybind11

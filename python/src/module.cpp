@@ -1,0 +1,32 @@
+// The compiled core of visp_active: one binding file per C++ class, mirroring it one to one.
+#include <pybind11/pybind11.h>
+
+namespace py = pybind11;
+
+void bindSfmModel(py::module_ &m);
+void bindInteractionMatrix(py::module_ &m);
+void bindObserver(py::module_ &m);
+void bindSecondOrderIbvs(py::module_ &m);
+void bindNormTask(py::module_ &m);
+void bindAlignmentTask(py::module_ &m);
+void bindActiveCost(py::module_ &m);
+void bindActivationCriterion(py::module_ &m);
+void bindSwitchingPhases(py::module_ &m);
+void bindScenario(py::module_ &m);
+void bindCaseSimulation(py::module_ &m);
+
+PYBIND11_MODULE(_core, m)
+{
+  m.doc() = "IBVS coupled with active structure from motion (Spica, Robuffo Giordano, Chaumette), on ViSP";
+  bindSfmModel(m);
+  bindInteractionMatrix(m);
+  bindObserver(m);
+  bindSecondOrderIbvs(m);
+  bindNormTask(m);
+  bindAlignmentTask(m);
+  bindActiveCost(m);
+  bindActivationCriterion(m);
+  bindSwitchingPhases(m);
+  bindScenario(m);
+  bindCaseSimulation(m);
+}

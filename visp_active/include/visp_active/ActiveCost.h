@@ -1,0 +1,42 @@
+/*!
+  \file ActiveCost.h
+  \brief The active-SfM cost V(u) whose gradient is spent in the null space of the norm task.
+*/
+#pragma once
+
+#include <visp3/core/vpColVector.h>
+
+namespace visp_active
+{
+/*!
+  \class ActiveCost
+  \brief \f$ \mathcal{V}(\mathbf{u}) = k_\sigma\gamma\log\frac{\gamma + \sigma^2}{\gamma} - \frac{k_d}{2}\|\mathbf{u}\|^2 \f$,
+  \f$ \sigma^2 = \frac1N\sum_i\sigma_i^2 \f$ (paper Sect. IV), and the secondary term
+  \f$ \mathbf{r} = k\nabla_\mathbf{u}\mathcal{V} \f$ of eq. (4).
+
+  The log saturates the reward for excitation; the penalty covers the whole twist u, not only v:
+  at acceleration level a velocity left in the null space is otherwise never damped and the
+  camera drifts. When the optimisation is switched off r keeps only that damping, \f$ -k k_d \mathbf{u} \f$.
+*/
+class ActiveCost
+{
+public:
+  /*! All gains must be positive: k (gradient step), kSigma, gamma, kd. */
+  ActiveCost(double k, double kSigma, double gamma, double kd);
+
+  /*! \f$ \mathcal{V}(\mathbf{u}) \f$ at features s. */
+  double value(const vpColVector &s, const vpColVector &u) const;
+  /*! \f$ \nabla_\mathbf{u}\mathcal{V} = \frac{k_\sigma\gamma}{\gamma + \sigma^2}\nabla_\mathbf{u}\sigma^2 - k_d\mathbf{u} \f$ (6). */
+  vpColVector gradient(const vpColVector &s, const vpColVector &u) const;
+  /*! \f$ \mathbf{r} = k\nabla_\mathbf{u}\mathcal{V} \f$ when \p active, else \f$ -k k_d \mathbf{u} \f$ (6). */
+  vpColVector term(const vpColVector &s, const vpColVector &u, bool active) const;
+
+  double k() const { return m_k; }
+  double kSigma() const { return m_kSigma; }
+  double gamma() const { return m_gamma; }
+  double kd() const { return m_kd; }
+
+private:
+  double m_k, m_kSigma, m_gamma, m_kd;
+};
+} // namespace visp_active

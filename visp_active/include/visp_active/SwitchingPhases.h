@@ -1,0 +1,68 @@
+/*!
+  \file SwitchingPhases.h
+  \brief The phases of case 1: norm law (4), alignment, classical law (3).
+*/
+#pragma once
+
+#include <string>
+
+#include <visp3/core/vpColVector.h>
+#include <visp3/core/vpMatrix.h>
+
+namespace visp_active
+{
+/*! Control phase; the integer values are what logs and CSV files store. */
+enum class Phase { Norm = 0, Align = 1, Classical = 2 };
+
+/*! "norm", "align" or "classical". */
+std::string phaseName(Phase phase);
+
+/*!
+  \class SwitchingPhases
+  \brief Forward-only switching Norm -> Align -> Classical.
+
+  - Norm -> Align when \f$ \nu < \nu_s \f$ (default 0.05): law (4) is never used near nu = 0,
+    where \f$ \dot{\mathbf{J}}_\nu \f$ grows like \f$ 1/\nu \f$.
+  - Align -> Classical when
+    \f$ \|\mathbf{e}_\perp\| \le (\rho + \beta)\,\|\dot{\mathbf{e}}\| \f$ (default rho = 0.05), with
+    \f$ \beta = \|(\mathbf{I} - \mathbf{L}\mathbf{L}^\dagger)\mathbf{e}\| / \nu \f$ the sine of the angle between e and
+    the range of L. Since \f$ \dot{\mathbf{e}} = \mathbf{L}\mathbf{u} \f$ lies in that range,
+    \f$ \|\mathbf{e}_\perp\|/\|\dot{\mathbf{e}}\| \ge \beta \f$ whatever u: with 2N > 6 features e is in general not
+    in the range of L and the plain test \f$ \|\mathbf{e}_\perp\| \le \rho\|\dot{\mathbf{e}}\| \f$ could never hold
+    (beta is about 0.1 to 0.2 in the paper's scenario); where e is in the range, beta = 0 and it
+    is that plain test. As a safeguard against the singularity, Classical is also entered when
+    nu falls below \f$ \nu_f \f$ (default \f$ 0.2\,\nu_s \f$) before alignment.
+*/
+class SwitchingPhases
+{
+public:
+  /*! \param nuSwitch nu_s, \param alignRatio rho in (0, 1), \param nuFloor nu_f in (0, nu_s). */
+  SwitchingPhases(double nuSwitch, double alignRatio, double nuFloor);
+
+  /*! Applies the transitions at time t for error e, its rate eDot and the interaction matrix L;
+      returns the phase to use now. */
+  Phase update(double t, const vpColVector &e, const vpColVector &eDot, const vpMatrix &L);
+
+  /*! \f$ \beta = \|(\mathbf{I} - \mathbf{L}\mathbf{L}^\dagger)\mathbf{e}\| / \|\mathbf{e}\| \f$: the smallest
+      \f$ \|\mathbf{e}_\perp\|/\|\dot{\mathbf{e}}\| \f$ any twist can reach. */
+  static double unreachableFraction(const vpColVector &e, const vpMatrix &L);
+
+  Phase phase() const { return m_phase; }
+  /*! Time law (4) was left (NaN while in Norm). */
+  double switchTime() const { return m_switchTime; }
+  /*! Time the classical law (3) took over (NaN before). */
+  double classicalTime() const { return m_classicalTime; }
+  /*! True when Classical was entered by the nu_f safeguard rather than by alignment. */
+  bool alignmentForced() const { return m_forced; }
+
+  double nuSwitch() const { return m_nuSwitch; }
+  double alignRatio() const { return m_alignRatio; }
+  double nuFloor() const { return m_nuFloor; }
+
+private:
+  double m_nuSwitch, m_alignRatio, m_nuFloor;
+  Phase m_phase = Phase::Norm;
+  double m_switchTime, m_classicalTime;
+  bool m_forced = false;
+};
+} // namespace visp_active

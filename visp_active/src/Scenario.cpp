@@ -1,0 +1,93 @@
+#include <visp_active/Scenario.h>
+#include <visp_active/SecondOrderIbvs.h>
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include <visp3/core/vpMath.h>
+#include <visp3/core/vpThetaUVector.h>
+#include <visp3/core/vpTranslationVector.h>
+
+namespace visp_active
+{
+Scenario::Scenario() : points(4, 3, 0.0)
+{
+  const double h = 0.05; // half side of the 0.10 m square
+  const double corners[4][2] = {{-h, -h}, {h, -h}, {h, h}, {-h, h}};
+  for (unsigned int i = 0; i < 4; ++i) {
+    points[i][0] = corners[i][0];
+    points[i][1] = corners[i][1];
+  }
+  cdMo = poseFromDegrees(0, 0, 0.5, 0, 0, 0);
+  cMo = poseFromDegrees(0.05, -0.03, 0.65, 10, -15, 30);
+}
+
+vpHomogeneousMatrix Scenario::poseFromDegrees(double tx, double ty, double tz, double rx, double ry, double rz)
+{
+  return vpHomogeneousMatrix(tx, ty, tz, vpMath::rad(rx), vpMath::rad(ry), vpMath::rad(rz));
+}
+
+int Scenario::project(const vpHomogeneousMatrix &M, vpColVector &s, vpColVector &chi) const
+{
+  const unsigned int n = pointCount();
+  s.resize(2 * n, false);
+  chi.resize(n, false);
+  for (unsigned int i = 0; i < n; ++i) {
+    const double *p = points[i];
+    double c[3];
+    for (unsigned int r = 0; r < 3; ++r)
+      c[r] = M[r][0] * p[0] + M[r][1] * p[1] + M[r][2] * p[2] + M[r][3];
+    if (!(c[2] > 0))
+      return static_cast<int>(i);
+    chi[i] = 1 / c[2];
+    s[2 * i] = c[0] * chi[i];
+    s[2 * i + 1] = c[1] * chi[i];
+  }
+  return -1;
+}
+
+void Scenario::validate() const
+{
+  if (points.getCols() != 3)
+    throw std::invalid_argument("target.points: expected N rows of (X, Y, Z), got " + std::to_string(points.getCols()) +
+                                " columns");
+  if (pointCount() < 3)
+    throw std::invalid_argument("target.points: at least 3 points are needed to constrain the 6 DOF, got " +
+                                std::to_string(pointCount()));
+  for (unsigned int i = 0; i < points.getRows(); ++i)
+    for (unsigned int j = 0; j < 3; ++j)
+      if (!std::isfinite(points[i][j]))
+        throw std::invalid_argument("target.points: point " + std::to_string(i) + " has a non-finite coordinate");
+  const std::pair<double, const char *> positives[] = {
+      {chiHat0, "observer.chi_hat0"}, {alpha, "observer.alpha"}, {d, "observer.d"},
+      {kp, "control.kp"},             {kv, "control.kv"},        {k, "active.k"},
+      {gamma, "active.gamma"},        {kSigma, "active.k_sigma"}, {kd, "active.k_d"},
+      {nuSwitch, "switching.nu_switch"}, {kAlign, "switching.k_align"}, {dt, "simulation.dt"},
+      {duration, "simulation.duration"}};
+  for (const auto &[value, key] : positives)
+    requirePositive(value, key);
+  if (!(activationThreshold > 0 && activationThreshold < 1))
+    throw std::invalid_argument("active.threshold must lie in (0, 1), got " + std::to_string(activationThreshold));
+  if (!(alignRatio > 0 && alignRatio < 1))
+    throw std::invalid_argument("switching.align_ratio must lie in (0, 1), got " + std::to_string(alignRatio));
+  if (!(nuFloor > 0 && nuFloor < nuSwitch))
+    throw std::invalid_argument("switching.nu_floor must lie in (0, switching.nu_switch), got " +
+                                std::to_string(nuFloor));
+  if (duration < dt)
+    throw std::invalid_argument("simulation.duration must be at least simulation.dt");
+  vpColVector s, chi;
+  const std::pair<const vpHomogeneousMatrix *, const char *> poses[] = {{&cMo, "poses.initial"},
+                                                                        {&cdMo, "poses.desired"}};
+  for (const auto &[pose, key] : poses) {
+    if (!pose->isAnHomogeneousMatrix())
+      throw std::invalid_argument(std::string(key) + ": not a valid homogeneous transformation");
+    const int behind = project(*pose, s, chi);
+    if (behind >= 0) {
+      std::ostringstream msg;
+      msg << key << ": point " << behind << " is behind the camera (Z <= 0)";
+      throw std::invalid_argument(msg.str());
+    }
+  }
+}
+} // namespace visp_active

@@ -1,0 +1,61 @@
+#include <visp_active/AlignmentTask.h>
+#include <visp_active/SecondOrderIbvs.h>
+#include <visp_active/SwitchingPhases.h>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace visp_active
+{
+std::string phaseName(Phase phase)
+{
+  switch (phase) {
+  case Phase::Norm:
+    return "norm";
+  case Phase::Align:
+    return "align";
+  case Phase::Classical:
+    return "classical";
+  }
+  return "";
+}
+
+SwitchingPhases::SwitchingPhases(double nuSwitch, double alignRatio, double nuFloor)
+  : m_nuSwitch(nuSwitch), m_alignRatio(alignRatio), m_nuFloor(nuFloor),
+    m_switchTime(std::numeric_limits<double>::quiet_NaN()), m_classicalTime(std::numeric_limits<double>::quiet_NaN())
+{
+  requirePositive(nuSwitch, "SwitchingPhases: nuSwitch");
+  if (!(alignRatio > 0 && alignRatio < 1))
+    throw std::invalid_argument("SwitchingPhases: alignRatio must lie in (0, 1), got " + std::to_string(alignRatio));
+  if (!(nuFloor > 0 && nuFloor < nuSwitch))
+    throw std::invalid_argument("SwitchingPhases: nuFloor must lie in (0, nuSwitch), got " + std::to_string(nuFloor));
+}
+
+double SwitchingPhases::unreachableFraction(const vpColVector &e, const vpMatrix &L)
+{
+  const double nu = e.frobeniusNorm();
+  if (!(nu > 0))
+    throw std::domain_error("SwitchingPhases::unreachableFraction: e = 0");
+  return (e - L * (L.pseudoInverse() * e)).frobeniusNorm() / nu;
+}
+
+Phase SwitchingPhases::update(double t, const vpColVector &e, const vpColVector &eDot, const vpMatrix &L)
+{
+  const double nu = e.frobeniusNorm();
+  if (m_phase == Phase::Norm && nu < m_nuSwitch) {
+    m_phase = Phase::Align;
+    m_switchTime = t;
+  }
+  if (m_phase == Phase::Align) {
+    const bool aligned = nu > 0 && AlignmentTask::perpendicularError(e, eDot).frobeniusNorm() <=
+                                       (m_alignRatio + unreachableFraction(e, L)) * eDot.frobeniusNorm();
+    if (aligned || nu < m_nuFloor) {
+      m_forced = !aligned;
+      m_phase = Phase::Classical;
+      m_classicalTime = t;
+    }
+  }
+  return m_phase;
+}
+} // namespace visp_active
