@@ -32,6 +32,8 @@ void bindScenario(py::module_ &m)
       .def_property_readonly("point_count", &Scenario::pointCount)
       .def_static("pose_from_degrees", &Scenario::poseFromDegrees, py::arg("tx"), py::arg("ty"), py::arg("tz"),
                   py::arg("rx"), py::arg("ry"), py::arg("rz"), "4x4 pose from metres and theta-u degrees")
+      .def_static("pose_to_degrees", &Scenario::poseToDegrees, py::arg("M"),
+                  "(tx, ty, tz, rx, ry, rz) in metres and theta-u degrees")
       .def(
           "project",
           [](const Scenario &sc, const vpHomogeneousMatrix &cMo) {

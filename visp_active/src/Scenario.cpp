@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include <visp3/core/vpMath.h>
+#include <visp3/core/vpPoseVector.h>
 #include <visp3/core/vpThetaUVector.h>
 #include <visp3/core/vpTranslationVector.h>
 
@@ -26,6 +27,14 @@ Scenario::Scenario() : points(4, 3, 0.0)
 vpHomogeneousMatrix Scenario::poseFromDegrees(double tx, double ty, double tz, double rx, double ry, double rz)
 {
   return vpHomogeneousMatrix(tx, ty, tz, vpMath::rad(rx), vpMath::rad(ry), vpMath::rad(rz));
+}
+
+vpColVector Scenario::poseToDegrees(const vpHomogeneousMatrix &M)
+{
+  vpColVector p = vpColVector(vpPoseVector(M));
+  for (unsigned int i = 3; i < 6; ++i)
+    p[i] = vpMath::deg(p[i]);
+  return p;
 }
 
 int Scenario::project(const vpHomogeneousMatrix &M, vpColVector &s, vpColVector &chi) const

@@ -49,6 +49,9 @@ struct Scenario {
   /*! Pose from translation (m) and theta-u rotation (degrees), ViSP's (tx, ty, tz, tux, tuy, tuz) order. */
   static vpHomogeneousMatrix poseFromDegrees(double tx, double ty, double tz, double rx, double ry, double rz);
 
+  /*! Inverse of poseFromDegrees: (tx, ty, tz, rx, ry, rz), metres and theta-u degrees (vpPoseVector). */
+  static vpColVector poseToDegrees(const vpHomogeneousMatrix &M);
+
   /*! Number of points N. */
   unsigned int pointCount() const { return points.getRows(); }
 

@@ -1,0 +1,85 @@
+"""Per-case results as numpy arrays, and the metrics the issue tracker and the paper use."""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._core import CaseLog, Phase
+
+__all__ = ["CaseResult", "CASE_NAMES", "CASE_COLORS"]
+
+CASE_NAMES = {1: "active", 2: "observer", 3: "constant", 4: "truth"}
+CASE_COLORS = {1: "tab:blue", 2: "tab:red", 3: "tab:green", 4: "black"}  # the paper's Fig. 1
+
+
+def _first_time(t: np.ndarray, mask: np.ndarray) -> float | None:
+    return float(t[np.argmax(mask)]) if mask.any() else None
+
+
+def _finite_or_none(x: float) -> float | None:
+    return None if x is None or math.isnan(x) else float(x)
+
+
+@dataclass(frozen=True)
+class CaseResult:
+    """One case's time histories (one row per control step) and outcome."""
+
+    case: int
+    t: np.ndarray          #: (K+1,) s
+    nu: np.ndarray         #: (K+1,) error norm |s - s*|
+    z_norm: np.ndarray     #: (K+1,) |chi - chi_hat|, chi_hat being what the law uses
+    phase: np.ndarray      #: (K+1,) 0 norm (4), 1 align, 2 classical (3)
+    active: np.ndarray     #: (K+1,) 1 while the active term is on
+    indicator: np.ndarray  #: (K+1,) activation indicator (case 1; NaN otherwise)
+    u: np.ndarray          #: (K+1, 6) twist (v, w) in the camera frame
+    s: np.ndarray          #: (K+1, 2N) features
+    chi: np.ndarray        #: (K+1, N) true inverse depths
+    chi_hat: np.ndarray    #: (K+1, N) inverse depths the law uses
+    pose: np.ndarray       #: (K+1, 6) cMo as (t, theta-u) in metres and radians
+    status: str
+    message: str
+    t_switch: float | None
+    t_classical: float | None
+    alignment_forced: bool
+
+    @property
+    def name(self) -> str:
+        return CASE_NAMES[self.case]
+
+    @classmethod
+    def from_log(cls, case: int, log: CaseLog) -> "CaseResult":
+        return cls(case=case, t=log.t, nu=log.nu, z_norm=log.z_norm, phase=log.phase, active=log.active,
+                   indicator=log.indicator, u=log.u, s=log.s, chi=log.chi, chi_hat=log.chi_hat, pose=log.pose,
+                   status=log.status, message=log.message, t_switch=_finite_or_none(log.t_switch),
+                   t_classical=_finite_or_none(log.t_classical), alignment_forced=log.alignment_forced)
+
+    def metrics(self) -> dict:
+        """nu0, nu_final, t_nu_1pct (first nu < 1% nu0), z0, z_final, t_z_10pct (first |z| < 10% |z0|;
+        0 when z0 = 0; None when never), t_switch (law (4) left; None outside case 1), v_max, w_max, status."""
+        t, nu, z = self.t, self.nu, self.z_norm
+        z0 = float(z[0])
+        return {
+            "name": self.name,
+            "nu0": float(nu[0]),
+            "nu_final": float(nu[-1]),
+            "t_nu_1pct": _first_time(t, nu < 0.01 * nu[0]),
+            "z0": z0,
+            "z_final": float(z[-1]),
+            "t_z_10pct": 0.0 if z0 == 0 else _first_time(t, z < 0.1 * z0),
+            "t_switch": self.t_switch,
+            "t_classical": self.t_classical,
+            "alignment_forced": self.alignment_forced,
+            "t_active_end": float(t[np.nonzero(self.active)[0][-1]]) if self.active.any() else None,
+            "v_max": float(np.linalg.norm(self.u[:, :3], axis=1).max()),
+            "w_max": float(np.linalg.norm(self.u[:, 3:], axis=1).max()),
+            "t_end": float(t[-1]),
+            "status": self.status,
+            "message": self.message,
+        }
+
+    def after_norm_phase(self) -> slice:
+        """Samples from the first one outside law (4) on (empty outside case 1 if never switched)."""
+        outside = np.nonzero(self.phase != int(Phase.NORM))[0]
+        return slice(int(outside[0]) if outside.size else len(self.t), None)

@@ -1,0 +1,77 @@
+#include <gtest/gtest.h>
+
+#include <visp3/core/vpExponentialMap.h>
+
+#include <visp_active/AlignmentTask.h>
+#include <visp_active/InteractionMatrix.h>
+#include <visp_active/SfmModel.h>
+
+#include "TrueMotion.h"
+
+using namespace visp_active;
+using namespace visp_active_test;
+
+namespace
+{
+/*! e_perp and e at time h of the true motion starting at (cMo, u) with constant acceleration uDot. */
+void perpendicularErrorAt(const Scenario &sc, const vpColVector &sStar, const vpColVector &u, const vpColVector &uDot,
+                          double h, vpColVector &ePerp, vpColVector &e)
+{
+  // Midpoint twist: the pose is exact to O(h^3) (Magnus expansion), so central differences stay O(h^2).
+  const vpHomogeneousMatrix cMo = vpExponentialMap::direct(u + uDot * (h / 2), h).inverse() * sc.cMo;
+  vpColVector s, chi;
+  sc.project(cMo, s, chi);
+  e = s - sStar;
+  ePerp = AlignmentTask::perpendicularError(e, InteractionMatrix::compute(s, chi) * (u + uDot * h));
+}
+} // namespace
+
+class AlignmentTaskTest : public ::testing::TestWithParam<unsigned int>
+{
+};
+
+TEST_P(AlignmentTaskTest, PerpendicularErrorDecaysAtKAlignWhileNuKeepsItsDynamics)
+{
+  // N = 3: L is invertible, e is in its range and e_perp is fully controllable, so the part of
+  // de_perp/dt orthogonal to e must be exactly -k_a e_perp (its part along e is fixed by geometry:
+  // e^T e_perp = 0 gives e^T e_perp' = -|e_perp|^2).
+  Scene scene(3, GetParam());
+  const vpColVector sStar = Scene(3, GetParam() + 70).s() * 0.2 + scene.s() * 0.8;
+  const vpColVector s = scene.s(), chi = scene.chi();
+  const vpMatrix L = InteractionMatrix::compute(s, chi);
+  const vpMatrix Ld = InteractionMatrix::derivative(s, chi, L * scene.u, SfmModel::fu(s, chi, scene.u));
+  const vpColVector e = s - sStar;
+  NormTask task(4, 4);
+  task.update(e, L, Ld, scene.u);
+  const double kAlign = 7;
+  const vpColVector uDot = AlignmentTask(kAlign).acceleration(task, e, L, Ld, scene.u);
+
+  EXPECT_NEAR(task.jacobian() * uDot, task.jacobian() * task.mainAcceleration(), 1e-9);
+
+  const double h = 1e-5;
+  vpColVector ePerpP, ePerpM, eP, eM, ePerp0, e0;
+  perpendicularErrorAt(scene.scenario, sStar, scene.u, uDot, h, ePerpP, eP);
+  perpendicularErrorAt(scene.scenario, sStar, scene.u, uDot, -h, ePerpM, eM);
+  perpendicularErrorAt(scene.scenario, sStar, scene.u, uDot, 0, ePerp0, e0);
+  const vpColVector rate = (ePerpP - ePerpM) / (2 * h);
+  const vpColVector rateAcross = rate - e0 * ((e0.t() * rate) / e0.sumSquare());
+  for (unsigned int i = 0; i < 6; ++i)
+    // O(h^2) truncation on O(1) third derivatives, amplified by 1/nu^2 ~ 1e2 through Pi: 1e-6.
+    EXPECT_NEAR(rateAcross[i], -kAlign * ePerp0[i], 1e-6) << "component " << i;
+}
+
+INSTANTIATE_TEST_SUITE_P(RandomScenes, AlignmentTaskTest, ::testing::Range(1u, 6u));
+
+TEST(AlignmentTask, PerpendicularErrorIsOrthogonalToE)
+{
+  vpColVector e(4), eDot(4);
+  e[0] = 1;
+  e[1] = 2;
+  eDot[0] = 3;
+  eDot[3] = -1;
+  const vpColVector p = AlignmentTask::perpendicularError(e, eDot);
+  EXPECT_NEAR(e.t() * p, 0.0, 1e-15);
+  EXPECT_NEAR(p[3], -1.0, 1e-15);
+  EXPECT_THROW(AlignmentTask::perpendicularError(vpColVector(4, 0.0), eDot), std::domain_error);
+  EXPECT_THROW(AlignmentTask(-2), std::invalid_argument);
+}
