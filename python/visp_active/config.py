@@ -43,6 +43,12 @@ def _points(value: Any) -> np.ndarray:
     return pts
 
 
+def _boolean(value: Any) -> bool:
+    if not isinstance(value, bool):
+        raise ValueError(f"expected true or false, got {value!r}")
+    return value
+
+
 def _activation(value: Any) -> ActivationCriterion.Mode:
     if not isinstance(value, str):
         raise ValueError(f"expected one of 'excitation', 'oracle', 'always', got {value!r}")
@@ -69,6 +75,7 @@ KEYS: dict[str, tuple[str, Callable[[Any], Any], Callable[[Any], Any]]] = {
     "switching.align_ratio": ("align_ratio", _number, float),
     "switching.nu_floor": ("nu_floor", _number, float),
     "switching.k_align": ("k_align", _number, float),
+    "switching.align_when_inactive": ("align_when_inactive", _boolean, bool),
     "simulation.dt": ("dt", _number, float),
     "simulation.duration": ("duration", _number, float),
 }
@@ -121,6 +128,8 @@ def load_scenario(path: str | Path | None = None, *, initial_pose: Sequence[floa
 
 
 def _toml_value(value: Any) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
     if isinstance(value, str):
         return f'"{value}"'
     if isinstance(value, list):

@@ -47,3 +47,16 @@ TEST(CaseSimulation, PointBehindTheCameraEndsTheRunWithAStatus)
   EXPECT_FALSE(log.message.empty());
   EXPECT_LT(log.size(), sim.stepCount() + 1);
 }
+
+TEST(CaseSimulation, BareDampingAfterTheActivePhaseCanDivergeAlignmentDoesNot)
+{
+  // Why Scenario::alignWhenInactive defaults to true (see its doc): at this pose the idle null space
+  // lets e swirl around s* once the active term is off, and the norm law (4) diverges.
+  Scenario sc;
+  sc.cMo = Scenario::poseFromDegrees(0.02, 0.05, 0.8, -20, 5, -30);
+  CaseSimulation aligned(sc, Case::Active);
+  EXPECT_EQ(aligned.run().status, "completed");
+  sc.alignWhenInactive = false;
+  CaseSimulation bare(sc, Case::Active);
+  EXPECT_NE(bare.run().status, "completed");
+}

@@ -107,7 +107,9 @@ vpColVector CaseSimulation::acceleration(const vpColVector &e, const vpColVector
   case Phase::Norm:
     active = wantActive;
     m_norm.update(e, L, Ldot, m_u);
-    return m_norm.acceleration(m_cost.term(m_s, m_u, active)); // eq. (4)
+    if (active || !m_scenario.alignWhenInactive)
+      return m_norm.acceleration(m_cost.term(m_s, m_u, active)); // eq. (4)
+    return m_align.acceleration(m_norm, e, L, Ldot, m_u); // idle null space: keep e' along e
   case Phase::Align:
     m_norm.update(e, L, Ldot, m_u);
     return m_align.acceleration(m_norm, e, L, Ldot, m_u);

@@ -40,6 +40,14 @@ struct Scenario {
   double alignRatio = 0.05;        //!< switching.align_ratio
   double nuFloor = 0.01;           //!< switching.nu_floor
   double kAlign = 10;              //!< switching.k_align
+  /*!
+    switching.align_when_inactive: in the norm phase, once the active term is off, spend the null
+    space on the alignment task instead of the bare damping r = -k k_d u. Law (4) controls nu only;
+    with the null space idle its other error directions evolve freely and can swirl (e' large and
+    orthogonal to e), which J_nu' feeds back through its |e_perp|^2 / nu term: at some poses the
+    camera diverges (tests/cpp/test_case_simulation.cpp). false gives the bare damping.
+  */
+  bool alignWhenInactive = true;
   double dt = 1e-3;                //!< simulation.dt (s)
   double duration = 12;            //!< simulation.duration (s)
 
