@@ -43,8 +43,8 @@ TEST(CaseSimulation, PointBehindTheCameraEndsTheRunWithAStatus)
   sc.duration = 3;
   CaseSimulation sim(sc, Case::Constant);
   const CaseLog &log = sim.run();
-  EXPECT_NE(log.status, "completed");
-  EXPECT_FALSE(log.message.empty());
+  EXPECT_EQ(log.status, "point_behind_camera");
+  EXPECT_NE(log.message.find("behind the camera"), std::string::npos) << log.message;
   EXPECT_LT(log.size(), sim.stepCount() + 1);
 }
 
