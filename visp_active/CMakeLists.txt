@@ -3,6 +3,7 @@ add_library(visp_active STATIC
   src/ActiveCost.cpp
   src/AlignmentTask.cpp
   src/CaseSimulation.cpp
+  src/FeatureSensor.cpp
   src/InteractionMatrix.cpp
   src/NormTask.cpp
   src/Observer.cpp
@@ -10,6 +11,8 @@ add_library(visp_active STATIC
   src/SecondOrderIbvs.cpp
   src/SfmModel.cpp
   src/SwitchingPhases.cpp
+  src/TagDetector.cpp
+  src/TagScene.cpp
 )
 add_library(visp_active::visp_active ALIAS visp_active)
 set_target_properties(visp_active PROPERTIES POSITION_INDEPENDENT_CODE ON)

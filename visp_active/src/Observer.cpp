@@ -63,7 +63,7 @@ void Observer::gainEntries(unsigned int i, double &h00, double &h01, double &h11
   h11 = hn * ny * ny + m_d * (1 - ny * ny);
 }
 
-void Observer::computeDerivatives(const vpColVector &s, const vpColVector &u)
+void Observer::computeDerivatives(const vpColVector &s, const vpColVector &u, double innovationWeight)
 {
   if (m_chiHat.size() == 0)
     throw std::logic_error("Observer::computeDerivatives called before initialize");
@@ -82,10 +82,11 @@ void Observer::computeDerivatives(const vpColVector &s, const vpColVector &u)
     m_xi[2 * i + 1] = xiy;
     double h00, h01, h11;
     gainEntries(i, h00, h01, h11);
-    m_sHatDot[2 * i] = fmx + ox * chi + h00 * xix + h01 * xiy;     // eq. (2), first row
-    m_sHatDot[2 * i + 1] = fmy + oy * chi + h01 * xix + h11 * xiy;
+    const double w = innovationWeight;
+    m_sHatDot[2 * i] = fmx + ox * chi + w * (h00 * xix + h01 * xiy); // eq. (2), first row
+    m_sHatDot[2 * i + 1] = fmy + oy * chi + w * (h01 * xix + h11 * xiy);
     m_chiHatModelDot[i] = kernels::fu(x, y, chi, u.data);
-    m_chiHatDot[i] = m_chiHatModelDot[i] + m_alpha * (ox * xix + oy * xiy); // eq. (2), second row
+    m_chiHatDot[i] = m_chiHatModelDot[i] + w * m_alpha * (ox * xix + oy * xiy); // eq. (2), second row
   }
 }
 

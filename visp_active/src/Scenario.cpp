@@ -73,6 +73,7 @@ void Scenario::validate() const
       {kp, "control.kp"},             {kv, "control.kv"},        {k, "active.k"},
       {gamma, "active.gamma"},        {kSigma, "active.k_sigma"}, {kd, "active.k_d"},
       {nuSwitch, "switching.nu_switch"}, {kAlign, "switching.k_align"}, {dt, "simulation.dt"},
+      {lostTimeout, "tracking.lost_timeout"}, {brakeRate, "tracking.brake_rate"},
       {duration, "simulation.duration"}};
   for (const auto &[value, key] : positives)
     requirePositive(value, key);

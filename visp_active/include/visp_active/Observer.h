@@ -37,8 +37,13 @@ public:
   /*! Sets \f$ \hat{\mathbf{s}}(0), \hat{\boldsymbol\chi}(0) \f$; chiHat0 must be positive (points in front). */
   void initialize(const vpColVector &sHat0, const vpColVector &chiHat0);
 
-  /*! Evaluates eq. (2) at the measurement s and twist u; the results are read with the accessors. */
-  void computeDerivatives(const vpColVector &s, const vpColVector &u);
+  /*!
+    Evaluates eq. (2) at the measurement s and twist u; the results are read with the accessors.
+    \param innovationWeight scales the innovation terms H xi and alpha Omega xi: 1 for a measurement
+    at every step; with measurements every T seconds and predictions (s = s_hat, xi = 0) between,
+    T / dt applies each measurement's correction once for the whole interval.
+  */
+  void computeDerivatives(const vpColVector &s, const vpColVector &u, double innovationWeight = 1.0);
 
   /*! Explicit Euler step of the estimates with the last derivatives. */
   void integrate(double dt);

@@ -48,6 +48,8 @@ struct Scenario {
     camera diverges (tests/cpp/test_case_simulation.cpp). false gives the bare damping.
   */
   bool alignWhenInactive = true;
+  double lostTimeout = 0.2;        //!< tracking.lost_timeout: run on predictions this long without a measurement (s)
+  double brakeRate = 10;           //!< tracking.brake_rate: then u' = -brake_rate u until at rest (1/s)
   double dt = 1e-3;                //!< simulation.dt (s)
   double duration = 12;            //!< simulation.duration (s)
 

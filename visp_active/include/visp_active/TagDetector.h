@@ -1,0 +1,55 @@
+/*!
+  \file TagDetector.h
+  \brief ViSP's AprilTag detector turned into the point features s of the scenario.
+*/
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include <visp3/core/vpCameraParameters.h>
+#include <visp3/core/vpColVector.h>
+#include <visp3/core/vpImage.h>
+#include <visp3/core/vpImagePoint.h>
+#include <visp3/detection/vpDetectorAprilTag.h>
+
+namespace visp_active
+{
+/*! Options of vpDetectorAprilTag. */
+struct DetectorSettings {
+  double decimation = 1; //!< detector.decimation: quad decimation (1 = full resolution)
+  int threads = 1;       //!< detector.threads
+  void validate() const;
+};
+
+/*!
+  \class TagDetector
+  \brief Finds AprilTag 36h11 id 0 and returns its four corners as normalized features.
+
+  Two conventions are settled here, once:
+  - pixel centres: the AprilTag library puts the centre of pixel (i, j) at (j + 0.5, i + 0.5),
+    ViSP (vpImageSimulator, vpPixelMeterConversion) at (j, i). Detected corners are moved by
+    -0.5 pixel so that they carry no offset from the projected ground truth
+    (tests/cpp/test_tag_detector.cpp measures it over many poses);
+  - order: the detector lists the corners in its own fixed order, tied to the tag's code and so to
+    the object frame; kCornerOrder maps it to the scenario's points (-h,-h), (h,-h), (h,h), (-h,h).
+*/
+class TagDetector
+{
+public:
+  /*! Detector corner k is scenario point kCornerOrder[k]. */
+  static constexpr unsigned int kCornerOrder[4] = {1, 0, 3, 2};
+
+  explicit TagDetector(const vpCameraParameters &camera, const DetectorSettings &settings = DetectorSettings());
+
+  /*!
+    Detects tag id 0 in I. On success fills s (8: x, y per point, normalized, scenario order) and
+    corners (pixels, ViSP convention, scenario order) and returns true; returns false otherwise.
+  */
+  bool detect(const vpImage<unsigned char> &I, vpColVector &s, std::vector<vpImagePoint> &corners);
+
+private:
+  vpCameraParameters m_camera;
+  std::unique_ptr<vpDetectorAprilTag> m_detector;
+};
+} // namespace visp_active

@@ -1,0 +1,74 @@
+/*!
+  \file TagScene.h
+  \brief The rendered scene of image mode: an AprilTag 36h11 texture on the target plane.
+*/
+#pragma once
+
+#include <random>
+#include <string>
+
+#include <visp3/core/vpCameraParameters.h>
+#include <visp3/core/vpHomogeneousMatrix.h>
+#include <visp3/core/vpImage.h>
+#include <visp3/robot/vpImageSimulator.h>
+
+namespace visp_active
+{
+/*! Camera intrinsics and image size of image mode (no distortion). */
+struct CameraSettings {
+  unsigned int width = 640;  //!< camera.width (pixels)
+  unsigned int height = 480; //!< camera.height
+  double px = 800;           //!< camera.px: focal length in pixels, x
+  double py = 800;           //!< camera.py
+  double u0 = 320;           //!< camera.u0: principal point (pixels)
+  double v0 = 240;           //!< camera.v0
+  vpCameraParameters parameters() const { return vpCameraParameters(px, py, u0, v0); }
+  /*! Throws std::invalid_argument naming the key ("camera.px", ...). */
+  void validate() const;
+};
+
+/*! Image faults applied to each rendered frame; all off by default. */
+struct ImageFaults {
+  double noiseSigma = 0;   //!< faults.noise_sigma: std of additive Gaussian noise (grey levels)
+  double blurSigma = 0;    //!< faults.blur_sigma: std of a Gaussian blur (pixels)
+  unsigned int seed = 1;   //!< faults.seed: seed of the noise and of the dropped frames
+  void validate() const;
+};
+
+/*!
+  \class TagScene
+  \brief vpImageSimulator mapping the tag texture onto the target plane z = 0 of the object frame.
+
+  The texture (data/tag36h11_0.png, made by data/make_tag.py) is 12 x 12 cells: the tag's 8-cell
+  black square inside a 2-cell white margin. The black square is \p tagSize wide, centred on the
+  object origin with image rows along +y and columns along +x, so its corners are
+  (-h, -h), (h, -h), (h, h), (-h, h), h = tagSize / 2: the paper's four points for tagSize = 0.10 m.
+  The background is mid grey.
+*/
+class TagScene
+{
+public:
+  /*! Cells of the texture across and cells of the black square across. */
+  static constexpr double kTextureCells = 12, kTagCells = 8;
+
+  /*! Loads the texture; throws std::runtime_error naming the file if it cannot be read. */
+  TagScene(const std::string &texturePath, double tagSize, const CameraSettings &camera,
+           const ImageFaults &faults = ImageFaults());
+
+  /*! Renders the view from pose cMo into I (resized to the camera's image), faults applied. */
+  void render(const vpHomogeneousMatrix &cMo, vpImage<unsigned char> &I);
+
+  /*! Object-frame corners of the black square, in the scenario's point order (4 x 3). */
+  vpMatrix tagCorners() const;
+
+  const CameraSettings &camera() const { return m_camera; }
+  double tagSize() const { return m_tagSize; }
+
+private:
+  CameraSettings m_camera;
+  ImageFaults m_faults;
+  double m_tagSize;
+  vpImageSimulator m_simulator;
+  std::mt19937 m_rng;
+};
+} // namespace visp_active
