@@ -7,6 +7,9 @@ pybind11_add_module(_core
   src/bind_active_cost.cpp
   src/bind_alignment_task.cpp
   src/bind_case_simulation.cpp
+  src/bind_feature_sensor.cpp
+  src/bind_tag_detector.cpp
+  src/bind_tag_scene.cpp
   src/bind_interaction_matrix.cpp
   src/bind_norm_task.cpp
   src/bind_observer.cpp
@@ -17,3 +20,5 @@ pybind11_add_module(_core
 )
 target_link_libraries(_core PRIVATE visp_active)
 install(TARGETS _core LIBRARY DESTINATION visp_active COMPONENT python)
+install(FILES ${PROJECT_SOURCE_DIR}/data/tag36h11_0.png ${PROJECT_SOURCE_DIR}/data/paper.toml
+        DESTINATION visp_active/data COMPONENT python)

@@ -21,6 +21,9 @@ void bindCaseSimulation(py::module_ &m)
       .def_readonly("point_count", &CaseLog::pointCount)
       .def_property_readonly("t", [](const CaseLog &l) { return samples(l.t); })
       .def_property_readonly("nu", [](const CaseLog &l) { return samples(l.nu); })
+      .def_property_readonly("nu_true", [](const CaseLog &l) { return samples(l.nuTrue); })
+      .def_property_readonly("frame", [](const CaseLog &l) { return samples(l.frame); })
+      .def_property_readonly("s_true", [](const CaseLog &l) { return samples(l.sTrue, 2 * l.pointCount); })
       .def_property_readonly("z_norm", [](const CaseLog &l) { return samples(l.zNorm); })
       .def_property_readonly("phase", [](const CaseLog &l) { return samples(l.phase); })
       .def_property_readonly("active", [](const CaseLog &l) { return samples(l.active); })
@@ -35,11 +38,22 @@ void bindCaseSimulation(py::module_ &m)
       .def_readonly("t_switch", &CaseLog::tSwitch)
       .def_readonly("t_classical", &CaseLog::tClassical)
       .def_readonly("alignment_forced", &CaseLog::alignmentForced)
+      .def_readonly("t_lost", &CaseLog::tLost)
       .def("__len__", &CaseLog::size);
 
   py::class_<CaseSimulation>(m, "CaseSimulation", "One of the paper's four cases, exact projection, loop in C++")
-      .def(py::init<const visp_active::Scenario &, Case>(), py::arg("scenario"), py::arg("case"))
+      .def(py::init<const visp_active::Scenario &, Case, std::shared_ptr<visp_active::FeatureSensor>>(),
+           py::arg("scenario"), py::arg("case"), py::arg("sensor") = nullptr)
       .def("step", &CaseSimulation::step, "one control step; False once ended")
+      .def(
+          "run_steps",
+          [](CaseSimulation &sim, unsigned int n) {
+            bool running = true;
+            for (unsigned int i = 0; i < n && running; ++i)
+              running = sim.step();
+            return running;
+          },
+          py::arg("n"), py::call_guard<py::gil_scoped_release>(), "up to n steps (GIL released); False once ended")
       .def("run", &CaseSimulation::run, py::return_value_policy::reference_internal,
            py::call_guard<py::gil_scoped_release>(), "run to the end (GIL released)")
       .def_property_readonly("log", &CaseSimulation::log, py::return_value_policy::reference_internal)
@@ -48,5 +62,6 @@ void bindCaseSimulation(py::module_ &m)
       .def_property_readonly("desired_features", &CaseSimulation::desiredFeatures)
       .def_property_readonly("pose", &CaseSimulation::pose)
       .def_property_readonly("twist", &CaseSimulation::twist)
-      .def_property_readonly("step_count", &CaseSimulation::stepCount);
+      .def_property_readonly("step_count", &CaseSimulation::stepCount)
+      .def_property_readonly("sensor", &CaseSimulation::sensor);
 }

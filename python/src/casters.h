@@ -11,6 +11,7 @@
 
 #include <visp3/core/vpColVector.h>
 #include <visp3/core/vpHomogeneousMatrix.h>
+#include <visp3/core/vpImage.h>
 #include <visp3/core/vpMatrix.h>
 #include <visp3/core/vpRowVector.h>
 
@@ -120,6 +121,24 @@ template <> struct type_caster<vpHomogeneousMatrix> {
     return true;
   }
   static handle cast(const vpHomogeneousMatrix &m, return_value_policy, handle) { return castMatrix(m); }
+};
+template <> struct type_caster<vpImage<unsigned char>> {
+  PYBIND11_TYPE_CASTER(vpImage<unsigned char>, const_name("numpy.ndarray[uint8[h, w]]"));
+  bool load(handle src, bool)
+  {
+    auto arr = array_t<unsigned char, array::c_style | array::forcecast>::ensure(src);
+    if (!arr || arr.ndim() != 2)
+      throw value_error("vpImage: expected a 2-D uint8 array");
+    value.resize(static_cast<unsigned int>(arr.shape(0)), static_cast<unsigned int>(arr.shape(1)));
+    std::copy(arr.data(), arr.data() + arr.size(), value.bitmap);
+    return true;
+  }
+  static handle cast(const vpImage<unsigned char> &I, return_value_policy, handle)
+  {
+    array_t<unsigned char> out({static_cast<ssize_t>(I.getHeight()), static_cast<ssize_t>(I.getWidth())});
+    std::copy(I.bitmap, I.bitmap + I.getSize(), out.mutable_data());
+    return out.release();
+  }
 };
 } // namespace detail
 } // namespace pybind11

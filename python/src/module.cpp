@@ -13,6 +13,9 @@ void bindActiveCost(py::module_ &m);
 void bindActivationCriterion(py::module_ &m);
 void bindSwitchingPhases(py::module_ &m);
 void bindScenario(py::module_ &m);
+void bindTagScene(py::module_ &m);
+void bindTagDetector(py::module_ &m);
+void bindFeatureSensor(py::module_ &m);
 void bindCaseSimulation(py::module_ &m);
 
 PYBIND11_MODULE(_core, m)
@@ -28,5 +31,8 @@ PYBIND11_MODULE(_core, m)
   bindActivationCriterion(m);
   bindSwitchingPhases(m);
   bindScenario(m);
+  bindTagScene(m);
+  bindTagDetector(m);
+  bindFeatureSensor(m);
   bindCaseSimulation(m);
 }

@@ -1,7 +1,8 @@
-"""Command line: ``visp-active paper --mode geometric --out DIR``.
+"""Command line: ``visp-active paper --mode geometric|image --out DIR``.
 
-Exit status: 0 when every case completed, 1 when a case ended early (its files are still
-written; metrics.json says which and why), 2 on bad input (nothing is written).
+Exit status: 0 when every case completed, 1 when a case ended early ("target_lost",
+"point_behind_camera", "diverged"; its files are still written and metrics.json says which and
+why), 2 on bad input (nothing is written).
 """
 from __future__ import annotations
 
@@ -22,17 +23,22 @@ def _parser() -> argparse.ArgumentParser:
     paper.add_argument("--config", help="TOML scenario (keys as in data/paper.toml; default: the paper's)")
     paper.add_argument("--initial-pose", nargs=6, type=float, metavar=("TX", "TY", "TZ", "RX", "RY", "RZ"),
                        help="initial cMo: metres and theta-u degrees")
+    paper.add_argument("--camera-rate", type=float, metavar="HZ",
+                       help="image mode: frames per second (default 60, camera.rate)")
+    paper.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
+                       help="progress bar on stderr (default: when stderr is a terminal)")
     return parser
 
 
 def _run_paper(args) -> int:
     try:
-        exp = PaperExperiment.from_config(args.config, initial_pose=args.initial_pose, mode=args.mode)
+        exp = PaperExperiment.from_config(args.config, initial_pose=args.initial_pose, mode=args.mode,
+                                          camera_rate=args.camera_rate)
     except ConfigError as err:
         print(f"visp-active: {err}", file=sys.stderr)
         return 2
     start = time.perf_counter()
-    exp.run()
+    exp.run(progress=args.progress)
     wall = time.perf_counter() - start
     paths = exp.save(args.out)
     metrics = exp.metrics()["cases"]

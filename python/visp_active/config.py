@@ -3,14 +3,18 @@ from __future__ import annotations
 
 import math
 import tomllib
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable, Sequence
 
 import numpy as np
 
-from ._core import ActivationCriterion, Scenario
+from importlib import resources
 
-__all__ = ["ConfigError", "load_scenario", "scenario_to_toml", "pose_from_list", "KEYS"]
+from ._core import ActivationCriterion, ImageSettings, Scenario
+
+__all__ = ["ConfigError", "Config", "load_config", "load_scenario", "scenario_to_toml", "pose_from_list", "KEYS",
+           "default_texture"]
 
 
 class ConfigError(ValueError):
@@ -49,36 +53,86 @@ def _boolean(value: Any) -> bool:
     return value
 
 
+def _count(value: Any) -> int:
+    if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+        raise ValueError(f"expected a non-negative integer, got {value!r}")
+    return value
+
+
+def _text(value: Any) -> str:
+    if not isinstance(value, str):
+        raise ValueError(f"expected a string, got {value!r}")
+    return value
+
+
 def _activation(value: Any) -> ActivationCriterion.Mode:
     if not isinstance(value, str):
         raise ValueError(f"expected one of 'excitation', 'oracle', 'always', got {value!r}")
     return ActivationCriterion.mode_from_name(value)
 
 
-# TOML key -> (Scenario attribute, parser, writer)
-KEYS: dict[str, tuple[str, Callable[[Any], Any], Callable[[Any], Any]]] = {
-    "target.points": ("points", _points, lambda v: np.asarray(v).tolist()),
-    "poses.desired": ("cdMo", pose_from_list, _pose_to_list),
-    "poses.initial": ("cMo", pose_from_list, _pose_to_list),
-    "observer.alpha": ("alpha", _number, float),
-    "observer.d": ("d", _number, float),
-    "observer.chi_hat0": ("chi_hat0", _number, float),
-    "control.kp": ("kp", _number, float),
-    "control.kv": ("kv", _number, float),
-    "active.k": ("k", _number, float),
-    "active.gamma": ("gamma", _number, float),
-    "active.k_sigma": ("k_sigma", _number, float),
-    "active.k_d": ("k_d", _number, float),
-    "active.activation": ("activation", _activation, ActivationCriterion.mode_name),
-    "active.threshold": ("activation_threshold", _number, float),
-    "switching.nu_switch": ("nu_switch", _number, float),
-    "switching.align_ratio": ("align_ratio", _number, float),
-    "switching.nu_floor": ("nu_floor", _number, float),
-    "switching.k_align": ("k_align", _number, float),
-    "switching.align_when_inactive": ("align_when_inactive", _boolean, bool),
-    "simulation.dt": ("dt", _number, float),
-    "simulation.duration": ("duration", _number, float),
+# TOML key -> (object, attribute path, parser, writer); object "scenario" is the Scenario,
+# "image" the ImageSettings of image mode.
+KEYS: dict[str, tuple[str, str, Callable[[Any], Any], Callable[[Any], Any]]] = {
+    "target.points": ("scenario", "points", _points, lambda v: np.asarray(v).tolist()),
+    "target.texture": ("image", "texture", _text, str),
+    "poses.desired": ("scenario", "cdMo", pose_from_list, _pose_to_list),
+    "poses.initial": ("scenario", "cMo", pose_from_list, _pose_to_list),
+    "observer.alpha": ("scenario", "alpha", _number, float),
+    "observer.d": ("scenario", "d", _number, float),
+    "observer.chi_hat0": ("scenario", "chi_hat0", _number, float),
+    "control.kp": ("scenario", "kp", _number, float),
+    "control.kv": ("scenario", "kv", _number, float),
+    "active.k": ("scenario", "k", _number, float),
+    "active.gamma": ("scenario", "gamma", _number, float),
+    "active.k_sigma": ("scenario", "k_sigma", _number, float),
+    "active.k_d": ("scenario", "k_d", _number, float),
+    "active.activation": ("scenario", "activation", _activation, ActivationCriterion.mode_name),
+    "active.threshold": ("scenario", "activation_threshold", _number, float),
+    "switching.nu_switch": ("scenario", "nu_switch", _number, float),
+    "switching.align_ratio": ("scenario", "align_ratio", _number, float),
+    "switching.nu_floor": ("scenario", "nu_floor", _number, float),
+    "switching.k_align": ("scenario", "k_align", _number, float),
+    "switching.align_when_inactive": ("scenario", "align_when_inactive", _boolean, bool),
+    "tracking.lost_timeout": ("scenario", "lost_timeout", _number, float),
+    "tracking.brake_rate": ("scenario", "brake_rate", _number, float),
+    "simulation.dt": ("scenario", "dt", _number, float),
+    "simulation.duration": ("scenario", "duration", _number, float),
+    "camera.width": ("image", "camera.width", _count, int),
+    "camera.height": ("image", "camera.height", _count, int),
+    "camera.px": ("image", "camera.px", _number, float),
+    "camera.py": ("image", "camera.py", _number, float),
+    "camera.u0": ("image", "camera.u0", _number, float),
+    "camera.v0": ("image", "camera.v0", _number, float),
+    "camera.rate": ("image", "rate", _number, float),
+    "faults.noise_sigma": ("image", "faults.noise_sigma", _number, float),
+    "faults.blur_sigma": ("image", "faults.blur_sigma", _number, float),
+    "faults.drop_rate": ("image", "drop_rate", _number, float),
+    "faults.seed": ("image", "faults.seed", _count, int),
+    "detector.decimation": ("image", "detector.decimation", _number, float),
+    "detector.threads": ("image", "detector.threads", _count, int),
 }
+
+
+def default_texture() -> str:
+    """The AprilTag 36h11 id 0 texture shipped with the package (data/tag36h11_0.png)."""
+    return str(resources.files("visp_active") / "data" / "tag36h11_0.png")
+
+
+@dataclass
+class Config:
+    """A scenario and the image-mode settings, as read from one TOML file."""
+
+    scenario: Scenario
+    image: ImageSettings
+
+
+def _owner(config: Config, obj: str, path: str):
+    target = config.scenario if obj == "scenario" else config.image
+    *parents, name = path.split(".")
+    for parent in parents:
+        target = getattr(target, parent)
+    return target, name
 
 
 def _flatten(table: dict, source: str) -> dict[str, Any]:
@@ -91,12 +145,15 @@ def _flatten(table: dict, source: str) -> dict[str, Any]:
     return flat
 
 
-def load_scenario(path: str | Path | None = None, *, initial_pose: Sequence[float] | None = None) -> Scenario:
-    """The paper's scenario, overridden by the keys of the TOML file at ``path`` and by ``initial_pose``.
+def load_config(path: str | Path | None = None, *, initial_pose: Sequence[float] | None = None,
+                camera_rate: float | None = None) -> Config:
+    """The paper's scenario and default image settings, overridden by the keys of the TOML file at
+    ``path``, then by ``initial_pose`` and ``camera_rate``.
 
     Raises ConfigError naming the file and key for unknown keys, wrong types or out-of-range values.
     """
-    scenario = Scenario()
+    config = Config(Scenario(), ImageSettings())
+    config.image.texture = default_texture()
     source = "defaults"
     if path is not None:
         source = str(path)
@@ -110,21 +167,30 @@ def load_scenario(path: str | Path | None = None, *, initial_pose: Sequence[floa
         for key, value in _flatten(table, source).items():
             if key not in KEYS:
                 raise ConfigError(f"{source}: unknown key '{key}' (known: {', '.join(KEYS)})")
-            attribute, parse, _ = KEYS[key]
+            obj, attribute, parse, _ = KEYS[key]
             try:
-                setattr(scenario, attribute, parse(value))
+                target, name = _owner(config, obj, attribute)
+                setattr(target, name, parse(value))
             except (ValueError, TypeError) as err:
                 raise ConfigError(f"{source}: key '{key}': {err}") from None
     if initial_pose is not None:
         try:
-            scenario.cMo = pose_from_list(initial_pose)
+            config.scenario.cMo = pose_from_list(initial_pose)
         except (ValueError, TypeError) as err:
             raise ConfigError(f"--initial-pose: {err}") from None
+    if camera_rate is not None:
+        config.image.rate = camera_rate
     try:
-        scenario.validate()
+        config.scenario.validate()
+        config.image.validate()
     except ValueError as err:
         raise ConfigError(f"{source}: {err}") from None
-    return scenario
+    return config
+
+
+def load_scenario(path: str | Path | None = None, *, initial_pose: Sequence[float] | None = None) -> Scenario:
+    """The scenario part of load_config()."""
+    return load_config(path, initial_pose=initial_pose).scenario
 
 
 def _toml_value(value: Any) -> str:
@@ -137,13 +203,18 @@ def _toml_value(value: Any) -> str:
     return repr(float(value))
 
 
-def scenario_to_toml(scenario: Scenario) -> str:
-    """The scenario as a TOML document that load_scenario reads back to the same values."""
+def scenario_to_toml(scenario: Scenario, image: ImageSettings | None = None) -> str:
+    """The settings as a TOML document that load_config reads back to the same values
+    (image-mode keys only when ``image`` is given)."""
+    config = Config(scenario, image if image is not None else ImageSettings())
     lines, section = [], None
-    for key, (attribute, _, write) in KEYS.items():
+    for key, (obj, attribute, _, write) in KEYS.items():
+        if obj == "image" and image is None:
+            continue
         sec, name = key.split(".")
         if sec != section:
             lines.append(f"\n[{sec}]" if lines else f"[{sec}]")
             section = sec
-        lines.append(f"{name} = {_toml_value(write(getattr(scenario, attribute)))}")
+        target, attr = _owner(config, obj, attribute)
+        lines.append(f"{name} = {_toml_value(write(getattr(target, attr)))}")
     return "\n".join(lines) + "\n"

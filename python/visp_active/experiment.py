@@ -3,20 +3,23 @@ from __future__ import annotations
 
 import json
 import math
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import ThreadPoolExecutor, wait
 from pathlib import Path
 from typing import Iterable, Sequence
 
 import numpy as np
 
 from . import _io
-from ._core import Case, CaseSimulation, Scenario
-from .config import load_scenario, scenario_to_toml
-from .results import CASE_COLORS, CASE_NAMES, CaseResult
+from . import plots
+from ._core import Case, CaseSimulation, ImageSensor, ImageSettings, Scenario, TagScene
+from ._progress import ProgressBar
+from .config import default_texture, load_config, scenario_to_toml
+from .results import CASE_NAMES, CaseResult
 
 __all__ = ["PaperExperiment"]
 
-MODES = ("geometric",)
+MODES = ("geometric", "image")
+_CHUNK = 500  # control steps between progress updates
 
 
 class PaperExperiment:
@@ -31,30 +34,59 @@ class PaperExperiment:
 
     CASES = (1, 2, 3, 4)
 
-    def __init__(self, scenario: Scenario | None = None, mode: str = "geometric"):
+    def __init__(self, scenario: Scenario | None = None, mode: str = "geometric",
+                 image: ImageSettings | None = None):
         if mode not in MODES:
             raise ValueError(f"mode must be one of {', '.join(MODES)}, got {mode!r}")
         self.scenario = scenario if scenario is not None else Scenario()
         self.scenario.validate()
         self.mode = mode
+        if image is None:
+            image = ImageSettings()
+            image.texture = default_texture()
+        image.validate()
+        self.image = image
         self.results: dict[int, CaseResult] = {}
 
     @classmethod
     def from_config(cls, path: str | Path | None = None, *, initial_pose: Sequence[float] | None = None,
-                    mode: str = "geometric") -> "PaperExperiment":
+                    mode: str = "geometric", camera_rate: float | None = None) -> "PaperExperiment":
         """From a TOML file (keys as in data/paper.toml; missing keys keep the paper's values)."""
-        return cls(load_scenario(path, initial_pose=initial_pose), mode=mode)
+        config = load_config(path, initial_pose=initial_pose, camera_rate=camera_rate)
+        return cls(config.scenario, mode=mode, image=config.image)
 
-    def run(self, cases: Iterable[int] = CASES) -> "PaperExperiment":
-        """Simulates the cases; results land in ``self.results`` keyed by case number."""
+    def _sensor(self):
+        return ImageSensor(self.image, self.scenario) if self.mode == "image" else None
+
+    def run(self, cases: Iterable[int] = CASES, progress: bool | None = None) -> "PaperExperiment":
+        """Simulates the cases (one thread each, loops in C++); results land in ``self.results``.
+
+        ``progress``: show a progress bar on stderr (default: when stderr is a terminal).
+        """
         cases = tuple(cases)
         for c in cases:
             if c not in CASE_NAMES:
                 raise ValueError(f"unknown case {c!r}: expected some of 1, 2, 3, 4")
-        sims = {c: CaseSimulation(self.scenario, Case(c)) for c in cases}
+        sensors = {c: self._sensor() for c in cases}
+        sims = {c: CaseSimulation(self.scenario, Case(c), sensors[c]) for c in cases}
+        done = dict.fromkeys(cases, 0)
+        bar = ProgressBar(sum(s.step_count + 1 for s in sims.values()), f"{self.mode} cases {cases}", progress)
+
+        def drive(c):
+            while sims[c].run_steps(_CHUNK):
+                done[c] += _CHUNK
+            done[c] = sims[c].step_count + 1
+
         with ThreadPoolExecutor(max_workers=len(cases)) as pool:
-            logs = dict(zip(cases, pool.map(lambda c: sims[c].run(), cases)))
-        self.results.update({c: CaseResult.from_log(c, logs[c]) for c in cases})
+            futures = [pool.submit(drive, c) for c in cases]
+            while wait(futures, timeout=0.2).not_done:
+                bar.update(sum(done.values()))
+            for f in futures:
+                f.result()
+        bar.close()
+        for c in cases:
+            s = sensors[c]
+            self.results[c] = CaseResult.from_log(c, sims[c].log, s.frames if s else 0, s.detections if s else 0)
         return self
 
     def _require(self) -> None:
@@ -64,87 +96,109 @@ class PaperExperiment:
     def metrics(self) -> dict:
         """The metrics.json document: mode, dt, duration and one entry per case."""
         self._require()
-        return {
+        doc = {
             "mode": self.mode,
             "dt": self.scenario.dt,
             "duration": self.scenario.duration,
             "cases": {str(c): r.metrics() for c, r in sorted(self.results.items())},
         }
+        if self.mode == "image":
+            doc["camera_rate"] = self.image.rate
+        return doc
 
     def plot_fig1(self, path: str | Path | None = None):
-        """The paper's Fig. 1: (a) nu(t), (b) |z(t)|; the switch from (4) to (3) as a dashed blue line.
+        """The paper's Fig. 1: (a) nu(t), (b) |z(t)|, the switch from (4) to (3) as a dashed blue line.
 
         Returns the matplotlib Figure; with ``path``, also writes it (atomically).
         """
         self._require()
-        import matplotlib
-
-        if path is not None:
-            matplotlib.use("Agg", force=False)
-        import matplotlib.pyplot as plt
-
-        fig, axes = plt.subplots(2, 1, figsize=(7, 6), sharex=True, constrained_layout=True)
-        for c, r in sorted(self.results.items()):
-            label = f"{c}: {r.name}"
-            axes[0].plot(r.t, r.nu, color=CASE_COLORS[c], label=label, lw=1.4)
-            axes[1].plot(r.t, r.z_norm, color=CASE_COLORS[c], label=label, lw=1.4)
-        switch = self.results.get(1)
-        for ax in axes:
-            if switch is not None and switch.t_switch is not None:
-                ax.axvline(switch.t_switch, color=CASE_COLORS[1], ls="--", lw=1, label="switch (4)→(3)")
-            ax.grid(alpha=0.3)
-        axes[0].set_ylabel(r"$\nu = \|e\|$")
-        axes[0].set_title(r"(a) error norm $\nu(t)$")
-        axes[1].set_ylabel(r"$\|z\| = \|\chi - \hat\chi\|$ (1/m)")
-        axes[1].set_title(r"(b) structure estimation error $\|z(t)\|$")
-        axes[1].set_xlabel("t (s)")
-        axes[0].legend(loc="upper right", fontsize=8)
-        if path is not None:
-            with _io.atomic_path(path) as tmp:
-                fig.savefig(tmp, dpi=120, format=Path(path).suffix.lstrip(".") or "png")
-            plt.close(fig)
-        return fig
+        return plots.fig1(self.results, path)
 
     def plot_twist(self, path: str | Path | None = None):
         """Linear and angular speed of the camera per case."""
         self._require()
-        import matplotlib.pyplot as plt
+        return plots.twist(self.results, path)
 
-        fig, axes = plt.subplots(2, 1, figsize=(7, 5), sharex=True, constrained_layout=True)
-        for c, r in sorted(self.results.items()):
-            axes[0].plot(r.t, np.linalg.norm(r.u[:, :3], axis=1), color=CASE_COLORS[c], label=f"{c}: {r.name}")
-            axes[1].plot(r.t, np.linalg.norm(r.u[:, 3:], axis=1), color=CASE_COLORS[c])
-        axes[0].set_ylabel("|v| (m/s)")
-        axes[1].set_ylabel("|ω| (rad/s)")
-        axes[1].set_xlabel("t (s)")
-        axes[0].legend(fontsize=8)
-        if path is not None:
-            with _io.atomic_path(path) as tmp:
-                fig.savefig(tmp, dpi=120, format="png")
-            plt.close(fig)
-        return fig
+    def plot_trajectories(self, path: str | Path | None = None):
+        """Camera paths of the cases around the target, and image paths of the four corners."""
+        self._require()
+        s_star, _ = self.scenario.project(self.scenario.cdMo)
+        return plots.trajectories(self.results, np.asarray(self.scenario.points), s_star, self.image.camera, path)
+
+    def frames(self, case: int = 1) -> dict[str, tuple[float, np.ndarray, np.ndarray | None]]:
+        """The views of ``case`` at its first step, at the switch (case 1) and at its last step:
+        name -> (t, image, detected corners in pixels or None), re-rendered from the logged poses."""
+        self._require()
+        r = self.results[case]
+        scene = TagScene(self.image.texture, float(2 * self.scenario.points[1][0]), self.image.camera)
+        cam = self.image.camera
+        picks = {"first": 0, "last": len(r.t) - 1}
+        if r.t_switch is not None:
+            picks["switch"] = int(np.searchsorted(r.t, r.t_switch))
+        out = {}
+        for name, k in picks.items():
+            frames = np.nonzero(r.frame[: k + 1])[0]  # the last measurement at or before k
+            detected = None
+            if frames.size:
+                s = r.s[frames[-1]]
+                detected = np.column_stack([cam.px * s[0::2] + cam.u0, cam.py * s[1::2] + cam.v0])
+            pose = r.pose[k]
+            out[name] = (float(r.t[k]), scene.render(_pose_matrix(pose)), detected)
+        return out
+
+    def save_frames(self, out_dir: str | Path, case: int = 1) -> list[Path]:
+        """Writes frames/case<case>_<first|switch|last>.png with detected and desired corners drawn."""
+        out = Path(out_dir) / "frames"
+        out.mkdir(parents=True, exist_ok=True)
+        cam = self.image.camera
+        s_star, _ = self.scenario.project(self.scenario.cdMo)
+        desired = np.column_stack([cam.px * s_star[0::2] + cam.u0, cam.py * s_star[1::2] + cam.v0])
+        paths = []
+        for name, (t, image, detected) in self.frames(case).items():
+            path = out / f"case{case}_{name}.png"
+            plots.annotated_frame(image, detected, desired, f"case {case}, {name}, t = {t:.3f} s", path)
+            paths.append(path)
+        return paths
 
     def write_csv(self, path: str | Path) -> None:
-        """One row per case and step: case,t,nu,z_norm,phase,active,vx,vy,vz,wx,wy,wz."""
+        """One row per case and step: case,t,nu,z_norm,phase,active,nu_true,frame,vx,vy,vz,wx,wy,wz."""
         self._require()
-        header = "case,t,nu,z_norm,phase,active,vx,vy,vz,wx,wy,wz"
+        header = "case,t,nu,z_norm,phase,active,nu_true,frame,vx,vy,vz,wx,wy,wz"
         with _io.atomic_path(path) as tmp, open(tmp, "w") as f:
             f.write(header + "\n")
             for c, r in sorted(self.results.items()):
-                block = np.column_stack([np.full(len(r.t), c), r.t, r.nu, r.z_norm, r.phase, r.active, r.u])
-                np.savetxt(f, block, delimiter=",", fmt=["%d", "%.6f", "%.9e", "%.9e", "%d", "%d"] + ["%.9e"] * 6)
+                block = np.column_stack([np.full(len(r.t), c), r.t, r.nu, r.z_norm, r.phase, r.active, r.nu_true,
+                                         r.frame, r.u])
+                np.savetxt(f, block, delimiter=",",
+                           fmt=["%d", "%.6f", "%.9e", "%.9e", "%d", "%d", "%.9e", "%d"] + ["%.9e"] * 6)
 
     def save(self, out_dir: str | Path) -> dict[str, Path]:
-        """Writes metrics.json, cases.csv, fig1.png and scenario.toml (the effective settings) to out_dir."""
+        """Writes metrics.json, cases.csv, fig1.png and scenario.toml (the effective settings) to out_dir;
+        in image mode also trajectories.png and frames/ (first, switch and last view of case 1)."""
         self._require()
         out = Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
         paths = {name: out / name for name in ("scenario.toml", "metrics.json", "cases.csv", "fig1.png")}
-        _io.write_text(paths["scenario.toml"], scenario_to_toml(self.scenario))
+        image = self.image if self.mode == "image" else None
+        _io.write_text(paths["scenario.toml"], scenario_to_toml(self.scenario, image))
         _io.write_text(paths["metrics.json"], json.dumps(_json_safe(self.metrics()), indent=2) + "\n")
         self.write_csv(paths["cases.csv"])
         self.plot_fig1(paths["fig1.png"])
+        if self.mode == "image":
+            paths["trajectories.png"] = out / "trajectories.png"
+            self.plot_trajectories(paths["trajectories.png"])
+            if 1 in self.results:
+                for path in self.save_frames(out):
+                    paths[f"frames/{path.name}"] = path
         return paths
+
+
+def _pose_matrix(pose: np.ndarray) -> np.ndarray:
+    """4x4 cMo from a logged (t, theta-u) row."""
+    M = np.eye(4)
+    M[:3, :3] = plots.rotation_from_theta_u(pose[3:])
+    M[:3, 3] = pose[:3]
+    return M
 
 
 def _json_safe(obj):

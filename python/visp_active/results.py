@@ -28,13 +28,16 @@ class CaseResult:
 
     case: int
     t: np.ndarray          #: (K+1,) s
-    nu: np.ndarray         #: (K+1,) error norm |s - s*|
+    nu: np.ndarray         #: (K+1,) error norm |s - s*| of the last measured features
+    nu_true: np.ndarray    #: (K+1,) error norm of the exact projection
     z_norm: np.ndarray     #: (K+1,) |chi - chi_hat|, chi_hat being what the law uses
     phase: np.ndarray      #: (K+1,) 0 norm (4), 1 align, 2 classical (3)
     active: np.ndarray     #: (K+1,) 1 while the active term is on
+    frame: np.ndarray      #: (K+1,) 1 where a new measurement came in
     indicator: np.ndarray  #: (K+1,) activation indicator (case 1; NaN otherwise)
     u: np.ndarray          #: (K+1, 6) twist (v, w) in the camera frame
-    s: np.ndarray          #: (K+1, 2N) features
+    s: np.ndarray          #: (K+1, 2N) features the law used (measured or predicted)
+    s_true: np.ndarray     #: (K+1, 2N) exact projection
     chi: np.ndarray        #: (K+1, N) true inverse depths
     chi_hat: np.ndarray    #: (K+1, N) inverse depths the law uses
     pose: np.ndarray       #: (K+1, 6) cMo as (t, theta-u) in metres and radians
@@ -43,31 +46,47 @@ class CaseResult:
     t_switch: float | None
     t_classical: float | None
     alignment_forced: bool
+    t_lost: float | None
+    frames: int = 0        #: frames taken (image mode)
+    detections: int = 0    #: frames in which the tag was found
 
     @property
     def name(self) -> str:
         return CASE_NAMES[self.case]
 
     @classmethod
-    def from_log(cls, case: int, log: CaseLog) -> "CaseResult":
-        return cls(case=case, t=log.t, nu=log.nu, z_norm=log.z_norm, phase=log.phase, active=log.active,
-                   indicator=log.indicator, u=log.u, s=log.s, chi=log.chi, chi_hat=log.chi_hat, pose=log.pose,
-                   status=log.status, message=log.message, t_switch=_finite_or_none(log.t_switch),
-                   t_classical=_finite_or_none(log.t_classical), alignment_forced=log.alignment_forced)
+    def from_log(cls, case: int, log: CaseLog, frames: int = 0, detections: int = 0) -> "CaseResult":
+        return cls(case=case, t=log.t, nu=log.nu, nu_true=log.nu_true, z_norm=log.z_norm, phase=log.phase,
+                   active=log.active, frame=log.frame, indicator=log.indicator, u=log.u, s=log.s,
+                   s_true=log.s_true, chi=log.chi, chi_hat=log.chi_hat, pose=log.pose, status=log.status,
+                   message=log.message, t_switch=_finite_or_none(log.t_switch),
+                   t_classical=_finite_or_none(log.t_classical), alignment_forced=log.alignment_forced,
+                   t_lost=_finite_or_none(log.t_lost), frames=frames, detections=detections)
+
+    def z_at(self, time: float) -> float | None:
+        """|z| at the first sample at or after ``time`` (None if the run ended before)."""
+        k = int(np.searchsorted(self.t, time - 1e-12))
+        return float(self.z_norm[k]) if k < len(self.t) else None
 
     def metrics(self) -> dict:
         """nu0, nu_final, t_nu_1pct (first nu < 1% nu0), z0, z_final, t_z_10pct (first |z| < 10% |z0|;
         0 when z0 = 0; None when never), t_switch (law (4) left; None outside case 1), v_max, w_max, status."""
-        t, nu, z = self.t, self.nu, self.z_norm
+        t, z = self.t, self.z_norm
+        measured = np.nonzero(np.isfinite(self.nu))[0]
+        nu = self.nu[measured] if measured.size else np.array([math.nan])
+        tn = t[measured] if measured.size else t[:1]
         z0 = float(z[0])
         return {
             "name": self.name,
             "nu0": float(nu[0]),
             "nu_final": float(nu[-1]),
-            "t_nu_1pct": _first_time(t, nu < 0.01 * nu[0]),
+            "nu_true_final": float(self.nu_true[-1]),
+            "t_nu_1pct": _first_time(tn, nu < 0.01 * nu[0]),
             "z0": z0,
             "z_final": float(z[-1]),
             "t_z_10pct": 0.0 if z0 == 0 else _first_time(t, z < 0.1 * z0),
+            "t_z_20pct": 0.0 if z0 == 0 else _first_time(t, z < 0.2 * z0),
+            "z_3s": self.z_at(3.0),
             "t_switch": self.t_switch,
             "t_classical": self.t_classical,
             "alignment_forced": self.alignment_forced,
@@ -75,6 +94,9 @@ class CaseResult:
             "v_max": float(np.linalg.norm(self.u[:, :3], axis=1).max()),
             "w_max": float(np.linalg.norm(self.u[:, 3:], axis=1).max()),
             "t_end": float(t[-1]),
+            "t_lost": self.t_lost,
+            "frames": self.frames,
+            "detections": self.detections,
             "status": self.status,
             "message": self.message,
         }

@@ -1,0 +1,36 @@
+#include "casters.h"
+
+#include <visp_active/TagDetector.h>
+
+namespace py = pybind11;
+using visp_active::DetectorSettings;
+using visp_active::TagDetector;
+
+void bindTagDetector(py::module_ &m)
+{
+  py::class_<DetectorSettings>(m, "DetectorSettings", "vpDetectorAprilTag options")
+      .def(py::init<>())
+      .def_readwrite("decimation", &DetectorSettings::decimation)
+      .def_readwrite("threads", &DetectorSettings::threads)
+      .def("validate", &DetectorSettings::validate);
+  py::class_<TagDetector>(m, "TagDetector", "AprilTag 36h11 id 0 corners as normalized features")
+      .def(py::init([](double px, double py_, double u0, double v0, const DetectorSettings &settings) {
+             return TagDetector(vpCameraParameters(px, py_, u0, v0), settings);
+           }),
+           py::arg("px"), py::arg("py"), py::arg("u0"), py::arg("v0"), py::arg("settings") = DetectorSettings())
+      .def(
+          "detect",
+          [](TagDetector &det, const vpImage<unsigned char> &I) -> py::object {
+            vpColVector s;
+            std::vector<vpImagePoint> corners;
+            if (!det.detect(I, s, corners))
+              return py::none();
+            py::array_t<double> px({4, 2});
+            for (unsigned int k = 0; k < 4; ++k) {
+              px.mutable_at(k, 0) = corners[k].get_u();
+              px.mutable_at(k, 1) = corners[k].get_v();
+            }
+            return py::make_tuple(s, px);
+          },
+          py::arg("image"), "(s, corners (4 x 2, u v pixels)) or None when the tag is not found");
+}

@@ -1,0 +1,136 @@
+"""Figures of the paper's experiment: Fig. 1, twists, camera and image trajectories, annotated frames."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from . import _io
+from .results import CASE_COLORS, CaseResult
+
+
+def _pyplot(path):
+    import matplotlib
+
+    if path is not None:
+        matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _finish(fig, plt, path):
+    if path is not None:
+        with _io.atomic_path(path) as tmp:
+            fig.savefig(tmp, dpi=120, format=Path(path).suffix.lstrip(".") or "png")
+        plt.close(fig)
+    return fig
+
+
+def fig1(results: dict[int, CaseResult], path=None):
+    """(a) nu(t), (b) |z(t)|; cases in blue, red, green, black; the switch (4)->(3) dashed blue."""
+    plt = _pyplot(path)
+    fig, axes = plt.subplots(2, 1, figsize=(7, 6), sharex=True, constrained_layout=True)
+    for c, r in sorted(results.items()):
+        label = f"{c}: {r.name}"
+        axes[0].plot(r.t, r.nu, color=CASE_COLORS[c], label=label, lw=1.4)
+        axes[1].plot(r.t, r.z_norm, color=CASE_COLORS[c], label=label, lw=1.4)
+    switch = results.get(1)
+    for ax in axes:
+        if switch is not None and switch.t_switch is not None:
+            ax.axvline(switch.t_switch, color=CASE_COLORS[1], ls="--", lw=1, label="switch (4)→(3)")
+        ax.grid(alpha=0.3)
+    axes[0].set_ylabel(r"$\nu = \|e\|$")
+    axes[0].set_title(r"(a) error norm $\nu(t)$")
+    axes[1].set_ylabel(r"$\|z\| = \|\chi - \hat\chi\|$ (1/m)")
+    axes[1].set_title(r"(b) structure estimation error $\|z(t)\|$")
+    axes[1].set_xlabel("t (s)")
+    axes[0].legend(loc="upper right", fontsize=8)
+    return _finish(fig, plt, path)
+
+
+def twist(results: dict[int, CaseResult], path=None):
+    """Linear and angular speed of the camera per case."""
+    plt = _pyplot(path)
+    fig, axes = plt.subplots(2, 1, figsize=(7, 5), sharex=True, constrained_layout=True)
+    for c, r in sorted(results.items()):
+        axes[0].plot(r.t, np.linalg.norm(r.u[:, :3], axis=1), color=CASE_COLORS[c], label=f"{c}: {r.name}")
+        axes[1].plot(r.t, np.linalg.norm(r.u[:, 3:], axis=1), color=CASE_COLORS[c])
+    axes[0].set_ylabel("|v| (m/s)")
+    axes[1].set_ylabel("|ω| (rad/s)")
+    axes[1].set_xlabel("t (s)")
+    axes[0].legend(fontsize=8)
+    return _finish(fig, plt, path)
+
+
+def rotation_from_theta_u(tu: np.ndarray) -> np.ndarray:
+    """Rodrigues' formula, as vpRotationMatrix(vpThetaUVector)."""
+    theta = float(np.linalg.norm(tu))
+    if theta < 1e-12:
+        return np.eye(3)
+    k = np.asarray(tu) / theta
+    K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+    return np.eye(3) + np.sin(theta) * K + (1 - np.cos(theta)) * K @ K
+
+
+def camera_positions(pose: np.ndarray) -> np.ndarray:
+    """Camera centres in the object frame, -R^T t, from logged cMo rows (t, theta-u)."""
+    return np.array([-rotation_from_theta_u(p[3:]).T @ p[:3] for p in pose])
+
+
+def trajectories(results: dict[int, CaseResult], points: np.ndarray, s_star: np.ndarray, camera, path=None):
+    """Left: camera paths of the cases around the target; right: image paths of the corners."""
+    plt = _pyplot(path)
+    fig = plt.figure(figsize=(12, 5.2), constrained_layout=True)
+    ax3 = fig.add_subplot(1, 2, 1, projection="3d")
+    square = np.vstack([points, points[:1]])
+    ax3.plot(square[:, 0], square[:, 1], square[:, 2], color="grey", lw=2, label="target")
+    for c, r in sorted(results.items()):
+        xyz = camera_positions(r.pose[::20])
+        ax3.plot(xyz[:, 0], xyz[:, 1], xyz[:, 2], color=CASE_COLORS[c], label=f"{c}: {r.name}")
+        ax3.scatter(*xyz[0], color=CASE_COLORS[c], marker="o", s=12)
+    ax3.set_xlabel("x (m)")
+    ax3.set_ylabel("y (m)")
+    ax3.set_zlabel("z (m)")
+    ax3.invert_zaxis()
+    ax3.set_title("camera paths (object frame)")
+    ax3.legend(fontsize=8)
+    ax = fig.add_subplot(1, 2, 2)
+
+    def pixels(s):
+        return camera.px * s[..., 0::2] + camera.u0, camera.py * s[..., 1::2] + camera.v0
+
+    for c, r in sorted(results.items()):
+        u, v = pixels(r.s_true)
+        ax.plot(u, v, color=CASE_COLORS[c], lw=1)
+    u, v = pixels(s_star)
+    ax.scatter(u, v, marker="x", color="black", s=60, zorder=5, label="desired")
+    ax.set_xlim(0, camera.width)
+    ax.set_ylim(camera.height, 0)
+    ax.set_aspect("equal")
+    ax.set_xlabel("u (px)")
+    ax.set_ylabel("v (px)")
+    ax.set_title("image paths of the four corners")
+    ax.legend(fontsize=8)
+    return _finish(fig, plt, path)
+
+
+def annotated_frame(image: np.ndarray, detected: np.ndarray | None, desired: np.ndarray, title: str, path=None):
+    """A camera frame with the detected (red circles) and desired (green crosses) corners, in pixels."""
+    plt = _pyplot(path)
+    h, w = image.shape
+    fig, ax = plt.subplots(figsize=(w / 100, h / 100), dpi=100)
+    fig.subplots_adjust(0, 0, 1, 1)
+    ax.imshow(image, cmap="gray", vmin=0, vmax=255, interpolation="nearest")
+    ax.scatter(desired[:, 0], desired[:, 1], marker="+", s=120, color="lime", label="desired")
+    if detected is not None:
+        ax.scatter(detected[:, 0], detected[:, 1], marker="o", s=80, facecolors="none", edgecolors="red",
+                   label="detected")
+    ax.text(5, 15, title, color="yellow", fontsize=9)
+    ax.legend(loc="lower right", fontsize=7)
+    ax.set_axis_off()
+    if path is not None:
+        with _io.atomic_path(path) as tmp:
+            fig.savefig(tmp, dpi=100, format="png")
+        plt.close(fig)
+    return fig
