@@ -15,7 +15,7 @@ void bindFeatureSensor(py::module_ &m)
       .def_property_readonly("mode", &FeatureSensor::mode);
   py::class_<GeometricSensor, FeatureSensor, std::shared_ptr<GeometricSensor>>(m, "GeometricSensor",
                                                                                "Exact projection every step")
-      .def(py::init<const visp_active::Scenario &>(), py::arg("scenario"));
+      .def(py::init<const visp_active::Scenario &, double>(), py::arg("scenario"), py::arg("rate") = 0.0);
   py::class_<ImageSettings>(m, "ImageSettings", "Camera, faults and detector of image mode")
       .def(py::init<>())
       .def_readwrite("texture", &ImageSettings::texture)

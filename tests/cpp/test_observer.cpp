@@ -17,9 +17,10 @@ namespace
   (-v_x, -v_y) and sigma_i are constant, chi is constant and f_u vanishes: the error dynamics of
   eq. (2) are exactly z'' + 2 w z' + w^2 z = 0, w = sqrt(alpha) sigma, xi(0) = 0 so z'(0) = 0, whose
   solution is z0 (1 + w t) e^{-w t}. Returns the largest gap to it over [0, T] of point 0 with
-  Euler steps dt, the camera moved exactly and measured by exact projection.
+  Euler steps dt, the camera moved exactly and measured by exact projection every stepsPerFrame
+  steps (predicting s = s_hat between frames, the innovation weighted by stepsPerFrame).
 */
-double maxGapToClosedForm(double dt, double alpha)
+double maxGapToClosedForm(double dt, double alpha, unsigned int stepsPerFrame = 1)
 {
   Scene scene(4, 7);
   scene.u = vpColVector(6, 0.0);
@@ -41,7 +42,10 @@ double maxGapToClosedForm(double dt, double alpha)
     const vpColVector s = scene.s(t);
     const double z = scene.chi(t)[0] - obs.chiHat()[0];
     gap = std::max(gap, std::abs(z - z0 * (1 + w * t) * std::exp(-w * t)));
-    obs.computeDerivatives(s, scene.u);
+    if (k % stepsPerFrame == 0)
+      obs.computeDerivatives(s, scene.u, stepsPerFrame);
+    else
+      obs.computeDerivatives(obs.sHat(), scene.u); // prediction: xi = 0
     obs.integrate(dt);
   }
   return gap / std::abs(z0);
@@ -56,6 +60,17 @@ TEST(Observer, ConvergesLikeTheCriticallyDampedClosedForm)
   const double g1 = maxGapToClosedForm(1e-4, alpha), g2 = maxGapToClosedForm(5e-5, alpha);
   EXPECT_LT(g1, 0.01) << "gap at dt = 1e-4 s";
   EXPECT_NEAR(g1 / g2, 2.0, 0.2) << "first-order convergence of the Euler scheme";
+}
+
+TEST(Observer, SampledMeasurementsWithWeightedInnovationKeepTheClosedForm)
+{
+  // Measurements every T = m dt, innovation weighted by m: the gap to the continuous closed form is
+  // O(T) and halves with T; without the weight the correction would be m times too weak and the gap
+  // would not shrink.
+  const double alpha = 500, dt = 1e-4;
+  const double g16 = maxGapToClosedForm(dt, alpha, 16), g8 = maxGapToClosedForm(dt, alpha, 8);
+  EXPECT_LT(g16, 0.05);
+  EXPECT_NEAR(g16 / g8, 2.0, 0.3) << "first order in the frame period";
 }
 
 TEST(Observer, GainIsCriticalAlongOmegaAndDAcross)

@@ -149,11 +149,12 @@ bool CaseSimulation::step()
   if (fresh)
     m_s = m_sMeasured;
   else if (m_measuredOnce)
-    m_s = m_observer ? m_observer->sHat() : m_sPredicted; // predictions between measurements
+    m_s = m_sPredicted; // between measurements: s' = L(s, chi_law) u from the last one
   if (m_observer && m_measuredOnce) {
-    // s = s_hat between measurements gives xi = 0; a measurement's innovation covers the time since the last.
+    // The observer runs on its model between measurements (s = s_hat: xi = 0); a measurement's
+    // innovation covers the time since the previous one.
     const double weight = fresh ? std::min(t - m_lastCorrection, std::max(m_sensor->period(), dt)) / dt : 1.0;
-    m_observer->computeDerivatives(m_s, m_u, weight);
+    m_observer->computeDerivatives(fresh ? m_s : m_observer->sHat(), m_u, weight);
     if (fresh)
       m_lastCorrection = t;
   }
@@ -193,18 +194,20 @@ bool CaseSimulation::step()
     finish("diverged", "non-finite acceleration or estimate at t = " + std::to_string(t) + " s");
     return false;
   }
-  if (m_braking && m_u.frobeniusNorm() < 1e-4) {
-    finish("target_lost", "no measurement since t = " + std::to_string(m_lastMeasurement) +
-                              " s; camera brought to rest at t = " + std::to_string(t) + " s");
+  const bool atRest = m_braking && m_u.frobeniusNorm() < 1e-4;
+  if (atRest || m_k == m_steps) {
+    std::ostringstream lost;
+    if (m_braking) {
+      lost << (m_measuredOnce ? "no measurement since t = " + std::to_string(m_lastMeasurement) + " s"
+                              : std::string("the target was never detected"))
+           << "; declared lost at t = " << m_log.tLost << " s" << (atRest ? ", camera at rest at t = " : ", t = ")
+           << t << " s";
+    }
+    finish(m_braking ? "target_lost" : "completed", lost.str());
     return false;
   }
-  if (m_k == m_steps) {
-    finish(m_braking ? "target_lost" : "completed",
-           m_braking ? "no measurement since t = " + std::to_string(m_lastMeasurement) + " s" : "");
-    return false;
-  }
-  if (!m_observer && m_measuredOnce && m_case != Case::Active)
-    m_sPredicted = m_s + m_eDot * dt; // model prediction s' = L(s, chi_law) u for cases 3 and 4
+  if (m_measuredOnce && !m_braking)
+    m_sPredicted = m_s + m_eDot * dt;
   m_cMo = vpExponentialMap::direct(m_u, dt).inverse() * m_cMo;
   m_u += dt * uDot;
   if (m_observer && m_measuredOnce)

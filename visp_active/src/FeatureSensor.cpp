@@ -7,6 +7,20 @@
 
 namespace visp_active
 {
+FeatureSensor::FeatureSensor(double rate) : m_rate(rate)
+{
+  if (!(rate >= 0) || !std::isfinite(rate))
+    throw std::invalid_argument("camera.rate must be positive (or 0: every control step), got " + std::to_string(rate));
+}
+
+bool FeatureSensor::frameDue(unsigned int k, double dt) const
+{
+  if (m_rate <= 0 || k == 0)
+    return true;
+  // 1e-9: k dt r lands on an integer in exact arithmetic; keep floating-point rounding from missing it
+  return std::floor(k * dt * m_rate + 1e-9) > std::floor((k - 1) * dt * m_rate + 1e-9);
+}
+
 bool GeometricSensor::measure(const vpHomogeneousMatrix &cMo, vpColVector &s)
 {
   return m_scenario.project(cMo, s, m_chi) < 0;
@@ -43,19 +57,10 @@ double tagSizeOf(const Scenario &scenario)
 } // namespace
 
 ImageSensor::ImageSensor(const ImageSettings &settings, const Scenario &scenario)
-  : m_settings((settings.validate(), settings)),
+  : FeatureSensor((settings.validate(), settings.rate)), m_settings(settings),
     m_scene(settings.texture, tagSizeOf(scenario), settings.camera, settings.faults),
     m_detector(settings.camera.parameters(), settings.detector), m_dropRng(settings.faults.seed + 1)
 {
-}
-
-bool ImageSensor::frameDue(unsigned int k, double dt) const
-{
-  // frame n is taken at the first step with k dt >= n / rate
-  if (k == 0)
-    return true;
-  const double r = m_settings.rate;
-  return std::floor(k * dt * r + 1e-9) > std::floor((k - 1) * dt * r + 1e-9);
 }
 
 bool ImageSensor::measure(const vpHomogeneousMatrix &cMo, vpColVector &s)

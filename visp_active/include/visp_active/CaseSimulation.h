@@ -75,9 +75,13 @@ struct CaseLog {
   Euler for s_hat and chi_hat.
 
   The sensor decides when a measurement comes in: every step for GeometricSensor (exact
-  projection), at the camera rate for ImageSensor. Between measurements the law uses predictions:
-  the observer's s_hat in cases 1 and 2 (the observer then runs on its model alone, xi = 0), the
-  model s' = L(s, chi_law) u integrated from the last measurement in cases 3 and 4. When a
+  projection), at the camera rate for ImageSensor. Between measurements the law uses the
+  prediction s' = L(s, chi_law) u integrated from the last measurement, chi_law being the chi the
+  law uses: in cases 1 and 2 this is the observer's model with its estimate chi_hat, anchored at
+  the measurement. (The observer's own state s_hat is not used: it carries the innovation offset
+  xi, which at rest decays only at the rate d, so the law would bring s_hat, not s, to s*: with
+  exact 60 Hz measurements case 2 then ends at nu/nu0 = 1.6e-2.) The observer itself runs on its
+  model between measurements (xi = 0). When a
   measurement arrives the observer's innovation is applied once, weighted by the time since the
   previous one (at most one camera period), so no measurement is used twice. Without a measurement
   for tracking.lost_timeout the camera is braked, u' = -brake_rate u, and the run ends

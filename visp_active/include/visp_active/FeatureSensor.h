@@ -27,25 +27,29 @@ namespace visp_active
 class FeatureSensor
 {
 public:
+  /*! \param rate frames per second; 0 reads the sensor at every control step. */
+  explicit FeatureSensor(double rate = 0);
   virtual ~FeatureSensor() = default;
-  /*! True when a frame is taken at control step k (period dt). */
-  virtual bool frameDue(unsigned int k, double dt) const = 0;
+  /*! True when a frame is taken at control step k (period dt): the first step at or after each
+      multiple of 1 / rate, so a 60 Hz camera on a 1 ms loop alternates 16 and 17 ms between frames. */
+  bool frameDue(unsigned int k, double dt) const;
   /*! Measures the features at pose cMo (scenario point order); false when the target is not found. */
   virtual bool measure(const vpHomogeneousMatrix &cMo, vpColVector &s) = 0;
   /*! Nominal time between frames (s); 0 for a sensor read at every control step. */
-  virtual double period() const = 0;
+  double period() const { return m_rate > 0 ? 1 / m_rate : 0; }
   /*! "geometric" or "image". */
   virtual std::string mode() const = 0;
+
+private:
+  double m_rate;
 };
 
-/*! Exact projection at every control step (geometric mode). */
+/*! Exact projection (geometric mode), at every control step or at a camera rate. */
 class GeometricSensor : public FeatureSensor
 {
 public:
-  explicit GeometricSensor(const Scenario &scenario) : m_scenario(scenario) {}
-  bool frameDue(unsigned int, double) const override { return true; }
+  explicit GeometricSensor(const Scenario &scenario, double rate = 0) : FeatureSensor(rate), m_scenario(scenario) {}
   bool measure(const vpHomogeneousMatrix &cMo, vpColVector &s) override;
-  double period() const override { return 0; }
   std::string mode() const override { return "geometric"; }
 
 private:
@@ -69,8 +73,7 @@ struct ImageSettings {
   \class ImageSensor
   \brief The camera of image mode: renders the tag (TagScene) and detects it (TagDetector).
 
-  A frame is taken at the first control step at or after each multiple of 1 / rate, so a 60 Hz
-  camera on a 1 ms loop alternates 16 and 17 ms between frames. Frames are dropped at random with
+  Frames come at settings.rate (see FeatureSensor::frameDue). They are dropped at random with
   probability dropRate (seeded by faults.seed). The last frame and its corners are kept for display.
 */
 class ImageSensor : public FeatureSensor
@@ -79,9 +82,7 @@ public:
   /*! Throws std::invalid_argument unless the scenario's points are the corners (-h,-h), (h,-h),
       (h,h), (-h,h) of a square in z = 0: the tag's black square, h half its width. */
   ImageSensor(const ImageSettings &settings, const Scenario &scenario);
-  bool frameDue(unsigned int k, double dt) const override;
   bool measure(const vpHomogeneousMatrix &cMo, vpColVector &s) override;
-  double period() const override { return 1 / m_settings.rate; }
   std::string mode() const override { return "image"; }
 
   const ImageSettings &settings() const { return m_settings; }

@@ -1,0 +1,74 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <visp_active/CaseSimulation.h>
+#include <visp_active/FeatureSensor.h>
+
+using namespace visp_active;
+
+namespace
+{
+/*! Exact projection at a camera rate, blind during [blindFrom, blindUntil). */
+class BlindingSensor : public GeometricSensor
+{
+public:
+  BlindingSensor(const Scenario &sc, double rate, double blindFrom, double blindUntil)
+    : GeometricSensor(sc, rate), m_from(blindFrom), m_until(blindUntil), m_dt(sc.dt)
+  {
+  }
+  bool measure(const vpHomogeneousMatrix &cMo, vpColVector &s) override
+  {
+    const double t = m_calls++ * period();
+    return !(t >= m_from && t < m_until) && GeometricSensor::measure(cMo, s);
+  }
+
+private:
+  double m_from, m_until, m_dt;
+  unsigned int m_calls = 0;
+};
+} // namespace
+
+TEST(FeatureSensor, SixtyHertzOnAOneMillisecondLoop)
+{
+  const GeometricSensor sensor(Scenario(), 60);
+  std::vector<unsigned int> frames;
+  for (unsigned int k = 0; k < 1000; ++k)
+    if (sensor.frameDue(k, 1e-3))
+      frames.push_back(k);
+  EXPECT_EQ(frames.size(), 60u);
+  for (size_t i = 1; i < frames.size(); ++i) {
+    const unsigned int gap = frames[i] - frames[i - 1];
+    EXPECT_TRUE(gap == 16 || gap == 17) << gap;
+  }
+  EXPECT_TRUE(GeometricSensor(Scenario()).frameDue(123, 1e-3)) << "rate 0: every step";
+  EXPECT_THROW(GeometricSensor(Scenario(), -1), std::invalid_argument);
+}
+
+TEST(FeatureSensor, LostTargetEndsAtRestAfterTheTimeout)
+{
+  Scenario sc;
+  auto sensor = std::make_shared<BlindingSensor>(sc, 60, 1.0, 1e9);
+  CaseSimulation sim(sc, Case::Active, sensor);
+  const CaseLog &log = sim.run();
+  EXPECT_EQ(log.status, "target_lost") << log.message;
+  // the last frame seen is the last one before 1.0 s; lost lost_timeout later, to within a step
+  EXPECT_NEAR(log.tLost, 1.0 - sensor->period() + sc.lostTimeout, sensor->period() + sc.dt);
+  const size_t last = log.size() - 1;
+  double speed = 0;
+  for (unsigned int j = 0; j < 6; ++j)
+    speed += log.u[6 * last + j] * log.u[6 * last + j];
+  EXPECT_LT(std::sqrt(speed), 1e-4) << "brought to rest";
+  EXPECT_GT(log.t.back(), log.tLost) << "everything up to the stop is logged";
+}
+
+TEST(FeatureSensor, ShortGapIsBridgedByPrediction)
+{
+  Scenario sc;
+  for (Case c : {Case::Active, Case::Observer, Case::Constant, Case::Truth}) {
+    CaseSimulation sim(sc, c, std::make_shared<BlindingSensor>(sc, 30, 1.0, 1.15)); // shorter than lost_timeout
+    const CaseLog &log = sim.run();
+    EXPECT_EQ(log.status, "completed") << caseName(c) << ": " << log.message;
+    EXPECT_LT(log.nuTrue.back(), 1e-4 * log.nuTrue.front()) << caseName(c);
+  }
+}
