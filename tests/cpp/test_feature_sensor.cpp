@@ -4,6 +4,7 @@
 
 #include <visp_active/CaseSimulation.h>
 #include <visp_active/FeatureSensor.h>
+#include <visp_active/SfmModel.h>
 
 using namespace visp_active;
 
@@ -71,4 +72,27 @@ TEST(FeatureSensor, ShortGapIsBridgedByPrediction)
     EXPECT_EQ(log.status, "completed") << caseName(c) << ": " << log.message;
     EXPECT_LT(log.nuTrue.back(), 1e-4 * log.nuTrue.front()) << caseName(c);
   }
+}
+
+TEST(FeatureSensor, ObserverInTheLoopWeighsEachMeasurementByItsInterval)
+{
+  // Case 2 with exact measurements at 60 Hz against every step: the sampled observer's deviation is
+  // first order in w T, w = sqrt(alpha) sigma_max the fastest error rate of the run; allow 3 w T.
+  // Were each measurement's innovation applied for one step only, the observer would be 16 times slower.
+  Scenario sc;
+  sc.duration = 1.0;
+  CaseSimulation every(sc, Case::Observer);
+  CaseSimulation sampled(sc, Case::Observer, std::make_shared<GeometricSensor>(sc, 60.0));
+  const CaseLog &a = every.run(), &b = sampled.run();
+  double sigmaMax = 0;
+  for (size_t k = 0; k < a.size(); ++k) {
+    const vpColVector s(std::vector<double>(a.s.begin() + 8 * k, a.s.begin() + 8 * k + 8));
+    const vpColVector u(std::vector<double>(a.u.begin() + 6 * k, a.u.begin() + 6 * k + 6));
+    const vpColVector sigma2 = SfmModel::sigmaSquared(s, u);
+    for (unsigned int i = 0; i < sigma2.size(); ++i)
+      sigmaMax = std::max(sigmaMax, std::sqrt(sigma2[i]));
+  }
+  const double wT = std::sqrt(sc.alpha) * sigmaMax / 60.0;
+  for (size_t k : {size_t(500), size_t(1000)})
+    EXPECT_NEAR(b.zNorm[k] / a.zNorm[k], 1.0, 3 * wT) << "t = " << a.t[k] << " s, w T = " << wT;
 }
