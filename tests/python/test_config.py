@@ -4,14 +4,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from visp_active import ConfigError, Scenario, load_scenario, scenario_to_toml
+from visp_active import ConfigError, Scenario, load_config, load_scenario, scenario_to_toml
 from visp_active.config import KEYS
 
 PAPER_TOML = Path(__file__).resolve().parents[2] / "data" / "paper.toml"
 
 
 def _same(a: Scenario, b: Scenario):
-    for key, (attribute, _, _) in KEYS.items():
+    for key, (obj, attribute, _, _) in KEYS.items():
+        if obj != "scenario":
+            continue
         x, y = getattr(a, attribute), getattr(b, attribute)
         if isinstance(x, np.ndarray):
             np.testing.assert_allclose(x, y, atol=1e-12, err_msg=key)  # theta-u round trip in doubles
@@ -21,12 +23,14 @@ def _same(a: Scenario, b: Scenario):
 
 def test_paper_toml_is_the_cpp_default():
     _same(load_scenario(PAPER_TOML), Scenario())
+    assert scenario_to_toml(Scenario(), load_config(PAPER_TOML).image) == scenario_to_toml(
+        Scenario(), load_config().image), "image-mode keys of data/paper.toml differ from the C++ defaults"
 
 
 def test_every_scenario_field_has_a_key():
     fields = {name for name in dir(Scenario()) if not name.startswith("_")}
     not_settable = {"copy", "point_count", "pose_from_degrees", "pose_to_degrees", "project", "validate"}
-    assert fields - not_settable == {attribute for attribute, _, _ in KEYS.values()}
+    assert fields - not_settable == {attribute for obj, attribute, _, _ in KEYS.values() if obj == "scenario"}
 
 
 def test_round_trip(tmp_path):

@@ -1,0 +1,108 @@
+"""Image mode (issue 3): rendered AprilTag, ViSP's detector, a camera slower than the control loop."""
+import json
+
+import numpy as np
+import pytest
+
+from visp_active import (CameraSettings, ImageSensor, ImageSettings, PaperExperiment, Scenario, TagDetector,
+                         TagScene, load_config)
+from visp_active.cli import main
+from visp_active.config import default_texture
+from visp_active.plots import rotation_from_theta_u
+
+
+@pytest.fixture(scope="module", params=[60.0, 30.0], ids=["60Hz", "30Hz"])
+def image_run(request):
+    return PaperExperiment.from_config(mode="image", camera_rate=request.param).run()
+
+
+def test_every_case_converges_on_the_measured_corners(image_run):
+    for key, m in image_run.metrics()["cases"].items():
+        assert m["status"] == "completed", m["message"]
+        assert m["nu_final"] <= 5e-3 * m["nu0"], key
+        # the true projection is reported too; it stays within the detector's sub-pixel bias of the goal
+        assert m["nu_true_final"] <= 1e-2 * m["nu0"], key
+
+
+def test_active_estimation_beats_the_passive_observer(image_run):
+    m = image_run.metrics()["cases"]
+    assert m["1"]["t_z_20pct"] is not None and m["1"]["t_z_20pct"] <= 1.5
+    assert m["1"]["z_3s"] <= m["2"]["z_3s"] / 3
+
+
+def test_frames_arrive_at_the_camera_rate(image_run):
+    r = image_run.results[2]
+    expected = image_run.image.rate * image_run.scenario.duration + 1
+    assert r.frames == pytest.approx(expected, abs=1)
+    assert r.frame.sum() == r.detections == r.frames  # nothing dropped by default: every frame detected
+
+
+def test_image_outputs(tmp_path):
+    exp = PaperExperiment.from_config(mode="image").run(cases=[1, 4])
+    paths = exp.save(tmp_path)
+    for name in ("metrics.json", "cases.csv", "fig1.png", "trajectories.png", "frames/case1_first.png",
+                 "frames/case1_switch.png", "frames/case1_last.png"):
+        assert paths[name].stat().st_size > 0, name
+    doc = json.loads(paths["metrics.json"].read_text())
+    assert doc["mode"] == "image" and doc["camera_rate"] == 60.0
+    assert "nu_true_final" in doc["cases"]["1"]
+
+
+def test_tag_partly_outside_the_image_ends_target_lost_with_files(tmp_path, capsys):
+    out = tmp_path / "lost"
+    assert main(["paper", "--mode", "image", "--out", str(out), "--initial-pose", "0.25", "0", "0.65", "0", "0",
+                 "0"]) == 1
+    doc = json.loads((out / "metrics.json").read_text())
+    for m in doc["cases"].values():
+        assert m["status"] == "target_lost" and m["t_lost"] == pytest.approx(0.2, abs=0.002)
+    assert (out / "cases.csv").stat().st_size > 0 and (out / "fig1.png").stat().st_size > 0
+    assert "never detected" in capsys.readouterr().err
+
+
+def test_dropped_frames_and_noise_are_survived():
+    config = load_config(camera_rate=60)
+    config.image.drop_rate = 0.3
+    config.image.faults.noise_sigma = 4.0
+    config.image.faults.blur_sigma = 0.7
+    exp = PaperExperiment(config.scenario, mode="image", image=config.image).run(cases=[1])
+    r = exp.results[1]
+    assert r.status == "completed", r.message
+    assert 0.55 * r.frames < r.detections < 0.85 * r.frames  # about 30 % dropped
+    assert r.metrics()["nu_final"] <= 5e-3 * r.metrics()["nu0"]
+
+
+def test_scene_and_detector_from_python():
+    cam = CameraSettings()
+    scene = TagScene(default_texture(), 0.10, cam)
+    sc = Scenario()
+    image = scene.render(sc.cdMo)
+    assert image.shape == (480, 640) and image.dtype == np.uint8
+    s, corners = TagDetector(cam.px, cam.py, cam.u0, cam.v0).detect(image)
+    s_true, _ = sc.project(sc.cdMo)
+    np.testing.assert_allclose(s, s_true, atol=1.0 / cam.px)  # edges on pixel centres here: within 1 px
+    assert TagDetector(cam.px, cam.py, cam.u0, cam.v0).detect(np.full((480, 640), 128, np.uint8)) is None
+
+
+def test_rotation_helper_matches_visp():
+    M = Scenario.pose_from_degrees(0.1, -0.2, 0.7, 10, -25, 40)
+    tu = np.radians(Scenario.pose_to_degrees(M)[3:])
+    np.testing.assert_allclose(rotation_from_theta_u(tu), M[:3, :3], atol=1e-12)
+
+
+def test_bad_image_settings_are_rejected(tmp_path):
+    for text, key in [("[camera]\nrate = 0\n", "camera.rate"), ("[faults]\ndrop_rate = 1.5\n", "faults.drop_rate"),
+                      ("[detector]\ndecimation = 0.5\n", "detector.decimation"),
+                      ("[camera]\npx = -800\n", "camera.px")]:
+        path = tmp_path / "bad.toml"
+        path.write_text(text)
+        with pytest.raises(ValueError, match=key.replace(".", r"\.")):
+            load_config(path)
+    settings = ImageSettings()
+    settings.texture = str(tmp_path / "missing.png")
+    with pytest.raises(RuntimeError, match="missing.png"):
+        ImageSensor(settings, Scenario())
+    square = Scenario()
+    square.points = np.array([[0, 0, 0], [0.1, 0, 0], [0, 0.1, 0], [0.1, 0.1, 0.0]])
+    settings.texture = default_texture()
+    with pytest.raises(ValueError, match="target.points"):
+        ImageSensor(settings, square)
