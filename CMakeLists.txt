@@ -13,6 +13,7 @@ option(VISP_ACTIVE_BUILD_TESTS "Build the C++ tests (ctest)" ON)
 option(VISP_ACTIVE_BUILD_PYTHON "Build the pybind11 module" OFF)
 
 add_subdirectory(visp_active)
+add_subdirectory(examples)
 
 if(VISP_ACTIVE_BUILD_PYTHON OR SKBUILD)
   add_subdirectory(python)
