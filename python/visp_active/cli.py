@@ -7,9 +7,11 @@ why), 2 on bad input (nothing is written).
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 import time
 
+from . import _io, bench
 from .config import ConfigError
 from .experiment import MODES, PaperExperiment
 
@@ -27,7 +29,29 @@ def _parser() -> argparse.ArgumentParser:
                        help="image mode: frames per second (default 60, camera.rate)")
     paper.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
                        help="progress bar on stderr (default: when stderr is a terminal)")
+    bench = sub.add_parser("bench", help="benchmarks (closed-loop image throughput, ...)")
+    bench.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
+    bench.add_argument("--repeats", type=int, default=5, help="repeats per figure (default 5)")
     return parser
+
+
+def _run_bench(args) -> int:
+    if args.repeats < 1:
+        print("visp-active: --repeats must be at least 1", file=sys.stderr)
+        return 2
+    loop = bench.image_loop(repeats=args.repeats)
+    fps, share = loop["fps"], loop["share"]
+    w, h = loop["resolution"]
+    print(f"{'figure':<44}{'median':>10}{'min':>10}{'max':>10}")
+    print(f"{f'image loop, {w}x{h}, frames/s (1 thread)':<44}{fps['median']:>10.1f}{fps['min']:>10.1f}"
+          f"{fps['max']:>10.1f}")
+    print(f"  time shares: render {share['render']:.0%}, detect {share['detect']:.0%}, "
+          f"control and the rest {share['control']:.0%} (camera {loop['camera_rate']:g} Hz, "
+          f"control {loop['control_rate']:g} Hz)")
+    if args.json:
+        _io.write_text(args.json, json.dumps({"image_fps": fps["median"], "image_loop": loop}, indent=2) + "\n")
+        print(f"wrote {args.json}")
+    return 0
 
 
 def _run_paper(args) -> int:
@@ -60,6 +84,8 @@ def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     if args.command == "paper":
         return _run_paper(args)
+    if args.command == "bench":
+        return _run_bench(args)
     return 2
 
 

@@ -45,3 +45,12 @@ def test_console_script_is_installed():
     assert proc.returncode == 0 and "--initial-pose" in proc.stdout
     with pytest.raises(SystemExit):
         main(["paper"])  # --out is required
+
+
+def test_bench_prints_and_writes_json(tmp_path, capsys):
+    out = tmp_path / "bench.json"
+    assert main(["bench", "--repeats", "1", "--json", str(out)]) == 0
+    assert "frames/s" in capsys.readouterr().out
+    doc = json.loads(out.read_text())
+    assert doc["image_fps"] > 0 and set(doc["image_loop"]["share"]) == {"render", "detect", "control"}
+    assert main(["bench", "--repeats", "0"]) == 2
