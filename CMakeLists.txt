@@ -7,7 +7,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-find_package(VISP REQUIRED COMPONENTS visp_core visp_visual_features visp_robot visp_detection visp_io visp_gui)
+find_package(VISP REQUIRED COMPONENTS visp_core visp_visual_features visp_robot visp_detection visp_io visp_gui visp_vs)
 
 option(VISP_ACTIVE_BUILD_TESTS "Build the C++ tests (ctest)" ON)
 option(VISP_ACTIVE_BUILD_PYTHON "Build the pybind11 module" OFF)

@@ -6,7 +6,7 @@ VPY := $(VENV)/bin/python
 CPP_BUILD := build/cpp
 APT_PACKAGES := build-essential cmake ninja-build pkg-config git libvisp-dev libgtest-dev python3-dev python3-venv xvfb xauth
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
-SOURCES := $(shell find CMakeLists.txt pyproject.toml visp_active python examples data -type f \( -name '*.cpp' -o -name '*.h' -o -name '*.py' -o -name '*.txt' -o -name '*.toml' -o -name '*.png' \) 2>/dev/null)
+SOURCES := $(shell find CMakeLists.txt pyproject.toml visp_active python examples data benchmarks -type f \( -name '*.cpp' -o -name '*.h' -o -name '*.py' -o -name '*.txt' -o -name '*.toml' -o -name '*.png' \) 2>/dev/null)
 
 .PHONY: demo test system install cpp-test py-test clean
 

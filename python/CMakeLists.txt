@@ -4,6 +4,8 @@ find_package(pybind11 CONFIG REQUIRED)
 pybind11_add_module(_core
   src/module.cpp
   src/bind_activation_criterion.cpp
+  src/bind_benchmarks.cpp
+  ${PROJECT_SOURCE_DIR}/benchmarks/StepBenchmarks.cpp
   src/bind_active_cost.cpp
   src/bind_alignment_task.cpp
   src/bind_case_simulation.cpp
@@ -19,6 +21,7 @@ pybind11_add_module(_core
   src/bind_switching_phases.cpp
 )
 target_link_libraries(_core PRIVATE visp_active)
+target_include_directories(_core PRIVATE ${PROJECT_SOURCE_DIR}/benchmarks)
 install(TARGETS _core LIBRARY DESTINATION visp_active COMPONENT python)
 install(FILES ${PROJECT_SOURCE_DIR}/data/tag36h11_0.png ${PROJECT_SOURCE_DIR}/data/paper.toml
         DESTINATION visp_active/data COMPONENT python)

@@ -17,6 +17,7 @@ void bindTagScene(py::module_ &m);
 void bindTagDetector(py::module_ &m);
 void bindFeatureSensor(py::module_ &m);
 void bindCaseSimulation(py::module_ &m);
+void bindBenchmarks(py::module_ &m);
 
 PYBIND11_MODULE(_core, m)
 {
@@ -35,4 +36,5 @@ PYBIND11_MODULE(_core, m)
   bindTagDetector(m);
   bindFeatureSensor(m);
   bindCaseSimulation(m);
+  bindBenchmarks(m);
 }

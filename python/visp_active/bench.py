@@ -8,8 +8,14 @@ from __future__ import annotations
 import statistics
 import time
 
-from ._core import Case, CaseSimulation, ImageSensor
+import numpy as np
+
+from ._core import Case, CaseSimulation, ImageSensor, Scenario
+from ._core import bench as kernels
 from .config import load_config
+from .experiment import PaperExperiment
+
+STEPS = 2000  # the first 2 s of case 1: the active phase, where the step does the most
 
 
 def _summary(values: list[float]) -> dict:
@@ -38,4 +44,75 @@ def image_loop(repeats: int = 5, duration: float = 3.0, rate: float = 60.0) -> d
         "resolution": [config.image.camera.width, config.image.camera.height],
         "camera_rate": rate,
         "control_rate": 1 / config.scenario.dt,
+    }
+
+
+def step_vs_visp(repeats: int = 5) -> dict:
+    """Our case-1 step against ViSP's first-order 4-point IBVS step (vpServo, vpFeaturePoint,
+    vpSimulatorCamera), same scenario, same process, interleaved repeats."""
+    sc = Scenario()
+    ours, visp = [], []
+    for _ in range(repeats):
+        ours += kernels.active_step_seconds(sc, STEPS, 1)
+        visp += kernels.visp_ibvs_step_seconds(sc, STEPS, 1)
+    return {"ours_s": _summary(ours), "visp_s": _summary(visp),
+            "ratio": statistics.median(ours) / statistics.median(visp)}
+
+
+def mvtb_step_seconds(repeats: int = 5, steps: int = 200) -> dict | None:
+    """Peter Corke's machinevision-toolbox-python IBVS step (graphics off) on the same scenario, or
+    None when the toolbox is not installed (pip install 'visp-active[bench]')."""
+    try:
+        from machinevisiontoolbox import IBVS, CentralCamera
+        from spatialmath import SE3
+    except ImportError:
+        return None
+    sc = Scenario()
+    P = np.asarray(sc.points).T
+    camera = CentralCamera.Default()  # f = 8 mm, 10 um pixels: 800 px, as our camera
+    s_star, _ = sc.project(sc.cdMo)
+    p_d = camera.rho[0] ** -1 * camera.f[0] * s_star.reshape(-1, 2).T + np.c_[camera.pp]
+    pose_0 = SE3(np.linalg.inv(sc.cMo), check=False)
+    times = []
+    for _ in range(repeats):
+        ibvs = IBVS(camera, P=P, p_d=p_d, pose_0=pose_0, graphics=False, lmbda=0.5 * sc.dt)
+        ibvs.init()
+        start = time.perf_counter()
+        for k in range(steps):
+            ibvs.step(k * sc.dt)
+        times.append((time.perf_counter() - start) / steps)
+    return _summary(times)
+
+
+def paper_wall(repeats: int = 5) -> dict:
+    """Wall time of the whole paper experiment (four cases, geometric mode) run from Python."""
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        PaperExperiment().run(progress=False)
+        times.append(time.perf_counter() - start)
+    return _summary(times)
+
+
+def scaling(points=(4, 16, 64, 256), repeats: int = 3, steps: int = 1000) -> dict[int, dict]:
+    """Seconds per case-1 step with N points on a grid filling the tag's square."""
+    return {n: _summary(kernels.active_step_seconds(kernels.grid_scenario(n), steps, repeats)) for n in points}
+
+
+def run_all(repeats: int = 5) -> dict:
+    """Every figure, with the summary keys of the issue: step_ratio_vs_visp, step_speedup_vs_mvtb,
+    image_fps, paper_wall_s, scaling (N -> seconds per step)."""
+    step = step_vs_visp(repeats)
+    mvtb = mvtb_step_seconds(repeats)
+    loop = image_loop(repeats)
+    wall = paper_wall(repeats)
+    scale = scaling(repeats=max(3, repeats // 2))
+    return {
+        "step_ratio_vs_visp": step["ratio"],
+        "step_speedup_vs_mvtb": None if mvtb is None else mvtb["median"] / step["ours_s"]["median"],
+        "image_fps": loop["fps"]["median"],
+        "paper_wall_s": wall["median"],
+        "scaling": {str(n): v["median"] for n, v in scale.items()},
+        "details": {"step": step, "mvtb_step_s": mvtb, "image_loop": loop, "paper_wall_s": wall,
+                    "scaling_s": {str(n): v for n, v in scale.items()}},
     }

@@ -35,21 +35,37 @@ def _parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _row(label: str, summary: dict | None, scale: float = 1.0, fmt: str = ".2f") -> str:
+    if summary is None:
+        return f"{label:<52}{'not installed':>30}"
+    return (f"{label:<52}{summary['median'] * scale:>10{fmt}}{summary['min'] * scale:>10{fmt}}"
+            f"{summary['max'] * scale:>10{fmt}}")
+
+
 def _run_bench(args) -> int:
     if args.repeats < 1:
         print("visp-active: --repeats must be at least 1", file=sys.stderr)
         return 2
-    loop = bench.image_loop(repeats=args.repeats)
-    fps, share = loop["fps"], loop["share"]
-    w, h = loop["resolution"]
-    print(f"{'figure':<44}{'median':>10}{'min':>10}{'max':>10}")
-    print(f"{f'image loop, {w}x{h}, frames/s (1 thread)':<44}{fps['median']:>10.1f}{fps['min']:>10.1f}"
-          f"{fps['max']:>10.1f}")
-    print(f"  time shares: render {share['render']:.0%}, detect {share['detect']:.0%}, "
-          f"control and the rest {share['control']:.0%} (camera {loop['camera_rate']:g} Hz, "
-          f"control {loop['control_rate']:g} Hz)")
+    figures = bench.run_all(args.repeats)
+    d = figures["details"]
+    w, h = d["image_loop"]["resolution"]
+    print(f"{'figure':<52}{'median':>10}{'min':>10}{'max':>10}")
+    print(_row("(a) our case-1 step (us)", d["step"]["ours_s"], 1e6))
+    print(_row("    ViSP vpServo 4-point IBVS step (us)", d["step"]["visp_s"], 1e6))
+    print(f"    ratio ours / ViSP{figures['step_ratio_vs_visp']:>43.2f}")
+    print(_row("(b) machinevision-toolbox IBVS step (us)", d["mvtb_step_s"], 1e6))
+    if figures["step_speedup_vs_mvtb"] is not None:
+        print(f"    speed-up of ours{figures['step_speedup_vs_mvtb']:>44.0f}x")
+    print(_row(f"(c) image loop {w}x{h}, frames/s, 1 thread", d["image_loop"]["fps"], 1, ".1f"))
+    share = d["image_loop"]["share"]
+    print(f"    shares: render {share['render']:.0%}, detect {share['detect']:.0%}, "
+          f"control and the rest {share['control']:.0%}")
+    print(_row("(d) paper experiment, 4 cases, geometric (s)", d["paper_wall_s"], 1, ".3f"))
+    base = d["scaling_s"]["4"]["median"]
+    for n, v in d["scaling_s"].items():
+        print(_row(f"(e) step with N = {n} points (us), x{v['median'] / base:.1f} of N = 4", v, 1e6))
     if args.json:
-        _io.write_text(args.json, json.dumps({"image_fps": fps["median"], "image_loop": loop}, indent=2) + "\n")
+        _io.write_text(args.json, json.dumps(figures, indent=2) + "\n")
         print(f"wrote {args.json}")
     return 0
 

@@ -52,5 +52,8 @@ def test_bench_prints_and_writes_json(tmp_path, capsys):
     assert main(["bench", "--repeats", "1", "--json", str(out)]) == 0
     assert "frames/s" in capsys.readouterr().out
     doc = json.loads(out.read_text())
-    assert doc["image_fps"] > 0 and set(doc["image_loop"]["share"]) == {"render", "detect", "control"}
+    for key in ("step_ratio_vs_visp", "step_speedup_vs_mvtb", "image_fps", "paper_wall_s", "scaling"):
+        assert key in doc
+    assert doc["image_fps"] > 0 and doc["step_ratio_vs_visp"] > 0
+    assert set(doc["scaling"]) == {"4", "16", "64", "256"}
     assert main(["bench", "--repeats", "0"]) == 2
