@@ -11,6 +11,8 @@ namespace
 void checkSameLayout(const vpColVector &s, const vpColVector &chi, const vpColVector *sDot, const vpColVector *chiDot)
 {
   const unsigned int n = SfmModel::pointCount(s);
+  if (chi.size() == n && (!sDot || sDot->size() == s.size()) && (!chiDot || chiDot->size() == n))
+    return; // the stream below is built only on failure: it costs more than the products
   std::ostringstream msg;
   if (chi.size() != n)
     msg << "chi has " << chi.size() << " entries, s has " << n << " points";
@@ -18,8 +20,6 @@ void checkSameLayout(const vpColVector &s, const vpColVector &chi, const vpColVe
     msg << "sDot has " << sDot->size() << " entries, s has " << s.size();
   else if (chiDot && chiDot->size() != n)
     msg << "chiDot has " << chiDot->size() << " entries, s has " << n << " points";
-  else
-    return;
   throw std::invalid_argument("InteractionMatrix: " + msg.str());
 }
 } // namespace

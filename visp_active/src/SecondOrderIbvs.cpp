@@ -18,6 +18,9 @@ void requirePositive(double value, const char *what)
 void checkTaskSizes(const vpColVector &e, const vpMatrix &L, const vpMatrix &Ldot, const vpColVector &u,
                     const char *where)
 {
+  if (L.getCols() == 6 && L.getRows() == e.size() && Ldot.getCols() == 6 && Ldot.getRows() == e.size() &&
+      u.size() == 6)
+    return; // the stream below is built only on failure
   std::ostringstream msg;
   if (L.getCols() != 6 || L.getRows() != e.size())
     msg << "L is " << L.getRows() << "x" << L.getCols() << ", expected " << e.size() << "x6";
@@ -25,8 +28,6 @@ void checkTaskSizes(const vpColVector &e, const vpMatrix &L, const vpMatrix &Ldo
     msg << "Ldot is " << Ldot.getRows() << "x" << Ldot.getCols() << ", expected " << e.size() << "x6";
   else if (u.size() != 6)
     msg << "u has " << u.size() << " entries, expected 6";
-  else
-    return;
   throw std::invalid_argument(std::string(where) + ": " + msg.str());
 }
 
