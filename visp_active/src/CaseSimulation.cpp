@@ -152,8 +152,9 @@ bool CaseSimulation::step()
     m_s = m_sPredicted; // between measurements: s' = L(s, chi_law) u from the last one
   if (m_observer && m_measuredOnce) {
     // The observer runs on its model between measurements (s = s_hat: xi = 0); a measurement's
-    // innovation covers the time since the previous one.
-    const double weight = fresh ? std::min(t - m_lastCorrection, std::max(m_sensor->period(), dt)) / dt : 1.0;
+    // innovation covers the time since the previous one, at most a frame interval (period + dt, as
+    // frames fall on control steps) so that the correction after dropped frames stays stable.
+    const double weight = fresh ? std::min(t - m_lastCorrection, m_sensor->period() + dt) / dt : 1.0;
     m_observer->computeDerivatives(fresh ? m_s : m_observer->sHat(), m_u, weight);
     if (fresh)
       m_lastCorrection = t;

@@ -83,7 +83,7 @@ struct CaseLog {
   exact 60 Hz measurements case 2 then ends at nu/nu0 = 1.6e-2.) The observer itself runs on its
   model between measurements (xi = 0). When a
   measurement arrives the observer's innovation is applied once, weighted by the time since the
-  previous one (at most one camera period), so no measurement is used twice. Without a measurement
+  previous one (at most a frame interval), so no measurement is used twice. Without a measurement
   for tracking.lost_timeout the camera is braked, u' = -brake_rate u, and the run ends
   "target_lost". It also ends early if a point goes behind the camera or a value stops being finite.
 */
