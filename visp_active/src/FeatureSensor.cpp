@@ -43,16 +43,17 @@ namespace
 double tagSizeOf(const Scenario &scenario)
 {
   const vpMatrix &P = scenario.points;
-  const double h = P.getRows() == 4 && P.getCols() == 3 ? P[1][0] : 0;
-  const double expected[4][2] = {{-h, -h}, {h, -h}, {h, h}, {-h, h}};
-  bool square = h > 0;
-  for (unsigned int k = 0; square && k < 4; ++k)
-    square = std::abs(P[k][0] - expected[k][0]) < 1e-9 && std::abs(P[k][1] - expected[k][1]) < 1e-9 &&
-             std::abs(P[k][2]) < 1e-9;
+  const double size = P.getRows() == 4 && P.getCols() == 3 ? 2 * P[1][0] : 0;
+  bool square = size > 0;
+  if (square) {
+    const vpMatrix expected = Scenario::squareCorners(size);
+    for (unsigned int i = 0; square && i < P.size(); ++i)
+      square = std::abs(P.data[i] - expected.data[i]) < 1e-9;
+  }
   if (!square)
     throw std::invalid_argument("target.points: image mode renders the AprilTag, so the points must be the corners "
                                 "(-h,-h,0), (h,-h,0), (h,h,0), (-h,h,0) of its black square");
-  return 2 * h;
+  return size;
 }
 } // namespace
 

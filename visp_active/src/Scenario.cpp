@@ -12,14 +12,8 @@
 
 namespace visp_active
 {
-Scenario::Scenario() : points(4, 3, 0.0)
+Scenario::Scenario() : points(squareCorners(0.10))
 {
-  const double h = 0.05; // half side of the 0.10 m square
-  const double corners[4][2] = {{-h, -h}, {h, -h}, {h, h}, {-h, h}};
-  for (unsigned int i = 0; i < 4; ++i) {
-    points[i][0] = corners[i][0];
-    points[i][1] = corners[i][1];
-  }
   cdMo = poseFromDegrees(0, 0, 0.5, 0, 0, 0);
   cMo = poseFromDegrees(0.05, -0.03, 0.65, 10, -15, 30);
 }
@@ -27,6 +21,18 @@ Scenario::Scenario() : points(4, 3, 0.0)
 vpHomogeneousMatrix Scenario::poseFromDegrees(double tx, double ty, double tz, double rx, double ry, double rz)
 {
   return vpHomogeneousMatrix(tx, ty, tz, vpMath::rad(rx), vpMath::rad(ry), vpMath::rad(rz));
+}
+
+vpMatrix Scenario::squareCorners(double size)
+{
+  const double h = 0.5 * size;
+  const double corners[4][2] = {{-h, -h}, {h, -h}, {h, h}, {-h, h}};
+  vpMatrix P(4, 3, 0.0);
+  for (unsigned int k = 0; k < 4; ++k) {
+    P[k][0] = corners[k][0];
+    P[k][1] = corners[k][1];
+  }
+  return P;
 }
 
 vpColVector Scenario::poseToDegrees(const vpHomogeneousMatrix &M)

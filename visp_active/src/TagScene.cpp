@@ -1,4 +1,5 @@
 #include <visp_active/TagScene.h>
+#include <visp_active/Scenario.h>
 #include <visp_active/SecondOrderIbvs.h>
 
 #include <algorithm>
@@ -41,31 +42,17 @@ TagScene::TagScene(const std::string &texturePath, double tagSize, const CameraS
     throw std::runtime_error("TagScene: cannot read the tag texture '" + texturePath + "'");
   vpImage<unsigned char> texture;
   vpImageIo::read(texture, texturePath);
-  const double m = 0.5 * tagSize * kTextureCells / kTagCells; // half width of the whole texture
+  // the whole texture's corners, in the order vpImageSimulator takes them: image TL, TR, BR, BL
+  const vpMatrix textureCorners = Scenario::squareCorners(tagSize * kTextureCells / kTagCells);
   vpColVector X[4];
-  const double corners[4][2] = {{-m, -m}, {m, -m}, {m, m}, {-m, m}}; // image TL, TR, BR, BL
-  for (unsigned int k = 0; k < 4; ++k) {
-    X[k].resize(3);
-    X[k][0] = corners[k][0];
-    X[k][1] = corners[k][1];
-    X[k][2] = 0;
-  }
+  for (unsigned int k = 0; k < 4; ++k)
+    X[k] = textureCorners.getRow(k).t();
   m_simulator.setInterpolationType(vpImageSimulator::BILINEAR_INTERPOLATION);
   m_simulator.setCleanPreviousImage(true, vpColor(128, 128, 128));
   m_simulator.init(texture, X);
 }
 
-vpMatrix TagScene::tagCorners() const
-{
-  const double h = 0.5 * m_tagSize;
-  vpMatrix P(4, 3, 0.0);
-  const double corners[4][2] = {{-h, -h}, {h, -h}, {h, h}, {-h, h}};
-  for (unsigned int k = 0; k < 4; ++k) {
-    P[k][0] = corners[k][0];
-    P[k][1] = corners[k][1];
-  }
-  return P;
-}
+vpMatrix TagScene::tagCorners() const { return Scenario::squareCorners(m_tagSize); }
 
 void TagScene::render(const vpHomogeneousMatrix &cMo, vpImage<unsigned char> &I)
 {

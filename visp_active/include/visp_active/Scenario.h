@@ -62,6 +62,10 @@ struct Scenario {
   /*! Inverse of poseFromDegrees: (tx, ty, tz, rx, ry, rz), metres and theta-u degrees (vpPoseVector). */
   static vpColVector poseToDegrees(const vpHomogeneousMatrix &M);
 
+  /*! The corners (-h,-h,0), (h,-h,0), (h,h,0), (-h,h,0) of a square of side \p size (4 x 3): the
+      paper's target for size 0.10 m, and the tag's black square in image mode. */
+  static vpMatrix squareCorners(double size);
+
   /*! Number of points N. */
   unsigned int pointCount() const { return points.getRows(); }
 
