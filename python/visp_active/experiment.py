@@ -195,10 +195,7 @@ class PaperExperiment:
 
 def _pose_matrix(pose: np.ndarray) -> np.ndarray:
     """4x4 cMo from a logged (t, theta-u) row."""
-    M = np.eye(4)
-    M[:3, :3] = plots.rotation_from_theta_u(pose[3:])
-    M[:3, 3] = pose[:3]
-    return M
+    return Scenario.pose_from_degrees(*pose[:3], *np.degrees(pose[3:]))
 
 
 def _json_safe(obj):

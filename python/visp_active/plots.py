@@ -6,6 +6,7 @@ from pathlib import Path
 import numpy as np
 
 from . import _io
+from ._core import Scenario
 from .results import CASE_COLORS, CaseResult
 
 
@@ -64,13 +65,8 @@ def twist(results: dict[int, CaseResult], path=None):
 
 
 def rotation_from_theta_u(tu: np.ndarray) -> np.ndarray:
-    """Rodrigues' formula, as vpRotationMatrix(vpThetaUVector)."""
-    theta = float(np.linalg.norm(tu))
-    if theta < 1e-12:
-        return np.eye(3)
-    k = np.asarray(tu) / theta
-    K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
-    return np.eye(3) + np.sin(theta) * K + (1 - np.cos(theta)) * K @ K
+    """Rotation of a theta-u vector (radians), by ViSP (vpThetaUVector -> vpRotationMatrix)."""
+    return Scenario.pose_from_degrees(0, 0, 0, *np.degrees(tu))[:3, :3]
 
 
 def camera_positions(pose: np.ndarray) -> np.ndarray:
