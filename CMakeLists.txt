@@ -1,4 +1,4 @@
-cmake_minimum_required(VERSION 3.18)
+cmake_minimum_required(VERSION 3.21)
 project(visp_active VERSION 0.1.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 17)
@@ -6,14 +6,17 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
+include(GNUInstallDirs)
 
 find_package(VISP REQUIRED COMPONENTS visp_core visp_visual_features visp_robot visp_detection visp_io visp_gui visp_vs)
 
-option(VISP_ACTIVE_BUILD_TESTS "Build the C++ tests (ctest)" ON)
+option(BUILD_SHARED_LIBS "Build libvisp_active as a shared library" OFF)
+# The tests need GoogleTest; they are built by default only when visp-active is the top-level project.
+option(VISP_ACTIVE_BUILD_TESTS "Build the C++ tests (ctest) and the benchmark drivers" ${PROJECT_IS_TOP_LEVEL})
 option(VISP_ACTIVE_BUILD_PYTHON "Build the pybind11 module" OFF)
 
 add_subdirectory(visp_active)
-add_subdirectory(examples)
+add_subdirectory(examples/demo)
 
 if(VISP_ACTIVE_BUILD_PYTHON OR SKBUILD)
   add_subdirectory(python)

@@ -4,17 +4,20 @@ PYTHON ?= python3
 VENV := .venv
 VPY := $(VENV)/bin/python
 CPP_BUILD := build/cpp
+LIB_BUILD := build/install-test
+PREFIX := $(CURDIR)/build/prefix
+EXAMPLES := servo-camera servo-viper850
 APT_PACKAGES := build-essential cmake ninja-build pkg-config git libvisp-dev libgtest-dev python3-dev python3-venv xvfb xauth
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 SOURCES := $(shell find CMakeLists.txt pyproject.toml visp_active python examples data benchmarks -type f \( -name '*.cpp' -o -name '*.h' -o -name '*.py' -o -name '*.txt' -o -name '*.toml' -o -name '*.png' \) 2>/dev/null)
 
-.PHONY: demo test system install cpp-test py-test clean
+.PHONY: demo test system install cpp-test examples py-test clean
 
 demo: install
 	$(VENV)/bin/visp-active paper --mode geometric --out results/paper
 	@echo "figure: results/paper/fig1.png"
 
-test: install cpp-test py-test
+test: install cpp-test examples py-test
 
 # System packages: installed only when missing (apt-get; sudo when not root).
 system:
@@ -25,13 +28,16 @@ system:
 	fi
 
 $(VPY): | system
+	@echo "creating the virtual environment $(VENV)"
 	$(PYTHON) -m venv $(VENV)
 	$(VPY) -m pip install -q --upgrade pip
 
 # Rebuilt when a source changes; `pip install .` compiles the C++ through scikit-build-core.
 $(VENV)/.installed: $(SOURCES) | $(VPY)
+	@echo "pip install: compiling the C++ library, the Python module and visp-active-demo (a few minutes the first time)"
 	$(VPY) -m pip install -q '.[test]'
 	touch $@
+	@echo "installed: activate with '. $(VENV)/bin/activate' to put visp-active and visp-active-demo on the PATH"
 
 install: system $(VENV)/.installed
 
@@ -40,8 +46,19 @@ cpp-test: system
 	cmake --build $(CPP_BUILD)
 	ctest --test-dir $(CPP_BUILD) --output-on-failure
 
+# The library installed as a C++ user installs it (shared), then each example built outside the tree
+# with find_package(visp_active 0.1 REQUIRED) and run: it exits 0 only when it converged.
+examples: system
+	cmake -S . -B $(LIB_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DBUILD_SHARED_LIBS=ON -DVISP_ACTIVE_BUILD_TESTS=OFF > /dev/null
+	cmake --build $(LIB_BUILD)
+	cmake --install $(LIB_BUILD) --prefix $(PREFIX) > /dev/null
+	@for ex in $(EXAMPLES); do \
+	  cmake -S examples/$$ex -B build/examples/$$ex -G Ninja -DCMAKE_PREFIX_PATH=$(PREFIX) > /dev/null && \
+	  cmake --build build/examples/$$ex && build/examples/$$ex/$$ex || exit 1; \
+	done
+
 py-test: install
-	$(VPY) -m pytest -q
+	VISP_ACTIVE_EXAMPLES=$(CURDIR)/build/examples $(VPY) -m pytest -q
 
 clean:
 	rm -rf build $(VENV) results

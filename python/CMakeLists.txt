@@ -7,6 +7,11 @@ pybind11_add_module(_core
   src/bind_benchmarks.cpp
   ${PROJECT_SOURCE_DIR}/benchmarks/StepBenchmarks.cpp
   src/bind_active_cost.cpp
+  src/bind_active_servo.cpp
+  src/bind_free_camera.cpp
+  src/bind_robot.cpp
+  src/bind_servo_settings.cpp
+  src/bind_viper850_robot.cpp
   src/bind_alignment_task.cpp
   src/bind_case_simulation.cpp
   src/bind_feature_sensor.cpp

@@ -16,6 +16,8 @@ void bindCaseSimulation(py::module_ &m)
       .value("CONSTANT", Case::Constant)
       .value("TRUTH", Case::Truth);
   m.def("case_name", &visp_active::caseName, py::arg("case"));
+  m.def("case_law", &visp_active::caseLaw, py::arg("case"));
+  m.def("case_depth_source", &visp_active::caseDepthSource, py::arg("case"));
 
   py::class_<CaseLog>(m, "CaseLog", "Time histories of one run, one row per control step (copies as numpy)")
       .def_readonly("point_count", &CaseLog::pointCount)
@@ -33,6 +35,11 @@ void bindCaseSimulation(py::module_ &m)
       .def_property_readonly("chi", [](const CaseLog &l) { return samples(l.chi, l.pointCount); })
       .def_property_readonly("chi_hat", [](const CaseLog &l) { return samples(l.chiHat, l.pointCount); })
       .def_property_readonly("pose", [](const CaseLog &l) { return samples(l.pose, 6); })
+      .def_property_readonly("joints", [](const CaseLog &l) { return samples(l.joints, 6); })
+      .def_property_readonly("joint_margins", [](const CaseLog &l) { return samples(l.jointMargins, 6); })
+      .def_readonly("min_joint_margin", &CaseLog::minJointMargin)
+      .def_readonly("min_margin_joint", &CaseLog::minMarginJoint)
+      .def_readonly("robot", &CaseLog::robot)
       .def_readonly("status", &CaseLog::status)
       .def_readonly("message", &CaseLog::message)
       .def_readonly("t_switch", &CaseLog::tSwitch)
@@ -42,8 +49,10 @@ void bindCaseSimulation(py::module_ &m)
       .def("__len__", &CaseLog::size);
 
   py::class_<CaseSimulation>(m, "CaseSimulation", "One of the paper's four cases, exact projection, loop in C++")
-      .def(py::init<const visp_active::Scenario &, Case, std::shared_ptr<visp_active::FeatureSensor>>(),
-           py::arg("scenario"), py::arg("case"), py::arg("sensor") = nullptr)
+      .def(py::init<const visp_active::Scenario &, Case, std::shared_ptr<visp_active::FeatureSensor>,
+                    std::shared_ptr<visp_active::Robot>>(),
+           py::arg("scenario"), py::arg("case"), py::arg("sensor") = nullptr, py::arg("robot") = nullptr,
+           "sensor -> ActiveServo -> robot; defaults: exact projection, the scenario's robot")
       .def("step", &CaseSimulation::step, "one control step; False once ended")
       .def(
           "run_steps",
@@ -63,5 +72,7 @@ void bindCaseSimulation(py::module_ &m)
       .def_property_readonly("pose", &CaseSimulation::pose)
       .def_property_readonly("twist", &CaseSimulation::twist)
       .def_property_readonly("step_count", &CaseSimulation::stepCount)
-      .def_property_readonly("sensor", &CaseSimulation::sensor);
+      .def_property_readonly("sensor", &CaseSimulation::sensor)
+      .def_property_readonly("servo", &CaseSimulation::servo, py::return_value_policy::reference_internal)
+      .def_property_readonly("robot", &CaseSimulation::robot);
 }

@@ -2,10 +2,29 @@
 
 The C++ classes (``visp_active._core``) mirror the paper's equations one to one:
 SfmModel (1), Observer (2), SecondOrderIbvs (3), NormTask (4), ActiveCost, ActivationCriterion,
-AlignmentTask, SwitchingPhases, Scenario, CaseSimulation; TagScene, TagDetector and the sensors of
-image mode. PaperExperiment runs the paper's four cases.
+AlignmentTask, SwitchingPhases; ActiveServo, the whole controller; the robots FreeCamera and
+Viper850Robot; Scenario and CaseSimulation (sensor -> ActiveServo -> robot); TagScene, TagDetector
+and the sensors of image mode. PaperExperiment runs the paper's four cases.
 """
+from importlib.metadata import version as _version
+
+__version__ = _version("visp-active")
+
 from ._core import (
+    ActiveServo,
+    ControlLaw,
+    DepthSource,
+    FreeCamera,
+    Robot,
+    RobotKind,
+    RobotSettings,
+    ServoSettings,
+    Viper850Robot,
+    case_depth_source,
+    case_law,
+    make_robot,
+    robot_kind_from_name,
+    robot_kind_name,
     ActivationCriterion,
     ActiveCost,
     CameraSettings,
@@ -36,9 +55,9 @@ from .config import Config, ConfigError, load_config, load_scenario, scenario_to
 from .experiment import PaperExperiment
 from .results import CaseResult
 
-__version__ = "0.1.0"
-
 __all__ = [
+    "ActiveServo", "ControlLaw", "DepthSource", "FreeCamera", "Robot", "RobotKind", "RobotSettings", "ServoSettings",
+    "Viper850Robot", "case_depth_source", "case_law", "make_robot", "robot_kind_from_name", "robot_kind_name",
     "ActivationCriterion", "ActiveCost", "AlignmentTask", "CameraSettings", "Config", "DetectorSettings",
     "FeatureSensor", "GeometricSensor", "ImageFaults", "ImageSensor", "ImageSettings", "TagDetector", "TagScene",
     "load_config", "Case", "CaseLog", "CaseResult", "CaseSimulation",

@@ -11,13 +11,16 @@ import json
 import sys
 import time
 
-from . import _io, bench
+from . import __version__, _io, bench
 from .config import ConfigError
 from .experiment import MODES, PaperExperiment
+
+ROBOTS = ("free_camera", "viper850")
 
 
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="visp-active", description="IBVS coupled with active structure from motion")
+    parser.add_argument("--version", action="version", version=f"visp-active {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
     paper = sub.add_parser("paper", help="the paper's four-case experiment (Fig. 1)")
     paper.add_argument("--mode", choices=MODES, default="geometric", help="feature source (default: geometric)")
@@ -25,6 +28,7 @@ def _parser() -> argparse.ArgumentParser:
     paper.add_argument("--config", help="TOML scenario (keys as in data/paper.toml; default: the paper's)")
     paper.add_argument("--initial-pose", nargs=6, type=float, metavar=("TX", "TY", "TZ", "RX", "RY", "RZ"),
                        help="initial cMo: metres and theta-u degrees")
+    paper.add_argument("--robot", choices=ROBOTS, help="robot carrying the camera (default: free_camera, robot.kind)")
     paper.add_argument("--camera-rate", type=float, metavar="HZ",
                        help="image mode: frames per second (default 60, camera.rate)")
     paper.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
@@ -73,7 +77,7 @@ def _run_bench(args) -> int:
 def _run_paper(args) -> int:
     try:
         exp = PaperExperiment.from_config(args.config, initial_pose=args.initial_pose, mode=args.mode,
-                                          camera_rate=args.camera_rate)
+                                          camera_rate=args.camera_rate, robot=args.robot)
     except ConfigError as err:
         print(f"visp-active: {err}", file=sys.stderr)
         return 2

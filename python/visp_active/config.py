@@ -11,7 +11,7 @@ import numpy as np
 
 from importlib import resources
 
-from ._core import ActivationCriterion, ImageSettings, Scenario
+from ._core import ActivationCriterion, ImageSettings, Scenario, robot_kind_from_name, robot_kind_name
 
 __all__ = ["ConfigError", "Config", "load_config", "load_scenario", "scenario_to_toml", "pose_from_list", "KEYS",
            "default_texture"]
@@ -65,6 +65,19 @@ def _text(value: Any) -> str:
     return value
 
 
+def _joints(value: Any) -> np.ndarray:
+    if not isinstance(value, list) or len(value) not in (0, 6):
+        raise ValueError(f"expected the 6 joint positions in degrees, or [] to solve them from poses.initial, "
+                         f"got {value!r}")
+    return np.array([_number(v) for v in value], dtype=float)
+
+
+def _robot_kind(value: Any):
+    if not isinstance(value, str):
+        raise ValueError(f"expected 'free_camera' or 'viper850', got {value!r}")
+    return robot_kind_from_name(value)
+
+
 def _activation(value: Any) -> ActivationCriterion.Mode:
     if not isinstance(value, str):
         raise ValueError(f"expected one of 'excitation', 'oracle', 'always', got {value!r}")
@@ -94,6 +107,12 @@ KEYS: dict[str, tuple[str, str, Callable[[Any], Any], Callable[[Any], Any]]] = {
     "switching.nu_floor": ("scenario", "nu_floor", _number, float),
     "switching.k_align": ("scenario", "k_align", _number, float),
     "switching.align_when_inactive": ("scenario", "align_when_inactive", _boolean, bool),
+    "robot.kind": ("scenario", "robot.kind", _robot_kind, robot_kind_name),
+    "robot.max_translation_speed": ("scenario", "robot.max_translation_speed", _number, float),
+    "robot.max_rotation_speed": ("scenario", "robot.max_rotation_speed", _number, float),
+    "robot.target": ("scenario", "robot.fMo", pose_from_list, _pose_to_list),
+    "robot.joints": ("scenario", "robot.joints", _joints, lambda v: [float(x) for x in v]),
+    "robot.max_joint_speed": ("scenario", "robot.max_joint_speed", _number, float),
     "tracking.lost_timeout": ("scenario", "lost_timeout", _number, float),
     "tracking.brake_rate": ("scenario", "brake_rate", _number, float),
     "simulation.dt": ("scenario", "dt", _number, float),
@@ -146,9 +165,9 @@ def _flatten(table: dict, source: str) -> dict[str, Any]:
 
 
 def load_config(path: str | Path | None = None, *, initial_pose: Sequence[float] | None = None,
-                camera_rate: float | None = None) -> Config:
-    """The paper's scenario and default image settings, overridden by the keys of the TOML file at
-    ``path``, then by ``initial_pose`` and ``camera_rate``.
+                camera_rate: float | None = None, robot: str | None = None) -> Config:
+    """The default scenario and image settings, overridden by the keys of the TOML file at
+    ``path``, then by ``initial_pose``, ``camera_rate`` and ``robot`` (robot.kind).
 
     Raises ConfigError naming the file and key for unknown keys, wrong types or out-of-range values.
     """
@@ -180,6 +199,11 @@ def load_config(path: str | Path | None = None, *, initial_pose: Sequence[float]
             raise ConfigError(f"--initial-pose: {err}") from None
     if camera_rate is not None:
         config.image.rate = camera_rate
+    if robot is not None:
+        try:
+            config.scenario.robot.kind = _robot_kind(robot)
+        except ValueError as err:
+            raise ConfigError(f"--robot: {err}") from None
     try:
         config.scenario.validate()
         config.image.validate()

@@ -11,7 +11,7 @@ import numpy as np
 
 from . import _io
 from . import plots
-from ._core import Case, CaseSimulation, ImageSensor, ImageSettings, Scenario, TagScene
+from ._core import Case, CaseSimulation, ImageSensor, ImageSettings, Scenario, TagScene, robot_kind_name
 from ._progress import ProgressBar
 from .config import default_texture, load_config, scenario_to_toml
 from .results import CASE_NAMES, CaseResult
@@ -50,9 +50,11 @@ class PaperExperiment:
 
     @classmethod
     def from_config(cls, path: str | Path | None = None, *, initial_pose: Sequence[float] | None = None,
-                    mode: str = "geometric", camera_rate: float | None = None) -> "PaperExperiment":
-        """From a TOML file (keys as in data/paper.toml; missing keys keep the paper's values)."""
-        config = load_config(path, initial_pose=initial_pose, camera_rate=camera_rate)
+                    mode: str = "geometric", camera_rate: float | None = None,
+                    robot: str | None = None) -> "PaperExperiment":
+        """From a TOML file (keys as in data/paper.toml; missing keys keep the defaults); ``robot``:
+        "free_camera" or "viper850" (robot.kind)."""
+        config = load_config(path, initial_pose=initial_pose, camera_rate=camera_rate, robot=robot)
         return cls(config.scenario, mode=mode, image=config.image)
 
     def _sensor(self):
@@ -100,6 +102,7 @@ class PaperExperiment:
             "mode": self.mode,
             "dt": self.scenario.dt,
             "duration": self.scenario.duration,
+            "robot": robot_kind_name(self.scenario.robot.kind),
             "cases": {str(c): r.metrics() for c, r in sorted(self.results.items())},
         }
         if self.mode == "image":

@@ -41,6 +41,11 @@ class CaseResult:
     chi: np.ndarray        #: (K+1, N) true inverse depths
     chi_hat: np.ndarray    #: (K+1, N) inverse depths the law uses
     pose: np.ndarray       #: (K+1, 6) cMo as (t, theta-u) in metres and radians
+    joints: np.ndarray     #: (K+1, 6) joint positions (rad); (0, 6) for the free camera
+    joint_margins: np.ndarray  #: (K+1, 6) distance of each joint to its nearest limit (rad)
+    min_joint_margin: float | None  #: smallest joint margin over the run, the final pose included (rad)
+    min_margin_joint: int | None    #: its joint, 1 to 6
+    robot: str             #: "free_camera" or "viper850"
     status: str
     message: str
     t_switch: float | None
@@ -58,7 +63,10 @@ class CaseResult:
     def from_log(cls, case: int, log: CaseLog, frames: int = 0, detections: int = 0) -> "CaseResult":
         return cls(case=case, t=log.t, nu=log.nu, nu_true=log.nu_true, z_norm=log.z_norm, phase=log.phase,
                    active=log.active, frame=log.frame, indicator=log.indicator, u=log.u, s=log.s,
-                   s_true=log.s_true, chi=log.chi, chi_hat=log.chi_hat, pose=log.pose, status=log.status,
+                   s_true=log.s_true, chi=log.chi, chi_hat=log.chi_hat, pose=log.pose, joints=log.joints,
+                   joint_margins=log.joint_margins, min_joint_margin=_finite_or_none(log.min_joint_margin),
+                   min_margin_joint=log.min_margin_joint + 1 if log.min_margin_joint >= 0 else None,
+                   robot=log.robot, status=log.status,
                    message=log.message, t_switch=_finite_or_none(log.t_switch),
                    t_classical=_finite_or_none(log.t_classical), alignment_forced=log.alignment_forced,
                    t_lost=_finite_or_none(log.t_lost), frames=frames, detections=detections)
@@ -94,6 +102,9 @@ class CaseResult:
             "v_max": float(np.linalg.norm(self.u[:, :3], axis=1).max()),
             "w_max": float(np.linalg.norm(self.u[:, 3:], axis=1).max()),
             "t_end": float(t[-1]),
+            "robot": self.robot,
+            "joint_margin_min_deg": None if self.min_joint_margin is None else math.degrees(self.min_joint_margin),
+            "joint_margin_joint": self.min_margin_joint,
             "t_lost": self.t_lost,
             "frames": self.frames,
             "detections": self.detections,

@@ -5,16 +5,21 @@ import numpy as np
 import pytest
 
 from visp_active import ConfigError, Scenario, load_config, load_scenario, scenario_to_toml
-from visp_active.config import KEYS
+from visp_active.config import KEYS, Config, _owner
 
 PAPER_TOML = Path(__file__).resolve().parents[2] / "data" / "paper.toml"
+
+
+def _field(sc: Scenario, attribute: str):
+    owner, name = _owner(Config(sc, None), "scenario", attribute)
+    return getattr(owner, name)
 
 
 def _same(a: Scenario, b: Scenario):
     for key, (obj, attribute, _, _) in KEYS.items():
         if obj != "scenario":
             continue
-        x, y = getattr(a, attribute), getattr(b, attribute)
+        x, y = _field(a, attribute), _field(b, attribute)
         if isinstance(x, np.ndarray):
             np.testing.assert_allclose(x, y, atol=1e-12, err_msg=key)  # theta-u round trip in doubles
         else:
@@ -27,10 +32,23 @@ def test_paper_toml_is_the_cpp_default():
         Scenario(), load_config().image), "image-mode keys of data/paper.toml differ from the C++ defaults"
 
 
+def _settable(obj, prefix=""):
+    """Dotted names of the settable fields of obj, nested settings structs walked into."""
+    names = set()
+    for name in dir(type(obj)):
+        attr = getattr(type(obj), name)
+        if name.startswith("_") or not isinstance(attr, property) or attr.fset is None:
+            continue
+        value = getattr(obj, name)
+        if type(value).__module__.startswith("visp_active") and hasattr(value, "validate"):
+            names |= _settable(value, f"{prefix}{name}.")
+        else:
+            names.add(prefix + name)
+    return names
+
+
 def test_every_scenario_field_has_a_key():
-    fields = {name for name in dir(Scenario()) if not name.startswith("_")}
-    not_settable = {"copy", "point_count", "pose_from_degrees", "pose_to_degrees", "project", "validate"}
-    assert fields - not_settable == {attribute for obj, attribute, _, _ in KEYS.values() if obj == "scenario"}
+    assert _settable(Scenario()) == {attribute for obj, attribute, _, _ in KEYS.values() if obj == "scenario"}
 
 
 def test_round_trip(tmp_path):

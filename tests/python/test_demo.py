@@ -37,8 +37,17 @@ def test_demo_under_xvfb_opens_the_window_and_writes_frames(tmp_path):
         assert len(list(tmp_path.glob(f"case{case}_*.png"))) == 4  # 19 frames, every 6th
 
 
+def test_demo_drives_the_viper850(tmp_path):
+    env = {k: v for k, v in os.environ.items() if k != "DISPLAY"}
+    proc = _run([DEMO, "--case", "4", "--robot", "viper850", "--duration", "0.3"], env)
+    assert proc.returncode == 0, proc.stderr
+    assert "case 4 truth: completed" in proc.stdout
+
+
 def test_demo_rejects_bad_arguments():
     proc = _run([DEMO, "--case", "7"])
     assert proc.returncode == 2 and "--case" in proc.stderr
     proc = _run([DEMO, "--rate", "fast"])
     assert proc.returncode == 2 and "not a number" in proc.stderr
+    proc = _run([DEMO, "--robot", "hexapod"])
+    assert proc.returncode == 2 and "--robot" in proc.stderr

@@ -74,22 +74,9 @@ void Scenario::validate() const
     for (unsigned int j = 0; j < 3; ++j)
       if (!std::isfinite(points[i][j]))
         throw std::invalid_argument("target.points: point " + std::to_string(i) + " has a non-finite coordinate");
-  const std::pair<double, const char *> positives[] = {
-      {chiHat0, "observer.chi_hat0"}, {alpha, "observer.alpha"}, {d, "observer.d"},
-      {kp, "control.kp"},             {kv, "control.kv"},        {k, "active.k"},
-      {gamma, "active.gamma"},        {kSigma, "active.k_sigma"}, {kd, "active.k_d"},
-      {nuSwitch, "switching.nu_switch"}, {kAlign, "switching.k_align"}, {dt, "simulation.dt"},
-      {lostTimeout, "tracking.lost_timeout"}, {brakeRate, "tracking.brake_rate"},
-      {duration, "simulation.duration"}};
-  for (const auto &[value, key] : positives)
-    requirePositive(value, key);
-  if (!(activationThreshold > 0 && activationThreshold < 1))
-    throw std::invalid_argument("active.threshold must lie in (0, 1), got " + std::to_string(activationThreshold));
-  if (!(alignRatio > 0 && alignRatio < 1))
-    throw std::invalid_argument("switching.align_ratio must lie in (0, 1), got " + std::to_string(alignRatio));
-  if (!(nuFloor > 0 && nuFloor < nuSwitch))
-    throw std::invalid_argument("switching.nu_floor must lie in (0, switching.nu_switch), got " +
-                                std::to_string(nuFloor));
+  ServoSettings::validate();
+  robot.validate();
+  requirePositive(duration, "simulation.duration");
   if (duration < dt)
     throw std::invalid_argument("simulation.duration must be at least simulation.dt");
   vpColVector s, chi;
@@ -105,5 +92,7 @@ void Scenario::validate() const
       throw std::invalid_argument(msg.str());
     }
   }
+  if (robot.kind != RobotKind::FreeCamera)
+    makeRobot(robot, cMo); // the initial pose must be reachable: throws naming the key
 }
 } // namespace visp_active

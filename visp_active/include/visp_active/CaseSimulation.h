@@ -11,15 +11,10 @@
 #include <visp3/core/vpColVector.h>
 #include <visp3/core/vpHomogeneousMatrix.h>
 
-#include <visp_active/ActivationCriterion.h>
-#include <visp_active/ActiveCost.h>
-#include <visp_active/AlignmentTask.h>
+#include <visp_active/ActiveServo.h>
 #include <visp_active/FeatureSensor.h>
-#include <visp_active/NormTask.h>
-#include <visp_active/Observer.h>
+#include <visp_active/Robot.h>
 #include <visp_active/Scenario.h>
-#include <visp_active/SecondOrderIbvs.h>
-#include <visp_active/SwitchingPhases.h>
 
 namespace visp_active
 {
@@ -33,6 +28,10 @@ enum class Case {
 
 /*! "active", "observer", "constant" or "truth". */
 std::string caseName(Case c);
+/*! The control law of a case: ControlLaw::Active for case 1, Classical otherwise. */
+ControlLaw caseLaw(Case c);
+/*! The depth source of a case: the observer (1, 2), chi* (3), the truth (4). */
+DepthSource caseDepthSource(Case c);
 
 /*!
   \struct CaseLog
@@ -54,7 +53,13 @@ struct CaseLog {
   std::vector<double> chi;       //!< true inverse depths, N per sample
   std::vector<double> chiHat;    //!< inverse depths the law uses, N per sample
   std::vector<double> pose;      //!< cMo as (t, theta-u), 6 per sample
-  std::string status;            //!< "running", "completed", "point_behind_camera", "target_lost" or "diverged"
+  std::vector<double> joints;    //!< joint positions (rad), 6 per sample; empty for a robot without joints
+  std::vector<double> jointMargins; //!< distance of each joint to its nearest limit (rad), 6 per sample
+  double minJointMargin;         //!< smallest distance of a joint to its limit over the run, the last pose included (rad; NaN without joints)
+  int minMarginJoint = -1;       //!< the joint (0-5) of minJointMargin, -1 without joints
+  std::string robot;             //!< Robot::name()
+  /*! "running", "completed", "point_behind_camera", "target_lost", "diverged", "joint_limit" or "singularity" */
+  std::string status;
   std::string message;           //!< detail when status is not "completed"
   double tSwitch;                //!< time law (4) was left (NaN outside case 1 or if never)
   double tClassical;             //!< time law (3) took over in case 1 (NaN otherwise)
@@ -67,32 +72,28 @@ struct CaseLog {
 
 /*!
   \class CaseSimulation
-  \brief Closed loop of one case with the fixed integration scheme:
+  \brief One case of the paper's experiment as a loop sensor -> controller -> robot: a
+  FeatureSensor measures from the robot's camera pose, ActiveServo computes the next command from
+  the measurement (if one came in) and the twist the robot executed, and the Robot moves. It has
+  no control logic of its own; it wires the three, keeps the ground truth and logs.
 
-  at step k, measure s_k at pose k; compute u'_k and the observer's derivatives with u_k; move the
-  camera by u_k for dt (cMo <- exp(u_k dt)^-1 cMo, vpExponentialMap, as vpSimulatorCamera does in
-  the camera frame, without its velocity saturation); then u_{k+1} = u_k + dt u'_k and explicit
-  Euler for s_hat and chi_hat.
+  The fixed integration scheme: at step k, measure s_k at pose k; the servo computes u'_k and the
+  observer's derivatives with the executed u_k; the robot moves by u_k for dt (the free camera:
+  cMo <- exp(u_k dt)^-1 cMo, vpExponentialMap); then the command u_{k+1} = u_k + dt u'_k goes to
+  the robot, and explicit Euler advances s_hat and chi_hat.
 
-  The sensor decides when a measurement comes in: every step for GeometricSensor (exact
-  projection), at the camera rate for ImageSensor. Between measurements the law uses the
-  prediction s' = L(s, chi_law) u integrated from the last measurement, chi_law being the chi the
-  law uses: in cases 1 and 2 this is the observer's model with its estimate chi_hat, anchored at
-  the measurement. (The observer's own state s_hat is not used: it carries the innovation offset
-  xi, which at rest decays only at the rate d, so the law would bring s_hat, not s, to s*: with
-  exact 60 Hz measurements case 2 then ends at nu/nu0 = 1.6e-2.) The observer itself runs on its
-  model between measurements (xi = 0). When a
-  measurement arrives the observer's innovation is applied once, weighted by the time since the
-  previous one (at most a frame interval), so no measurement is used twice. Without a measurement
-  for tracking.lost_timeout the camera is braked, u' = -brake_rate u, and the run ends
-  "target_lost". It also ends early if a point goes behind the camera or a value stops being finite.
+  The run ends "completed" after duration, "target_lost" once the servo has braked to rest without
+  measurements, "point_behind_camera", "diverged" (a non-finite value, or law (4) singular), or
+  with the robot's own status ("joint_limit", "singularity").
 */
 class CaseSimulation
 {
 public:
-  /*! Validates the scenario (std::invalid_argument) and sets the initial state; without a sensor,
-      the features are the exact projection at every step (geometric mode). */
-  CaseSimulation(const Scenario &scenario, Case c, std::shared_ptr<FeatureSensor> sensor = nullptr);
+  /*! Validates the scenario (std::invalid_argument naming the key) and sets the initial state.
+      Without a sensor the features are the exact projection at every step (geometric mode);
+      without a robot, the scenario's (Scenario::robot) starts at Scenario::cMo. */
+  CaseSimulation(const Scenario &scenario, Case c, std::shared_ptr<FeatureSensor> sensor = nullptr,
+                 std::shared_ptr<Robot> robot = nullptr);
 
   /*! Advances one control step; returns false once the run has ended. */
   bool step();
@@ -103,34 +104,30 @@ public:
   const Scenario &scenario() const { return m_scenario; }
   Case caseId() const { return m_case; }
   /*! Desired features s* (2N). */
-  const vpColVector &desiredFeatures() const { return m_sStar; }
-  /*! Current camera pose. */
-  const vpHomogeneousMatrix &pose() const { return m_cMo; }
-  /*! Current twist u_k. */
-  const vpColVector &twist() const { return m_u; }
+  const vpColVector &desiredFeatures() const { return m_servo.desiredFeatures(); }
+  /*! Current camera pose cMo. */
+  vpHomogeneousMatrix pose() const { return m_robot->cMo(); }
+  /*! The twist the robot executes now, u_k. */
+  const vpColVector &twist() const { return m_robot->velocity(); }
   /*! Control steps K = round(duration / dt); the log holds K + 1 samples. */
   unsigned int stepCount() const { return m_steps; }
   /*! The feature source. */
   const std::shared_ptr<FeatureSensor> &sensor() const { return m_sensor; }
+  /*! The controller. */
+  const ActiveServo &servo() const { return m_servo; }
+  /*! The robot. */
+  const std::shared_ptr<Robot> &robot() const { return m_robot; }
 
 private:
   void finish(const std::string &status, const std::string &message);
-  vpColVector acceleration(const vpColVector &e, const vpColVector &chiLaw, bool &active);
+  void recordJointMargins();
 
   Scenario m_scenario;
   Case m_case;
-  SecondOrderIbvs m_ibvs;
-  NormTask m_norm;
-  AlignmentTask m_align;
-  ActiveCost m_cost;
-  ActivationCriterion m_criterion;
-  SwitchingPhases m_phases;
-  std::unique_ptr<Observer> m_observer; // cases 1 and 2 only
   std::shared_ptr<FeatureSensor> m_sensor;
-  vpHomogeneousMatrix m_cMo;
-  vpColVector m_sStar, m_chiStar, m_s, m_sTrue, m_sMeasured, m_sPredicted, m_chi, m_u, m_eDot;
-  bool m_measuredOnce = false, m_braking = false;
-  double m_lastMeasurement = 0, m_lastCorrection;
+  std::shared_ptr<Robot> m_robot;
+  ActiveServo m_servo;
+  vpColVector m_sTrue, m_chi;
   unsigned int m_k = 0, m_steps;
   CaseLog m_log;
 };

@@ -1,7 +1,8 @@
 // visp-active-demo: the paper's cases in image mode, in a ViSP window where a display exists.
 //
-//   visp-active-demo [--case 1|2|3|4|all] [--rate HZ] [--duration S] [--initial-pose TX TY TZ RX RY RZ]
-//                    [--save DIR] [--save-every N] [--texture PNG] [--no-display]
+//   visp-active-demo [--case 1|2|3|4|all] [--robot free_camera|viper850] [--rate HZ] [--duration S]
+//                    [--initial-pose TX TY TZ RX RY RZ] [--save DIR] [--save-every N] [--texture PNG]
+//                    [--no-display]
 //
 // With a display (DISPLAY set): the camera image with the detected (red) and desired (green) corners
 // in a vpDisplayX window, and nu(t), |z(t)| live in a vpPlot. With --save DIR the annotated frames
@@ -35,6 +36,7 @@ struct Options {
   double rate = 60, duration = 12;
   std::vector<double> pose;
   std::string save, texture;
+  RobotKind robot = RobotKind::FreeCamera;
   unsigned int saveEvery = 6;
   bool display = true;
 };
@@ -42,7 +44,7 @@ struct Options {
 [[noreturn]] void usage(const std::string &error)
 {
   std::cerr << "visp-active-demo: " << error << "\n"
-            << "usage: visp-active-demo [--case 1|2|3|4|all] [--rate HZ] [--duration S]\n"
+            << "usage: visp-active-demo [--case 1|2|3|4|all] [--robot free_camera|viper850] [--rate HZ] [--duration S]\n"
             << "       [--initial-pose TX TY TZ RX RY RZ] [--save DIR] [--save-every N] [--texture PNG] [--no-display]\n";
   std::exit(2);
 }
@@ -94,6 +96,12 @@ Options parse(int argc, char **argv)
       if (c < 1 || c > 4)
         usage("--case: expected 1, 2, 3, 4 or all");
       o.cases = {static_cast<Case>(c)};
+    } else if (a == "--robot") {
+      try {
+        o.robot = robotKindFromName(next(a));
+      } catch (const std::invalid_argument &e) {
+        usage(std::string("--robot: ") + e.what());
+      }
     } else if (a == "--rate") {
       o.rate = number(next(a), a);
     } else if (a == "--duration") {
@@ -136,6 +144,7 @@ int main(int argc, char **argv)
   const Options opt = parse(argc, argv);
   Scenario sc;
   sc.duration = opt.duration;
+  sc.robot.kind = opt.robot;
   if (!opt.pose.empty())
     sc.cMo = Scenario::poseFromDegrees(opt.pose[0], opt.pose[1], opt.pose[2], opt.pose[3], opt.pose[4], opt.pose[5]);
   ImageSettings settings;

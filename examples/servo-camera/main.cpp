@@ -1,0 +1,89 @@
+// servo-camera: ViSP's simulated free camera (vpSimulatorCamera) and four point features
+// (vpFeaturePoint) servoed by visp_active::ActiveServo, the paper's case 1 on the default scenario.
+//
+//   servo-camera [--csv FILE]
+//
+// Prints its figures; --csv writes one row per control period: t, cMo (tx, ty, tz, theta-u), u (6),
+// nu, |z|. Exit status 0 when it converged (nu_final <= 1e-4 nu0), 1 otherwise.
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <vector>
+
+#include <visp3/core/vpPoint.h>
+#include <visp3/core/vpPoseVector.h>
+#include <visp3/robot/vpSimulatorCamera.h>
+#include <visp3/visual_features/vpFeatureBuilder.h>
+
+#include <visp_active/ActiveServo.h>
+
+int main(int argc, char **argv)
+{
+  const char *csvPath = argc == 3 && std::strcmp(argv[1], "--csv") == 0 ? argv[2] : nullptr;
+  if (argc != 1 && !csvPath) {
+    std::cerr << "usage: servo-camera [--csv FILE]\n";
+    return 2;
+  }
+  // The target: a 0.10 m square; the desired pose 0.5 m in front, the initial one off and turned.
+  std::vector<vpPoint> points = {vpPoint(-0.05, -0.05, 0), vpPoint(0.05, -0.05, 0), vpPoint(0.05, 0.05, 0),
+                                 vpPoint(-0.05, 0.05, 0)};
+  const vpHomogeneousMatrix cdMo(0, 0, 0.5, 0, 0, 0);
+  const vpHomogeneousMatrix cMo0(0.05, -0.03, 0.65, vpMath::rad(10), vpMath::rad(-15), vpMath::rad(30));
+  std::vector<vpFeaturePoint> desired(points.size()), current(points.size());
+  for (size_t i = 0; i < points.size(); ++i) {
+    points[i].track(cdMo);
+    vpFeatureBuilder::create(desired[i], points[i]); // x*, y*, Z*
+  }
+
+  const visp_active::ServoSettings settings; // the defaults of data/paper.toml
+  visp_active::ActiveServo servo(desired, visp_active::ControlLaw::Active, visp_active::DepthSource::Observer,
+                                 settings);
+  vpSimulatorCamera robot; // the world frame is the target's
+  robot.setSamplingTime(settings.dt);
+  robot.setPosition(cMo0.inverse());
+  vpColVector vMax(6, 2.0); // vpSimulatorCamera saturates at 1 m/s and 90 deg/s by default
+  robot.setMaxTranslationVelocity(vMax[0]);
+  robot.setMaxRotationVelocity(vMax[3]);
+
+  std::ofstream csv;
+  if (csvPath) {
+    csv.open(csvPath);
+    csv << "t,tx,ty,tz,rx,ry,rz,vx,vy,vz,wx,wy,wz,nu,z_norm\n" << std::setprecision(17);
+  }
+  vpColVector u(6, 0.0), chi(points.size());
+  double nu0 = 0;
+  const unsigned int periods = 12000; // 12 s at 1 kHz
+  for (unsigned int k = 0; k <= periods; ++k) {
+    const double t = k * settings.dt;
+    const vpHomogeneousMatrix cMo = robot.getPosition().inverse();
+    for (size_t i = 0; i < points.size(); ++i) {
+      points[i].track(cMo);
+      vpFeatureBuilder::create(current[i], points[i]);
+      chi[static_cast<unsigned int>(i)] = 1 / points[i].get_Z(); // the truth, only to report |z|
+    }
+    servo.update(current, t, u); // a measurement every period
+    if (k == 0)
+      nu0 = servo.nu();
+    if (csvPath) {
+      const vpPoseVector pose(cMo);
+      csv << t;
+      for (unsigned int j = 0; j < 6; ++j)
+        csv << ',' << pose[j];
+      for (unsigned int j = 0; j < 6; ++j)
+        csv << ',' << u[j];
+      csv << ',' << servo.nu() << ',' << (chi - servo.chiHat()).frobeniusNorm() << '\n';
+    }
+    if (k == periods)
+      break;
+    robot.setVelocity(vpRobot::CAMERA_FRAME, u);      // moves the camera by u for dt
+    u = vpRobot::saturateVelocities(servo.command(), vMax); // what vpSimulatorCamera will execute next
+  }
+  const double nuFinal = servo.nu(), zFinal = (chi - servo.chiHat()).frobeniusNorm();
+  const bool converged = nuFinal <= 1e-4 * nu0;
+  std::cout << "servo-camera: nu " << nu0 << " -> " << nuFinal << " (" << nuFinal / nu0 << " nu0), |z| -> " << zFinal
+            << ", law (4) left at t = " << servo.switching().switchTime() << " s, law (3) from t = "
+            << servo.switching().classicalTime() << " s: " << (converged ? "converged" : "NOT converged") << "\n";
+  return converged ? 0 : 1;
+}

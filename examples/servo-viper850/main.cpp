@@ -1,0 +1,60 @@
+// servo-viper850: the Viper 850 arm of ViSP's model with the camera eye-in-hand
+// (visp_active::Viper850Robot), four vpFeaturePoint, visp_active::ActiveServo (the paper's case 1).
+//
+// The arm takes the camera twist through its Jacobian, saturates its joint speeds and stops at a
+// joint limit; the servo is told the twist the arm actually executed. Prints its figures; exit
+// status 0 when it converged (nu_final <= 1e-4 nu0), 1 otherwise.
+#include <iostream>
+#include <vector>
+
+#include <visp3/core/vpMath.h>
+#include <visp3/core/vpPoint.h>
+#include <visp3/visual_features/vpFeatureBuilder.h>
+
+#include <visp_active/ActiveServo.h>
+#include <visp_active/Robot.h>
+#include <visp_active/Viper850Robot.h>
+
+int main()
+{
+  std::vector<vpPoint> points = {vpPoint(-0.05, -0.05, 0), vpPoint(0.05, -0.05, 0), vpPoint(0.05, 0.05, 0),
+                                 vpPoint(-0.05, 0.05, 0)};
+  const vpHomogeneousMatrix cdMo(0, 0, 0.5, 0, 0, 0);
+  const vpHomogeneousMatrix cMo0(0.05, -0.03, 0.65, vpMath::rad(10), vpMath::rad(-15), vpMath::rad(30));
+  std::vector<vpFeaturePoint> desired(points.size()), current(points.size());
+  for (size_t i = 0; i < points.size(); ++i) {
+    points[i].track(cdMo);
+    vpFeatureBuilder::create(desired[i], points[i]);
+  }
+
+  // The arm, its joints solved for cMo0 with the target where visp-active puts it by default.
+  const visp_active::RobotSettings arm;
+  visp_active::Viper850Robot robot(
+      visp_active::Viper850Robot::solveJoints(arm.fMo, cMo0, visp_active::Viper850Robot::homeJoints()), arm.fMo,
+      vpMath::rad(arm.maxJointSpeed));
+
+  const visp_active::ServoSettings settings;
+  visp_active::ActiveServo servo(desired, visp_active::ControlLaw::Active, visp_active::DepthSource::Observer,
+                                 settings);
+  double nu0 = 0, margin = 1e9;
+  const unsigned int periods = 12000;
+  for (unsigned int k = 0; k <= periods && !robot.stopped(); ++k) {
+    const vpHomogeneousMatrix cMo = robot.cMo();
+    for (size_t i = 0; i < points.size(); ++i) {
+      points[i].track(cMo);
+      vpFeatureBuilder::create(current[i], points[i]);
+    }
+    servo.update(current, k * settings.dt, robot.velocity()); // the twist the arm executes
+    if (k == 0)
+      nu0 = servo.nu();
+    margin = std::min(margin, vpMath::deg(robot.jointMargins().getMinValue()));
+    robot.move(settings.dt);
+    robot.setVelocity(servo.command());
+  }
+  const bool converged = !robot.stopped() && servo.nu() <= 1e-4 * nu0;
+  std::cout << "servo-viper850: nu " << nu0 << " -> " << servo.nu() << " (" << servo.nu() / nu0
+            << " nu0), smallest joint margin " << margin << " deg, robot " << robot.status()
+            << (robot.stopped() ? " (" + robot.message() + ")" : "") << ": "
+            << (converged ? "converged" : "NOT converged") << "\n";
+  return converged ? 0 : 1;
+}

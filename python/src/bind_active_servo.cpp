@@ -1,0 +1,64 @@
+#include "casters.h"
+
+#include <visp_active/ActiveServo.h>
+
+namespace py = pybind11;
+using visp_active::ActiveServo;
+using visp_active::ControlLaw;
+using visp_active::DepthSource;
+
+void bindActiveServo(py::module_ &m)
+{
+  py::enum_<ControlLaw>(m, "ControlLaw", "The control law of ActiveServo")
+      .value("ACTIVE", ControlLaw::Active, "norm law (4) + active term, alignment, then (3) (case 1)")
+      .value("CLASSICAL", ControlLaw::Classical, "the classical law (3) throughout (cases 2, 3, 4)");
+  py::enum_<DepthSource>(m, "DepthSource", "Where the inverse depths chi of the interaction matrix come from")
+      .value("OBSERVER", DepthSource::Observer, "the observer of eq. (2) (cases 1, 2)")
+      .value("CONSTANT", DepthSource::Constant, "chi* at the desired pose (case 3)")
+      .value("EXTERNAL", DepthSource::External, "given by the caller, set_true_depths() (case 4)");
+
+  py::class_<ActiveServo>(m, "ActiveServo",
+                          "The paper's whole controller, in the manner of vpServo: features and the executed twist "
+                          "in, the next velocity command out (see ActiveServo.h)")
+      .def(py::init<const vpColVector &, const vpColVector &, ControlLaw, DepthSource,
+                    const visp_active::ServoSettings &>(),
+           py::arg("s_star"), py::arg("chi_star"), py::arg("law"), py::arg("depth"),
+           py::arg("settings") = visp_active::ServoSettings(),
+           "s_star: desired features (2N); chi_star: inverse depths at the desired pose (N), needed for "
+           "DepthSource.CONSTANT")
+      .def("set_measurement_period", &ActiveServo::setMeasurementPeriod, py::arg("period"),
+           "nominal time between measurements (s), 0 when one comes every period")
+      .def("set_true_depths", &ActiveServo::setTrueDepths, py::arg("chi"),
+           "chi from outside: the depths of DepthSource.EXTERNAL and the truth of the oracle activation")
+      .def("update", py::overload_cast<const vpColVector &, double, const vpColVector &>(&ActiveServo::update),
+           py::arg("s"), py::arg("stamp"), py::arg("u"),
+           "one control period with a measurement s taken at time stamp, and the executed twist u; returns the "
+           "command")
+      .def("update", py::overload_cast<const vpColVector &>(&ActiveServo::update), py::arg("u"),
+           "one control period without a measurement; returns the command")
+      .def_property_readonly("command", &ActiveServo::command, "u_{k+1} = u_k + dt u'_k")
+      .def_property_readonly("acceleration", &ActiveServo::acceleration, "u'_k of the last period")
+      .def_property_readonly("time", &ActiveServo::time, "time of the last period, k dt (s)")
+      .def_property_readonly("periods", &ActiveServo::periods)
+      .def_property_readonly("phase", &ActiveServo::phase)
+      .def_property_readonly("active", &ActiveServo::active, "the active term was on in the last period")
+      .def_property_readonly("activation_indicator", &ActiveServo::activationIndicator)
+      .def_property_readonly("sigma_squared", &ActiveServo::sigmaSquared, "mean excitation sigma^2")
+      .def_property_readonly("chi_hat", &ActiveServo::chiHat, "inverse depths the laws used (N)")
+      .def_property_readonly("features", &ActiveServo::features, "features the laws used, measured or predicted")
+      .def_property_readonly("last_measurement", &ActiveServo::lastMeasurement)
+      .def_property_readonly("error", &ActiveServo::error, "e = s - s*")
+      .def_property_readonly("error_rate", &ActiveServo::errorRate, "e' = L u")
+      .def_property_readonly("nu", &ActiveServo::nu, "|e|")
+      .def_property_readonly("desired_features", &ActiveServo::desiredFeatures)
+      .def_property_readonly("measured", &ActiveServo::measured)
+      .def_property_readonly("braking", &ActiveServo::braking)
+      .def_property_readonly("target_lost", &ActiveServo::targetLost)
+      .def_property_readonly("lost_time", &ActiveServo::lostTime)
+      .def_property_readonly("last_measurement_time", &ActiveServo::lastMeasurementTime)
+      .def_property_readonly("switching", &ActiveServo::switching, py::return_value_policy::reference_internal)
+      .def_property_readonly("observer", &ActiveServo::observer, py::return_value_policy::reference_internal)
+      .def_property_readonly("law", &ActiveServo::law)
+      .def_property_readonly("depth_source", &ActiveServo::depthSource)
+      .def_property_readonly("settings", &ActiveServo::settings);
+}

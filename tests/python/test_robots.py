@@ -1,0 +1,87 @@
+"""The robots: the free camera and ViSP's Viper 850 eye-in-hand, from Python and the command line."""
+import json
+
+import numpy as np
+import pytest
+
+from visp_active import (Case, CaseSimulation, FreeCamera, RobotKind, Scenario, Viper850Robot, load_config,
+                         make_robot)
+from visp_active.cli import main
+
+FILES = ("scenario.toml", "metrics.json", "cases.csv", "fig1.png")
+
+
+@pytest.fixture(scope="module")
+def viper_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("viper")
+    code = main(["paper", "--robot", "viper850", "--out", str(out)])
+    return code, out, json.loads((out / "metrics.json").read_text())
+
+
+def test_viper850_from_the_default_scenario_converges(viper_run):
+    code, out, doc = viper_run
+    assert code == 0 and doc["robot"] == "viper850"
+    for case in "134":
+        m = doc["cases"][case]
+        assert m["status"] == "completed", m["message"]
+        assert m["nu_final"] <= 1e-4 * m["nu0"], case
+    for m in doc["cases"].values():
+        assert m["robot"] == "viper850" and 0 < m["joint_margin_min_deg"] < 180 and 1 <= m["joint_margin_joint"] <= 6
+    assert "[robot]" in (out / "scenario.toml").read_text() and 'kind = "viper850"' in (out / "scenario.toml").read_text()
+
+
+def test_a_pose_that_drives_a_joint_into_its_limit(tmp_path, capsys):
+    # Half a turn about the optical axis: joint 5 is driven to its 120 deg limit on the way.
+    out = tmp_path / "limit"
+    assert main(["paper", "--robot", "viper850", "--out", str(out), "--initial-pose", "0", "0", "0.6", "0", "0",
+                 "170"]) == 1
+    doc = json.loads((out / "metrics.json").read_text())
+    ended = [m for m in doc["cases"].values() if m["status"] == "joint_limit"]
+    assert ended, doc
+    for m in ended:
+        assert "joint 5" in m["message"] and m["joint_margin_min_deg"] == pytest.approx(0, abs=1e-9)
+        assert m["joint_margin_joint"] == 5
+    for name in FILES:
+        assert (out / name).stat().st_size > 0, name
+    assert "joint_limit" in capsys.readouterr().err
+
+
+def test_unreachable_initial_pose_is_refused_before_running(tmp_path, capsys):
+    out = tmp_path / "far"
+    assert main(["paper", "--robot", "viper850", "--out", str(out), "--initial-pose", "0", "0", "2.5", "0", "0",
+                 "0"]) == 2
+    assert "poses.initial" in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_free_camera_is_the_default_and_keeps_the_cases_numbers(paper):
+    sc = Scenario()
+    assert sc.robot.kind == RobotKind.FREE_CAMERA
+    log = CaseSimulation(sc, Case.CONSTANT, None, FreeCamera(sc.cMo)).run()
+    np.testing.assert_array_equal(log.nu, paper.results[3].nu)
+    assert log.robot == "free_camera" and log.joints.shape == (0, 6)
+
+
+def test_viper850_from_python():
+    config = load_config(robot="viper850")
+    robot = make_robot(config.scenario.robot, config.scenario.cMo)
+    assert isinstance(robot, Viper850Robot) and robot.name == "viper850"
+    np.testing.assert_allclose(robot.cMo(), config.scenario.cMo, atol=1e-9)
+    q0 = robot.joint_positions
+    assert np.all(q0 > robot.joint_min) and np.all(q0 < robot.joint_max)
+    robot.set_velocity(np.array([0.0, 0.0, 0.05, 0.0, 0.0, 0.1]))
+    robot.move(0.01)
+    assert robot.status == "ok" and not np.allclose(robot.joint_positions, q0)
+    with pytest.raises(ValueError, match="6"):
+        robot.set_velocity(np.zeros(3))
+    home = Viper850Robot.home_joints()
+    np.testing.assert_allclose(np.degrees(home), [0, -105, 220, 0, 30, 0])
+
+
+def test_robot_keys_are_checked(tmp_path):
+    for text, key in [('[robot]\nkind = "hexapod"\n', "robot.kind"), ("[robot]\njoints = [1, 2]\n", "robot.joints"),
+                      ("[robot]\nmax_joint_speed = -1\n", "robot.max_joint_speed")]:
+        path = tmp_path / "bad.toml"
+        path.write_text(text)
+        with pytest.raises(ValueError, match=key.replace(".", r"\.")):
+            load_config(path)

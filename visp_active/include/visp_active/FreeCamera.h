@@ -1,0 +1,36 @@
+/*!
+  \file FreeCamera.h
+  \brief A free-flying camera: the robot of the paper's simulations.
+*/
+#pragma once
+
+#include <visp_active/Robot.h>
+
+namespace visp_active
+{
+/*!
+  \class FreeCamera
+  \brief A camera moved by its twist u = (v, w) (camera frame): over dt,
+  \f$ {}^c\mathbf{M}_o \leftarrow \exp(\mathbf{u}\,dt)^{-1}\,{}^c\mathbf{M}_o \f$ (vpExponentialMap), what
+  vpSimulatorCamera does, written on cMo so that the fixed integration scheme is explicit.
+
+  No saturation unless configured: with maxTranslationSpeed or maxRotationSpeed positive the
+  command is scaled as vpRobot::saturateVelocities does, keeping its direction.
+*/
+class FreeCamera : public Robot
+{
+public:
+  /*! \param cMo0 initial pose; \param maxTranslationSpeed, \param maxRotationSpeed largest |v_i|
+      (m/s) and |w_i| (rad/s), 0 for none. */
+  explicit FreeCamera(const vpHomogeneousMatrix &cMo0, double maxTranslationSpeed = 0, double maxRotationSpeed = 0);
+
+  std::string name() const override { return "free_camera"; }
+  vpHomogeneousMatrix cMo() const override { return m_cMo; }
+  void setVelocity(const vpColVector &v) override;
+  void move(double dt) override;
+
+private:
+  vpHomogeneousMatrix m_cMo;
+  double m_maxTranslation, m_maxRotation;
+};
+} // namespace visp_active

@@ -1,0 +1,219 @@
+#include <visp_active/ActiveServo.h>
+#include <visp_active/InteractionMatrix.h>
+#include <visp_active/SfmModel.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace visp_active
+{
+namespace
+{
+const ServoSettings &validated(const ServoSettings &settings)
+{
+  settings.validate();
+  return settings;
+}
+
+vpColVector stackFeatures(const std::vector<vpFeaturePoint> &points)
+{
+  vpColVector s(2 * static_cast<unsigned int>(points.size()));
+  for (unsigned int i = 0; i < points.size(); ++i) {
+    s[2 * i] = points[i].get_x();
+    s[2 * i + 1] = points[i].get_y();
+  }
+  return s;
+}
+
+vpColVector inverseDepths(const std::vector<vpFeaturePoint> &points)
+{
+  vpColVector chi(static_cast<unsigned int>(points.size()));
+  for (unsigned int i = 0; i < points.size(); ++i)
+    chi[i] = 1 / points[i].get_Z();
+  return chi;
+}
+
+void requireFinite(const vpColVector &v, const char *what)
+{
+  for (unsigned int i = 0; i < v.size(); ++i)
+    if (!std::isfinite(v[i]))
+      throw std::invalid_argument(std::string("ActiveServo: ") + what + " is not finite");
+}
+} // namespace
+
+ActiveServo::ActiveServo(const vpColVector &sStar, const vpColVector &chiStar, ControlLaw law, DepthSource depth,
+                         const ServoSettings &settings)
+  : m_settings(validated(settings)), m_law(law), m_depth(depth), m_ibvs(settings.kp, settings.kv),
+    m_norm(settings.kp, settings.kv), m_align(settings.kAlign),
+    m_cost(settings.k, settings.kSigma, settings.gamma, settings.kd),
+    m_criterion(settings.activation, settings.activationThreshold, settings.alpha),
+    m_phases(settings.nuSwitch, settings.alignRatio, settings.nuFloor), m_sStar(sStar), m_chiStar(chiStar),
+    m_uDot(6, 0.0), m_command(6, 0.0), m_lastCorrection(-settings.dt),
+    m_lostTime(std::numeric_limits<double>::quiet_NaN())
+{
+  const unsigned int n = SfmModel::pointCount(sStar);
+  if (n < 3)
+    throw std::invalid_argument("ActiveServo: at least 3 points are needed to constrain the 6 DOF, got " +
+                                std::to_string(n));
+  requireFinite(sStar, "the desired features s*");
+  if (depth == DepthSource::Constant) {
+    if (chiStar.size() != n)
+      throw std::invalid_argument("ActiveServo: DepthSource::Constant needs chi* for each of the " +
+                                  std::to_string(n) + " points, got " + std::to_string(chiStar.size()));
+    for (unsigned int i = 0; i < n; ++i)
+      if (!(chiStar[i] > 0) || !std::isfinite(chiStar[i]))
+        throw std::invalid_argument("ActiveServo: chi*[" + std::to_string(i) + "] is not a positive inverse depth");
+  }
+  if (law == ControlLaw::Active && depth != DepthSource::Observer)
+    throw std::invalid_argument("ActiveServo: ControlLaw::Active needs DepthSource::Observer: its active term "
+                                "maximises the observer's convergence rate");
+  if (depth == DepthSource::Observer)
+    m_observer = std::make_unique<Observer>(settings.alpha, settings.d); // initialised at the first measurement
+  m_chiLaw.resize(n, false);
+  m_chiLaw = depth == DepthSource::Constant ? chiStar : vpColVector(n, settings.chiHat0);
+}
+
+ActiveServo::ActiveServo(const std::vector<vpFeaturePoint> &desired, ControlLaw law, DepthSource depth,
+                         const ServoSettings &settings)
+  : ActiveServo(stackFeatures(desired), inverseDepths(desired), law, depth, settings)
+{
+}
+
+void ActiveServo::setMeasurementPeriod(double period)
+{
+  if (!(period >= 0) || !std::isfinite(period))
+    throw std::invalid_argument("ActiveServo::setMeasurementPeriod: the period must be >= 0 s, got " +
+                                std::to_string(period));
+  m_measurementPeriod = period;
+}
+
+void ActiveServo::setTrueDepths(const vpColVector &chi)
+{
+  if (chi.size() != m_sStar.size() / 2)
+    throw std::invalid_argument("ActiveServo::setTrueDepths: expected " + std::to_string(m_sStar.size() / 2) +
+                                " inverse depths, got " + std::to_string(chi.size()));
+  m_chiTrue = chi;
+}
+
+const vpColVector &ActiveServo::update(const vpColVector &s, double stamp, const vpColVector &u)
+{
+  if (s.size() != m_sStar.size())
+    throw std::invalid_argument("ActiveServo::update: the features have " + std::to_string(s.size()) +
+                                " entries, s* has " + std::to_string(m_sStar.size()));
+  if (!std::isfinite(stamp))
+    throw std::invalid_argument("ActiveServo::update: the time stamp is not finite");
+  return period(&s, stamp, u);
+}
+
+const vpColVector &ActiveServo::update(const std::vector<vpFeaturePoint> &s, double stamp, const vpColVector &u)
+{
+  return update(stackFeatures(s), stamp, u);
+}
+
+const vpColVector &ActiveServo::update(const vpColVector &u) { return period(nullptr, m_time, u); }
+
+const vpColVector &ActiveServo::period(const vpColVector *s, double stamp, const vpColVector &u)
+{
+  if (u.size() != 6)
+    throw std::invalid_argument("ActiveServo::update: the executed twist u must have 6 entries, got " +
+                                std::to_string(u.size()));
+  const double dt = m_settings.dt;
+  m_time = m_k * dt;
+  const bool fresh = s != nullptr;
+  if (fresh) {
+    m_sMeasured = *s;
+    m_lastMeasurement = stamp;
+    if (m_observer && !m_measuredOnce)
+      m_observer->initialize(*s, vpColVector(s->size() / 2, m_settings.chiHat0)); // s_hat(0) = s(0)
+    m_measuredOnce = true;
+  }
+  if (!m_braking && m_time - m_lastMeasurement > m_settings.lostTimeout) {
+    m_braking = true;
+    m_lostTime = m_time;
+  }
+  if (fresh)
+    m_s = m_sMeasured;
+  else if (m_measuredOnce)
+    m_s = m_sPredicted; // between measurements: s' = L(s, chi_law) u from the last one
+  if (m_observer && m_measuredOnce) {
+    // The observer runs on its model between measurements (s = s_hat: xi = 0); a measurement's
+    // innovation covers the time since the previous one, at most a measurement interval (period + dt,
+    // as measurements fall on control periods) so that the correction after dropped frames stays stable.
+    const double weight = fresh ? std::min(stamp - m_lastCorrection, m_measurementPeriod + dt) / dt : 1.0;
+    m_observer->computeDerivatives(fresh ? m_s : m_observer->sHat(), u, weight);
+    if (fresh)
+      m_lastCorrection = stamp;
+    m_chiLaw = m_observer->chiHat();
+  } else if (m_depth == DepthSource::External) {
+    if (m_chiTrue.size() == 0)
+      throw std::logic_error("ActiveServo: DepthSource::External needs setTrueDepths() before update()");
+    m_chiLaw = m_chiTrue;
+  }
+
+  m_active = false;
+  if (braking()) {
+    m_uDot = u * -m_settings.brakeRate;
+  } else {
+    m_e = m_s - m_sStar;
+    m_uDot = lawAcceleration(u);
+  }
+  m_command = u + dt * m_uDot;
+  if (m_measuredOnce && !m_braking)
+    m_sPredicted = m_s + m_eDot * dt;
+  if (m_observer && m_measuredOnce)
+    m_observer->integrate(dt);
+  ++m_k;
+  return m_command;
+}
+
+vpColVector ActiveServo::lawAcceleration(const vpColVector &u)
+{
+  // Velocity of the chi the law uses, for L': the model part of the observer, 0 for chi*, f_u with the truth.
+  vpColVector chiDot;
+  switch (m_depth) {
+  case DepthSource::Observer:
+    chiDot = m_observer->chiHatModelDot();
+    break;
+  case DepthSource::Constant:
+    chiDot.resize(m_chiLaw.size(), true);
+    break;
+  case DepthSource::External:
+    chiDot = SfmModel::fu(m_s, m_chiLaw, u);
+    break;
+  }
+  const vpMatrix L = InteractionMatrix::compute(m_s, m_chiLaw);
+  m_eDot = L * u;
+  const vpMatrix Ldot = InteractionMatrix::derivative(m_s, m_chiLaw, m_eDot, chiDot);
+  if (m_law == ControlLaw::Classical)
+    return m_ibvs.acceleration(m_e, L, Ldot, u); // eq. (3)
+
+  const bool wantActive = m_criterion.update(m_observer->sigmaSquared(), m_settings.dt, m_chiTrue, m_chiLaw);
+  switch (m_phases.update(m_time, m_e, m_eDot, L)) {
+  case Phase::Norm:
+    m_active = wantActive;
+    m_norm.update(m_e, L, Ldot, u);
+    if (m_active || !m_settings.alignWhenInactive)
+      return m_norm.acceleration(m_cost.term(m_s, u, m_active)); // eq. (4)
+    return m_align.acceleration(m_norm, m_e, L, Ldot, u);        // idle null space: keep e' along e
+  case Phase::Align:
+    m_norm.update(m_e, L, Ldot, u);
+    return m_align.acceleration(m_norm, m_e, L, Ldot, u);
+  case Phase::Classical:
+    break;
+  }
+  return m_ibvs.acceleration(m_e, L, Ldot, u); // eq. (3)
+}
+
+Phase ActiveServo::phase() const { return m_law == ControlLaw::Active ? m_phases.phase() : Phase::Classical; }
+
+double ActiveServo::sigmaSquared() const
+{
+  if (!m_observer || !m_measuredOnce)
+    return 0;
+  const vpColVector &sigma2 = m_observer->sigmaSquared();
+  return sigma2.sum() / sigma2.size();
+}
+} // namespace visp_active
