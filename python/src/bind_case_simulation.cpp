@@ -48,7 +48,8 @@ void bindCaseSimulation(py::module_ &m)
       .def_readonly("t_lost", &CaseLog::tLost)
       .def("__len__", &CaseLog::size);
 
-  py::class_<CaseSimulation>(m, "CaseSimulation", "One of the paper's four cases, exact projection, loop in C++")
+  py::class_<CaseSimulation>(m, "CaseSimulation",
+                              "One case of the experiment as sensor -> ActiveServo -> robot, the loop in C++")
       .def(py::init<const visp_active::Scenario &, Case, std::shared_ptr<visp_active::FeatureSensor>,
                     std::shared_ptr<visp_active::Robot>>(),
            py::arg("scenario"), py::arg("case"), py::arg("sensor") = nullptr, py::arg("robot") = nullptr,
