@@ -12,14 +12,19 @@ void bindActivationCriterion(py::module_ &m)
       .value("EXCITATION", ActivationCriterion::Mode::Excitation)
       .value("ORACLE", ActivationCriterion::Mode::Oracle)
       .value("ALWAYS", ActivationCriterion::Mode::Always);
-  cls.def(py::init<ActivationCriterion::Mode, double, double>(), py::arg("mode"), py::arg("threshold"),
-          py::arg("alpha"))
-      .def("update", &ActivationCriterion::update, py::arg("sigma_squared"), py::arg("dt"),
-           py::arg("chi") = vpColVector(), py::arg("chi_hat") = vpColVector())
+  cls.def(py::init<ActivationCriterion::Mode, double, double, double>(), py::arg("mode"), py::arg("threshold_on"),
+          py::arg("threshold_off"), py::arg("alpha"))
+      .def("update", &ActivationCriterion::update, py::arg("sigma_squared"), py::arg("xi"), py::arg("chi_hat"),
+           py::arg("dt"), py::arg("chi") = vpColVector(),
+           "decision for this step from the observer's sigma_i^2, innovation xi and estimate chi_hat "
+           "(chi: the truth, for the oracle)")
+      .def_property_readonly("error_estimate", &ActivationCriterion::errorEstimate)
+      .def_property_readonly("reactivations", &ActivationCriterion::reactivations)
       .def_property_readonly("active", &ActivationCriterion::active)
       .def_property_readonly("indicator", &ActivationCriterion::indicator)
       .def_property_readonly("mode", &ActivationCriterion::mode)
-      .def_property_readonly("threshold", &ActivationCriterion::threshold)
+      .def_property_readonly("threshold_on", &ActivationCriterion::thresholdOn)
+      .def_property_readonly("threshold_off", &ActivationCriterion::thresholdOff)
       .def_static("mode_name", &ActivationCriterion::modeName, py::arg("mode"))
       .def_static("mode_from_name", &ActivationCriterion::modeFromName, py::arg("name"));
 }

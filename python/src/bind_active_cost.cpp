@@ -10,6 +10,10 @@ void bindActiveCost(py::module_ &m)
   py::class_<ActiveCost>(m, "ActiveCost", "V(u) = k_sigma gamma log((gamma + sigma^2)/gamma) - k_d/2 |u|^2, r = k grad V")
       .def(py::init<double, double, double, double>(), py::arg("k"), py::arg("k_sigma"), py::arg("gamma"),
            py::arg("k_d"))
+      .def("ascent_ratio", &ActiveCost::ascentRatio, py::arg("s"), py::arg("u"), py::arg("P"),
+           "|P grad V_sigma| / (k_sigma |v|): about 2 for a lateral motion, near 0 where the ascent is stuck")
+      .def("seed_direction", &ActiveCost::seedDirection, py::arg("s"), py::arg("u"), py::arg("P"),
+           "unit direction of the null space along which sigma^2 grows fastest, nearest the twist")
       .def("value", &ActiveCost::value, py::arg("s"), py::arg("u"))
       .def("gradient", &ActiveCost::gradient, py::arg("s"), py::arg("u"))
       .def("term", &ActiveCost::term, py::arg("s"), py::arg("u"), py::arg("active"))

@@ -16,6 +16,10 @@ void bindScenario(py::module_ &m)
       .def_readwrite("cMo", &Scenario::cMo, "initial pose (4x4)")
       .def_readwrite("duration", &Scenario::duration, "simulation.duration (s)")
       .def_readwrite("robot", &Scenario::robot, "robot.*: the robot carrying the camera")
+      .def_readwrite("displacement", &Scenario::displacement,
+                     "target.displacement: at displacement_time the target moves by this (m, object frame)")
+      .def_readwrite("displacement_time", &Scenario::displacementTime,
+                     "target.displacement_time (s); NaN: the target never moves")
       .def_property_readonly("point_count", &Scenario::pointCount)
       .def_static("pose_from_degrees", &Scenario::poseFromDegrees, py::arg("tx"), py::arg("ty"), py::arg("tz"),
                   py::arg("rx"), py::arg("ry"), py::arg("rz"), "4x4 pose from metres and theta-u degrees")

@@ -21,11 +21,17 @@ void bindServoSettings(py::module_ &m)
       .def_readwrite("k_sigma", &ServoSettings::kSigma, "active.k_sigma: weight of the excitation reward of V")
       .def_readwrite("k_d", &ServoSettings::kd, "active.k_d: damping of the whole twist in V")
       .def_readwrite("activation", &ServoSettings::activation, "active.activation")
-      .def_readwrite("activation_threshold", &ServoSettings::activationThreshold, "active.threshold")
+      .def_readwrite("threshold_on", &ServoSettings::thresholdOn,
+                     "active.threshold_on: the optimisation turns on again above this")
+      .def_readwrite("threshold_off", &ServoSettings::thresholdOff,
+                     "active.threshold_off: the optimisation turns off below this")
+      .def_readwrite("seed", &ServoSettings::seed, "active.seed (m/s): the speed the seed brings a stuck ascent to")
       .def_readwrite("nu_switch", &ServoSettings::nuSwitch, "switching.nu_switch: law (4) is left below this nu")
       .def_readwrite("align_ratio", &ServoSettings::alignRatio, "switching.align_ratio: rho of the alignment test")
       .def_readwrite("nu_floor", &ServoSettings::nuFloor, "switching.nu_floor: law (3) below this nu, aligned or not")
       .def_readwrite("k_align", &ServoSettings::kAlign, "switching.k_align: rate (1/s) of the alignment phase")
+      .def_readwrite("swirl_limit", &ServoSettings::swirlLimit,
+                     "switching.swirl_limit (rad/s): above it the alignment law takes over the norm phase")
       .def_readwrite("align_when_inactive", &ServoSettings::alignWhenInactive, "switching.align_when_inactive")
       .def_readwrite("lost_timeout", &ServoSettings::lostTimeout, "tracking.lost_timeout (s)")
       .def_readwrite("brake_rate", &ServoSettings::brakeRate, "tracking.brake_rate (1/s)")

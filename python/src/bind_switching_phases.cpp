@@ -14,8 +14,11 @@ void bindSwitchingPhases(py::module_ &m)
       .value("CLASSICAL", Phase::Classical);
   m.def("phase_name", &visp_active::phaseName, py::arg("phase"));
   py::class_<SwitchingPhases>(m, "SwitchingPhases", "Forward switching norm -> align -> classical")
-      .def(py::init<double, double, double>(), py::arg("nu_switch"), py::arg("align_ratio"), py::arg("nu_floor"))
-      .def("update", &SwitchingPhases::update, py::arg("t"), py::arg("e"), py::arg("e_dot"), py::arg("L"))
+      .def(py::init<double, double, double, bool>(), py::arg("nu_switch"), py::arg("align_ratio"), py::arg("nu_floor"),
+           py::arg("align_when_inactive") = true)
+      .def("update", &SwitchingPhases::update, py::arg("t"), py::arg("e"), py::arg("e_dot"), py::arg("L"),
+           py::arg("active") = false)
+      .def_property_readonly("reentries", &SwitchingPhases::reentries)
       .def_static("unreachable_fraction", &SwitchingPhases::unreachableFraction, py::arg("e"), py::arg("L"))
       .def_property_readonly("phase", &SwitchingPhases::phase)
       .def_property_readonly("switch_time", &SwitchingPhases::switchTime)

@@ -72,6 +72,17 @@ def _joints(value: Any) -> np.ndarray:
     return np.array([_number(v) for v in value], dtype=float)
 
 
+def _displacement(value: Any) -> np.ndarray:
+    if not isinstance(value, list) or len(value) != 3:
+        raise ValueError(f"expected [dx, dy, dz] in metres, got {value!r}")
+    return np.array([_number(v) for v in value], dtype=float)
+
+
+def _unless_nan(value: float) -> float | None:
+    """None (the key is left out) for NaN, the 'never' of an optional time."""
+    return None if math.isnan(value) else float(value)
+
+
 def _robot_kind(value: Any):
     if not isinstance(value, str):
         raise ValueError(f"expected 'free_camera' or 'viper850', got {value!r}")
@@ -89,6 +100,8 @@ def _activation(value: Any) -> ActivationCriterion.Mode:
 KEYS: dict[str, tuple[str, str, Callable[[Any], Any], Callable[[Any], Any]]] = {
     "target.points": ("scenario", "points", _points, lambda v: np.asarray(v).tolist()),
     "target.texture": ("image", "texture", _text, str),
+    "target.displacement": ("scenario", "displacement", _displacement, lambda v: [float(x) for x in v]),
+    "target.displacement_time": ("scenario", "displacement_time", _number, _unless_nan),
     "poses.desired": ("scenario", "cdMo", pose_from_list, _pose_to_list),
     "poses.initial": ("scenario", "cMo", pose_from_list, _pose_to_list),
     "observer.alpha": ("scenario", "alpha", _number, float),
@@ -101,11 +114,14 @@ KEYS: dict[str, tuple[str, str, Callable[[Any], Any], Callable[[Any], Any]]] = {
     "active.k_sigma": ("scenario", "k_sigma", _number, float),
     "active.k_d": ("scenario", "k_d", _number, float),
     "active.activation": ("scenario", "activation", _activation, ActivationCriterion.mode_name),
-    "active.threshold": ("scenario", "activation_threshold", _number, float),
+    "active.threshold_on": ("scenario", "threshold_on", _number, float),
+    "active.threshold_off": ("scenario", "threshold_off", _number, float),
+    "active.seed": ("scenario", "seed", _number, float),
     "switching.nu_switch": ("scenario", "nu_switch", _number, float),
     "switching.align_ratio": ("scenario", "align_ratio", _number, float),
     "switching.nu_floor": ("scenario", "nu_floor", _number, float),
     "switching.k_align": ("scenario", "k_align", _number, float),
+    "switching.swirl_limit": ("scenario", "swirl_limit", _number, float),
     "switching.align_when_inactive": ("scenario", "align_when_inactive", _boolean, bool),
     "robot.kind": ("scenario", "robot.kind", _robot_kind, robot_kind_name),
     "robot.max_translation_speed": ("scenario", "robot.max_translation_speed", _number, float),
@@ -240,5 +256,7 @@ def scenario_to_toml(scenario: Scenario, image: ImageSettings | None = None) -> 
             lines.append(f"\n[{sec}]" if lines else f"[{sec}]")
             section = sec
         target, attr = _owner(config, obj, attribute)
-        lines.append(f"{name} = {_toml_value(write(getattr(target, attr)))}")
+        value = write(getattr(target, attr))
+        if value is not None:
+            lines.append(f"{name} = {_toml_value(value)}")
     return "\n".join(lines) + "\n"

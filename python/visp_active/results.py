@@ -102,6 +102,7 @@ class CaseResult:
             "v_max": float(np.linalg.norm(self.u[:, :3], axis=1).max()),
             "w_max": float(np.linalg.norm(self.u[:, 3:], axis=1).max()),
             "t_end": float(t[-1]),
+            "nu_decay_rate": self.decay_rate(),
             "robot": self.robot,
             "joint_margin_min_deg": None if self.min_joint_margin is None else math.degrees(self.min_joint_margin),
             "joint_margin_joint": self.min_margin_joint,
@@ -111,6 +112,15 @@ class CaseResult:
             "status": self.status,
             "message": self.message,
         }
+
+    def decay_rate(self, window: float = 4.0) -> float | None:
+        """-d ln(nu)/dt over the last ``window`` seconds (1/s): how fast the error still falls at the end."""
+        measured = np.nonzero(np.isfinite(self.nu) & (self.nu > 0))[0]
+        if measured.size < 2 or self.t[measured[-1]] - self.t[measured[0]] < window:
+            return None
+        last = measured[-1]
+        first = measured[np.searchsorted(self.t[measured], self.t[last] - window)]
+        return float(-math.log(self.nu[last] / self.nu[first]) / (self.t[last] - self.t[first]))
 
     def after_norm_phase(self) -> slice:
         """Samples from the first one outside law (4) on (empty outside case 1 if never switched)."""

@@ -1,4 +1,8 @@
-"""Initial-pose sweeps: run the paper's experiment from many poses and check the paper's claims."""
+"""Initial-pose sweeps: run the four cases from many poses and check the experiment's claims.
+
+The claims are the paper's Fig. 1 made quantitative by this project (issue 8): the paper shows one
+run; the thresholds (1 s, 5x, 1.25x) are ours.
+"""
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -9,15 +13,16 @@ import numpy as np
 from .config import load_scenario
 from .experiment import PaperExperiment
 
-__all__ = ["CLAIMS", "PoseOutcome", "check_claims", "evaluate_pose", "sweep", "user_poses"]
+__all__ = ["CLAIMS", "PoseOutcome", "check_claims", "claim_poses", "evaluate_pose", "sweep", "user_poses"]
 
-# The claims of the paper's experiment (issue 2), each a function of the metrics of the four cases.
+# The claims, each a function of the metrics of the four cases. Case 2 has none on convergence: its
+# slow mode is inherent (see README), its rate is reported as nu_decay_rate.
 CLAIMS = {
-    "all_converge": "every case ends with nu_final <= 1e-4 nu0",
+    "cases_1_3_4_converge": "cases 1, 3 and 4 end with nu_final <= 1e-4 nu0",
     "fast_estimation": "case 1 reaches |z| < 0.1 |z0| within 1.0 s",
     "better_estimate": "case 2's z_final is at least 5 times case 1's",
     "fast_servo": "case 1's t_nu_1pct is at most 1.25 times case 4's",
-    "monotone": "nu decreases monotonically after the norm phase, alignment reached",
+    "monotone": "nu decreases monotonically after the norm phase, the alignment phase runs and is not forced",
 }
 
 
@@ -42,6 +47,11 @@ def user_poses(count: int = 16, seed: int = 2026) -> list[list[float]]:
     return corners + drawn
 
 
+def claim_poses() -> list[list[float]]:
+    """user_poses() and the pure rotations about the optical axis of +-30 deg (+-45 are corners)."""
+    return user_poses() + [[0.0, 0.0, 0.6, 0.0, 0.0, 30.0], [0.0, 0.0, 0.6, 0.0, 0.0, -30.0]]
+
+
 @dataclass(frozen=True)
 class PoseOutcome:
     pose: tuple[float, ...]
@@ -59,12 +69,14 @@ def check_claims(exp: PaperExperiment) -> dict[str, bool]:
     r1 = exp.results[1]
     tail = r1.nu[r1.after_norm_phase()]
     t1, t4 = m["1"]["t_nu_1pct"], m["4"]["t_nu_1pct"]
+    aligned = r1.t_switch is not None and r1.t_classical is not None and r1.t_classical > r1.t_switch
     return {
-        "all_converge": all(c["status"] == "completed" and c["nu_final"] <= 1e-4 * c["nu0"] for c in m.values()),
+        "cases_1_3_4_converge": all(m[c]["status"] == "completed" and m[c]["nu_final"] <= 1e-4 * m[c]["nu0"]
+                                    for c in "134"),
         "fast_estimation": m["1"]["t_z_10pct"] is not None and m["1"]["t_z_10pct"] <= 1.0,
         "better_estimate": m["2"]["z_final"] >= 5 * m["1"]["z_final"],
         "fast_servo": t1 is not None and t4 is not None and t1 <= 1.25 * t4,
-        "monotone": tail.size > 0 and bool(np.all(np.diff(tail) <= 0)) and not r1.alignment_forced,
+        "monotone": tail.size > 0 and bool(np.all(np.diff(tail) <= 0)) and aligned and not r1.alignment_forced,
     }
 
 

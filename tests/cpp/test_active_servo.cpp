@@ -128,3 +128,26 @@ TEST(ActiveServo, RejectsWhatItCannotUse)
   EXPECT_THROW(truth.update(vpColVector(6, 0.0), 0, vpColVector(6, 0.0)), std::invalid_argument);
   EXPECT_THROW(truth.update(vpColVector(5, 0.0)), std::invalid_argument);
 }
+
+TEST(ActiveServo, AMovedTargetRestartsTheObserverFromTheMeasurement)
+{
+  // After the move the innovation holds the features' jump, not depth information: the servo turns
+  // the optimisation back on and restarts s_hat from the measurement (chi_hat kept), so the next
+  // innovation is back to the size of one step's motion.
+  Scenario sc;
+  sc.displacement[0] = 0.03; // aside and away: nu jumps above nu_switch, the norm law resumes
+  sc.displacement[2] = 0.1;
+  sc.displacementTime = 6;
+  CaseSimulation sim(sc, Case::Active);
+  while (sim.servo().time() < 6 - 1.5 * sc.dt) // the last step before the move, at 5.999 s
+    ASSERT_TRUE(sim.step());
+  const vpColVector before = sim.servo().observer()->chiHat();
+  ASSERT_FALSE(sim.servo().active());
+  ASSERT_TRUE(sim.step()); // the step at which the target has moved
+  EXPECT_TRUE(sim.servo().active());
+  EXPECT_EQ(sim.servo().observer()->xi().frobeniusNorm(), 0.0) << "restarted at the measurement";
+  for (unsigned int i = 0; i < 4; ++i)
+    EXPECT_NEAR(sim.servo().chiHat()[i], before[i], 1e-9) << "chi_hat is kept";
+  ASSERT_TRUE(sim.step());
+  EXPECT_LT(sim.servo().observer()->xi().frobeniusNorm(), 1e-4) << "against a 0.1 jump of the features";
+}

@@ -1,6 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include <visp_active/AlignmentTask.h>
 #include <visp_active/CaseSimulation.h>
+#include <visp_active/InteractionMatrix.h>
 
 using namespace visp_active;
 
@@ -48,15 +52,93 @@ TEST(CaseSimulation, PointBehindTheCameraEndsTheRunWithAStatus)
   EXPECT_LT(log.size(), sim.stepCount() + 1);
 }
 
-TEST(CaseSimulation, BareDampingAfterTheActivePhaseCanDivergeAlignmentDoesNot)
+TEST(CaseSimulation, SwirlOutrunningExplicitEulerIsWhatTheLimiterStops)
 {
-  // Why Scenario::alignWhenInactive defaults to true (see its doc): at this pose the idle null space
-  // lets e swirl around s* once the active term is off, and the norm law (4) diverges.
+  // Why ServoSettings::swirlLimit exists. With the norm law's null space idle (alignWhenInactive
+  // false) e swirls about s*; at this pose the swirl grows past sqrt(2 k k_d / dt) and the camera
+  // diverges at dt = 1 ms. It is the discretisation, not the law: at dt = 0.2 ms the same run
+  // completes. The limiter hands the swirl to the alignment law and the 1 ms run completes.
   Scenario sc;
   sc.cMo = Scenario::poseFromDegrees(0.02, 0.05, 0.8, -20, 5, -30);
-  CaseSimulation aligned(sc, Case::Active);
-  EXPECT_EQ(aligned.run().status, "completed");
   sc.alignWhenInactive = false;
-  CaseSimulation bare(sc, Case::Active);
-  EXPECT_NE(bare.run().status, "completed");
+  sc.swirlLimit = 0;
+  CaseSimulation unlimited(sc, Case::Active);
+  EXPECT_NE(unlimited.run().status, "completed");
+  sc.dt = 2e-4;
+  CaseSimulation fine(sc, Case::Active);
+  EXPECT_EQ(fine.run().status, "completed") << fine.log().message;
+  sc.dt = 1e-3;
+  sc.swirlLimit = 20;
+  CaseSimulation limited(sc, Case::Active);
+  const CaseLog &log = limited.run();
+  EXPECT_EQ(log.status, "completed") << log.message;
+  EXPECT_LT(log.nu.back(), 1e-4 * log.nu.front());
+}
+
+TEST(CaseSimulation, AlignmentPhaseRunsAndEndsOnItsBetaTest)
+{
+  // The default scenario: law (4) is left when the optimisation ends, the alignment phase runs,
+  // and law (3) takes over on |e_perp| <= (rho + beta) |e'|, which failed the step before.
+  Scenario sc;
+  CaseSimulation sim(sc, Case::Active);
+  const CaseLog &log = sim.run();
+  ASSERT_EQ(log.status, "completed");
+  ASSERT_FALSE(log.alignmentForced);
+  EXPECT_GT(log.tClassical - log.tSwitch, 0.1) << "the alignment phase lasts";
+  size_t k = 0;
+  while (log.phase[k] != static_cast<int>(Phase::Classical))
+    ++k;
+  auto test = [&](size_t j) {
+    const vpColVector s(std::vector<double>(log.s.begin() + 8 * j, log.s.begin() + 8 * j + 8));
+    const vpColVector chi(std::vector<double>(log.chiHat.begin() + 4 * j, log.chiHat.begin() + 4 * j + 4));
+    const vpColVector u(std::vector<double>(log.u.begin() + 6 * j, log.u.begin() + 6 * j + 6));
+    const vpColVector e = s - sim.desiredFeatures(), eDot = InteractionMatrix::compute(s, chi) * u;
+    const double beta = SwitchingPhases::unreachableFraction(e, InteractionMatrix::compute(s, chi));
+    EXPECT_GT(beta, 0.01) << "2N > 6: e is not in the range of L, the plain rho test could not pass";
+    return AlignmentTask::perpendicularError(e, eDot).frobeniusNorm() <= (sc.alignRatio + beta) * eDot.frobeniusNorm();
+  };
+  EXPECT_TRUE(test(k));
+  EXPECT_FALSE(test(k - 1));
+}
+
+TEST(CaseSimulation, PureRotationAboutTheOpticalAxisIsSeeded)
+{
+  // Symmetric pose: without the seed the ascent never leaves v_lateral = 0 and the estimate barely
+  // moves; with it the observer converges (issue 8: z_final 1e-4 against 1.7).
+  Scenario sc;
+  sc.cMo = Scenario::poseFromDegrees(0, 0, 0.6, 0, 0, 45);
+  sc.seed = 0;
+  CaseSimulation stuck(sc, Case::Active);
+  const CaseLog &a = stuck.run();
+  EXPECT_GT(a.zNorm.back(), 0.5 * a.zNorm.front());
+  sc.seed = 0.1;
+  CaseSimulation seeded(sc, Case::Active);
+  const CaseLog &b = seeded.run();
+  EXPECT_LT(b.zNorm.back(), 1e-2 * b.zNorm.front());
+  EXPECT_EQ(b.status, "completed");
+}
+
+TEST(CaseSimulation, DisplacedTargetMovesTheTruthAndTurnsTheOptimisationBackOn)
+{
+  // 3 cm aside and 10 cm away: nu jumps to about 0.1, above nu_switch, where the norm law resumes.
+  Scenario sc;
+  sc.displacement[0] = 0.03;
+  sc.displacement[2] = 0.1;
+  sc.displacementTime = 6;
+  CaseSimulation sim(sc, Case::Active);
+  const CaseLog &log = sim.run();
+  const size_t k = static_cast<size_t>(std::lround(6 / sc.dt));
+  // near the goal (Z = 0.5 m, to the servo's residual 1e-3), then each point 0.1 m deeper, less the
+  // camera's own approach v_z dt over that step; its rotation moves a point's depth by at most
+  // |w| dt 0.1 m, and its residual tilt (under 1e-3 rad) turns the 3 cm aside into at most 3e-5 m
+  EXPECT_NEAR(log.chi[4 * (k - 1)], 2.0, 1e-3);
+  const double vz = log.u[6 * (k - 1) + 2], w = std::hypot(log.u[6 * (k - 1) + 3], log.u[6 * (k - 1) + 4]);
+  for (unsigned int i = 0; i < 4; ++i)
+    EXPECT_NEAR(1 / log.chi[4 * k + i] - 1 / log.chi[4 * (k - 1) + i], 0.1 - vz * sc.dt, w * sc.dt * 0.1 + 3e-5);
+  EXPECT_GT(log.nu[k], sc.nuSwitch);
+  EXPECT_EQ(log.active[k - 1], 0);
+  size_t on = k;
+  while (on < log.size() && !log.active[on])
+    ++on;
+  EXPECT_LE(log.t[on] - 6, 0.2) << "the innovation shows the moved target";
 }

@@ -25,17 +25,40 @@ vpColVector vec(double a, double b, double c)
 }
 } // namespace
 
-TEST(SwitchingPhases, NormThenAlignThenClassical)
+TEST(SwitchingPhases, NormWhileActiveThenAlignThenClassical)
 {
-  SwitchingPhases sw(0.05, 0.05, 0.01);
+  SwitchingPhases sw(0.02, 0.05, 0.01);
   const vpMatrix L = rangeOnFirstTwo();
-  EXPECT_EQ(sw.update(0.0, vec(0.1, 0, 0), vec(0, 1, 0), L), Phase::Norm);
-  EXPECT_EQ(sw.update(1.0, vec(0.04, 0, 0), vec(0, 1, 0), L), Phase::Align); // e' orthogonal to e
+  EXPECT_EQ(sw.update(0.0, vec(0.1, 0, 0), vec(-0.1, 1, 0), L, true), Phase::Norm);
+  EXPECT_EQ(sw.update(0.5, vec(0.09, 0, 0), vec(0.1, 1, 0), L, false), Phase::Norm)
+      << "off, but nu increases: the alignment would start from a rising nu";
+  EXPECT_EQ(sw.update(1.0, vec(0.08, 0, 0), vec(-0.1, 1, 0), L, false), Phase::Align);
   EXPECT_DOUBLE_EQ(sw.switchTime(), 1.0);
-  EXPECT_EQ(sw.update(1.5, vec(0.03, 0, 0), vec(-1, 0.04, 0), L), Phase::Classical); // |e_perp| = 0.04 |e'|
+  EXPECT_EQ(sw.update(1.5, vec(0.06, 0, 0), vec(-1, 0.04, 0), L, false), Phase::Classical); // |e_perp| = 0.04 |e'|
   EXPECT_DOUBLE_EQ(sw.classicalTime(), 1.5);
   EXPECT_FALSE(sw.alignmentForced());
-  EXPECT_EQ(sw.update(2.0, vec(0.1, 0, 0), vec(0, 1, 0), L), Phase::Classical) << "no way back";
+  EXPECT_EQ(sw.update(2.0, vec(0.1, 0, 0), vec(0, 1, 0), L, false), Phase::Classical) << "stays while off";
+}
+
+TEST(SwitchingPhases, BackToTheNormLawWhenTheOptimisationTurnsOnAgain)
+{
+  SwitchingPhases sw(0.02, 0.05, 0.01);
+  const vpMatrix L = rangeOnFirstTwo();
+  sw.update(0.0, vec(0.1, 0, 0), vec(-1, 0, 0), L, false);
+  ASSERT_EQ(sw.update(0.1, vec(0.09, 0, 0), vec(-1, 0, 0), L, false), Phase::Classical);
+  EXPECT_EQ(sw.update(6.0, vec(0.015, 0, 0), vec(0, 0, 0), L, true), Phase::Classical)
+      << "below nu_s the norm law is not used";
+  EXPECT_EQ(sw.update(6.1, vec(0.047, 0, 0), vec(0, 0, 0), L, true), Phase::Norm);
+  EXPECT_EQ(sw.reentries(), 1u);
+  EXPECT_DOUBLE_EQ(sw.switchTime(), 0.0) << "the first switch is kept";
+}
+
+TEST(SwitchingPhases, IdleNormLawUntilNuSwitchWithoutAlignWhenInactive)
+{
+  SwitchingPhases sw(0.05, 0.05, 0.01, false);
+  const vpMatrix L = rangeOnFirstTwo();
+  EXPECT_EQ(sw.update(0, vec(0.1, 0, 0), vec(-1, 0, 0), L, false), Phase::Norm);
+  EXPECT_EQ(sw.update(1, vec(0.04, 0, 0), vec(0, 1, 0), L, false), Phase::Align); // e' orthogonal to e
 }
 
 TEST(SwitchingPhases, AlignmentToleranceAddsTheUnreachablePart)
@@ -45,15 +68,15 @@ TEST(SwitchingPhases, AlignmentToleranceAddsTheUnreachablePart)
   const vpColVector e = vec(0.03, 0, 0.03);
   EXPECT_NEAR(SwitchingPhases::unreachableFraction(e, L), std::sqrt(0.5), 1e-12);
   SwitchingPhases sw(0.05, 0.05, 0.01);
-  EXPECT_EQ(sw.update(0, e, vec(-1, 0, 0), L), Phase::Classical) << "e' = best reachable direction";
+  EXPECT_EQ(sw.update(0, e, vec(-1, 0, 0), L, false), Phase::Classical) << "e' = best reachable direction";
 }
 
 TEST(SwitchingPhases, SafeguardBelowTheFloor)
 {
   SwitchingPhases sw(0.05, 0.05, 0.01);
   const vpMatrix L = rangeOnFirstTwo();
-  sw.update(0, vec(0.04, 0, 0), vec(0, 1, 0), L);
-  EXPECT_EQ(sw.update(1, vec(0.005, 0, 0), vec(0, 1, 0), L), Phase::Classical);
+  sw.update(0, vec(0.04, 0, 0), vec(0, 1, 0), L, true);
+  EXPECT_EQ(sw.update(1, vec(0.005, 0, 0), vec(0, 1, 0), L, true), Phase::Classical);
   EXPECT_TRUE(sw.alignmentForced());
 }
 

@@ -23,7 +23,7 @@ def _same(a: Scenario, b: Scenario):
         if isinstance(x, np.ndarray):
             np.testing.assert_allclose(x, y, atol=1e-12, err_msg=key)  # theta-u round trip in doubles
         else:
-            assert x == y, key
+            assert x == y or (x != x and y != y), key  # NaN: an optional time left out
 
 
 def test_paper_toml_is_the_cpp_default():

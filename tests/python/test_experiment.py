@@ -1,30 +1,28 @@
-"""The paper's experiment (issue 2's "Done when") on the default scenario and on other poses."""
+"""The experiment's claims (issue 8) on the default scenario and over the poses users try."""
 import json
+import math
 
 import numpy as np
 import pytest
 
 from visp_active import Case, CaseSimulation, InteractionMatrix, PaperExperiment, load_scenario
-from visp_active.sweep import CLAIMS, check_claims, evaluate_pose, user_poses
+from visp_active.sweep import CLAIMS, check_claims, claim_poses, evaluate_pose
+
+POSES = claim_poses()
+PURE_30 = {i for i, p in enumerate(POSES) if p[:5] == [0, 0, 0.6, 0, 0] and abs(p[5]) == 30}
+# Measured, not hidden: at +-30 deg about the optical axis the seeded ascent starts late and the
+# lateral motion, made while the depth estimate is still 40 % off, leaks into nu through
+# J_nu(chi) - J_nu(chi_hat) (see README, "What to expect over initial poses"). strict: a fix shows up.
+KNOWN_FAILURES = {
+    **{(i, "fast_estimation"): "pure rotation of 30 deg: |z| under 10 % at 1.004 s" for i in PURE_30},
+    **{(i, "fast_servo"): "pure rotation of 30 deg: t1 / t4 = 1.29" for i in PURE_30},
+    (10, "fast_servo"): "small nu0 (0.106) with a 40 % depth error: the active motion leaks into nu, t1 / t4 = 1.27",
+}
 
 
-def test_default_scenario_meets_the_paper_claims(paper):
+def test_default_scenario_meets_every_claim(paper):
     claims = check_claims(paper)
     assert all(claims.values()), {CLAIMS[k]: v for k, v in claims.items() if not v}
-
-
-# Claims that do not hold at every pose a user would try, with the measured cause. strict: a fix shows up.
-ROLL_ONLY = ("pure rotation about the optical axis: by symmetry v_x = v_y = 0 and grad sigma^2 = 2 Q u has no "
-             "lateral component, so the gradient ascent never leaves the symmetric saddle (no excitation)")
-LEAK = ("small nu0 with a large depth error: the active acceleration leaks into nu through the wrong depth, "
-        "(J_nu(chi) - J_nu(chi_hat)) P r, and the fixed gains leave no margin (t1/t4 measured 1.27-1.35)")
-KNOWN_FAILURES = {
-    (0, "fast_estimation"): ROLL_ONLY, (0, "better_estimate"): ROLL_ONLY,
-    (1, "fast_estimation"): ROLL_ONLY, (1, "better_estimate"): ROLL_ONLY,
-    (2, "fast_servo"): LEAK, (3, "fast_servo"): LEAK, (8, "fast_servo"): LEAK, (10, "fast_servo"): LEAK,
-    (14, "fast_servo"): LEAK,
-}
-POSES = user_poses()
 
 
 @pytest.fixture(scope="module")
@@ -38,49 +36,45 @@ def _outcome(outcomes, index):
     return outcomes[index]
 
 
-@pytest.mark.parametrize("claim", [c for c in CLAIMS if c != "all_converge"])
+@pytest.mark.parametrize("claim", list(CLAIMS))
 @pytest.mark.parametrize("index", range(len(POSES)), ids=lambda i: f"pose{i}")
-def test_claims_over_user_poses(outcomes, request, index, claim):
+def test_claims_over_the_poses_users_try(outcomes, request, index, claim):
     reason = KNOWN_FAILURES.get((index, claim))
     if reason:
         request.applymarker(pytest.mark.xfail(strict=True, reason=reason))
     assert _outcome(outcomes, index).claims[claim], f"{CLAIMS[claim]}: pose {POSES[index]}"
 
 
-@pytest.mark.parametrize("index", range(len(POSES)), ids=lambda i: f"pose{i}")
-def test_cases_1_3_4_converge_at_every_user_pose(outcomes, index):
-    m = _outcome(outcomes, index).metrics
-    for case in "134":
-        assert m[case]["status"] == "completed", m[case]["message"]
-        assert m[case]["nu_final"] <= 1e-4 * m[case]["nu0"], f"case {case} at {POSES[index]}"
+@pytest.mark.parametrize("index", range(0, len(POSES), 3), ids=lambda i: f"pose{i}")
+def test_case_2_decays_at_least_at_the_rate_of_its_slowest_mode(outcomes, index):
+    """Case 2 (law (3), observer, no optimisation) has no convergence claim; its rate is reported.
 
-
-@pytest.mark.parametrize("index", range(len(POSES)), ids=lambda i: f"pose{i}")
-def test_case_2_is_slow_only_where_its_estimate_leaves_a_slow_mode(outcomes, index):
-    """Case 2 (law (3), observer, no optimisation) converges to 1e-4 within 12 s at about half the poses.
-
-    Near the goal, law (3) with estimate chi_hat gives x'' = -kv x' - kp M x, M = L(chi_hat)^+ L(chi):
-    its slowest rate is about kp mu_min / kv = mu_min for the smallest eigenvalue mu_min of M. A poor,
-    non-uniform final estimate makes M nearly singular. If case 2 misses 1e-4 with a well-conditioned M
-    (mu_min >= 0.5, time constant under 2 s), law (3) itself is wrong.
+    Near the goal, law (3) with estimate chi_hat gives x'' = -kv x' - kp M x, M = L(chi_hat)^+ L(chi),
+    whose slowest mode decays at l = (kv - sqrt(kv^2 - 4 kp mu)) / 2 for the smallest eigenvalue mu
+    of M: a poor, non-uniform estimate makes mu small and case 2 slow. The reported rate over the
+    last 4 s may exceed l (the slow mode has not taken over yet) but not fall short of it, but for
+    the (1 + l t) factor of a critically damped mode: ln((1 + 12 l) / (1 + 8 l)) / 4 s.
     """
     m = _outcome(outcomes, index).metrics["2"]
-    if m["nu_final"] <= 1e-4 * m["nu0"]:
-        return
     r = PaperExperiment(load_scenario(initial_pose=POSES[index])).run(cases=[2]).results[2]
-    s = r.s[-1]
+    s, sc = r.s[-1], load_scenario()
     M = np.linalg.pinv(InteractionMatrix.compute(s, r.chi_hat[-1])) @ InteractionMatrix.compute(s, r.chi[-1])
-    assert np.linalg.eigvals(M).real.min() < 0.5
+    mu = float(np.linalg.eigvals(M).real.min())
+    slowest = (sc.kv - math.sqrt(max(0.0, sc.kv**2 - 4 * sc.kp * mu))) / 2
+    assert m["nu_decay_rate"] >= slowest - math.log((1 + 12 * slowest) / (1 + 8 * slowest)) / 4 - 1e-3
 
 
-def test_bare_damping_diverges_where_alignment_holds():
-    """Why switching.align_when_inactive defaults to true: with the bare damping r = -k k_d u after the
-    active term turns off, the norm task's free error directions swirl and the camera diverges here."""
-    pose = [0.02, 0.05, 0.8, -20, 5, -30]
-    sc = load_scenario(initial_pose=pose)
-    assert CaseSimulation(sc, Case.ACTIVE).run().status == "completed"
-    sc.align_when_inactive = False
-    assert CaseSimulation(sc, Case.ACTIVE).run().status != "completed"
+def test_the_papers_idle_norm_law_keeps_nu_monotone_where_aligning_early_does_not():
+    """Why switching.align_when_inactive defaults to false, the paper's structure (issue 8, measured
+    over the 24 poses: nu monotone after the norm phase at 24 poses against 22, median final |z|
+    1.4e-4 against 7.0e-4). At +-30 deg about the optical axis the optimisation ends with nu rising;
+    aligning at once starts the alignment from there."""
+    sc = load_scenario(initial_pose=[0, 0, 0.6, 0, 0, 30])
+    paper = PaperExperiment(sc).run(cases=[1]).results[1]
+    sc.align_when_inactive = True
+    early = PaperExperiment(sc).run(cases=[1]).results[1]
+    assert np.all(np.diff(paper.nu[paper.after_norm_phase()]) <= 0)
+    assert np.any(np.diff(early.nu[early.after_norm_phase()]) > 0)
 
 
 def test_metrics_document(paper, tmp_path):
@@ -88,7 +82,7 @@ def test_metrics_document(paper, tmp_path):
     doc = json.loads(paths["metrics.json"].read_text())
     assert doc["mode"] == "geometric" and doc["dt"] == 0.001 and doc["duration"] == 12.0
     keys = {"name", "nu0", "nu_final", "t_nu_1pct", "z0", "z_final", "t_z_10pct", "t_switch", "v_max", "w_max",
-            "status"}
+            "status", "nu_decay_rate"}
     for c in "1234":
         assert keys <= doc["cases"][c].keys()
     assert doc["cases"]["4"]["z0"] == 0 and doc["cases"]["4"]["t_z_10pct"] == 0

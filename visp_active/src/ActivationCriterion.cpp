@@ -7,39 +7,59 @@
 
 namespace visp_active
 {
-ActivationCriterion::ActivationCriterion(Mode mode, double threshold, double alpha)
-  : m_mode(mode), m_threshold(threshold), m_sqrtAlpha(std::sqrt(alpha))
+ActivationCriterion::ActivationCriterion(Mode mode, double thresholdOn, double thresholdOff, double alpha)
+  : m_mode(mode), m_on(thresholdOn), m_off(thresholdOff), m_sqrtAlpha(std::sqrt(alpha))
 {
-  if (!(threshold > 0 && threshold < 1))
-    throw std::invalid_argument("ActivationCriterion: threshold must lie in (0, 1), got " + std::to_string(threshold));
+  if (!(thresholdOff > 0 && thresholdOff < 1))
+    throw std::invalid_argument("active.threshold_off must lie in (0, 1), got " + std::to_string(thresholdOff));
+  if (!(thresholdOn >= thresholdOff && thresholdOn < 1))
+    throw std::invalid_argument("active.threshold_on must lie in [active.threshold_off, 1), got " +
+                                std::to_string(thresholdOn));
   requirePositive(alpha, "ActivationCriterion: alpha");
 }
 
-bool ActivationCriterion::update(const vpColVector &sigma2, double dt, const vpColVector &chi,
-                                 const vpColVector &chiHat)
+bool ActivationCriterion::update(const vpColVector &sigma2, const vpColVector &xi, const vpColVector &chiHat,
+                                 double dt, const vpColVector &chi)
 {
+  const bool wasActive = m_active;
   switch (m_mode) {
   case Mode::Always:
     m_indicator = 1;
+    m_active = true;
     break;
   case Mode::Oracle: {
     if (chi.size() == 0 || chi.size() != chiHat.size())
       throw std::invalid_argument("ActivationCriterion: the oracle needs chi and chiHat of equal, non-zero size");
-    m_indicator = (chi - chiHat).frobeniusNorm() / chi.frobeniusNorm();
+    m_indicator = m_errorEstimate = (chi - chiHat).frobeniusNorm() / chi.frobeniusNorm();
+    m_active = m_active ? m_indicator >= m_off : m_indicator > m_on;
     break;
   }
   case Mode::Excitation: {
-    if (m_phi.size() != sigma2.size())
-      m_phi.resize(sigma2.size(), true);
+    const unsigned int n = sigma2.size();
+    if (xi.size() != 2 * n || chiHat.size() != n)
+      throw std::invalid_argument("ActivationCriterion: sigma2 and chiHat need N entries and xi 2N");
+    if (m_phi.size() != n)
+      m_phi.resize(n, true);
+    m_errorEstimate = 0;
+    for (unsigned int i = 0; i < n; ++i)
+      m_errorEstimate =
+          std::max(m_errorEstimate, m_sqrtAlpha * std::hypot(xi[2 * i], xi[2 * i + 1]) / std::abs(chiHat[i]));
+    if (!m_active && m_errorEstimate > m_on) {
+      m_active = true;
+      m_phi = 0; // the estimate is poor again: its predicted decay restarts
+    }
     m_indicator = 0;
-    for (unsigned int i = 0; i < m_phi.size(); ++i) {
+    for (unsigned int i = 0; i < n; ++i) {
       m_indicator = std::max(m_indicator, (1 + m_phi[i]) * std::exp(-m_phi[i]));
       m_phi[i] += m_sqrtAlpha * std::sqrt(sigma2[i]) * dt;
     }
+    if (m_active && m_indicator < m_off)
+      m_active = false;
     break;
   }
   }
-  m_active = m_indicator > m_threshold;
+  if (m_active && !wasActive)
+    ++m_reactivations;
   return m_active;
 }
 

@@ -3,10 +3,18 @@
 #include <visp_active/SfmModel.h>
 
 #include <cmath>
+#include <stdexcept>
 
 namespace visp_active
 {
-ActiveCost::ActiveCost(double k, double kSigma, double gamma, double kd) : m_k(k), m_kSigma(kSigma), m_gamma(gamma), m_kd(kd)
+namespace
+{
+// Below this speed (m/s) the camera is still starting from rest: the ratio says nothing yet.
+constexpr double kMovingSpeed = 0.01;
+} // namespace
+
+ActiveCost::ActiveCost(double k, double kSigma, double gamma, double kd)
+  : m_k(k), m_kSigma(kSigma), m_gamma(gamma), m_kd(kd)
 {
   requirePositive(k, "ActiveCost: k");
   requirePositive(kSigma, "ActiveCost: kSigma");
@@ -32,5 +40,62 @@ vpColVector ActiveCost::term(const vpColVector &s, const vpColVector &u, bool ac
     return gradient(s, u) * m_k;
   SfmModel::checkSizes(s, nullptr, u, "ActiveCost::term");
   return u * (-m_k * m_kd);
+}
+double ActiveCost::ascentRatio(const vpColVector &s, const vpColVector &u, const vpMatrix &P) const
+{
+  SfmModel::checkSizes(s, nullptr, u, "ActiveCost::ascentRatio");
+  if (P.getRows() != 6 || P.getCols() != 6)
+    throw std::invalid_argument("ActiveCost::ascentRatio: the projector must be 6x6");
+  const double speed = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+  if (speed < kMovingSpeed)
+    return INFINITY; // starting from rest the main task moves the camera first; the gradient follows it
+  const double sigma2 = SfmModel::meanSigmaSquared(s, u);
+  const double gradient =
+      (P * SfmModel::meanSigmaSquaredGradient(s, u)).frobeniusNorm() * (m_kSigma * m_gamma / (m_gamma + sigma2));
+  return gradient / (m_kSigma * speed);
+}
+
+vpColVector ActiveCost::seedDirection(const vpColVector &s, const vpColVector &u, const vpMatrix &P) const
+{
+  SfmModel::checkSizes(s, nullptr, u, "ActiveCost::seedDirection");
+  if (P.getRows() != 6 || P.getCols() != 6)
+    throw std::invalid_argument("ActiveCost::seedDirection: the projector must be 6x6");
+  const double speed = u.frobeniusNorm();
+  // sigma^2 = v^T Q v, Q the mean of [[1, 0, -x], [0, 1, -y], [-x, -y, x^2 + y^2]] over the points
+  const unsigned int n = s.size() / 2;
+  vpMatrix H(6, 6, 0.0);
+  for (unsigned int i = 0; i < n; ++i) {
+    const double x = s[2 * i], y = s[2 * i + 1];
+    H[0][0] += 1;
+    H[1][1] += 1;
+    H[0][2] -= x;
+    H[1][2] -= y;
+    H[2][2] += x * x + y * y;
+  }
+  H[2][0] = H[0][2];
+  H[2][1] = H[1][2];
+  H /= n;
+  vpMatrix M = P * H * P;
+  M = (M + M.t()) * 0.5; // symmetric to the last bit, as LAPACK's dsyev (and ViSP's check) require
+  vpColVector values;
+  vpMatrix vectors;
+  M.eigenValues(values, vectors); // symmetric: LAPACK's dsyev
+  const double top = values.getMaxValue();
+  // d: the unit direction of the top eigenspace nearest the current twist (the eigenspace is a
+  // plane by symmetry at the poses that need the seed, so the pick must not jump from step to step)
+  vpColVector d(6, 0.0), fallback;
+  for (unsigned int j = 0; j < values.size(); ++j)
+    if (values[j] >= 0.9 * top) {
+      const vpColVector c = vectors.getCol(j);
+      d += c * (c * u);
+      if (fallback.size() == 0)
+        fallback = c;
+    }
+  const double norm = d.frobeniusNorm();
+  if (norm > 1e-12 * speed)
+    d /= norm;
+  else
+    d = fallback[0] + fallback[1] + fallback[2] < 0 ? -fallback : fallback; // a fixed orientation
+  return d;
 }
 } // namespace visp_active

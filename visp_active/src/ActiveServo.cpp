@@ -36,6 +36,13 @@ vpColVector inverseDepths(const std::vector<vpFeaturePoint> &points)
   return chi;
 }
 
+// The ascent is stuck when ActiveCost::ascentRatio falls below this: it is about 2 for a lateral
+// motion, 0.6 to 0.9 at its lowest over the poses users try, 0.03 at a pure rotation about the
+// optical axis.
+constexpr double kStuckRatio = 0.3;
+// Rate (1/s) at which the seed brings the speed along its direction up to ServoSettings::seed.
+constexpr double kSeedRate = 40;
+
 void requireFinite(const vpColVector &v, const char *what)
 {
   for (unsigned int i = 0; i < v.size(); ++i)
@@ -49,8 +56,8 @@ ActiveServo::ActiveServo(const vpColVector &sStar, const vpColVector &chiStar, C
   : m_settings(validated(settings)), m_law(law), m_depth(depth), m_ibvs(settings.kp, settings.kv),
     m_norm(settings.kp, settings.kv), m_align(settings.kAlign),
     m_cost(settings.k, settings.kSigma, settings.gamma, settings.kd),
-    m_criterion(settings.activation, settings.activationThreshold, settings.alpha),
-    m_phases(settings.nuSwitch, settings.alignRatio, settings.nuFloor), m_sStar(sStar), m_chiStar(chiStar),
+    m_criterion(settings.activation, settings.thresholdOn, settings.thresholdOff, settings.alpha),
+    m_phases(settings.nuSwitch, settings.alignRatio, settings.nuFloor, settings.alignWhenInactive), m_sStar(sStar), m_chiStar(chiStar),
     m_uDot(6, 0.0), m_command(6, 0.0), m_lastCorrection(-settings.dt),
     m_lostTime(std::numeric_limits<double>::quiet_NaN())
 {
@@ -171,11 +178,27 @@ const vpColVector &ActiveServo::period(const vpColVector *s, double stamp, const
 
 vpColVector ActiveServo::lawAcceleration(const vpColVector &u)
 {
-  // Velocity of the chi the law uses, for L': the model part of the observer, 0 for chi*, f_u with the truth.
+  bool wantActive = false;
+  if (m_law == ControlLaw::Active) {
+    wantActive = m_criterion.update(m_observer->sigmaSquared(), m_observer->xi(), m_chiLaw, m_settings.dt, m_chiTrue);
+    if (wantActive && m_phases.phase() != Phase::Norm && m_e.frobeniusNorm() >= m_settings.nuSwitch) {
+      // The optimisation resumes (SwitchingPhases re-enters the norm law): the estimate is poor
+      // again, a target that moved, and the innovation carries the features' jump rather than depth
+      // information, so the observer restarts from the measurement, keeping chi_hat.
+      for (unsigned int i = 0; i < m_chiLaw.size(); ++i)
+        if (!(m_chiLaw[i] > 0))
+          throw std::domain_error("ActiveServo: the inverse-depth estimate of point " + std::to_string(i) +
+                                  " diverged to " + std::to_string(m_chiLaw[i]));
+      m_observer->initialize(m_s, m_observer->chiHat());
+      m_observer->computeDerivatives(m_s, u);
+    }
+  }
+  // Velocity of the chi the law uses, for L': the observer's whole chi_hat' (the innovation
+  // alpha Omega xi included: in the first second it is several times f_u), 0 for chi*, f_u with the truth.
   vpColVector chiDot;
   switch (m_depth) {
   case DepthSource::Observer:
-    chiDot = m_observer->chiHatModelDot();
+    chiDot = m_observer->chiHatDot();
     break;
   case DepthSource::Constant:
     chiDot.resize(m_chiLaw.size(), true);
@@ -190,14 +213,24 @@ vpColVector ActiveServo::lawAcceleration(const vpColVector &u)
   if (m_law == ControlLaw::Classical)
     return m_ibvs.acceleration(m_e, L, Ldot, u); // eq. (3)
 
-  const bool wantActive = m_criterion.update(m_observer->sigmaSquared(), m_settings.dt, m_chiTrue, m_chiLaw);
-  switch (m_phases.update(m_time, m_e, m_eDot, L)) {
-  case Phase::Norm:
+  switch (m_phases.update(m_time, m_e, m_eDot, L, wantActive)) {
+  case Phase::Norm: {
     m_active = wantActive;
     m_norm.update(m_e, L, Ldot, u);
-    if (m_active || !m_settings.alignWhenInactive)
-      return m_norm.acceleration(m_cost.term(m_s, u, m_active)); // eq. (4)
-    return m_align.acceleration(m_norm, m_e, L, Ldot, u);        // idle null space: keep e' along e
+    vpColVector r = m_cost.term(m_s, u, m_active);
+    if (m_active)
+      r += seed(u);
+    else
+      m_seeding = false;
+    // The swirl limiter: e turning about s* at w = |e_perp| / nu faster than swirl_limit is taken
+    // over by the alignment law, fully at twice the limit (see ServoSettings::swirlLimit).
+    const double limit = m_settings.swirlLimit;
+    const double w = limit > 0 ? AlignmentTask::perpendicularError(m_e, m_eDot).frobeniusNorm() / m_norm.nu() : 0;
+    const double beta = limit > 0 ? std::clamp((w - limit) / limit, 0.0, 1.0) : 0;
+    if (beta > 0)
+      return m_norm.acceleration(r) * (1 - beta) + m_align.acceleration(m_norm, m_e, L, Ldot, u) * beta;
+    return m_norm.acceleration(r); // eq. (4)
+  }
   case Phase::Align:
     m_norm.update(m_e, L, Ldot, u);
     return m_align.acceleration(m_norm, m_e, L, Ldot, u);
@@ -205,6 +238,24 @@ vpColVector ActiveServo::lawAcceleration(const vpColVector &u)
     break;
   }
   return m_ibvs.acceleration(m_e, L, Ldot, u); // eq. (3)
+}
+
+vpColVector ActiveServo::seed(const vpColVector &u)
+{
+  if (m_settings.seed == 0)
+    return vpColVector(6, 0.0);
+  const vpMatrix P = m_norm.projector();
+  if (!m_seeding && m_cost.ascentRatio(m_s, u, P) < kStuckRatio)
+    m_seeding = true;
+  if (!m_seeding)
+    return vpColVector(6, 0.0);
+  const vpColVector d = m_cost.seedDirection(m_s, u, P);
+  const double along = d * u;
+  if (along >= m_settings.seed) {
+    m_seeding = false; // the ascent has started: it carries on by itself
+    return vpColVector(6, 0.0);
+  }
+  return d * (m_settings.k * kSeedRate * (m_settings.seed - along));
 }
 
 Phase ActiveServo::phase() const { return m_law == ControlLaw::Active ? m_phases.phase() : Phase::Classical; }

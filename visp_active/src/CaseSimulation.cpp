@@ -125,7 +125,7 @@ bool CaseSimulation::step()
     finish(m_robot->status(), msg.str());
     return false;
   }
-  const vpHomogeneousMatrix cMo = m_robot->cMo();
+  const vpHomogeneousMatrix cMo = m_scenario.seenFrom(m_robot->cMo(), t); // from the target, moved or not
   const int behind = m_scenario.project(cMo, m_sTrue, m_chi); // ground truth
   if (behind >= 0) {
     std::ostringstream msg;

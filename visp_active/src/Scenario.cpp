@@ -2,6 +2,7 @@
 #include <visp_active/SecondOrderIbvs.h>
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -12,7 +13,7 @@
 
 namespace visp_active
 {
-Scenario::Scenario() : points(squareCorners(0.10))
+Scenario::Scenario() : points(squareCorners(0.10)), displacementTime(std::numeric_limits<double>::quiet_NaN())
 {
   cdMo = poseFromDegrees(0, 0, 0.5, 0, 0, 0);
   cMo = poseFromDegrees(0.05, -0.03, 0.65, 10, -15, 30);
@@ -41,6 +42,13 @@ vpColVector Scenario::poseToDegrees(const vpHomogeneousMatrix &M)
   for (unsigned int i = 3; i < 6; ++i)
     p[i] = vpMath::deg(p[i]);
   return p;
+}
+
+vpHomogeneousMatrix Scenario::seenFrom(const vpHomogeneousMatrix &M, double t) const
+{
+  if (!displacedAt(t))
+    return M;
+  return M * vpHomogeneousMatrix(displacement[0], displacement[1], displacement[2], 0, 0, 0);
 }
 
 int Scenario::project(const vpHomogeneousMatrix &M, vpColVector &s, vpColVector &chi) const
@@ -74,6 +82,15 @@ void Scenario::validate() const
     for (unsigned int j = 0; j < 3; ++j)
       if (!std::isfinite(points[i][j]))
         throw std::invalid_argument("target.points: point " + std::to_string(i) + " has a non-finite coordinate");
+  if (displacement.size() != 3)
+    throw std::invalid_argument("target.displacement: expected [dx, dy, dz] (m), got " +
+                                std::to_string(displacement.size()) + " values");
+  for (unsigned int j = 0; j < 3; ++j)
+    if (!std::isfinite(displacement[j]))
+      throw std::invalid_argument("target.displacement: not finite");
+  if (!std::isnan(displacementTime) && !(displacementTime >= 0 && std::isfinite(displacementTime)))
+    throw std::invalid_argument("target.displacement_time must be a time >= 0 (s), got " +
+                                std::to_string(displacementTime));
   ServoSettings::validate();
   robot.validate();
   requirePositive(duration, "simulation.duration");

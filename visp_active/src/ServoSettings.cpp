@@ -17,8 +17,15 @@ void ServoSettings::validate() const
       {lostTimeout, "tracking.lost_timeout"}, {brakeRate, "tracking.brake_rate"}};
   for (const auto &[value, key] : positives)
     requirePositive(value, key);
-  if (!(activationThreshold > 0 && activationThreshold < 1))
-    throw std::invalid_argument("active.threshold must lie in (0, 1), got " + std::to_string(activationThreshold));
+  if (!(thresholdOff > 0 && thresholdOff < 1))
+    throw std::invalid_argument("active.threshold_off must lie in (0, 1), got " + std::to_string(thresholdOff));
+  if (!(thresholdOn >= thresholdOff && thresholdOn < 1))
+    throw std::invalid_argument("active.threshold_on must lie in [active.threshold_off, 1), got " +
+                                std::to_string(thresholdOn));
+  if (!(seed >= 0) || !std::isfinite(seed))
+    throw std::invalid_argument("active.seed must be >= 0, got " + std::to_string(seed));
+  if (!(swirlLimit >= 0) || !std::isfinite(swirlLimit))
+    throw std::invalid_argument("switching.swirl_limit must be >= 0 (0: none), got " + std::to_string(swirlLimit));
   if (!(alignRatio > 0 && alignRatio < 1))
     throw std::invalid_argument("switching.align_ratio must lie in (0, 1), got " + std::to_string(alignRatio));
   if (!(nuFloor > 0 && nuFloor < nuSwitch))

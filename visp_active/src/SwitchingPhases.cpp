@@ -8,6 +8,13 @@
 
 namespace visp_active
 {
+namespace
+{
+// nu' below -0.05 nu per second: clearly decreasing, not at the turn where the estimate of nu' = e^T L u / nu
+// may still be off in sign
+constexpr double kDecreaseRate = 0.05;
+} // namespace
+
 std::string phaseName(Phase phase)
 {
   switch (phase) {
@@ -21,8 +28,8 @@ std::string phaseName(Phase phase)
   return "";
 }
 
-SwitchingPhases::SwitchingPhases(double nuSwitch, double alignRatio, double nuFloor)
-  : m_nuSwitch(nuSwitch), m_alignRatio(alignRatio), m_nuFloor(nuFloor),
+SwitchingPhases::SwitchingPhases(double nuSwitch, double alignRatio, double nuFloor, bool alignWhenInactive)
+  : m_nuSwitch(nuSwitch), m_alignRatio(alignRatio), m_nuFloor(nuFloor), m_alignWhenInactive(alignWhenInactive),
     m_switchTime(std::numeric_limits<double>::quiet_NaN()), m_classicalTime(std::numeric_limits<double>::quiet_NaN())
 {
   requirePositive(nuSwitch, "SwitchingPhases: nuSwitch");
@@ -40,20 +47,29 @@ double SwitchingPhases::unreachableFraction(const vpColVector &e, const vpMatrix
   return (e - L * (L.pseudoInverse() * e)).frobeniusNorm() / nu;
 }
 
-Phase SwitchingPhases::update(double t, const vpColVector &e, const vpColVector &eDot, const vpMatrix &L)
+Phase SwitchingPhases::update(double t, const vpColVector &e, const vpColVector &eDot, const vpMatrix &L, bool active)
 {
   const double nu = e.frobeniusNorm();
-  if (m_phase == Phase::Norm && nu < m_nuSwitch) {
+  if (m_phase != Phase::Norm && active && nu >= m_nuSwitch) {
+    m_phase = Phase::Norm; // the estimate is poor again: the optimisation needs the null space of (4)
+    ++m_reentries;
+  }
+  // once the optimisation is off, the alignment starts as soon as nu decreases: it keeps nu's
+  // dynamics, so from a decreasing nu the decrease stays monotone across the phases that follow
+  const bool decreasing = nu > 0 && (e.t() * eDot) / nu < -kDecreaseRate * nu;
+  if (m_phase == Phase::Norm && (nu < m_nuSwitch || (m_alignWhenInactive && !active && decreasing))) {
     m_phase = Phase::Align;
-    m_switchTime = t;
+    if (std::isnan(m_switchTime))
+      m_switchTime = t;
   }
   if (m_phase == Phase::Align) {
     const bool aligned = nu > 0 && AlignmentTask::perpendicularError(e, eDot).frobeniusNorm() <=
                                        (m_alignRatio + unreachableFraction(e, L)) * eDot.frobeniusNorm();
     if (aligned || nu < m_nuFloor) {
-      m_forced = !aligned;
+      m_forced = m_forced || !aligned;
       m_phase = Phase::Classical;
-      m_classicalTime = t;
+      if (std::isnan(m_classicalTime))
+        m_classicalTime = t;
     }
   }
   return m_phase;

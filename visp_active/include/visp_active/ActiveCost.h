@@ -5,6 +5,7 @@
 #pragma once
 
 #include <visp3/core/vpColVector.h>
+#include <visp3/core/vpMatrix.h>
 
 namespace visp_active
 {
@@ -30,6 +31,17 @@ public:
   vpColVector gradient(const vpColVector &s, const vpColVector &u) const;
   /*! \f$ \mathbf{r} = k\nabla_\mathbf{u}\mathcal{V} \f$ when \p active, else \f$ -k k_d \mathbf{u} \f$ (6). */
   vpColVector term(const vpColVector &s, const vpColVector &u, bool active) const;
+
+  /*! How well the ascent is going: \f$ \|\mathbf{P}\nabla\mathcal{V}_\sigma\| / (k_\sigma\|\mathbf{v}\|) \f$, about 2 for a
+      lateral motion, near 0 where the gradient ascent is stuck on its symmetric equilibrium (a pure
+      rotation about the optical axis, an approach along it); infinite while the camera is still
+      starting from rest (|v| < 0.01 m/s). \param P the projector of the norm task (6x6). */
+  double ascentRatio(const vpColVector &s, const vpColVector &u, const vpMatrix &P) const;
+  /*! The unit direction of the null space along which \f$ \sigma^2 \f$ grows fastest: the top
+      eigenvector of \f$ \mathbf{P}\,\mathrm{diag}(\mathbf{Q}, \mathbf{0})\,\mathbf{P} \f$ (\f$ \sigma^2 = \mathbf{v}^T\mathbf{Q}\mathbf{v} \f$)
+      nearest the current twist (by symmetry that eigenspace is a plane where the seed is needed,
+      so the pick must not jump from step to step); at rest, a fixed orientation. */
+  vpColVector seedDirection(const vpColVector &s, const vpColVector &u, const vpMatrix &P) const;
 
   double k() const { return m_k; }
   double kSigma() const { return m_kSigma; }

@@ -151,6 +151,7 @@ public:
 private:
   const vpColVector &period(const vpColVector *s, double stamp, const vpColVector &u);
   vpColVector lawAcceleration(const vpColVector &u);
+  vpColVector seed(const vpColVector &u);
 
   ServoSettings m_settings;
   ControlLaw m_law;
@@ -165,7 +166,7 @@ private:
   vpColVector m_sStar, m_chiStar, m_chiTrue, m_s, m_sMeasured, m_sPredicted, m_e, m_eDot, m_chiLaw, m_uDot,
       m_command;
   double m_measurementPeriod = 0, m_time = 0, m_lastMeasurement = 0, m_lastCorrection, m_lostTime;
-  bool m_measuredOnce = false, m_braking = false, m_active = false;
+  bool m_measuredOnce = false, m_braking = false, m_active = false, m_seeding = false;
   unsigned int m_k = 0;
 };
 } // namespace visp_active

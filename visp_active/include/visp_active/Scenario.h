@@ -30,6 +30,9 @@ struct Scenario : ServoSettings {
   vpHomogeneousMatrix cdMo;        //!< poses.desired
   vpHomogeneousMatrix cMo;         //!< poses.initial
   double duration = 12;            //!< simulation.duration (s)
+  /*! target.displacement: at displacementTime the target moves by this (m, object frame, 3). */
+  vpColVector displacement = vpColVector(3, 0.0);
+  double displacementTime;         //!< target.displacement_time (s); NaN: the target never moves
   RobotSettings robot;             //!< robot.*: the robot carrying the camera
 
   /*! The default scenario. */
@@ -44,6 +47,12 @@ struct Scenario : ServoSettings {
   /*! The corners (-h,-h,0), (h,-h,0), (h,h,0), (-h,h,0) of a square of side \p size (4 x 3): the
       paper's target for size 0.10 m, and the tag's black square in image mode. */
   static vpMatrix squareCorners(double size);
+
+  /*! True when the target has been displaced by time t. */
+  bool displacedAt(double t) const { return t >= displacementTime; }
+  /*! The camera pose from the target at time t, given the pose cMo from where the target started:
+      cMo T(displacement) once displaced, cMo before. */
+  vpHomogeneousMatrix seenFrom(const vpHomogeneousMatrix &cMo, double t) const;
 
   /*! Number of points N. */
   unsigned int pointCount() const { return points.getRows(); }

@@ -28,20 +28,40 @@ struct ServoSettings {
   double gamma = 1;                //!< active.gamma: saturation of the log reward of V
   double kSigma = 10;              //!< active.k_sigma: weight of the excitation reward of V
   double kd = 4;                   //!< active.k_d: damping of the whole twist in V
+  /*!
+    active.seed (m/s): where the gradient ascent of V is stuck on its symmetric equilibrium (a pure
+    rotation about the optical axis, an approach along it: the lateral gradient
+    -(2 v_z / N) sum_i (x_i, y_i) vanishes, ActiveCost::ascentRatio() < 0.3), the optimisation brings
+    the speed along ActiveCost::seedDirection() up to this, at 40/s, then lets the ascent carry on.
+    0.1 m/s is a tenth of the speeds the ascent reaches elsewhere; 0 disables it.
+  */
+  double seed = 0.1;
   ActivationCriterion::Mode activation = ActivationCriterion::Mode::Excitation; //!< active.activation
-  double activationThreshold = 0.01; //!< active.threshold
+  double thresholdOn = 0.1;        //!< active.threshold_on: on again when the estimated depth error exceeds this (ActivationCriterion)
+  double thresholdOff = 0.01;      //!< active.threshold_off: off when the predicted fraction left falls below this
   double nuSwitch = 0.05;          //!< switching.nu_switch: law (4) is left below this nu
   double alignRatio = 0.05;        //!< switching.align_ratio: rho of the alignment test
   double nuFloor = 0.01;           //!< switching.nu_floor: law (3) takes over below this nu, aligned or not
   double kAlign = 10;              //!< switching.k_align: rate (1/s) of the alignment phase
   /*!
-    switching.align_when_inactive: in the norm phase, once the active term is off, spend the null
-    space on the alignment task instead of the bare damping r = -k k_d u. Law (4) controls nu only;
-    with the null space idle its other error directions evolve freely and can swirl (e' large and
-    orthogonal to e), which J_nu' feeds back through its |e_perp|^2 / nu term: at some poses the
-    camera diverges (tests/cpp/test_case_simulation.cpp). false gives the bare damping.
+    switching.swirl_limit (rad/s): in the norm phase the optimisation moves e about s* (e' orthogonal
+    to e), turning it at w = |e_perp| / nu. Under explicit Euler a rotation at w grows by about
+    (w dt)^2 / 2 a step; the law damps the twist by k k_d dt a step, so past about
+    sqrt(2 k k_d / dt) = 89 rad/s the swirl grows without bound, faster as nu shrinks, and the
+    camera diverges: where e nears the left null space of L, |J_nu| dips and the kick of J_nu^+
+    starts it. Above the limit the alignment law takes over, fully at twice it. 20 rad/s keeps
+    the Euler growth at 2e-4 a step, a twentieth of the damping; 0 disables it.
   */
-  bool alignWhenInactive = true;
+  double swirlLimit = 20;
+  /*!
+    switching.align_when_inactive: true starts the alignment phase as soon as the optimisation is
+    off (and nu decreases); false, the default, is the paper's structure: the norm law goes on with
+    its idle null space damped (r = -k k_d u) until nu < nu_switch, then the alignment phase. With
+    the swirl limiter both are stable; over the 24 poses of the claims the paper's structure keeps
+    nu monotone after the norm phase at every pose (true: 22) and ends with a 5 times better
+    estimate (median |z| 1.4e-4 against 7.0e-4), see README.
+  */
+  bool alignWhenInactive = false;
   double lostTimeout = 0.2;        //!< tracking.lost_timeout: run on predictions this long without a measurement (s)
   double brakeRate = 10;           //!< tracking.brake_rate: then u' = -brake_rate u until at rest (1/s)
   double dt = 1e-3;                //!< simulation.dt: the control period (s)
