@@ -13,6 +13,7 @@ pybind11_add_module(_core
   src/bind_servo_settings.cpp
   src/bind_viper850_robot.cpp
   src/bind_alignment_task.cpp
+  src/bind_case_metrics.cpp
   src/bind_case_simulation.cpp
   src/bind_feature_sensor.cpp
   src/bind_tag_detector.cpp
@@ -29,4 +30,5 @@ target_link_libraries(_core PRIVATE visp_active)
 target_include_directories(_core PRIVATE ${PROJECT_SOURCE_DIR}/benchmarks)
 install(TARGETS _core LIBRARY DESTINATION visp_active COMPONENT python)
 install(FILES ${PROJECT_SOURCE_DIR}/data/tag36h11_0.png ${PROJECT_SOURCE_DIR}/data/paper.toml
+              ${PROJECT_SOURCE_DIR}/data/batch-example.toml
         DESTINATION visp_active/data COMPONENT python)

@@ -4,6 +4,7 @@ add_library(visp_active
   src/ActiveCost.cpp
   src/ActiveServo.cpp
   src/AlignmentTask.cpp
+  src/CaseMetrics.cpp
   src/CaseSimulation.cpp
   src/FeatureSensor.cpp
   src/FreeCamera.cpp

@@ -16,7 +16,7 @@ void bindFeatureSensor(py::module_ &m)
   py::class_<GeometricSensor, FeatureSensor, std::shared_ptr<GeometricSensor>>(m, "GeometricSensor",
                                                                                "Exact projection every step")
       .def(py::init<const visp_active::Scenario &, double>(), py::arg("scenario"), py::arg("rate") = 0.0);
-  py::class_<ImageSettings>(m, "ImageSettings", "Camera, faults and detector of image mode")
+  auto image = py::class_<ImageSettings>(m, "ImageSettings", "Camera, faults and detector of image mode")
       .def(py::init<>())
       .def_readwrite("texture", &ImageSettings::texture)
       .def_readwrite("camera", &ImageSettings::camera)
@@ -25,6 +25,7 @@ void bindFeatureSensor(py::module_ &m)
       .def_readwrite("drop_rate", &ImageSettings::dropRate)
       .def_readwrite("detector", &ImageSettings::detector)
       .def("validate", &ImageSettings::validate);
+  visp_active_py::definePickle<ImageSettings>(image);
   py::class_<ImageSensor, FeatureSensor, std::shared_ptr<ImageSensor>>(m, "ImageSensor",
                                                                        "Rendered AprilTag detected by ViSP")
       .def(py::init<const ImageSettings &, const visp_active::Scenario &>(), py::arg("settings"), py::arg("scenario"))

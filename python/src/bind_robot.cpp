@@ -14,7 +14,7 @@ void bindRobot(py::module_ &m)
       .value("VIPER850", RobotKind::Viper850);
   m.def("robot_kind_name", &visp_active::robotKindName, py::arg("kind"));
   m.def("robot_kind_from_name", &visp_active::robotKindFromName, py::arg("name"));
-  py::class_<RobotSettings>(m, "RobotSettings", "Settings of the robot (TOML section [robot])")
+  auto robot = py::class_<RobotSettings>(m, "RobotSettings", "Settings of the robot (TOML section [robot])")
       .def(py::init<>())
       .def_readwrite("kind", &RobotSettings::kind, "robot.kind")
       .def_readwrite("max_translation_speed", &RobotSettings::maxTranslationSpeed,
@@ -26,6 +26,7 @@ void bindRobot(py::module_ &m)
                      "robot.joints: initial joint positions (degrees); empty: solved from poses.initial")
       .def_readwrite("max_joint_speed", &RobotSettings::maxJointSpeed, "robot.max_joint_speed (deg/s)")
       .def("validate", &RobotSettings::validate);
+  visp_active_py::definePickle<RobotSettings>(robot);
   py::class_<Robot, std::shared_ptr<Robot>>(m, "Robot",
                                             "A robot carrying the camera: a twist in, a camera pose out (vpRobot-like)")
       .def_property_readonly("name", &Robot::name)

@@ -7,7 +7,7 @@ using visp_active::Scenario;
 
 void bindScenario(py::module_ &m)
 {
-  py::class_<Scenario, visp_active::ServoSettings>(m, "Scenario",
+  auto scenario = py::class_<Scenario, visp_active::ServoSettings>(m, "Scenario",
                                                   "Target, poses, robot and duration, plus the ServoSettings of its "
                                                   "controller (defaults: data/paper.toml)")
       .def(py::init<>())
@@ -16,6 +16,12 @@ void bindScenario(py::module_ &m)
       .def_readwrite("cMo", &Scenario::cMo, "initial pose (4x4)")
       .def_readwrite("duration", &Scenario::duration, "simulation.duration (s)")
       .def_readwrite("robot", &Scenario::robot, "robot.*: the robot carrying the camera")
+      .def_readwrite("record_every", &Scenario::recordEvery,
+                     "simulation.record_every: keep the time series every this many steps (0: metrics only)")
+      .def_readwrite("early_stop", &Scenario::earlyStop, "simulation.early_stop: end a run once converged")
+      .def_readwrite("stop_tolerance", &Scenario::stopTolerance, "simulation.stop_tolerance: nu <= this nu0")
+      .def_readwrite("stop_speed", &Scenario::stopSpeed, "simulation.stop_speed: and |u| <= this")
+      .def_readwrite("stop_hold", &Scenario::stopHold, "simulation.stop_hold: for this long (s)")
       .def_readwrite("displacement", &Scenario::displacement,
                      "target.displacement: at displacement_time the target moves by this (m, object frame)")
       .def_readwrite("displacement_time", &Scenario::displacementTime,
@@ -37,4 +43,5 @@ void bindScenario(py::module_ &m)
           py::arg("cMo"), "exact projection: (s, chi)")
       .def("validate", &Scenario::validate)
       .def("copy", [](const Scenario &sc) { return Scenario(sc); });
+  visp_active_py::definePickle<Scenario>(scenario);
 }

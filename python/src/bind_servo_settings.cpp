@@ -7,7 +7,7 @@ using visp_active::ServoSettings;
 
 void bindServoSettings(py::module_ &m)
 {
-  py::class_<ServoSettings>(m, "ServoSettings",
+  auto servo = py::class_<ServoSettings>(m, "ServoSettings",
                             "Gains and switches of ActiveServo (the paper gives the laws; the defaults are ours). "
                             "Each field's TOML key is in data/paper.toml.")
       .def(py::init<>())
@@ -37,4 +37,5 @@ void bindServoSettings(py::module_ &m)
       .def_readwrite("brake_rate", &ServoSettings::brakeRate, "tracking.brake_rate (1/s)")
       .def_readwrite("dt", &ServoSettings::dt, "simulation.dt: the control period (s)")
       .def("validate", &ServoSettings::validate, "raises ValueError naming the TOML key of a value out of range");
+  visp_active_py::definePickle<ServoSettings>(servo);
 }

@@ -8,11 +8,12 @@ using visp_active::TagDetector;
 
 void bindTagDetector(py::module_ &m)
 {
-  py::class_<DetectorSettings>(m, "DetectorSettings", "vpDetectorAprilTag options")
+  auto detector = py::class_<DetectorSettings>(m, "DetectorSettings", "vpDetectorAprilTag options")
       .def(py::init<>())
       .def_readwrite("decimation", &DetectorSettings::decimation)
       .def_readwrite("threads", &DetectorSettings::threads)
       .def("validate", &DetectorSettings::validate);
+  visp_active_py::definePickle<DetectorSettings>(detector);
   py::class_<TagDetector>(m, "TagDetector", "AprilTag 36h11 id 0 corners as normalized features")
       .def(py::init([](double px, double py_, double u0, double v0, const DetectorSettings &settings) {
              return TagDetector(vpCameraParameters(px, py_, u0, v0), settings);

@@ -9,7 +9,7 @@ using visp_active::TagScene;
 
 void bindTagScene(py::module_ &m)
 {
-  py::class_<CameraSettings>(m, "CameraSettings", "Image size and intrinsics (pixels), no distortion")
+  auto camera = py::class_<CameraSettings>(m, "CameraSettings", "Image size and intrinsics (pixels), no distortion")
       .def(py::init<>())
       .def_readwrite("width", &CameraSettings::width)
       .def_readwrite("height", &CameraSettings::height)
@@ -18,12 +18,14 @@ void bindTagScene(py::module_ &m)
       .def_readwrite("u0", &CameraSettings::u0)
       .def_readwrite("v0", &CameraSettings::v0)
       .def("validate", &CameraSettings::validate);
-  py::class_<ImageFaults>(m, "ImageFaults", "Gaussian noise (grey levels) and blur (pixels), seeded")
+  visp_active_py::definePickle<CameraSettings>(camera);
+  auto faults = py::class_<ImageFaults>(m, "ImageFaults", "Gaussian noise (grey levels) and blur (pixels), seeded")
       .def(py::init<>())
       .def_readwrite("noise_sigma", &ImageFaults::noiseSigma)
       .def_readwrite("blur_sigma", &ImageFaults::blurSigma)
       .def_readwrite("seed", &ImageFaults::seed)
       .def("validate", &ImageFaults::validate);
+  visp_active_py::definePickle<ImageFaults>(faults);
   py::class_<TagScene>(m, "TagScene", "vpImageSimulator rendering the AprilTag texture on the target plane")
       .def(py::init<const std::string &, double, const CameraSettings &, const ImageFaults &>(), py::arg("texture"),
            py::arg("tag_size"), py::arg("camera"), py::arg("faults") = ImageFaults())

@@ -42,6 +42,34 @@ inline DoubleArray requireArray(py::handle src, py::ssize_t ndim, const char *wh
   return arr;
 }
 
+/*! The settable properties of a bound settings struct, name -> value: its pickled state. */
+inline py::dict settableState(py::handle self)
+{
+  py::dict state;
+  const py::object type = py::type::of(self), property = py::module_::import("builtins").attr("property");
+  for (py::handle name : py::module_::import("builtins").attr("dir")(type)) {
+    const py::object attr = py::getattr(type, name);
+    if (py::isinstance(attr, property) && !attr.attr("fset").is_none() && !py::str(name).cast<std::string>().empty() &&
+        py::str(name).cast<std::string>()[0] != '_')
+      state[name] = py::getattr(self, name);
+  }
+  return state;
+}
+
+/*! Pickling of a settings struct bound with def_readwrite: default-constructed, then each
+    property set back (nested settings structs pickle themselves). */
+template <typename T, typename Class> void definePickle(Class &cls)
+{
+  cls.def(py::pickle([](py::object self) { return settableState(self); },
+                     [](const py::dict &state) {
+                       T value;
+                       const py::object target = py::cast(&value, py::return_value_policy::reference);
+                       for (auto item : state)
+                         py::setattr(target, item.first, item.second);
+                       return value;
+                     }));
+}
+
 /*! A copy of row-major samples as an array of shape (size / cols, cols), or (size,) when cols == 0. */
 template <typename T> py::array_t<T> samples(const std::vector<T> &v, size_t cols = 0)
 {

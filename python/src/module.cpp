@@ -21,6 +21,7 @@ void bindActiveServo(py::module_ &m);
 void bindTagScene(py::module_ &m);
 void bindTagDetector(py::module_ &m);
 void bindFeatureSensor(py::module_ &m);
+void bindCaseMetrics(py::module_ &m);
 void bindCaseSimulation(py::module_ &m);
 void bindBenchmarks(py::module_ &m);
 
@@ -45,6 +46,7 @@ PYBIND11_MODULE(_core, m)
   bindTagScene(m);
   bindTagDetector(m);
   bindFeatureSensor(m);
+  bindCaseMetrics(m);
   bindCaseSimulation(m);
   bindBenchmarks(m);
 }

@@ -54,6 +54,7 @@ from ._core import (
 from .config import Config, ConfigError, load_config, load_scenario, scenario_to_toml
 from .experiment import PaperExperiment
 from .results import CaseResult
+from .study import Study, StudySpec
 
 __all__ = [
     "ActiveServo", "ControlLaw", "DepthSource", "FreeCamera", "Robot", "RobotKind", "RobotSettings", "ServoSettings",
@@ -63,5 +64,5 @@ __all__ = [
     "load_config", "Case", "CaseLog", "CaseResult", "CaseSimulation",
     "ConfigError", "InteractionMatrix", "NormTask", "Observer", "PaperExperiment", "Phase", "Scenario",
     "SecondOrderIbvs", "SfmModel", "SwitchingPhases", "case_name", "load_scenario", "phase_name",
-    "scenario_to_toml",
+    "scenario_to_toml", "Study", "StudySpec",
 ]

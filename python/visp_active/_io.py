@@ -12,6 +12,7 @@ def atomic_path(path: str | Path):
     """Yields a temporary path beside ``path``; renames it onto ``path`` if the block succeeds."""
     path = Path(path)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=path.suffix)
+    os.fchmod(fd, 0o666 & ~_umask())  # mkstemp makes 0600; a written file gets what the umask allows
     os.close(fd)
     try:
         yield Path(tmp)
@@ -19,6 +20,12 @@ def atomic_path(path: str | Path):
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
 
 
 def write_text(path: str | Path, text: str) -> None:

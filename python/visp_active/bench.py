@@ -99,7 +99,38 @@ def scaling(points=(4, 16, 64, 256), repeats: int = 3, steps: int = 1000) -> dic
     return {n: _summary(kernels.active_step_seconds(kernels.grid_scenario(n), steps, repeats)) for n in points}
 
 
-def run_all(repeats: int = 5) -> dict:
+def batch(repeats: int = 5, scenarios: int = 100, workers: int | None = None) -> dict:
+    """The example study's first ``scenarios`` scenarios (data/batch-example.toml, four cases each,
+    early stop, metrics only): case runs per second of wall time on ``workers`` processes (default:
+    the cores), and the efficiency, that rate over what the cores would give running the same case
+    runs one after the other in one process (cores / time per case run)."""
+    import os
+
+    from importlib import resources
+
+    from .study import Study, StudySpec, run_scenario
+
+    path = resources.files("visp_active") / "data" / "batch-example.toml"
+    spec = StudySpec.from_file(path).canonical()
+    spec["study"].update({"scenarios": scenarios, "series": []})
+    spec = StudySpec.from_dict(spec).canonical()
+    cores = workers or os.cpu_count() or 1
+    runs = scenarios * len(spec["study"]["cases"])
+    rates, singles = [], []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        for i in range(scenarios):
+            run_scenario(spec, i)
+        singles.append((time.perf_counter() - start) / runs)
+        start = time.perf_counter()
+        Study.from_spec(spec).run(workers=cores, progress=False)
+        rates.append(runs / (time.perf_counter() - start))
+    single = statistics.median(singles)
+    return {"runs_per_s": _summary(rates), "single_run_s": _summary(singles), "workers": cores, "scenarios": scenarios,
+            "efficiency": statistics.median(rates) / (cores / single)}
+
+
+def run_all(repeats: int = 5, batch_scenarios: int = 100) -> dict:
     """Every figure, with the summary keys of the issue: step_ratio_vs_visp, step_speedup_vs_mvtb,
     image_fps, paper_wall_s, scaling (N -> seconds per step)."""
     step = step_vs_visp(repeats)
@@ -107,12 +138,15 @@ def run_all(repeats: int = 5) -> dict:
     loop = image_loop(repeats)
     wall = paper_wall(repeats)
     scale = scaling(repeats=max(3, repeats // 2))
+    study = batch(repeats, batch_scenarios)
     return {
         "step_ratio_vs_visp": step["ratio"],
         "step_speedup_vs_mvtb": None if mvtb is None else mvtb["median"] / step["ours_s"]["median"],
         "image_fps": loop["fps"]["median"],
         "paper_wall_s": wall["median"],
         "scaling": {str(n): v["median"] for n, v in scale.items()},
+        "batch_runs_per_s": study["runs_per_s"]["median"],
+        "batch_efficiency": study["efficiency"],
         "details": {"step": step, "mvtb_step_s": mvtb, "image_loop": loop, "paper_wall_s": wall,
-                    "scaling_s": {str(n): v for n, v in scale.items()}},
+                    "scaling_s": {str(n): v for n, v in scale.items()}, "batch": study},
     }

@@ -33,9 +33,20 @@ def _parser() -> argparse.ArgumentParser:
                        help="image mode: frames per second (default 60, camera.rate)")
     paper.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
                        help="progress bar on stderr (default: when stderr is a terminal)")
+    batch = sub.add_parser("batch", help="a study over many scenarios: parallel, resumable (runs.jsonl)")
+    batch.add_argument("--spec", required=True, help="study spec (TOML: [study], [base], [vary]; data/batch-example.toml)")
+    batch.add_argument("--out", required=True, help="study folder: runs.jsonl, runs.parquet, summary.json, summary.png")
+    batch.add_argument("--workers", type=int, help="local processes (default: the cores)")
+    batch.add_argument("--scheduler", metavar="ADDRESS", help="a Dask scheduler, tcp://HOST:PORT, instead of local processes")
+    batch.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
+                       help="progress bar on stderr (default: when stderr is a terminal)")
+    summarize = sub.add_parser("summarize", help="runs.parquet, summary.json and summary.png of a study folder")
+    summarize.add_argument("out", metavar="DIR", help="the study folder (a partial batch works)")
     bench = sub.add_parser("bench", help="benchmarks (closed-loop image throughput, ...)")
     bench.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
     bench.add_argument("--repeats", type=int, default=5, help="repeats per figure (default 5)")
+    bench.add_argument("--batch-scenarios", type=int, default=100, metavar="N",
+                       help="scenarios of the example study timed for batch_runs_per_s (default 100)")
     return parser
 
 
@@ -50,7 +61,10 @@ def _run_bench(args) -> int:
     if args.repeats < 1:
         print("visp-active: --repeats must be at least 1", file=sys.stderr)
         return 2
-    figures = bench.run_all(args.repeats)
+    if args.batch_scenarios < 1:
+        print("visp-active: --batch-scenarios must be at least 1", file=sys.stderr)
+        return 2
+    figures = bench.run_all(args.repeats, args.batch_scenarios)
     d = figures["details"]
     w, h = d["image_loop"]["resolution"]
     print(f"{'figure':<52}{'median':>10}{'min':>10}{'max':>10}")
@@ -68,6 +82,11 @@ def _run_bench(args) -> int:
     base = d["scaling_s"]["4"]["median"]
     for n, v in d["scaling_s"].items():
         print(_row(f"(e) step with N = {n} points (us), x{v['median'] / base:.1f} of N = 4", v, 1e6))
+    b = d["batch"]
+    print(_row(f"(f) batch, {b['scenarios']} scenarios x 4 cases on {b['workers']} processes, case runs/s",
+               b["runs_per_s"], 1, ".1f"))
+    print(_row("    one case run alone (ms)", b["single_run_s"], 1e3))
+    print(f"    efficiency (runs/s over cores / single-run time){figures['batch_efficiency']:>12.2f}")
     if args.json:
         _io.write_text(args.json, json.dumps(figures, indent=2) + "\n")
         print(f"wrote {args.json}")
@@ -90,9 +109,10 @@ def _run_paper(args) -> int:
           f"{'v_max':>8}{'w_max':>8}  status")
     fmt = lambda x, spec: "-" if x is None else format(x, spec)  # noqa: E731
     for key, m in metrics.items():
-        print(f"{key + ' ' + m['name']:<12}{m['nu_final'] / m['nu0']:>13.2e}{fmt(m['t_nu_1pct'], '.3f'):>11}"
-              f"{m['z_final']:>11.2e}{fmt(m['t_z_10pct'], '.3f'):>11}{fmt(m['t_switch'], '.3f'):>10}"
-              f"{m['v_max']:>8.3f}{m['w_max']:>8.3f}  {m['status']}")
+        ratio = m["nu_final"] / m["nu0"] if m["nu_final"] is not None and m["nu0"] else None
+        print(f"{key + ' ' + m['name']:<12}{fmt(ratio, '.2e'):>13}{fmt(m['t_nu_1pct'], '.3f'):>11}"
+              f"{fmt(m['z_final'], '.2e'):>11}{fmt(m['t_z_10pct'], '.3f'):>11}{fmt(m['t_switch'], '.3f'):>10}"
+              f"{fmt(m['v_max'], '.3g'):>8}{fmt(m['w_max'], '.3g'):>8}  {m['status']}")
     print(f"simulated {len(metrics)} cases in {wall:.2f} s; wrote {', '.join(str(p) for p in paths.values())}")
     failed = [k for k, m in metrics.items() if m["status"] != "completed"]
     for k in failed:
@@ -100,10 +120,60 @@ def _run_paper(args) -> int:
     return 1 if failed else 0
 
 
+def _print_summary(doc: dict) -> None:
+    print(f"{'case':<12}{'runs':>6}{'completed':>11}{'converged':>11}{'t_nu_1pct':>11}{'t_z_10pct':>11}"
+          f"{'z_final':>11}   (medians; never = the duration)")
+    fmt = lambda x, spec: "-" if x is None else format(x, spec)  # noqa: E731
+    for key, c in doc["cases"].items():
+        print(f"{key + ' ' + c['name']:<12}{c['count']:>6}{c['status'].get('completed', 0) / c['count']:>11.1%}"
+              f"{c['converged']:>11.1%}{fmt(c['t_nu_1pct']['median'], '.3f'):>11}"
+              f"{fmt(c['t_z_10pct']['median'], '.3f'):>11}{fmt(c['z_final']['median'], '.2e'):>11}")
+
+
+def _run_batch(args) -> int:
+    from .study import Study
+
+    try:
+        study = Study.from_spec(args.spec)
+        if args.workers is not None and args.workers < 1:
+            raise ConfigError(f"--workers: expected a positive number of processes, got {args.workers}")
+        start = time.perf_counter()
+        study.run(out=args.out, workers=args.workers, client=args.scheduler, progress=args.progress)
+    except ConfigError as err:
+        print(f"visp-active: {err}", file=sys.stderr)
+        return 2
+    wall = time.perf_counter() - start
+    doc = study.summary()
+    _print_summary(doc)
+    runs = doc["done"] * len(study.spec.cases)
+    print(f"{doc['done']} of {doc['scenarios']} scenarios ({runs} case runs, {doc['failed']} with a case ended early) "
+          f"in {wall:.1f} s; wrote {args.out}/runs.jsonl, runs.parquet, summary.json, summary.png")
+    return 0
+
+
+def _run_summarize(args) -> int:
+    from pathlib import Path
+
+    from .study import write_summary
+
+    try:
+        doc = write_summary(Path(args.out))
+    except ConfigError as err:
+        print(f"visp-active: {err}", file=sys.stderr)
+        return 2
+    _print_summary(doc)
+    print(f"{doc['done']} of {doc['scenarios']} scenarios; wrote {args.out}/runs.parquet, summary.json, summary.png")
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     if args.command == "paper":
         return _run_paper(args)
+    if args.command == "batch":
+        return _run_batch(args)
+    if args.command == "summarize":
+        return _run_summarize(args)
     if args.command == "bench":
         return _run_bench(args)
     return 2

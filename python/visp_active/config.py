@@ -13,8 +13,8 @@ from importlib import resources
 
 from ._core import ActivationCriterion, ImageSettings, Scenario, robot_kind_from_name, robot_kind_name
 
-__all__ = ["ConfigError", "Config", "load_config", "load_scenario", "scenario_to_toml", "pose_from_list", "KEYS",
-           "default_texture"]
+__all__ = ["ConfigError", "Config", "config_items", "load_config", "load_scenario", "scenario_to_toml",
+           "pose_from_list", "KEYS", "default_texture"]
 
 
 class ConfigError(ValueError):
@@ -133,6 +133,11 @@ KEYS: dict[str, tuple[str, str, Callable[[Any], Any], Callable[[Any], Any]]] = {
     "tracking.brake_rate": ("scenario", "brake_rate", _number, float),
     "simulation.dt": ("scenario", "dt", _number, float),
     "simulation.duration": ("scenario", "duration", _number, float),
+    "simulation.record_every": ("scenario", "record_every", _count, int),
+    "simulation.early_stop": ("scenario", "early_stop", _boolean, bool),
+    "simulation.stop_tolerance": ("scenario", "stop_tolerance", _number, float),
+    "simulation.stop_speed": ("scenario", "stop_speed", _number, float),
+    "simulation.stop_hold": ("scenario", "stop_hold", _number, float),
     "camera.width": ("image", "camera.width", _count, int),
     "camera.height": ("image", "camera.height", _count, int),
     "camera.px": ("image", "camera.px", _number, float),
@@ -171,8 +176,14 @@ def _owner(config: Config, obj: str, path: str):
 
 
 def _flatten(table: dict, source: str) -> dict[str, Any]:
+    """{"control": {"kp": 2}} or {"control.kp": 2} -> {"control.kp": 2}."""
     flat = {}
     for section, body in table.items():
+        if not isinstance(section, str):
+            raise ConfigError(f"{source}: key {section!r}: keys are strings")
+        if "." in section:
+            flat[section] = body
+            continue
         if not isinstance(body, dict):
             raise ConfigError(f"{source}: key '{section}': expected a [{section}] table, got a value")
         for key, value in body.items():
@@ -180,18 +191,22 @@ def _flatten(table: dict, source: str) -> dict[str, Any]:
     return flat
 
 
-def load_config(path: str | Path | None = None, *, initial_pose: Sequence[float] | None = None,
-                camera_rate: float | None = None, robot: str | None = None) -> Config:
-    """The default scenario and image settings, overridden by the keys of the TOML file at
-    ``path``, then by ``initial_pose``, ``camera_rate`` and ``robot`` (robot.kind).
+def load_config(path: str | Path | dict | None = None, *, initial_pose: Sequence[float] | None = None,
+                camera_rate: float | None = None, robot: str | None = None, source: str | None = None) -> Config:
+    """The default scenario and image settings, overridden by the keys of ``path``, then by
+    ``initial_pose``, ``camera_rate`` and ``robot`` (robot.kind).
 
+    ``path`` is a TOML file, or a dict of the same keys: as a TOML table ({"control": {"kp": 2}})
+    or dotted ({"control.kp": 2}); ``source`` names it in messages (default "dict").
     Raises ConfigError naming the file and key for unknown keys, wrong types or out-of-range values.
     """
     config = Config(Scenario(), ImageSettings())
     config.image.texture = default_texture()
-    source = "defaults"
-    if path is not None:
-        source = str(path)
+    table = None
+    if isinstance(path, dict):
+        source, table = source or "dict", path
+    elif path is not None:
+        source = source or str(path)
         try:
             with open(path, "rb") as f:
                 table = tomllib.load(f)
@@ -199,6 +214,8 @@ def load_config(path: str | Path | None = None, *, initial_pose: Sequence[float]
             raise ConfigError(f"{source}: no such file") from None
         except tomllib.TOMLDecodeError as err:
             raise ConfigError(f"{source}: not valid TOML: {err}") from None
+    source = source or "defaults"
+    if table is not None:
         for key, value in _flatten(table, source).items():
             if key not in KEYS:
                 raise ConfigError(f"{source}: unknown key '{key}' (known: {', '.join(KEYS)})")
@@ -240,23 +257,34 @@ def _toml_value(value: Any) -> str:
         return f'"{value}"'
     if isinstance(value, list):
         return "[" + ", ".join(_toml_value(v) for v in value) + "]"
+    if isinstance(value, int):
+        return str(value)
     return repr(float(value))
+
+
+def config_items(scenario: Scenario, image: ImageSettings | None = None) -> dict[str, Any]:
+    """Every setting as {dotted key: value} in TOML types, the form load_config reads back (image-mode
+    keys only when ``image`` is given; an optional time that is unset is left out)."""
+    config = Config(scenario, image if image is not None else ImageSettings())
+    items = {}
+    for key, (obj, attribute, _, write) in KEYS.items():
+        if obj == "image" and image is None:
+            continue
+        target, attr = _owner(config, obj, attribute)
+        value = write(getattr(target, attr))
+        if value is not None:
+            items[key] = value
+    return items
 
 
 def scenario_to_toml(scenario: Scenario, image: ImageSettings | None = None) -> str:
     """The settings as a TOML document that load_config reads back to the same values
     (image-mode keys only when ``image`` is given)."""
-    config = Config(scenario, image if image is not None else ImageSettings())
     lines, section = [], None
-    for key, (obj, attribute, _, write) in KEYS.items():
-        if obj == "image" and image is None:
-            continue
+    for key, value in config_items(scenario, image).items():
         sec, name = key.split(".")
         if sec != section:
             lines.append(f"\n[{sec}]" if lines else f"[{sec}]")
             section = sec
-        target, attr = _owner(config, obj, attribute)
-        value = write(getattr(target, attr))
-        if value is not None:
-            lines.append(f"{name} = {_toml_value(value)}")
+        lines.append(f"{name} = {_toml_value(value)}")
     return "\n".join(lines) + "\n"

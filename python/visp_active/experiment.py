@@ -8,11 +8,11 @@ from pathlib import Path
 from typing import Iterable, Sequence
 
 import numpy as np
+from tqdm.auto import tqdm
 
 from . import _io
 from . import plots
 from ._core import Case, CaseSimulation, ImageSensor, ImageSettings, Scenario, TagScene, robot_kind_name
-from ._progress import ProgressBar
 from .config import default_texture, load_config, scenario_to_toml
 from .results import CASE_NAMES, CaseResult
 
@@ -60,32 +60,45 @@ class PaperExperiment:
     def _sensor(self):
         return ImageSensor(self.image, self.scenario) if self.mode == "image" else None
 
-    def run(self, cases: Iterable[int] = CASES, progress: bool | None = None) -> "PaperExperiment":
-        """Simulates the cases (one thread each, loops in C++); results land in ``self.results``.
+    def run(self, cases: Iterable[int] = CASES, progress: bool | None = None,
+            threads: int | None = None) -> "PaperExperiment":
+        """Simulates the cases, loops in C++; results land in ``self.results``.
 
-        ``progress``: show a progress bar on stderr (default: when stderr is a terminal).
+        ``threads``: how many cases run at once, each on its own thread with the GIL released
+        (default: all of them; 1 runs them one after the other on this thread, what a worker of a
+        study does so that processes do not oversubscribe the cores). ``progress``: a progress bar on
+        stderr (default: when stderr is a terminal).
         """
         cases = tuple(cases)
         for c in cases:
             if c not in CASE_NAMES:
                 raise ValueError(f"unknown case {c!r}: expected some of 1, 2, 3, 4")
+        threads = len(cases) if threads is None else threads
+        if isinstance(threads, bool) or not isinstance(threads, int) or threads < 1:
+            raise ValueError(f"threads must be a positive integer, got {threads!r}")
         sensors = {c: self._sensor() for c in cases}
         sims = {c: CaseSimulation(self.scenario, Case(c), sensors[c]) for c in cases}
         done = dict.fromkeys(cases, 0)
-        bar = ProgressBar(sum(s.step_count + 1 for s in sims.values()), f"{self.mode} cases {cases}", progress)
 
         def drive(c):
             while sims[c].run_steps(_CHUNK):
                 done[c] += _CHUNK
             done[c] = sims[c].step_count + 1
 
-        with ThreadPoolExecutor(max_workers=len(cases)) as pool:
-            futures = [pool.submit(drive, c) for c in cases]
-            while wait(futures, timeout=0.2).not_done:
-                bar.update(sum(done.values()))
-            for f in futures:
-                f.result()
-        bar.close()
+        total = sum(s.step_count + 1 for s in sims.values())
+        with tqdm(total=total, desc=f"{self.mode} cases {cases}", unit="step", unit_scale=True,
+                  disable=None if progress is None else not progress, leave=False) as bar:
+            if threads == 1:
+                for c in cases:
+                    drive(c)
+            else:
+                with ThreadPoolExecutor(max_workers=threads) as pool:
+                    futures = [pool.submit(drive, c) for c in cases]
+                    while wait(futures, timeout=0.2).not_done:
+                        bar.update(sum(done.values()) - bar.n)
+                    for f in futures:
+                        f.result()
+            bar.update(total - bar.n)
         for c in cases:
             s = sensors[c]
             self.results[c] = CaseResult.from_log(c, sims[c].log, s.frames if s else 0, s.detections if s else 0)

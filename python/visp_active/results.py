@@ -6,16 +6,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._core import CaseLog, Phase
+from ._core import CaseLog, CaseMetrics, Phase
 
 __all__ = ["CaseResult", "CASE_NAMES", "CASE_COLORS"]
 
 CASE_NAMES = {1: "active", 2: "observer", 3: "constant", 4: "truth"}
 CASE_COLORS = {1: "tab:blue", 2: "tab:red", 3: "tab:green", 4: "black"}  # the paper's Fig. 1
-
-
-def _first_time(t: np.ndarray, mask: np.ndarray) -> float | None:
-    return float(t[np.argmax(mask)]) if mask.any() else None
 
 
 def _finite_or_none(x: float) -> float | None:
@@ -46,6 +42,7 @@ class CaseResult:
     min_joint_margin: float | None  #: smallest joint margin over the run, the final pose included (rad)
     min_margin_joint: int | None    #: its joint, 1 to 6
     robot: str             #: "free_camera" or "viper850"
+    figures: CaseMetrics    #: the C++ metrics accumulated at every step
     status: str
     message: str
     t_switch: float | None
@@ -66,43 +63,37 @@ class CaseResult:
                    s_true=log.s_true, chi=log.chi, chi_hat=log.chi_hat, pose=log.pose, joints=log.joints,
                    joint_margins=log.joint_margins, min_joint_margin=_finite_or_none(log.min_joint_margin),
                    min_margin_joint=log.min_margin_joint + 1 if log.min_margin_joint >= 0 else None,
-                   robot=log.robot, status=log.status,
+                   robot=log.robot, figures=log.metrics, status=log.status,
                    message=log.message, t_switch=_finite_or_none(log.t_switch),
                    t_classical=_finite_or_none(log.t_classical), alignment_forced=log.alignment_forced,
                    t_lost=_finite_or_none(log.t_lost), frames=frames, detections=detections)
 
-    def z_at(self, time: float) -> float | None:
-        """|z| at the first sample at or after ``time`` (None if the run ended before)."""
-        k = int(np.searchsorted(self.t, time - 1e-12))
-        return float(self.z_norm[k]) if k < len(self.t) else None
-
     def metrics(self) -> dict:
-        """nu0, nu_final, t_nu_1pct (first nu < 1% nu0), z0, z_final, t_z_10pct (first |z| < 10% |z0|;
-        0 when z0 = 0; None when never), t_switch (law (4) left; None outside case 1), v_max, w_max, status."""
-        t, z = self.t, self.z_norm
-        measured = np.nonzero(np.isfinite(self.nu))[0]
-        nu = self.nu[measured] if measured.size else np.array([math.nan])
-        tn = t[measured] if measured.size else t[:1]
-        z0 = float(z[0])
+        """The metrics.json entry, computed in C++ at every step (CaseMetrics), so the same whether
+        or not the series are kept: nu0, nu_final, t_nu_1pct (first nu < 1 % nu0), z0, z_final,
+        t_z_10pct (first |z| < 10 % |z0|; 0 when z0 = 0), t_switch (law (4) left), v_max, w_max,
+        nu_decay_rate, early_stop, status, ...; None for "never" or "not available"."""
+        m = self.figures
         return {
             "name": self.name,
-            "nu0": float(nu[0]),
-            "nu_final": float(nu[-1]),
-            "nu_true_final": float(self.nu_true[-1]),
-            "t_nu_1pct": _first_time(tn, nu < 0.01 * nu[0]),
-            "z0": z0,
-            "z_final": float(z[-1]),
-            "t_z_10pct": 0.0 if z0 == 0 else _first_time(t, z < 0.1 * z0),
-            "t_z_20pct": 0.0 if z0 == 0 else _first_time(t, z < 0.2 * z0),
-            "z_3s": self.z_at(3.0),
+            "nu0": _finite_or_none(m.nu0),
+            "nu_final": _finite_or_none(m.nu_final),
+            "nu_true_final": _finite_or_none(m.nu_true_final),
+            "t_nu_1pct": _finite_or_none(m.t_nu_1pct),
+            "z0": _finite_or_none(m.z0),
+            "z_final": _finite_or_none(m.z_final),
+            "t_z_10pct": _finite_or_none(m.t_z_10pct),
+            "t_z_20pct": _finite_or_none(m.t_z_20pct),
+            "z_3s": _finite_or_none(m.z_3s),
             "t_switch": self.t_switch,
             "t_classical": self.t_classical,
             "alignment_forced": self.alignment_forced,
-            "t_active_end": float(t[np.nonzero(self.active)[0][-1]]) if self.active.any() else None,
-            "v_max": float(np.linalg.norm(self.u[:, :3], axis=1).max()),
-            "w_max": float(np.linalg.norm(self.u[:, 3:], axis=1).max()),
-            "t_end": float(t[-1]),
-            "nu_decay_rate": self.decay_rate(),
+            "t_active_end": _finite_or_none(m.t_active_end),
+            "v_max": m.v_max,
+            "w_max": m.w_max,
+            "t_end": _finite_or_none(m.t_end),
+            "nu_decay_rate": _finite_or_none(m.nu_decay_rate),
+            "early_stop": m.early_stop,
             "robot": self.robot,
             "joint_margin_min_deg": None if self.min_joint_margin is None else math.degrees(self.min_joint_margin),
             "joint_margin_joint": self.min_margin_joint,
@@ -112,15 +103,6 @@ class CaseResult:
             "status": self.status,
             "message": self.message,
         }
-
-    def decay_rate(self, window: float = 4.0) -> float | None:
-        """-d ln(nu)/dt over the last ``window`` seconds (1/s): how fast the error still falls at the end."""
-        measured = np.nonzero(np.isfinite(self.nu) & (self.nu > 0))[0]
-        if measured.size < 2 or self.t[measured[-1]] - self.t[measured[0]] < window:
-            return None
-        last = measured[-1]
-        first = measured[np.searchsorted(self.t[measured], self.t[last] - window)]
-        return float(-math.log(self.nu[last] / self.nu[first]) / (self.t[last] - self.t[first]))
 
     def after_norm_phase(self) -> slice:
         """Samples from the first one outside law (4) on (empty outside case 1 if never switched)."""

@@ -49,11 +49,12 @@ def test_console_script_is_installed():
 
 def test_bench_prints_and_writes_json(tmp_path, capsys):
     out = tmp_path / "bench.json"
-    assert main(["bench", "--repeats", "1", "--json", str(out)]) == 0
+    assert main(["bench", "--repeats", "1", "--batch-scenarios", "4", "--json", str(out)]) == 0
     assert "frames/s" in capsys.readouterr().out
     doc = json.loads(out.read_text())
-    for key in ("step_ratio_vs_visp", "step_speedup_vs_mvtb", "image_fps", "paper_wall_s", "scaling"):
+    for key in ("step_ratio_vs_visp", "step_speedup_vs_mvtb", "image_fps", "paper_wall_s", "scaling",
+                "batch_runs_per_s", "batch_efficiency"):
         assert key in doc
-    assert doc["image_fps"] > 0 and doc["step_ratio_vs_visp"] > 0
+    assert doc["image_fps"] > 0 and doc["step_ratio_vs_visp"] > 0 and doc["batch_runs_per_s"] > 0
     assert set(doc["scaling"]) == {"4", "16", "64", "256"}
     assert main(["bench", "--repeats", "0"]) == 2

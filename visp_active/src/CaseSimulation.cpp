@@ -79,10 +79,10 @@ CaseSimulation::CaseSimulation(const Scenario &scenario, Case c, std::shared_ptr
     m_sensor(sensor ? std::move(sensor) : std::make_shared<GeometricSensor>(scenario)),
     m_robot(robot ? std::move(robot) : makeRobot(scenario.robot, scenario.cMo)),
     m_servo(desired(scenario, false), desired(scenario, true), caseLaw(c), caseDepthSource(c), scenario),
-    m_steps(static_cast<unsigned int>(std::lround(scenario.duration / scenario.dt)))
+    m_steps(static_cast<unsigned int>(std::lround(scenario.duration / scenario.dt))), m_settledSince(kNaN)
 {
   m_servo.setMeasurementPeriod(m_sensor->period());
-  const size_t samples = m_steps + 1, n = scenario.pointCount();
+  const size_t samples = scenario.recordEvery ? m_steps / scenario.recordEvery + 1 : 0, n = scenario.pointCount();
   m_log.pointCount = static_cast<unsigned int>(n);
   m_log.robot = m_robot->name();
   for (auto *v : {&m_log.t, &m_log.nu, &m_log.nuTrue, &m_log.zNorm, &m_log.indicator})
@@ -95,7 +95,7 @@ CaseSimulation::CaseSimulation(const Scenario &scenario, Case c, std::shared_ptr
   m_log.sTrue.reserve(2 * n * samples);
   m_log.chi.reserve(n * samples);
   m_log.chiHat.reserve(n * samples);
-  if (m_robot->jointPositions().size() > 0) {
+  if (samples > 0 && m_robot->jointPositions().size() > 0) {
     m_log.joints.reserve(6 * samples);
     m_log.jointMargins.reserve(6 * samples);
   }
@@ -148,30 +148,22 @@ bool CaseSimulation::step()
   }
 
   const bool seen = m_servo.measured();
-  m_log.t.push_back(t);
-  m_log.nu.push_back(seen ? (m_servo.lastMeasurement() - m_servo.desiredFeatures()).frobeniusNorm() : kNaN);
-  m_log.nuTrue.push_back((m_sTrue - m_servo.desiredFeatures()).frobeniusNorm());
-  m_log.zNorm.push_back((m_chi - m_servo.chiHat()).frobeniusNorm());
-  m_log.phase.push_back(static_cast<int>(m_servo.phase()));
-  m_log.active.push_back(m_servo.active() ? 1 : 0);
-  m_log.frame.push_back(fresh ? 1 : 0);
-  m_log.indicator.push_back(m_case == Case::Active ? m_servo.activationIndicator() : kNaN);
-  append(m_log.u, u);
-  append(m_log.s, seen ? m_servo.features() : m_sTrue * kNaN);
-  append(m_log.sTrue, m_sTrue);
-  append(m_log.chi, m_chi);
-  append(m_log.chiHat, m_servo.chiHat());
-  append(m_log.pose, vpColVector(vpPoseVector(cMo)));
-  if (m_log.joints.capacity() > 0) {
-    append(m_log.joints, m_robot->jointPositions());
-    append(m_log.jointMargins, m_robot->jointMargins());
-  }
-
+  const double nu = seen ? (m_servo.lastMeasurement() - m_servo.desiredFeatures()).frobeniusNorm() : kNaN;
+  const double nuTrue = (m_sTrue - m_servo.desiredFeatures()).frobeniusNorm();
+  const double z = (m_chi - m_servo.chiHat()).frobeniusNorm();
+  m_metrics.add(t, nu, nuTrue, z, m_servo.active(), u);
+  if (m_scenario.recordEvery && m_k % m_scenario.recordEvery == 0)
+    record(t, nu, nuTrue, z, fresh, u, cMo);
   if (!allFinite(m_servo.acceleration()) || !allFinite(m_servo.chiHat())) {
     finish("diverged", "non-finite acceleration or estimate at t = " + std::to_string(t) + " s");
     return false;
   }
   const bool lost = m_servo.targetLost(), atRest = lost && u.frobeniusNorm() < 1e-4;
+  if (converged(t, nu, u)) {
+    m_metrics.earlyStop = true;
+    finish("completed", "converged: stopped early at t = " + std::to_string(t) + " s");
+    return false;
+  }
   if (atRest || m_k == m_steps) {
     std::ostringstream msg;
     if (lost) {
@@ -197,6 +189,44 @@ const CaseLog &CaseSimulation::run()
   return m_log;
 }
 
+void CaseSimulation::record(double t, double nu, double nuTrue, double z, bool fresh, const vpColVector &u,
+                            const vpHomogeneousMatrix &cMo)
+{
+  const bool seen = m_servo.measured();
+  m_log.t.push_back(t);
+  m_log.nu.push_back(nu);
+  m_log.nuTrue.push_back(nuTrue);
+  m_log.zNorm.push_back(z);
+  m_log.phase.push_back(static_cast<int>(m_servo.phase()));
+  m_log.active.push_back(m_servo.active() ? 1 : 0);
+  m_log.frame.push_back(fresh ? 1 : 0);
+  m_log.indicator.push_back(m_case == Case::Active ? m_servo.activationIndicator() : kNaN);
+  append(m_log.u, u);
+  append(m_log.s, seen ? m_servo.features() : m_sTrue * kNaN);
+  append(m_log.sTrue, m_sTrue);
+  append(m_log.chi, m_chi);
+  append(m_log.chiHat, m_servo.chiHat());
+  append(m_log.pose, vpColVector(vpPoseVector(cMo)));
+  if (m_log.joints.capacity() > 0) {
+    append(m_log.joints, m_robot->jointPositions());
+    append(m_log.jointMargins, m_robot->jointMargins());
+  }
+}
+
+bool CaseSimulation::converged(double t, double nu, const vpColVector &u)
+{
+  const bool settled = m_scenario.earlyStop && t >= 3 && !(t < m_scenario.displacementTime) &&
+                       nu <= m_scenario.stopTolerance * m_metrics.nu0 && u.frobeniusNorm() <= m_scenario.stopSpeed &&
+                       m_servo.phase() == Phase::Classical && !m_servo.active() && !m_servo.braking();
+  if (!settled) {
+    m_settledSince = kNaN;
+    return false;
+  }
+  if (std::isnan(m_settledSince))
+    m_settledSince = t;
+  return t - m_settledSince >= m_scenario.stopHold - 0.5 * m_scenario.dt;
+}
+
 void CaseSimulation::finish(const std::string &status, const std::string &message)
 {
   m_log.status = status;
@@ -205,5 +235,7 @@ void CaseSimulation::finish(const std::string &status, const std::string &messag
   m_log.tClassical = m_servo.switching().classicalTime();
   m_log.alignmentForced = m_servo.switching().alignmentForced();
   m_log.tLost = m_servo.lostTime();
+  m_metrics.finish();
+  m_log.metrics = m_metrics;
 }
 } // namespace visp_active

@@ -94,6 +94,9 @@ void Scenario::validate() const
   ServoSettings::validate();
   robot.validate();
   requirePositive(duration, "simulation.duration");
+  requirePositive(stopTolerance, "simulation.stop_tolerance");
+  requirePositive(stopSpeed, "simulation.stop_speed");
+  requirePositive(stopHold, "simulation.stop_hold");
   if (duration < dt)
     throw std::invalid_argument("simulation.duration must be at least simulation.dt");
   vpColVector s, chi;

@@ -12,6 +12,7 @@
 #include <visp3/core/vpHomogeneousMatrix.h>
 
 #include <visp_active/ActiveServo.h>
+#include <visp_active/CaseMetrics.h>
 #include <visp_active/FeatureSensor.h>
 #include <visp_active/Robot.h>
 #include <visp_active/Scenario.h>
@@ -35,7 +36,8 @@ DepthSource caseDepthSource(Case c);
 
 /*!
   \struct CaseLog
-  \brief Time histories of a run, one sample per control step k = 0..K (K = duration / dt), row-major.
+  \brief Time histories of a run, one sample per recorded control step k = 0, n, 2n, ... (n =
+  Scenario::recordEvery; none when 0), row-major, and its metrics, always.
 */
 struct CaseLog {
   unsigned int pointCount = 0;
@@ -65,6 +67,7 @@ struct CaseLog {
   double tClassical;             //!< time law (3) took over in case 1 (NaN otherwise)
   bool alignmentForced = false;  //!< true when the nu_f safeguard ended the alignment phase
   double tLost;                  //!< time the target was declared lost (NaN if never)
+  CaseMetrics metrics;           //!< the figures of metrics.json, whatever is recorded
 
   /*! Number of samples. */
   size_t size() const { return t.size(); }
@@ -85,6 +88,13 @@ struct CaseLog {
   The run ends "completed" after duration, "target_lost" once the servo has braked to rest without
   measurements, "point_behind_camera", "diverged" (a non-finite value, or law (4) singular), or
   with the robot's own status ("joint_limit", "singularity").
+
+  With Scenario::earlyStop a converged run ends "completed" before duration, once, for
+  Scenario::stopHold seconds, nu <= stopTolerance nu0 and |u| <= stopSpeed with the servo in its
+  final phase (law (3), the optimisation off, not braking), after 3 s and after the target has
+  moved: at rest the observer is no longer excited and nothing changes but the last digits, so
+  every time metric has already fallen; the final values are those at the stop
+  (CaseMetrics::earlyStop).
 */
 class CaseSimulation
 {
@@ -121,6 +131,9 @@ public:
 private:
   void finish(const std::string &status, const std::string &message);
   void recordJointMargins();
+  bool converged(double t, double nu, const vpColVector &u);
+  void record(double t, double nu, double nuTrue, double z, bool fresh, const vpColVector &u,
+              const vpHomogeneousMatrix &cMo);
 
   Scenario m_scenario;
   Case m_case;
@@ -129,6 +142,8 @@ private:
   ActiveServo m_servo;
   vpColVector m_sTrue, m_chi;
   unsigned int m_k = 0, m_steps;
+  double m_settledSince;
+  CaseMetrics m_metrics;
   CaseLog m_log;
 };
 } // namespace visp_active

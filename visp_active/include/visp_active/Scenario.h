@@ -30,6 +30,14 @@ struct Scenario : ServoSettings {
   vpHomogeneousMatrix cdMo;        //!< poses.desired
   vpHomogeneousMatrix cMo;         //!< poses.initial
   double duration = 12;            //!< simulation.duration (s)
+  /*! simulation.record_every: keep the time series every this many steps (1: every step; 0: only
+      the metrics, for studies). */
+  unsigned int recordEvery = 1;
+  /*! simulation.early_stop: end a run once it has converged (see CaseSimulation). */
+  bool earlyStop = false;
+  double stopTolerance = 1e-4;     //!< simulation.stop_tolerance: converged when nu <= this times nu0
+  double stopSpeed = 1e-4;         //!< simulation.stop_speed: and |u| <= this (m/s and rad/s together)
+  double stopHold = 0.5;           //!< simulation.stop_hold: for this long (s)
   /*! target.displacement: at displacementTime the target moves by this (m, object frame, 3). */
   vpColVector displacement = vpColVector(3, 0.0);
   double displacementTime;         //!< target.displacement_time (s); NaN: the target never moves

@@ -1,0 +1,591 @@
+"""Studies over populations of scenarios: a spec, a parallel and resumable batch, a results table.
+
+A study spec (TOML, or the same as a dict) draws scenarios around data/paper.toml::
+
+    [study]
+    scenarios = 1000          # random draws
+    seed = 7
+    mode = "geometric"        # or "image"
+    cases = [1, 2, 3, 4]
+    [base]                    # any key of data/paper.toml, dotted, for every scenario
+    "simulation.duration" = 12.0
+    [vary]                    # a distribution over any key of data/paper.toml
+    "poses.initial" = { low = [-0.05, -0.05, 0.55, -20, -20, -45], high = [0.05, 0.05, 0.8, 20, 20, 45] }
+    "observer.chi_hat0" = { values = [0.5, 1.0, 2.0] }    # uniform choice
+    "faults.noise_sigma" = { grid = [0.0, 0.5, 1.0] }     # a grid axis, crossed with the draws
+
+The study has ``scenarios`` times the product of the grid lengths scenarios. Scenario i is draw
+i // G of the grid combination i % G (G the number of combinations); the draw's random values come
+from numpy's generator seeded with (seed, draw), so any scenario can be run again alone.
+
+>>> study = Study.from_spec("data/batch-example.toml").run(workers=2)
+>>> study.results          # pandas DataFrame, one row per scenario and case
+>>> study.plot_summary("summary.png")
+"""
+from __future__ import annotations
+
+import fcntl
+import hashlib
+import itertools
+import json
+import math
+import os
+import tomllib
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from dataclasses import dataclass, field
+from functools import lru_cache
+from multiprocessing import get_context
+from pathlib import Path
+from typing import Any, Callable, Iterable, Iterator
+
+import numpy as np
+from tqdm.auto import tqdm
+
+from . import _io
+from .config import KEYS, ConfigError, config_items, load_config
+from .experiment import MODES, PaperExperiment
+from .results import CASE_COLORS, CASE_NAMES
+
+__all__ = ["Study", "StudySpec", "run_scenario", "summarize"]
+
+STUDY_KEYS = {"scenarios", "seed", "mode", "cases", "series", "series_every", "early_stop"}
+TABLES = {"study", "base", "vary"}
+METRICS = ("t_nu_1pct", "t_z_10pct", "nu_final_rel", "z_final")
+
+
+def _json_safe(obj):
+    if isinstance(obj, dict):
+        return {k: _json_safe(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_json_safe(v) for v in obj]
+    if isinstance(obj, (np.floating, float)):
+        return None if not math.isfinite(obj) else float(obj)
+    if isinstance(obj, np.integer):
+        return int(obj)
+    if isinstance(obj, np.ndarray):
+        return _json_safe(obj.tolist())
+    return obj
+
+
+@dataclass(frozen=True)
+class StudySpec:
+    """A validated study spec; ``parameters(i)`` gives scenario i's settings."""
+
+    scenarios: int
+    seed: int
+    mode: str
+    cases: tuple[int, ...]
+    base: dict[str, Any]
+    vary: dict[str, dict]
+    series: tuple[int, ...] = ()   #: scenarios whose time series are kept (every ``series_every`` steps)
+    series_every: int = 10
+    early_stop: bool = True        #: runs end once converged (simulation.early_stop)
+    source: str = field(default="dict", compare=False)
+
+    @classmethod
+    def from_file(cls, path: str | Path) -> "StudySpec":
+        source = str(path)
+        try:
+            with open(path, "rb") as f:
+                table = tomllib.load(f)
+        except FileNotFoundError:
+            raise ConfigError(f"{source}: no such file") from None
+        except IsADirectoryError:
+            raise ConfigError(f"{source}: is a directory, not a study spec") from None
+        except (tomllib.TOMLDecodeError, UnicodeDecodeError) as err:
+            raise ConfigError(f"{source}: not valid TOML: {err}") from None
+        return cls.from_dict(table, source)
+
+    @classmethod
+    def from_dict(cls, table: dict, source: str = "dict") -> "StudySpec":
+        """Validates everything before anything runs; ConfigError names the source, the key and the reason."""
+        def fail(key, reason):
+            raise ConfigError(f"{source}: key '{key}': {reason}")
+
+        if not isinstance(table, dict):
+            raise ConfigError(f"{source}: a study spec is a table with [study], [base] and [vary]")
+        for name in table:
+            if name not in TABLES:
+                fail(name, f"unknown table (known: {', '.join(sorted(TABLES))})")
+            if not isinstance(table[name], dict):
+                fail(name, f"expected a [{name}] table")
+        study = table.get("study", {})
+        for key in study:
+            if key not in STUDY_KEYS:
+                fail(f"study.{key}", f"unknown key (known: {', '.join(sorted(STUDY_KEYS))})")
+        def integer(key, default, low):
+            value = study.get(key, default)
+            if isinstance(value, bool) or not isinstance(value, int) or value < low:
+                fail(f"study.{key}", f"expected an integer >= {low}, got {value!r}")
+            return value
+
+        scenarios, seed, series_every = integer("scenarios", 1, 1), integer("seed", 0, 0), integer("series_every", 10, 1)
+        mode = study.get("mode", "geometric")
+        if mode not in MODES:
+            fail("study.mode", f"expected one of {', '.join(MODES)}, got {mode!r}")
+        cases = study.get("cases", [1, 2, 3, 4])
+        if (not isinstance(cases, list) or not cases
+                or any(isinstance(c, bool) or not isinstance(c, int) or c not in CASE_NAMES for c in cases)
+                or len(set(cases)) != len(cases)):
+            fail("study.cases", f"expected distinct cases among 1, 2, 3, 4, got {cases!r}")
+        early_stop = study.get("early_stop", True)
+        if not isinstance(early_stop, bool):
+            fail("study.early_stop", f"expected true or false, got {early_stop!r}")
+        base, vary = dict(table.get("base", {})), dict(table.get("vary", {}))
+        for key in list(base) + list(vary):
+            if key not in KEYS:
+                fail(key, "not a key of data/paper.toml (dotted, e.g. \"control.kp\")")
+        for key in set(base) & set(vary):
+            fail(key, "given in both [base] and [vary]")
+        for key, dist in vary.items():
+            vary[key] = _check_distribution(key, dist, fail)
+        series = study.get("series", [])
+        if not isinstance(series, list):
+            fail("study.series", f"expected a list of scenario indices, got {series!r}")
+        spec = cls(scenarios, seed, mode, tuple(cases), base, vary, (), series_every, early_stop, source)
+        for i in series:
+            if isinstance(i, bool) or not isinstance(i, int) or not 0 <= i < spec.total:
+                fail("study.series", f"{i!r} is not a scenario index (0 to {spec.total - 1})")
+        spec = cls(scenarios, seed, mode, tuple(cases), base, vary, tuple(sorted(set(series))), series_every,
+                   early_stop, source)
+        try:
+            load_config({**base, **{k: _sample(d) for k, d in vary.items()}}, source=source)
+        except ConfigError as err:
+            raise ConfigError(str(err)) from None
+        return spec
+
+    @property
+    def grid(self) -> list[tuple[str, list]]:
+        """The grid axes: (key, values), in key order."""
+        return [(k, d["grid"]) for k, d in sorted(self.vary.items()) if "grid" in d]
+
+    @property
+    def total(self) -> int:
+        """Number of scenarios: the draws times the grid combinations."""
+        return self.scenarios * math.prod(len(v) for _, v in self.grid)
+
+    def canonical(self) -> dict:
+        """The spec as plain data, keys sorted: what the hash and study.json are made of."""
+        return {"study": {"scenarios": self.scenarios, "seed": self.seed, "mode": self.mode, "cases": list(self.cases),
+                          "series": list(self.series), "series_every": self.series_every,
+                          "early_stop": self.early_stop},
+                "base": dict(sorted(self.base.items())), "vary": dict(sorted(self.vary.items()))}
+
+    def hash(self) -> str:
+        return hashlib.sha256(json.dumps(self.canonical(), sort_keys=True).encode()).hexdigest()
+
+    def parameters(self, index: int) -> dict[str, Any]:
+        """Scenario ``index``'s settings that the study sets: [base], the draws and the grid values."""
+        if not 0 <= index < self.total:
+            raise IndexError(f"scenario {index} out of range (0 to {self.total - 1})")
+        combos = math.prod(len(v) for _, v in self.grid)
+        draw, combo = divmod(index, combos)
+        rng = np.random.default_rng([self.seed, draw])
+        params = dict(self.base)
+        for key, dist in sorted(self.vary.items()):
+            if "low" in dist:
+                low, high = np.asarray(dist["low"], float), np.asarray(dist["high"], float)
+                value = rng.uniform(low, high)
+                params[key] = value.tolist() if value.ndim else float(value)
+            elif "values" in dist:
+                params[key] = dist["values"][int(rng.integers(len(dist["values"])))]
+        for key, values in reversed(self.grid):
+            combo, j = divmod(combo, len(values))
+            params[key] = values[j]
+        return params
+
+    def config(self, index: int):
+        """Scenario ``index`` as a Config, with the study's recording and early-stop settings."""
+        config = load_config(self.parameters(index), source=f"{self.source}: scenario {index}")
+        config.scenario.record_every = self.series_every if index in self.series else 0
+        config.scenario.early_stop = self.early_stop
+        return config
+
+
+def _sample(dist: dict):
+    """A value the distribution can take, to check it against its key."""
+    if "low" in dist:
+        return dist["low"]
+    return (dist.get("values") or dist.get("grid"))[0]
+
+
+def _check_distribution(key: str, dist: Any, fail: Callable) -> dict:
+    forms = "{ low = ..., high = ... }, { values = [...] } or { grid = [...] }"
+    if not isinstance(dist, dict):
+        fail(key, f"expected a distribution {forms}, got {dist!r}")
+    if set(dist) == {"low", "high"}:
+        low, high = dist["low"], dist["high"]
+        numbers = lambda v: isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)  # noqa: E731
+        if isinstance(low, list) != isinstance(high, list) or (isinstance(low, list) and len(low) != len(high)):
+            fail(key, f"low and high must have the same length, got {low!r} and {high!r}")
+        lows, highs = (low, high) if isinstance(low, list) else ([low], [high])
+        if not all(numbers(v) for v in lows + highs):
+            fail(key, "low and high must be finite numbers")
+        if any(a > b for a, b in zip(lows, highs)):
+            fail(key, f"low must not exceed high, got {low!r} and {high!r}")
+        for bound in (low, high):
+            _check_value(key, bound, fail)
+        return {"low": low, "high": high}
+    for form in ("values", "grid"):
+        if set(dist) == {form}:
+            values = dist[form]
+            if not isinstance(values, list) or not values:
+                fail(key, f"{form} must be a non-empty list, got {values!r}")
+            for v in values:
+                _check_value(key, v, fail)
+            return {form: values}
+    fail(key, f"expected a distribution {forms}, got {dist!r}")
+
+
+def _check_value(key: str, value: Any, fail: Callable) -> None:
+    try:
+        KEYS[key][2](value)
+    except (ValueError, TypeError) as err:
+        fail(key, f"{value!r}: {err}")
+
+
+@lru_cache(maxsize=4)
+def _spec_from_canonical(text: str) -> StudySpec:
+    return StudySpec.from_dict(json.loads(text), "study")
+
+
+def run_scenario(spec: str | dict, index: int) -> dict:
+    """Runs scenario ``index`` of a study (its canonical spec as JSON text or dict): the record of
+    runs.jsonl, {"index", "parameters" (every setting), "cases": {case: metrics}}, and, for the
+    scenarios of study.series, "series": {case: {name: list}} every series_every steps.
+
+    Deterministic: the same spec and index give the same record, on any machine running this build.
+    """
+    spec = _spec_from_canonical(spec if isinstance(spec, str) else json.dumps(spec, sort_keys=True))
+    config = spec.config(index)
+    image = config.image if spec.mode == "image" else None
+    exp = PaperExperiment(config.scenario, mode=spec.mode, image=config.image)
+    exp.run(cases=spec.cases, progress=False, threads=1)
+    record = {"index": index, "parameters": config_items(config.scenario, image),
+              "cases": {str(c): r.metrics() for c, r in sorted(exp.results.items())}}
+    if index in spec.series:
+        record["series"] = {str(c): {"t": r.t, "nu": r.nu, "z_norm": r.z_norm, "phase": r.phase, "u": r.u}
+                            for c, r in exp.results.items()}
+    return _json_safe(record)
+
+
+class _Journal:
+    """DIR/runs.jsonl: one record per line, each appended with one write and fsync'd, so a kill
+    leaves whole lines and at most the start of one; that start is cut on reopening. Holds the
+    folder's lock while open."""
+
+    def __init__(self, path: Path, lock):
+        self.path, self.lock = path, lock
+        self.records: dict[int, dict] = {}
+        if path.exists():
+            data = path.read_bytes()
+            end = data.rfind(b"\n") + 1
+            if end < len(data):
+                with open(path, "r+b") as f:  # a line cut by a kill: the scenario runs again
+                    f.truncate(end)
+            for number, line in enumerate(data[:end].splitlines(), 1):
+                try:
+                    record = json.loads(line)
+                    self.records[int(record["index"])] = record
+                except (ValueError, KeyError, TypeError):
+                    raise ConfigError(f"{path}: line {number} is not a record of this study") from None
+        self.fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o666)
+
+    def append(self, record: dict) -> None:
+        line = (json.dumps(record, sort_keys=True, separators=(",", ":")) + "\n").encode()
+        os.write(self.fd, line)
+        os.fsync(self.fd)
+        self.records[record["index"]] = record
+
+    def close(self) -> None:
+        os.close(self.fd)
+        self.lock.close()
+
+
+def _failed(record: dict) -> bool:
+    return any(m["status"] != "completed" for m in record["cases"].values())
+
+
+class Study:
+    """A population of scenarios run in parallel (a local process pool, or a Dask cluster), with
+    its results as a pandas DataFrame; with ``out``, resumable from DIR/runs.jsonl."""
+
+    def __init__(self, spec: StudySpec):
+        self.spec = spec
+        self.records: dict[int, dict] = {}
+
+    @classmethod
+    def from_spec(cls, spec: str | Path | dict) -> "Study":
+        """From a TOML file or a dict of the same tables; ConfigError names the key when it is wrong."""
+        return cls(StudySpec.from_dict(spec) if isinstance(spec, dict) else StudySpec.from_file(spec))
+
+    def run(self, out: str | Path | None = None, workers: int | None = None, client=None,
+            progress: bool | None = None) -> "Study":
+        """Runs every scenario not done yet.
+
+        ``out``: a folder for runs.jsonl (appended as scenarios finish, resumed on the next call,
+        refused if it holds another spec), series/, runs.parquet, summary.json and summary.png.
+        ``workers``: processes of the local pool (default: the cores; 1 runs here, in this process).
+        ``client``: a ``distributed.Client`` (or a scheduler address, "tcp://host:port") to run on
+        a Dask cluster instead. ``progress``: tqdm bar (default: when stderr is a terminal).
+        """
+        journal = _open_study_dir(Path(out), self.spec) if out is not None else None
+        try:
+            done = dict(journal.records) if journal else dict(self.records)
+            todo = [i for i in range(self.spec.total) if i not in done]
+            failures = sum(_failed(r) for r in done.values())
+            bar = tqdm(total=self.spec.total, initial=len(done), desc="scenarios", unit="scenario",
+                       disable=None if progress is None else not progress)
+            bar.set_postfix(failed=failures)
+            for record in _execute(self.spec, todo, workers, client):
+                series = record.pop("series", None)
+                if journal:
+                    if series is not None:
+                        _write_series(Path(out), record["index"], series)
+                    journal.append(record)
+                done[record["index"]] = record
+                failures += _failed(record)
+                bar.update()
+                bar.set_postfix(failed=failures)
+            bar.close()
+            self.records = done
+        finally:
+            if journal:
+                journal.close()
+        if out is not None:
+            write_summary(Path(out), self.spec, self.records)
+        return self
+
+    @property
+    def results(self):
+        """One row per scenario and case: index, case, name, the varied settings (vectors as one
+        column per component) and the metrics."""
+        return results_frame(self.spec, self.records)
+
+    def summary(self) -> dict:
+        """The summary.json document (see summarize)."""
+        return summarize(self.spec, self.records)
+
+    def plot_summary(self, path: str | Path | None = None):
+        """ECDFs of t_nu_1pct and of z_final per case, and the success rates; returns the Figure."""
+        return plot_summary(self.results, self.spec, path)
+
+
+def _execute(spec: StudySpec, todo: list[int], workers: int | None, client) -> Iterator[dict]:
+    if not todo:
+        return
+    text = json.dumps(spec.canonical(), sort_keys=True)
+    if client is not None:
+        yield from _on_dask(text, todo, client)
+        return
+    workers = (os.cpu_count() or 1) if workers is None else workers
+    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+        raise ValueError(f"workers must be a positive integer, got {workers!r}")
+    if workers == 1:
+        for i in todo:
+            yield run_scenario(text, i)
+        return
+    with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("forkserver")) as pool:
+        yield from _bounded(lambda i: pool.submit(run_scenario, text, i), todo, 4 * workers,
+                            lambda pending: wait(pending, return_when=FIRST_COMPLETED).done)
+
+
+def _on_dask(text: str, todo: list[int], client) -> Iterator[dict]:
+    from distributed import Client, wait as dask_wait
+
+    own = isinstance(client, str)
+    client = Client(client) if own else client
+    try:
+        width = max(1, 4 * sum(client.nthreads().values()))
+        yield from _bounded(lambda i: client.submit(run_scenario, text, i, pure=False), todo, width,
+                            lambda pending: dask_wait(list(pending), return_when="FIRST_COMPLETED").done)
+    finally:
+        if own:
+            client.close()
+
+
+def _bounded(submit: Callable, todo: Iterable[int], width: int, first_done: Callable) -> Iterator[dict]:
+    """At most ``width`` scenarios in flight; yields records as they finish."""
+    todo = iter(todo)
+    pending = {submit(i) for i in itertools.islice(todo, width)}
+    while pending:
+        finished = first_done(pending)
+        pending -= set(finished)
+        for future in finished:
+            yield future.result()
+        pending |= {submit(i) for i in itertools.islice(todo, len(finished))}
+
+
+def _open_study_dir(out: Path, spec: StudySpec) -> _Journal:
+    """Creates or reopens a study folder: refuses another spec (by hash) and a folder in use."""
+    if out.exists() and not out.is_dir():
+        raise ConfigError(f"--out {out}: exists and is not a folder")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        lock = open(out / ".lock", "w")
+    except OSError as err:
+        raise ConfigError(f"--out {out}: cannot write there: {err.strerror}") from None
+    try:
+        fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        lock.close()
+        raise ConfigError(f"--out {out}: another batch is running in this folder") from None
+    meta = out / "study.json"
+    if meta.exists():
+        stored = json.loads(meta.read_text())
+        if stored.get("hash") != spec.hash():
+            lock.close()
+            raise ConfigError(f"--out {out}: holds the results of another study spec (hash {stored.get('hash')}); "
+                              f"give another folder, or the same spec to resume")
+    else:
+        _io.write_text(meta, json.dumps({"hash": spec.hash(), "spec": spec.canonical()}, indent=1) + "\n")
+    try:
+        return _Journal(out / "runs.jsonl", lock)
+    except BaseException:
+        lock.close()
+        raise
+
+
+def _write_series(out: Path, index: int, series: dict) -> None:
+    folder = out / "series"
+    folder.mkdir(exist_ok=True)
+    arrays = {f"case{c}_{name}": np.asarray(v, dtype=float) for c, s in series.items() for name, v in s.items()}
+    with _io.atomic_path(folder / f"scenario_{index:06d}.npz") as tmp, open(tmp, "wb") as f:
+        np.savez_compressed(f, **arrays)
+
+
+def _load_records(out: Path) -> tuple[StudySpec, dict[int, dict]]:
+    meta = out / "study.json"
+    if not meta.exists():
+        raise ConfigError(f"{out}: no study.json: not a batch folder")
+    spec = StudySpec.from_dict(json.loads(meta.read_text())["spec"], str(meta))
+    records = {}
+    path = out / "runs.jsonl"
+    if path.exists():
+        for line in path.read_bytes().splitlines():
+            try:
+                record = json.loads(line)
+            except ValueError:
+                continue  # the start of a line cut by a kill
+            records[int(record["index"])] = record
+    return spec, records
+
+
+def results_frame(spec: StudySpec, records: dict[int, dict]):
+    import pandas as pd
+
+    rows = []
+    for index, record in sorted(records.items()):
+        varied = {}
+        for key in spec.vary:
+            value = record["parameters"].get(key)
+            if isinstance(value, list):
+                varied.update({f"{key}[{j}]": v for j, v in enumerate(value)})
+            else:
+                varied[key] = value
+        for case, m in sorted(record["cases"].items()):
+            nu_rel = m["nu_final"] / m["nu0"] if m["nu_final"] is not None and m["nu0"] else None
+            rows.append({"scenario": index, "case": int(case), **varied,
+                         **{k: v for k, v in m.items()}, "nu_final_rel": nu_rel})
+    return pd.DataFrame(rows)
+
+
+def _percentiles(values: np.ndarray) -> dict:
+    if values.size == 0:
+        return {"median": None, "p5": None, "p95": None}
+    return {"median": float(np.median(values)), "p5": float(np.percentile(values, 5)),
+            "p95": float(np.percentile(values, 95))}
+
+
+def summarize(spec: StudySpec, records: dict[int, dict]) -> dict:
+    """summary.json: per case the count, the outcomes by status, the converged fraction
+    (nu_final <= 1e-4 nu0), median / p5 / p95 of t_nu_1pct and t_z_10pct (a run that never gets
+    there counts as the duration) and of the final errors; for each varied key its effect on them:
+    the Spearman rank correlation for numbers (per component for vectors), the medians per value
+    for a choice or a grid."""
+    df = results_frame(spec, records)
+    duration = float(spec.config(0).scenario.duration)
+    doc = {"spec_hash": spec.hash(), "scenarios": spec.total, "done": len(records),
+           "failed": sum(_failed(r) for r in records.values()), "duration": duration, "cases": {}, "effects": {}}
+    if df.empty:
+        return doc
+    for case, g in df.groupby("case"):
+        times = {k: g[k].fillna(duration).to_numpy(float) for k in ("t_nu_1pct", "t_z_10pct")}
+        doc["cases"][str(case)] = {
+            "name": CASE_NAMES[case], "count": int(len(g)),
+            "status": {k: int(v) for k, v in g["status"].value_counts().items()},
+            "converged": float((g["nu_final_rel"] <= 1e-4).mean()),
+            **{k: _percentiles(v) for k, v in times.items()},
+            "nu_final_rel": _percentiles(g["nu_final_rel"].dropna().to_numpy(float)),
+            "z_final": _percentiles(g["z_final"].dropna().to_numpy(float)),
+        }
+    for key, dist in sorted(spec.vary.items()):
+        columns = [c for c in df.columns if c == key or c.startswith(key + "[")]
+        effects = {}
+        for case, g in df.groupby("case"):
+            g = g.assign(t_nu_1pct=g["t_nu_1pct"].fillna(duration), t_z_10pct=g["t_z_10pct"].fillna(duration))
+            if "low" in dist:
+                effects[str(case)] = {col: {m: _spearman(g[col], g[m]) for m in METRICS} for col in columns}
+            else:
+                effects[str(case)] = {json.dumps(v): {m: _median(g.loc[g[key] == v, m]) for m in METRICS}
+                                      for v in (dist.get("values") or dist.get("grid"))}
+        doc["effects"][key] = effects
+    return _json_safe(doc)
+
+
+def _spearman(a, b) -> float | None:
+    ok = a.notna() & b.notna()
+    if ok.sum() < 3 or a[ok].nunique() < 2 or b[ok].nunique() < 2:
+        return None
+    return float(a[ok].rank().corr(b[ok].rank()))
+
+
+def _median(values) -> float | None:
+    values = values.dropna()
+    return float(values.median()) if len(values) else None
+
+
+def plot_summary(df, spec: StudySpec, path: str | Path | None = None):
+    from .plots import _finish, _pyplot
+
+    plt = _pyplot(path)
+    fig, axes = plt.subplots(1, 3, figsize=(14, 4.2))
+    duration = float(spec.config(0).scenario.duration)
+    for case in spec.cases:
+        g = df[df["case"] == case] if not df.empty else df
+        if g.empty:
+            continue
+        color, label = CASE_COLORS[case], f"{case}: {CASE_NAMES[case]}"
+        t = np.sort(g["t_nu_1pct"].fillna(np.inf).to_numpy(float))
+        axes[0].step(np.minimum(t, duration), np.arange(1, t.size + 1) / t.size, where="post", color=color, label=label)
+        z = np.sort(g["z_final"].dropna().to_numpy(float))
+        if z.size and z.max() > 0:  # case 4 uses the truth: z = 0, nothing to draw on a log axis
+            axes[1].step(np.maximum(z, 1e-12), np.arange(1, z.size + 1) / z.size, where="post", color=color,
+                         label=label)
+        converged = (g["nu_final_rel"] <= 1e-4).mean()
+        completed = (g["status"] == "completed").mean()
+        axes[2].bar(case - 0.2, completed, width=0.38, color=color, edgecolor="black")
+        axes[2].bar(case + 0.2, converged, width=0.38, color=color, edgecolor="black", hatch="//", alpha=0.6)
+    axes[0].set(xlabel="t_nu_1pct (s)", ylabel="fraction of scenarios", title="time to 1 % of nu0 (ECDF)")
+    axes[1].set(xscale="log", xlabel="final |z| (1/m)", title="final depth error (ECDF)")
+    axes[2].set(xticks=list(spec.cases), xticklabels=[f"{c}: {CASE_NAMES[c]}" for c in spec.cases], ylim=(0, 1.05),
+                ylabel="fraction", title="completed (solid), converged to 1e-4 nu0 (hatched)")
+    for ax in axes[:2]:
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.suptitle(f"{len(df['scenario'].unique()) if not df.empty else 0} of {spec.total} scenarios")
+    fig.tight_layout()
+    return _finish(fig, plt, path)
+
+
+def write_summary(out: Path, spec: StudySpec | None = None, records: dict[int, dict] | None = None) -> dict:
+    """runs.parquet, summary.json and summary.png in ``out``, from its runs.jsonl (a partial batch works)."""
+    if spec is None or records is None:
+        spec, records = _load_records(out)
+    df = results_frame(spec, records)
+    with _io.atomic_path(out / "runs.parquet") as tmp:
+        df.to_parquet(tmp, index=False)
+    doc = summarize(spec, records)
+    _io.write_text(out / "summary.json", json.dumps(doc, indent=1) + "\n")
+    plot_summary(df, spec, out / "summary.png")
+    return doc

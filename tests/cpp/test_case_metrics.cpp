@@ -1,0 +1,107 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include <visp_active/CaseMetrics.h>
+#include <visp_active/CaseSimulation.h>
+
+using namespace visp_active;
+
+namespace
+{
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/*! The first time of the series at which pred holds, NaN if never. */
+template <typename Pred> double firstTime(const CaseLog &log, Pred pred)
+{
+  for (size_t k = 0; k < log.size(); ++k)
+    if (pred(k))
+      return log.t[k];
+  return kNaN;
+}
+
+void expectSame(double a, double b, const char *what)
+{
+  if (std::isnan(b))
+    EXPECT_TRUE(std::isnan(a)) << what;
+  else
+    EXPECT_EQ(a, b) << what; // the same samples, the same operations
+}
+} // namespace
+
+TEST(CaseMetrics, AccumulatedFiguresAreThoseOfTheWholeSeries)
+{
+  for (Case c : {Case::Active, Case::Observer, Case::Truth}) {
+    Scenario sc;
+    CaseSimulation sim(sc, c);
+    const CaseLog &log = sim.run();
+    const CaseMetrics &m = log.metrics;
+    const double nu0 = log.nu[0], z0 = log.zNorm[0];
+    expectSame(m.nu0, nu0, "nu0");
+    expectSame(m.nuFinal, log.nu.back(), "nu_final");
+    expectSame(m.tNu1pct, firstTime(log, [&](size_t k) { return log.nu[k] < 0.01 * nu0; }), "t_nu_1pct");
+    expectSame(m.zFinal, log.zNorm.back(), "z_final");
+    expectSame(m.tZ10pct, z0 == 0 ? 0 : firstTime(log, [&](size_t k) { return log.zNorm[k] < 0.1 * z0; }), "t_z_10pct");
+    expectSame(m.z3s, log.zNorm[3000], "z at 3 s");
+    double vMax = 0, wMax = 0;
+    for (size_t k = 0; k < log.size(); ++k) {
+      const double *u = &log.u[6 * k];
+      vMax = std::max(vMax, std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
+      wMax = std::max(wMax, std::sqrt(u[3] * u[3] + u[4] * u[4] + u[5] * u[5]));
+    }
+    expectSame(m.vMax, vMax, "v_max");
+    expectSame(m.wMax, wMax, "w_max");
+    const size_t last = log.size() - 1, first = last - 4000; // 4 s at 1 ms
+    expectSame(m.nuDecayRate, -std::log(log.nu[last] / log.nu[first]) / (log.t[last] - log.t[first]), "rate");
+    EXPECT_FALSE(m.earlyStop);
+  }
+}
+
+TEST(CaseMetrics, MetricsOnlyRunsKeepNoSeriesAndTheSameFigures)
+{
+  Scenario sc;
+  CaseSimulation full(sc, Case::Active);
+  sc.recordEvery = 0;
+  CaseSimulation lean(sc, Case::Active);
+  const CaseLog &a = full.run(), &b = lean.run();
+  EXPECT_EQ(b.size(), 0u);
+  EXPECT_EQ(b.u.size(), 0u);
+  EXPECT_EQ(a.metrics.tNu1pct, b.metrics.tNu1pct);
+  EXPECT_EQ(a.metrics.zFinal, b.metrics.zFinal);
+  EXPECT_EQ(a.metrics.nuDecayRate, b.metrics.nuDecayRate);
+  sc.recordEvery = 10;
+  CaseSimulation sparse(sc, Case::Active);
+  const CaseLog &d = sparse.run();
+  ASSERT_EQ(d.size(), a.size() / 10 + 1);
+  EXPECT_EQ(d.nu[7], a.nu[70]);
+}
+
+TEST(CaseMetrics, EarlyStopKeepsEveryTimeMetricOfAConvergedRun)
+{
+  // Each case converges well before 12 s; stopped once settled, its time metrics and maxima are
+  // those of the full run, and the final values, marked, are those at the stop.
+  for (Case c : {Case::Active, Case::Observer, Case::Constant, Case::Truth}) {
+    Scenario sc;
+    CaseSimulation full(sc, c);
+    sc.earlyStop = true;
+    sc.recordEvery = 0;
+    CaseSimulation early(sc, c);
+    const CaseLog &log = full.run();
+    const CaseMetrics &a = log.metrics, &b = early.run().metrics;
+    ASSERT_TRUE(b.earlyStop) << caseName(c);
+    EXPECT_LT(b.tEnd, 10.0) << caseName(c);
+    EXPECT_EQ(early.log().status, "completed");
+    expectSame(b.tNu1pct, a.tNu1pct, "t_nu_1pct");
+    expectSame(b.tZ10pct, a.tZ10pct, "t_z_10pct");
+    expectSame(b.tZ20pct, a.tZ20pct, "t_z_20pct");
+    expectSame(b.z3s, a.z3s, "z_3s");
+    expectSame(b.tActiveEnd, a.tActiveEnd, "t_active_end");
+    EXPECT_EQ(b.vMax, a.vMax);
+    EXPECT_EQ(b.wMax, a.wMax);
+    EXPECT_LE(b.nuFinal, sc.stopTolerance * b.nu0);
+    const size_t k = static_cast<size_t>(std::lround(b.tEnd / sc.dt)); // the final values are at the stop
+    EXPECT_EQ(b.nuFinal, log.nu[k]);
+    EXPECT_EQ(b.zFinal, log.zNorm[k]);
+  }
+}

@@ -1,0 +1,181 @@
+"""Studies (issue 9): the spec, the resumable parallel batch, the Dask cluster, the summary."""
+import json
+import os
+import pickle
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from visp_active import ConfigError, Scenario, Study, StudySpec, load_config
+from visp_active.cli import main
+from visp_active.study import run_scenario
+
+BOX = {"low": [-0.05, -0.05, 0.55, -20, -20, -45], "high": [0.05, 0.05, 0.8, 20, 20, 45]}
+
+
+def _spec(scenarios=6, duration=3.0, **study):
+    return {"study": {"scenarios": scenarios, "seed": 11, **study},
+            "base": {"simulation.duration": duration},
+            "vary": {"poses.initial": BOX, "observer.chi_hat0": {"values": [0.8, 1.0, 1.5]}}}
+
+
+def _write(tmp_path, spec, name="spec.toml"):
+    lines = []
+    for table, body in spec.items():
+        lines.append(f"[{table}]")
+        for key, value in body.items():
+            lines.append(f'"{key}" = {_toml(value)}')
+    path = tmp_path / name
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def _toml(value):
+    if isinstance(value, dict):
+        return "{ " + ", ".join(f"{k} = {_toml(v)}" for k, v in value.items()) + " }"
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, str):
+        return f'"{value}"'
+    return json.dumps(value)
+
+
+def _records(path):
+    return {r["index"]: r for r in map(json.loads, path.read_text().splitlines())}
+
+
+def test_scenario_parameters_depend_only_on_seed_and_index():
+    a, b = StudySpec.from_dict(_spec(6)), StudySpec.from_dict(_spec(50))
+    for i in range(6):
+        assert a.parameters(i) == b.parameters(i)
+    assert a.parameters(0) != a.parameters(1)
+    grid = StudySpec.from_dict({**_spec(4), "vary": {"poses.initial": BOX, "faults.noise_sigma": {"grid": [0.0, 1.0]}}})
+    assert grid.total == 8
+    assert [grid.parameters(i)["faults.noise_sigma"] for i in range(4)] == [0.0, 1.0, 0.0, 1.0]
+    assert grid.parameters(0)["poses.initial"] == grid.parameters(1)["poses.initial"], "one draw, crossed with the grid"
+
+
+@pytest.mark.parametrize("change, key, reason", [
+    ({"study": {"scenarios": 3, "sead": 1}}, "study.sead", "unknown key"),
+    ({"base": {"control.kq": 1.0}}, "control.kq", "not a key"),
+    ({"vary": {"control.kp": {"mean": 1.0}}}, "control.kp", "expected a distribution"),
+    ({"vary": {"control.kp": {"low": 3.0, "high": 2.0}}}, "control.kp", "must not exceed"),
+    ({"vary": {"poses.initial": {"low": [0, 0, 0.6, 0, 0], "high": [0, 0, 0.7, 0, 0]}}}, "poses.initial", "6"),
+    ({"base": {"control.kp": 2.0}, "vary": {"control.kp": {"values": [1.0, 2.0]}}}, "control.kp", "both"),
+    ({"vary": {"observer.chi_hat0": {"values": []}}}, "observer.chi_hat0", "non-empty"),
+    ({"study": {"cases": [1, 5]}}, "study.cases", "1, 2, 3, 4"),
+    ({"base": {"control.kv": -1.0}}, "control.kv", "positive"),
+])
+def test_malformed_specs_are_refused_before_anything_runs(tmp_path, capsys, change, key, reason):
+    spec = {"study": {"scenarios": 3}, "base": {}, "vary": {}}
+    for table, body in change.items():
+        spec[table] = {**spec[table], **body}
+    path, out = _write(tmp_path, spec), tmp_path / "out"
+    assert main(["batch", "--spec", str(path), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert str(path) in err and key in err and reason in err, err
+    assert not out.exists(), "nothing is written"
+
+
+def test_a_killed_batch_resumes_to_the_records_of_an_uninterrupted_one(tmp_path):
+    spec = _write(tmp_path, _spec(16, duration=4.0))
+    whole, cut = tmp_path / "whole", tmp_path / "cut"
+    assert main(["batch", "--spec", str(spec), "--out", str(whole), "--workers", "2"]) == 0
+    proc = subprocess.Popen([sys.executable, "-m", "visp_active.cli", "batch", "--spec", str(spec), "--out", str(cut),
+                             "--workers", "2"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
+    journal = cut / "runs.jsonl"
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and not (journal.exists() and journal.read_text().count("\n") >= 4):
+        time.sleep(0.01)
+    os.killpg(proc.pid, signal.SIGKILL)  # the batch and its workers, mid-run
+    proc.wait()
+    written = journal.read_text().count("\n")
+    assert 4 <= written < 16, "killed mid-batch"
+    assert main(["batch", "--spec", str(spec), "--out", str(cut), "--workers", "2"]) == 0
+    lines = journal.read_text().splitlines()
+    assert sorted(json.loads(line)["index"] for line in lines) == list(range(16)), "every scenario exactly once"
+    assert _records(journal) == _records(whole / "runs.jsonl")
+
+
+def test_a_dask_local_cluster_gives_the_records_of_the_local_pool(tmp_path):
+    from distributed import Client, LocalCluster
+
+    spec = _spec(20, duration=2.0)
+    pool = Study.from_spec(spec).run(out=tmp_path / "pool", workers=2)
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
+            Client(cluster) as client:
+        dask = Study.from_spec(spec).run(out=tmp_path / "dask", client=client)
+        assert main(["batch", "--spec", str(_write(tmp_path, spec)), "--out", str(tmp_path / "cli"),
+                     "--scheduler", cluster.scheduler_address]) == 0
+    assert _records(tmp_path / "dask" / "runs.jsonl") == _records(tmp_path / "pool" / "runs.jsonl")
+    assert _records(tmp_path / "cli" / "runs.jsonl") == _records(tmp_path / "pool" / "runs.jsonl")
+    assert pool.records == dask.records
+
+
+def test_another_spec_over_a_study_folder_is_refused(tmp_path, capsys):
+    out = tmp_path / "out"
+    Study.from_spec(_spec(2, duration=1.0)).run(out=out, workers=1)
+    assert main(["batch", "--spec", str(_write(tmp_path, _spec(2, duration=2.0))), "--out", str(out)]) == 2
+    assert "another study spec" in capsys.readouterr().err
+    assert main(["batch", "--spec", str(_write(tmp_path, _spec(3, duration=1.0))), "--out", str(out)]) == 2
+
+
+def test_results_table_summary_and_partial_folders(tmp_path, capsys):
+    out = tmp_path / "out"
+    study = Study.from_spec(_spec(6, duration=3.0, series=[1])).run(out=out, workers=1)
+    df = study.results
+    assert isinstance(df, pd.DataFrame) and len(df) == 24
+    assert {"scenario", "case", "poses.initial[5]", "observer.chi_hat0", "t_nu_1pct", "z_final", "status"} <= set(df)
+    parquet = pd.read_parquet(out / "runs.parquet")
+    assert len(parquet) == 24 and list(parquet["case"].unique()) == [1, 2, 3, 4]
+    doc = json.loads((out / "summary.json").read_text())
+    assert doc["done"] == 6 and doc["cases"]["1"]["count"] == 6
+    assert set(doc["effects"]) == {"poses.initial", "observer.chi_hat0"}
+    assert (out / "summary.png").read_bytes()[:4] == b"\x89PNG"
+    series = np.load(out / "series" / "scenario_000001.npz")
+    assert series["case1_nu"].size > 0 and series["case1_t"][1] == pytest.approx(0.01), "every 10 steps"
+    # a partial folder: drop records and summarize what is there
+    lines = (out / "runs.jsonl").read_text().splitlines()
+    (out / "runs.jsonl").write_text("\n".join(lines[:3]) + "\n" + lines[3][:40])  # and half a line, as a kill leaves
+    assert main(["summarize", str(out)]) == 0
+    assert json.loads((out / "summary.json").read_text())["done"] == 3
+    assert "3 of 6 scenarios" in capsys.readouterr().out
+    assert main(["summarize", str(tmp_path)]) == 2
+
+
+def test_records_are_the_metrics_of_the_same_scenario_run_alone():
+    from visp_active import PaperExperiment
+
+    spec = StudySpec.from_dict(_spec(3, duration=3.0))
+    record = run_scenario(spec.canonical(), 2)
+    alone = PaperExperiment(spec.config(2).scenario).run(progress=False)
+    again = PaperExperiment(load_config(record["parameters"]).scenario).run(progress=False)
+    for case, m in record["cases"].items():
+        assert m == alone.results[int(case)].metrics(), "scenario 2 of the spec, run alone: the same record"
+        # the record's parameters hold the poses in theta-u degrees: read back, equal to rounding
+        assert m["z_final"] == pytest.approx(again.results[int(case)].metrics()["z_final"], rel=1e-9, abs=1e-15)
+
+
+def test_scenarios_and_configs_pickle():
+    sc = Scenario()
+    sc.kp, sc.displacement = 2.5, np.array([0.0, 0.0, 0.1])
+    sc.robot.max_joint_speed = 30.0
+    copy = pickle.loads(pickle.dumps(sc))
+    assert copy.kp == 2.5 and copy.robot.max_joint_speed == 30.0
+    np.testing.assert_array_equal(copy.displacement, sc.displacement)
+    np.testing.assert_array_equal(copy.cMo, sc.cMo)
+    config = pickle.loads(pickle.dumps(load_config({"camera": {"width": 320}})))
+    assert config.image.camera.width == 320
+
+
+def test_load_config_takes_a_dict():
+    assert load_config({"control": {"kp": 2.0}}).scenario.kp == 2.0
+    assert load_config({"control.kp": 3.0}).scenario.kp == 3.0
+    with pytest.raises(ConfigError, match=r"my study: .*control\.kp"):
+        load_config({"control.kp": -1.0}, source="my study")

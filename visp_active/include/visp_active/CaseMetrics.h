@@ -1,0 +1,52 @@
+/*!
+  \file CaseMetrics.h
+  \brief The figures of one run (metrics.json), accumulated sample by sample.
+*/
+#pragma once
+
+#include <deque>
+#include <utility>
+
+#include <visp3/core/vpColVector.h>
+
+namespace visp_active
+{
+/*!
+  \struct CaseMetrics
+  \brief The figures of one case, accumulated at each control step so that they exist whether or
+  not the time series are kept. NaN stands for "never" or "not available".
+
+  nu is the error norm of the last measured features (NaN before the first measurement), z the
+  norm of chi - chi_hat.
+*/
+struct CaseMetrics {
+  double nu0;              //!< nu at the first measurement
+  double nuFinal;          //!< nu at the last measurement
+  double nuTrueFinal;      //!< error norm of the exact projection at the end
+  double tNu1pct;          //!< first time nu < 1 % of nu0
+  double z0;               //!< z at the first step
+  double zFinal;           //!< z at the end
+  double tZ10pct;          //!< first time z < 10 % of z0 (0 when z0 = 0)
+  double tZ20pct;          //!< first time z < 20 % of z0 (0 when z0 = 0)
+  double z3s;              //!< z at the first step at or after 3 s
+  double tActiveEnd;       //!< last time the active term was on
+  double vMax = 0;         //!< largest |v| (m/s)
+  double wMax = 0;         //!< largest |w| (rad/s)
+  double tEnd;             //!< time of the last step
+  double nuDecayRate;      //!< -d ln(nu) / dt over the last decayWindow seconds (1/s)
+  bool earlyStop = false;  //!< true when the run stopped once converged (the final values are at the stop)
+  unsigned int samples = 0;
+
+  static constexpr double kDecayWindow = 4; //!< seconds of nuDecayRate
+
+  CaseMetrics();
+  /*! Adds the sample of one control step. */
+  void add(double t, double nu, double nuTrue, double z, bool active, const vpColVector &u);
+  /*! Computes the figures that need the whole run (nuDecayRate). */
+  void finish();
+
+private:
+  double m_firstMeasured;
+  std::deque<std::pair<double, double>> m_recent; // (t, nu) of the last decayWindow seconds
+};
+} // namespace visp_active
