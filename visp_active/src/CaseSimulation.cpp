@@ -134,7 +134,10 @@ bool CaseSimulation::step()
     return false;
   }
   vpColVector measured;
-  const bool fresh = !m_servo.targetLost() && m_sensor->frameDue(m_k, dt) && m_sensor->measure(cMo, measured);
+  const bool due = !m_servo.targetLost() && m_sensor->frameDue(m_k, dt);
+  if (due && m_servo.measured())
+    m_sensor->predict(m_servo.features() + m_servo.errorRate() * dt); // s' = L u from the last period
+  const bool fresh = due && m_sensor->measure(cMo, measured);
   const vpColVector u = m_robot->velocity(); // the twist executed over this period
   m_servo.setTrueDepths(m_chi);
   try {

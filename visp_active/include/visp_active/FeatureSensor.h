@@ -35,6 +35,10 @@ public:
   bool frameDue(unsigned int k, double dt) const;
   /*! Measures the features at pose cMo (scenario point order); false when the target is not found. */
   virtual bool measure(const vpHomogeneousMatrix &cMo, vpColVector &s) = 0;
+  /*! Where the controller expects the features at the next measurement (2N, normalized): its
+      prediction from the last measurement and the twist. A camera may search there first; the
+      default ignores it. */
+  virtual void predict(const vpColVector &s) { (void)s; }
   /*! Nominal time between frames (s); 0 for a sensor read at every control step. */
   double period() const { return m_rate > 0 ? 1 / m_rate : 0; }
   /*! "geometric" or "image". */
