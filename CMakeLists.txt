@@ -8,6 +8,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 include(GNUInstallDirs)
 
+find_package(GSL REQUIRED) # its error handler: ViSP's SVD may run on GSL, which aborts by default
 find_package(VISP REQUIRED COMPONENTS visp_core visp_visual_features visp_robot visp_detection visp_io visp_gui visp_vs)
 
 option(BUILD_SHARED_LIBS "Build libvisp_active as a shared library" OFF)

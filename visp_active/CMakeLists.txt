@@ -6,6 +6,7 @@ add_library(visp_active
   src/AlignmentTask.cpp
   src/CaseMetrics.cpp
   src/CaseSimulation.cpp
+  src/Checks.cpp
   src/FeatureSensor.cpp
   src/FreeCamera.cpp
   src/InteractionMatrix.cpp
@@ -28,7 +29,7 @@ target_include_directories(visp_active PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(visp_active SYSTEM PUBLIC ${VISP_INCLUDE_DIRS})
-target_link_libraries(visp_active PUBLIC ${VISP_LIBRARIES})
+target_link_libraries(visp_active PUBLIC ${VISP_LIBRARIES} PRIVATE GSL::gsl)
 target_compile_options(visp_active PRIVATE -Wall -Wextra)
 
 # For C++ users: cmake --install <build> --prefix <prefix>; then find_package(visp_active 0.1).
@@ -41,7 +42,7 @@ install(TARGETS visp_active EXPORT visp_activeTargets
 install(DIRECTORY include/visp_active DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT dev)
 install(EXPORT visp_activeTargets NAMESPACE visp_active:: DESTINATION ${config_dir} COMPONENT dev)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/visp_activeConfig.cmake
-     "include(CMakeFindDependencyMacro)\nfind_dependency(VISP)\ninclude(\${CMAKE_CURRENT_LIST_DIR}/visp_activeTargets.cmake)\n")
+     "include(CMakeFindDependencyMacro)\nfind_dependency(VISP)\nfind_dependency(GSL)\ninclude(\${CMAKE_CURRENT_LIST_DIR}/visp_activeTargets.cmake)\n")
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/visp_activeConfigVersion.cmake
                                  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/visp_activeConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/visp_activeConfigVersion.cmake

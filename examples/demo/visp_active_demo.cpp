@@ -8,7 +8,10 @@
 // in a vpDisplayX window, and nu(t), |z(t)| live in a vpPlot. With --save DIR the annotated frames
 // are written as PNG (DIR/case<c>_<frame>.png), with or without a display.
 // Exit status: 0 when every case completed, 1 when one ended early, 2 on bad arguments.
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -41,11 +44,27 @@ struct Options {
   bool display = true;
 };
 
+const char *const kUsage =
+    "usage: visp-active-demo [--case 1|2|3|4|all] [--robot free_camera|viper850] [--rate HZ] [--duration S]\n"
+    "       [--initial-pose TX TY TZ RX RY RZ] [--save DIR] [--save-every N] [--texture PNG] [--no-display]\n";
+
+const char *const kHelp =
+    "The paper's cases in image mode: the rendered AprilTag, ViSP's detector, the 1 kHz control loop.\n\n"
+    "  --case C           1 active, 2 observer, 3 constant, 4 truth, or all (default all)\n"
+    "  --robot R          free_camera (default) or viper850 (ViSP's Viper 850, camera eye-in-hand)\n"
+    "  --rate HZ          camera frames per second, up to the 1000 of the control loop (default 60)\n"
+    "  --duration S       seconds per case, up to 1e5 (default 12)\n"
+    "  --initial-pose ... cMo: TX TY TZ in metres, RX RY RZ theta-u in degrees\n"
+    "  --save DIR         write the annotated frames as DIR/case<c>_<frame>.png\n"
+    "  --save-every N     every N-th frame, N from 1 to 1000000 (default 6)\n"
+    "  --texture PNG      the tag texture (default: the one installed with the package)\n"
+    "  --no-display       no window even where a display exists\n"
+    "  --help             this text\n\n"
+    "Exit status: 0 when every case completed, 1 when one ended early, 2 on bad arguments.\n";
+
 [[noreturn]] void usage(const std::string &error)
 {
-  std::cerr << "visp-active-demo: " << error << "\n"
-            << "usage: visp-active-demo [--case 1|2|3|4|all] [--robot free_camera|viper850] [--rate HZ] [--duration S]\n"
-            << "       [--initial-pose TX TY TZ RX RY RZ] [--save DIR] [--save-every N] [--texture PNG] [--no-display]\n";
+  std::cerr << "visp-active-demo: " << error << "\n" << kUsage;
   std::exit(2);
 }
 
@@ -53,9 +72,70 @@ double number(const char *text, const std::string &flag)
 {
   char *end = nullptr;
   const double value = std::strtod(text, &end);
-  if (end == text || *end != '\0')
-    usage(flag + ": not a number: '" + text + "'");
+  if (end == text || *end != '\0' || !std::isfinite(value))
+    usage(flag + ": not a finite number: '" + text + "'");
   return value;
+}
+
+/*! A whole number of flag in [low, high]. */
+long whole(const char *text, const std::string &flag, long low, long high)
+{
+  const double value = number(text, flag);
+  if (value != std::floor(value) || value < low || value > high)
+    usage(flag + ": expected a whole number from " + std::to_string(low) + " to " + std::to_string(high) + ", got '" +
+          text + "'");
+  return static_cast<long>(value);
+}
+
+/*! A number of flag in (0, high]. */
+double positive(const char *text, const std::string &flag, double high)
+{
+  const double value = number(text, flag);
+  if (!(value > 0 && value <= high)) {
+    std::ostringstream msg;
+    msg << flag << ": expected a number in (0, " << high << "], got '" << text << "'";
+    usage(msg.str());
+  }
+  return value;
+}
+
+/*! --save DIR: a folder, created if missing; refused before anything runs otherwise. */
+void prepareSaveFolder(const std::string &dir)
+{
+  std::error_code ec;
+  if (dir.empty())
+    usage("--save: an empty path; give a folder");
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
+    usage("--save " + dir + ": exists and is not a folder");
+  fs::create_directories(dir, ec);
+  if (ec)
+    usage("--save " + dir + ": cannot create it: " + ec.message());
+  const fs::path probe = fs::path(dir) / ".visp-active-demo-probe";
+  std::ofstream(probe.string()).put('\n');
+  if (!fs::exists(probe, ec))
+    usage("--save " + dir + ": cannot write there");
+  fs::remove(probe, ec);
+}
+
+/*! --texture: an existing, non-empty image file ViSP can read. */
+void checkTexture(const std::string &path)
+{
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec) || fs::file_size(path, ec) == 0)
+    usage("--texture " + path + ": not a non-empty file");
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  const std::vector<std::string> known = {".png", ".pgm", ".ppm", ".jpg", ".jpeg", ".bmp"};
+  if (std::find(known.begin(), known.end(), ext) == known.end())
+    usage("--texture " + path + ": not an image file (expected .png, .pgm, .ppm, .jpg, .jpeg or .bmp)");
+  try {
+    vpImage<unsigned char> I;
+    vpImageIo::read(I, path);
+    if (I.getWidth() < 12 || I.getHeight() < 12)
+      usage("--texture " + path + ": an image too small to be the tag texture");
+  } catch (const std::exception &e) {
+    usage("--texture " + path + ": not an image ViSP can read (" + e.what() + ")");
+  }
 }
 
 /*! The tag texture: --texture, $VISP_ACTIVE_TEXTURE, <bin>/../share/visp_active, the source tree. */
@@ -92,10 +172,7 @@ Options parse(int argc, char **argv)
       const std::string v = next(a);
       if (v == "all")
         continue;
-      const int c = static_cast<int>(number(v.c_str(), a));
-      if (c < 1 || c > 4)
-        usage("--case: expected 1, 2, 3, 4 or all");
-      o.cases = {static_cast<Case>(c)};
+      o.cases = {static_cast<Case>(whole(v.c_str(), a, 1, 4))};
     } else if (a == "--robot") {
       try {
         o.robot = robotKindFromName(next(a));
@@ -103,27 +180,31 @@ Options parse(int argc, char **argv)
         usage(std::string("--robot: ") + e.what());
       }
     } else if (a == "--rate") {
-      o.rate = number(next(a), a);
+      o.rate = positive(next(a), a, 1000); // frames fall on the 1 kHz control steps
     } else if (a == "--duration") {
-      o.duration = number(next(a), a);
+      o.duration = positive(next(a), a, 1e5);
     } else if (a == "--initial-pose") {
       for (int k = 0; k < 6; ++k)
         o.pose.push_back(number(next(a), a));
     } else if (a == "--save") {
       o.save = next(a);
     } else if (a == "--save-every") {
-      o.saveEvery = static_cast<unsigned int>(std::max(1.0, number(next(a), a)));
+      o.saveEvery = static_cast<unsigned int>(whole(next(a), a, 1, 1000000));
     } else if (a == "--texture") {
       o.texture = next(a);
     } else if (a == "--no-display") {
       o.display = false;
     } else if (a == "--help" || a == "-h") {
-      usage("help");
+      std::cout << kUsage << "\n" << kHelp;
+      std::exit(0);
     } else {
       usage("unknown argument '" + a + "'");
     }
   }
   o.texture = findTexture(o.texture, argv[0]);
+  checkTexture(o.texture);
+  if (!o.save.empty() || std::find(argv + 1, argv + argc, std::string("--save")) != argv + argc)
+    prepareSaveFolder(o.save);
   return o;
 }
 
@@ -150,8 +231,6 @@ int main(int argc, char **argv)
   ImageSettings settings;
   settings.texture = opt.texture;
   settings.rate = opt.rate;
-  if (!opt.save.empty())
-    fs::create_directories(opt.save);
 
   bool display = opt.display && std::getenv("DISPLAY") && *std::getenv("DISPLAY");
   vpImage<vpRGBa> view(settings.camera.height, settings.camera.width);

@@ -24,5 +24,6 @@ void bindCaseMetrics(py::module_ &m)
       .def_readonly("t_end", &CaseMetrics::tEnd)
       .def_readonly("nu_decay_rate", &CaseMetrics::nuDecayRate)
       .def_readonly("early_stop", &CaseMetrics::earlyStop)
+      .def_readonly("converged", &CaseMetrics::converged)
       .def_readonly("samples", &CaseMetrics::samples);
 }

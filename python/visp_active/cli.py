@@ -1,8 +1,9 @@
-"""Command line: ``visp-active paper --mode geometric|image --out DIR``.
+"""Command line: ``visp-active paper|batch|summarize|bench``.
 
-Exit status: 0 when every case completed, 1 when a case ended early ("target_lost",
-"point_behind_camera", "diverged"; its files are still written and metrics.json says which and
-why), 2 on bad input (nothing is written).
+Exit status of ``paper``: 0 when every case completed and converged, 1 when a case ended early
+("target_lost", "point_behind_camera", "diverged", "joint_limit", "singularity") or completed
+without converging (nu_final > simulation.converged_tolerance nu0); its files are still written and
+metrics.json says which and why; 2 on bad input (nothing is written).
 """
 from __future__ import annotations
 
@@ -100,23 +101,38 @@ def _run_paper(args) -> int:
     except ConfigError as err:
         print(f"visp-active: {err}", file=sys.stderr)
         return 2
+    try:
+        target = _io.OutputSet(args.out)  # checked and locked before anything runs
+    except ValueError as err:
+        print(f"visp-active: {err}", file=sys.stderr)
+        return 2
     start = time.perf_counter()
-    exp.run(progress=args.progress)
-    wall = time.perf_counter() - start
-    paths = exp.save(args.out)
+    with target:
+        exp.run(progress=args.progress)
+        wall = time.perf_counter() - start
+        paths = exp.save(target)
     metrics = exp.metrics()["cases"]
-    print(f"{'case':<12}{'nu_final/nu0':>13}{'t_nu_1pct':>11}{'z_final':>11}{'t_z_10pct':>11}{'t_switch':>10}"
-          f"{'v_max':>8}{'w_max':>8}  status")
-    fmt = lambda x, spec: "-" if x is None else format(x, spec)  # noqa: E731
+    columns = [("case", 12, None), ("nu_final/nu0", 13, ".2e"), ("t_nu_1pct", 10, ".3f"), ("z_final", 10, ".2e"),
+               ("t_z_10pct", 10, ".3f"), ("t_switch", 9, ".3f"), ("v_max", 9, ".3g"), ("w_max", 9, ".3g")]
+    print(" ".join(f"{name:<{w}}" if fmt is None else f"{name:>{w}}" for name, w, fmt in columns) + "  status")
+    cell = lambda x, spec, w: f"{'-' if x is None else format(x, spec):>{w}}"  # noqa: E731
     for key, m in metrics.items():
         ratio = m["nu_final"] / m["nu0"] if m["nu_final"] is not None and m["nu0"] else None
-        print(f"{key + ' ' + m['name']:<12}{fmt(ratio, '.2e'):>13}{fmt(m['t_nu_1pct'], '.3f'):>11}"
-              f"{fmt(m['z_final'], '.2e'):>11}{fmt(m['t_z_10pct'], '.3f'):>11}{fmt(m['t_switch'], '.3f'):>10}"
-              f"{fmt(m['v_max'], '.3g'):>8}{fmt(m['w_max'], '.3g'):>8}  {m['status']}")
+        values = [ratio, m["t_nu_1pct"], m["z_final"], m["t_z_10pct"], m["t_switch"], m["v_max"], m["w_max"]]
+        status = m["status"] + ("" if m["converged"] or m["status"] != "completed" else ", not converged")
+        print(" ".join([f"{key + ' ' + m['name']:<12}"] + [cell(v, fmt, w) for v, (_, w, fmt) in zip(values, columns[1:])])
+              + f"  {status}")
     print(f"simulated {len(metrics)} cases in {wall:.2f} s; wrote {', '.join(str(p) for p in paths.values())}")
     failed = [k for k, m in metrics.items() if m["status"] != "completed"]
     for k in failed:
         print(f"visp-active: case {k} ended early: {metrics[k]['status']}: {metrics[k]['message']}", file=sys.stderr)
+    unconverged = [k for k, m in metrics.items() if m["status"] == "completed" and not m["converged"]]
+    tolerance = exp.scenario.converged_tolerance
+    for k in unconverged:
+        print(f"visp-active: case {k} completed but did not converge: nu_final = "
+              f"{metrics[k]['nu_final'] / metrics[k]['nu0']:.2e} nu0 > simulation.converged_tolerance = {tolerance:g}",
+              file=sys.stderr)
+    failed += unconverged
     return 1 if failed else 0
 
 

@@ -13,7 +13,7 @@ from importlib import resources
 
 from ._core import ActivationCriterion, ImageSettings, Scenario, robot_kind_from_name, robot_kind_name
 
-__all__ = ["ConfigError", "Config", "config_items", "load_config", "load_scenario", "scenario_to_toml",
+__all__ = ["ConfigError", "Config", "config_items", "read_toml", "load_config", "load_scenario", "scenario_to_toml",
            "pose_from_list", "KEYS", "default_texture"]
 
 
@@ -54,8 +54,8 @@ def _boolean(value: Any) -> bool:
 
 
 def _count(value: Any) -> int:
-    if isinstance(value, bool) or not isinstance(value, int) or value < 0:
-        raise ValueError(f"expected a non-negative integer, got {value!r}")
+    if isinstance(value, bool) or not isinstance(value, int) or not 0 <= value <= 0xFFFFFFFF:
+        raise ValueError(f"expected an integer from 0 to 4294967295, got {value!r}")
     return value
 
 
@@ -138,6 +138,10 @@ KEYS: dict[str, tuple[str, str, Callable[[Any], Any], Callable[[Any], Any]]] = {
     "simulation.stop_tolerance": ("scenario", "stop_tolerance", _number, float),
     "simulation.stop_speed": ("scenario", "stop_speed", _number, float),
     "simulation.stop_hold": ("scenario", "stop_hold", _number, float),
+    "simulation.converged_tolerance": ("scenario", "converged_tolerance", _number, float),
+    "limits.max_speed": ("scenario", "max_speed", _number, float),
+    "limits.max_rotation_speed": ("scenario", "max_rotation_speed", _number, float),
+    "limits.max_inverse_depth": ("scenario", "max_inverse_depth", _number, float),
     "camera.width": ("image", "camera.width", _count, int),
     "camera.height": ("image", "camera.height", _count, int),
     "camera.px": ("image", "camera.px", _number, float),
@@ -175,6 +179,26 @@ def _owner(config: Config, obj: str, path: str):
     return target, name
 
 
+def read_toml(path: str | Path, source: str | None = None) -> dict:
+    """The table of a TOML file; ConfigError naming the file when it cannot be read or parsed."""
+    source = source or str(path)
+    try:
+        with open(path, "rb") as f:
+            return tomllib.load(f)
+    except FileNotFoundError:
+        raise ConfigError(f"{source}: no such file") from None
+    except IsADirectoryError:
+        raise ConfigError(f"{source}: is a folder, not a TOML file") from None
+    except PermissionError:
+        raise ConfigError(f"{source}: not readable (permission denied)") from None
+    except UnicodeDecodeError:
+        raise ConfigError(f"{source}: not UTF-8 text") from None
+    except tomllib.TOMLDecodeError as err:
+        raise ConfigError(f"{source}: not valid TOML: {err}") from None
+    except OSError as err:
+        raise ConfigError(f"{source}: cannot be read: {err.strerror}") from None
+
+
 def _flatten(table: dict, source: str) -> dict[str, Any]:
     """{"control": {"kp": 2}} or {"control.kp": 2} -> {"control.kp": 2}."""
     flat = {}
@@ -207,13 +231,7 @@ def load_config(path: str | Path | dict | None = None, *, initial_pose: Sequence
         source, table = source or "dict", path
     elif path is not None:
         source = source or str(path)
-        try:
-            with open(path, "rb") as f:
-                table = tomllib.load(f)
-        except FileNotFoundError:
-            raise ConfigError(f"{source}: no such file") from None
-        except tomllib.TOMLDecodeError as err:
-            raise ConfigError(f"{source}: not valid TOML: {err}") from None
+        table = read_toml(path, source)
     source = source or "defaults"
     if table is not None:
         for key, value in _flatten(table, source).items():
@@ -231,7 +249,9 @@ def load_config(path: str | Path | dict | None = None, *, initial_pose: Sequence
         except (ValueError, TypeError) as err:
             raise ConfigError(f"--initial-pose: {err}") from None
     if camera_rate is not None:
-        config.image.rate = camera_rate
+        if isinstance(camera_rate, bool) or not isinstance(camera_rate, (int, float)) or not math.isfinite(camera_rate):
+            raise ConfigError(f"--camera-rate: expected a number of frames per second, got {camera_rate!r}")
+        config.image.rate = float(camera_rate)
     if robot is not None:
         try:
             config.scenario.robot.kind = _robot_kind(robot)
@@ -242,6 +262,9 @@ def load_config(path: str | Path | dict | None = None, *, initial_pose: Sequence
         config.image.validate()
     except ValueError as err:
         raise ConfigError(f"{source}: {err}") from None
+    if config.image.rate * config.scenario.dt > 1 + 1e-9:
+        raise ConfigError(f"{source}: camera.rate = {config.image.rate:g} /s is faster than the control loop "
+                          f"(1 / simulation.dt = {1 / config.scenario.dt:g} /s): a frame is read at a control step")
     return config
 
 

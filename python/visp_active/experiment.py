@@ -13,7 +13,7 @@ from tqdm.auto import tqdm
 from . import _io
 from . import plots
 from ._core import Case, CaseSimulation, ImageSensor, ImageSettings, Scenario, TagScene, robot_kind_name
-from .config import default_texture, load_config, scenario_to_toml
+from .config import ConfigError, default_texture, load_config, scenario_to_toml
 from .results import CASE_NAMES, CaseResult
 
 __all__ = ["PaperExperiment"]
@@ -46,6 +46,8 @@ class PaperExperiment:
             image.texture = default_texture()
         image.validate()
         self.image = image
+        if mode == "image":
+            _check_image_mode(self.scenario, image)
         self.results: dict[int, CaseResult] = {}
 
     @classmethod
@@ -55,7 +57,10 @@ class PaperExperiment:
         """From a TOML file (keys as in data/paper.toml; missing keys keep the defaults); ``robot``:
         "free_camera" or "viper850" (robot.kind)."""
         config = load_config(path, initial_pose=initial_pose, camera_rate=camera_rate, robot=robot)
-        return cls(config.scenario, mode=mode, image=config.image)
+        try:
+            return cls(config.scenario, mode=mode, image=config.image)
+        except ValueError as err:
+            raise ConfigError(f"{path if path is not None else 'defaults'}: {err}") from None
 
     def _sensor(self):
         return ImageSensor(self.image, self.scenario) if self.mode == "image" else None
@@ -188,12 +193,20 @@ class PaperExperiment:
                 np.savetxt(f, block, delimiter=",",
                            fmt=["%d", "%.6f", "%.9e", "%.9e", "%d", "%d", "%.9e", "%d"] + ["%.9e"] * 6)
 
-    def save(self, out_dir: str | Path) -> dict[str, Path]:
+    def save(self, out_dir: str | Path | _io.OutputSet) -> dict[str, Path]:
         """Writes metrics.json, cases.csv, fig1.png and scenario.toml (the effective settings) to out_dir;
-        in image mode also trajectories.png and frames/ (first, switch and last view of case 1)."""
+        in image mode also trajectories.png and frames/ (first, switch and last view of case 1).
+
+        The set is published whole (_io.OutputSet): out_dir holds the previous set or this one,
+        never a mix; it must be new, empty or an earlier output folder (ValueError otherwise)."""
         self._require()
-        out = Path(out_dir)
-        out.mkdir(parents=True, exist_ok=True)
+        target = out_dir if isinstance(out_dir, _io.OutputSet) else _io.OutputSet(out_dir, "out_dir")
+        with target:
+            written = self._write(target.tmp)
+            out = target.publish("paper")
+        return {name: out / path.relative_to(target.tmp) for name, path in written.items()}
+
+    def _write(self, out: Path) -> dict[str, Path]:
         paths = {name: out / name for name in ("scenario.toml", "metrics.json", "cases.csv", "fig1.png")}
         image = self.image if self.mode == "image" else None
         _io.write_text(paths["scenario.toml"], scenario_to_toml(self.scenario, image))
@@ -207,6 +220,28 @@ class PaperExperiment:
                 for path in self.save_frames(out):
                     paths[f"frames/{path.name}"] = path
         return paths
+
+
+def _check_image_mode(scenario: Scenario, image: ImageSettings) -> None:
+    """The tag can be rendered (its texture reads, the points are its corners) and is in the image at
+    the desired pose: ValueError naming the key otherwise, before anything runs."""
+    texture = Path(image.texture)
+    if not texture.is_file() or texture.stat().st_size == 0:
+        raise ValueError(f"target.texture: {texture} is not a non-empty file")
+    if texture.suffix.lower() not in (".png", ".pgm", ".ppm", ".jpg", ".jpeg", ".bmp"):
+        raise ValueError(f"target.texture: {texture} is not an image file (.png, .pgm, .ppm, .jpg, .jpeg or .bmp)")
+    try:
+        ImageSensor(image, scenario)
+    except (RuntimeError, ValueError) as err:
+        text = str(err)
+        key = "target.points" if "target.points" in text else "target.texture"
+        raise ValueError(text if text.startswith(key) else f"{key}: {text}") from None
+    s_star, _ = scenario.project(scenario.cdMo)
+    cam = image.camera
+    u, v = cam.px * s_star[0::2] + cam.u0, cam.py * s_star[1::2] + cam.v0
+    if np.any(u < 0) or np.any(v < 0) or np.any(u > cam.width - 1) or np.any(v > cam.height - 1):
+        raise ValueError(f"poses.desired: the tag is not inside the {cam.width}x{cam.height} image at the desired "
+                         f"pose: nothing to servo to")
 
 
 def _pose_matrix(pose: np.ndarray) -> np.ndarray:

@@ -94,6 +94,7 @@ class CaseResult:
             "t_end": _finite_or_none(m.t_end),
             "nu_decay_rate": _finite_or_none(m.nu_decay_rate),
             "early_stop": m.early_stop,
+            "converged": m.converged,
             "robot": self.robot,
             "joint_margin_min_deg": None if self.min_joint_margin is None else math.degrees(self.min_joint_margin),
             "joint_margin_joint": self.min_margin_joint,

@@ -30,7 +30,6 @@ import itertools
 import json
 import math
 import os
-import tomllib
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass, field
 from functools import lru_cache
@@ -42,7 +41,7 @@ import numpy as np
 from tqdm.auto import tqdm
 
 from . import _io
-from .config import KEYS, ConfigError, config_items, load_config
+from .config import KEYS, ConfigError, config_items, load_config, read_toml
 from .experiment import MODES, PaperExperiment
 from .results import CASE_COLORS, CASE_NAMES
 
@@ -84,17 +83,7 @@ class StudySpec:
 
     @classmethod
     def from_file(cls, path: str | Path) -> "StudySpec":
-        source = str(path)
-        try:
-            with open(path, "rb") as f:
-                table = tomllib.load(f)
-        except FileNotFoundError:
-            raise ConfigError(f"{source}: no such file") from None
-        except IsADirectoryError:
-            raise ConfigError(f"{source}: is a directory, not a study spec") from None
-        except (tomllib.TOMLDecodeError, UnicodeDecodeError) as err:
-            raise ConfigError(f"{source}: not valid TOML: {err}") from None
-        return cls.from_dict(table, source)
+        return cls.from_dict(read_toml(path), str(path))
 
     @classmethod
     def from_dict(cls, table: dict, source: str = "dict") -> "StudySpec":

@@ -42,14 +42,26 @@ TEST(CaseSimulation, LogsOneSamplePerStepWithTheFixedScheme)
 TEST(CaseSimulation, PointBehindTheCameraEndsTheRunWithAStatus)
 {
   Scenario sc;
-  sc.kp = 400; // a wildly aggressive gain makes the camera overshoot through the target plane
+  sc.displacement[2] = -0.8; // at 0.5 s the target jumps 0.8 m towards the camera, past it
+  sc.displacementTime = 0.5;
+  CaseSimulation sim(sc, Case::Constant);
+  const CaseLog &log = sim.run();
+  EXPECT_EQ(log.status, "point_behind_camera");
+  EXPECT_NE(log.message.find("behind the camera at t = 0.5"), std::string::npos) << log.message;
+  EXPECT_EQ(log.size(), 500u) << "everything before is logged";
+}
+
+TEST(CaseSimulation, NumericalBlowUpEndsDiverged)
+{
+  // A wildly aggressive gain: the twist grows without bound within half a second.
+  Scenario sc;
+  sc.kp = 400;
   sc.kv = 1;
   sc.duration = 3;
   CaseSimulation sim(sc, Case::Constant);
   const CaseLog &log = sim.run();
-  EXPECT_EQ(log.status, "point_behind_camera");
-  EXPECT_NE(log.message.find("behind the camera"), std::string::npos) << log.message;
-  EXPECT_LT(log.size(), sim.stepCount() + 1);
+  EXPECT_EQ(log.status, "diverged") << log.message;
+  EXPECT_LT(log.t.back(), 1.0);
 }
 
 TEST(CaseSimulation, SwirlOutrunningExplicitEulerIsWhatTheLimiterStops)

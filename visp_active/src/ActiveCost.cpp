@@ -75,6 +75,8 @@ vpColVector ActiveCost::seedDirection(const vpColVector &s, const vpColVector &u
   H[2][0] = H[0][2];
   H[2][1] = H[1][2];
   H /= n;
+  requireUsable(P, "ActiveCost::seedDirection: P");
+  guardLinearAlgebra();
   vpMatrix M = P * H * P;
   M = (M + M.t()) * 0.5; // symmetric to the last bit, as LAPACK's dsyev (and ViSP's check) require
   vpColVector values;

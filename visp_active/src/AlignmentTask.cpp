@@ -21,6 +21,12 @@ vpColVector AlignmentTask::acceleration(const NormTask &task, const vpColVector 
                                         const vpMatrix &Ldot, const vpColVector &u) const
 {
   checkTaskSizes(e, L, Ldot, u, "AlignmentTask::acceleration");
+  requireUsable(L, "AlignmentTask::acceleration: L");
+  requireUsable(Ldot, "AlignmentTask::acceleration: Ldot");
+  requireUsable(u, "AlignmentTask::acceleration: u");
+  if (task.eDot().size() != e.size())
+    throw std::invalid_argument("AlignmentTask::acceleration: the norm task was not updated at this e");
+  guardLinearAlgebra();
   const vpColVector &eDot = task.eDot();
   const double nu = task.nu(), nu2 = nu * nu;
   const double eTeDot = e.t() * eDot;

@@ -161,6 +161,11 @@ bool CaseSimulation::step()
     finish("diverged", "non-finite acceleration or estimate at t = " + std::to_string(t) + " s");
     return false;
   }
+  const std::string beyond = beyondLimits();
+  if (!beyond.empty()) {
+    finish("diverged", beyond + " at t = " + std::to_string(t) + " s");
+    return false;
+  }
   const bool lost = m_servo.targetLost(), atRest = lost && u.frobeniusNorm() < 1e-4;
   if (converged(t, nu, u)) {
     m_metrics.earlyStop = true;
@@ -216,6 +221,25 @@ void CaseSimulation::record(double t, double nu, double nuTrue, double z, bool f
   }
 }
 
+std::string CaseSimulation::beyondLimits() const
+{
+  const vpColVector &u = m_servo.command();
+  std::ostringstream msg;
+  const double v = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]), w = std::sqrt(u[3] * u[3] + u[4] * u[4] + u[5] * u[5]);
+  if (v > m_scenario.maxSpeed)
+    msg << "the commanded speed |v| = " << v << " m/s is beyond limits.max_speed = " << m_scenario.maxSpeed;
+  else if (w > m_scenario.maxRotationSpeed)
+    msg << "the commanded rotation |w| = " << w << " rad/s is beyond limits.max_rotation_speed = "
+        << m_scenario.maxRotationSpeed;
+  for (unsigned int i = 0; msg.tellp() == 0 && i < m_servo.chiHat().size(); ++i) {
+    const double c = m_servo.chiHat()[i];
+    if (!(c > 0 && c <= m_scenario.maxInverseDepth))
+      msg << "the inverse-depth estimate of point " << i << " is " << c << " 1/m, outside (0, "
+          << m_scenario.maxInverseDepth << "] (limits.max_inverse_depth)";
+  }
+  return msg.str();
+}
+
 bool CaseSimulation::converged(double t, double nu, const vpColVector &u)
 {
   const bool settled = m_scenario.earlyStop && t >= 3 && !(t < m_scenario.displacementTime) &&
@@ -239,6 +263,7 @@ void CaseSimulation::finish(const std::string &status, const std::string &messag
   m_log.alignmentForced = m_servo.switching().alignmentForced();
   m_log.tLost = m_servo.lostTime();
   m_metrics.finish();
+  m_metrics.converged = status == "completed" && m_metrics.nuFinal <= m_scenario.convergedTolerance * m_metrics.nu0;
   m_log.metrics = m_metrics;
 }
 } // namespace visp_active

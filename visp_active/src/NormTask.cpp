@@ -15,6 +15,10 @@ NormTask::NormTask(double kp, double kv) : m_kp(kp), m_kv(kv)
 void NormTask::update(const vpColVector &e, const vpMatrix &L, const vpMatrix &Ldot, const vpColVector &u)
 {
   checkTaskSizes(e, L, Ldot, u, "NormTask::update");
+  requireUsable(e, "NormTask::update: e");
+  requireUsable(L, "NormTask::update: L");
+  requireUsable(Ldot, "NormTask::update: Ldot");
+  requireUsable(u, "NormTask::update: u");
   m_nu = e.frobeniusNorm();
   if (!(m_nu > 0)) {
     std::ostringstream msg;

@@ -2,6 +2,7 @@
 #include <visp_active/SecondOrderIbvs.h>
 
 #include <cmath>
+#include <algorithm>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -97,8 +98,31 @@ void Scenario::validate() const
   requirePositive(stopTolerance, "simulation.stop_tolerance");
   requirePositive(stopSpeed, "simulation.stop_speed");
   requirePositive(stopHold, "simulation.stop_hold");
+  if (!(convergedTolerance > 0 && convergedTolerance < 1))
+    throw std::invalid_argument("simulation.converged_tolerance must lie in (0, 1), got " +
+                                std::to_string(convergedTolerance));
+  requirePositive(maxSpeed, "limits.max_speed");
+  requirePositive(maxRotationSpeed, "limits.max_rotation_speed");
+  requirePositive(maxInverseDepth, "limits.max_inverse_depth");
   if (duration < dt)
     throw std::invalid_argument("simulation.duration must be at least simulation.dt");
+  const double steps = std::round(duration / dt);
+  if (steps > kMaxSteps) {
+    std::ostringstream msg;
+    msg << "simulation.duration / simulation.dt = " << steps << " steps, beyond the " << kMaxSteps
+        << " a run may take; lengthen simulation.dt or shorten simulation.duration";
+    throw std::invalid_argument(msg.str());
+  }
+  // what the kept series need: t, nu, nu_true, z, indicator, u, pose (6 each), s and s_true (2N), chi and
+  // chi_hat (N), the joints and their margins (6 each), phase, active, frame
+  const double bytes = recordEvery ? (steps / recordEvery + 1) * (8.0 * (5 + 6 + 6 + 6 * pointCount() + 12) + 12) : 0;
+  if (bytes > kMaxRecordBytes) {
+    std::ostringstream msg;
+    msg << "simulation.record_every = " << recordEvery << ": keeping the series of " << steps << " steps needs "
+        << bytes / 1e9 << " GB; set simulation.record_every higher (0: only the metrics) or shorten the run";
+    throw std::invalid_argument(msg.str());
+  }
+  checkTargetGeometry();
   vpColVector s, chi;
   const std::pair<const vpHomogeneousMatrix *, const char *> poses[] = {{&cMo, "poses.initial"},
                                                                         {&cdMo, "poses.desired"}};
@@ -112,7 +136,48 @@ void Scenario::validate() const
       throw std::invalid_argument(msg.str());
     }
   }
+  vpColVector sStar, chiStar;
+  project(cdMo, sStar, chiStar);
+  project(cMo, s, chi);
+  if ((s - sStar).frobeniusNorm() == 0)
+    throw std::invalid_argument("poses.initial: equals poses.desired (nu0 = 0): nothing to servo");
+  for (unsigned int i = 0; i < chiStar.size(); ++i)
+    if (chiStar[i] > maxInverseDepth || chi[i] > maxInverseDepth)
+      throw std::invalid_argument("poses: point " + std::to_string(i) + " is closer than 1 / limits.max_inverse_depth");
   if (robot.kind != RobotKind::FreeCamera)
     makeRobot(robot, cMo); // the initial pose must be reachable: throws naming the key
+}
+
+void Scenario::checkTargetGeometry() const
+{
+  const unsigned int n = pointCount();
+  double extent = 0;
+  for (unsigned int i = 0; i < n; ++i)
+    for (unsigned int j = 0; j < n; ++j)
+      extent = std::max(extent, std::hypot(points[i][0] - points[j][0], points[i][1] - points[j][1],
+                                           points[i][2] - points[j][2]));
+  for (unsigned int i = 0; i < n; ++i)
+    for (unsigned int j = i + 1; j < n; ++j)
+      if (std::hypot(points[i][0] - points[j][0], points[i][1] - points[j][1], points[i][2] - points[j][2]) <=
+          1e-9 * extent)
+        throw std::invalid_argument("target.points: points " + std::to_string(i) + " and " + std::to_string(j) +
+                                    " coincide");
+  // collinear: every point on the line through points 0 and the farthest from it
+  unsigned int far = 0;
+  for (unsigned int i = 1; i < n; ++i)
+    if (std::hypot(points[i][0] - points[0][0], points[i][1] - points[0][1], points[i][2] - points[0][2]) >
+        std::hypot(points[far][0] - points[0][0], points[far][1] - points[0][1], points[far][2] - points[0][2]))
+      far = i;
+  const vpColVector a(std::vector<double>{points[0][0], points[0][1], points[0][2]});
+  vpColVector dir(std::vector<double>{points[far][0] - a[0], points[far][1] - a[1], points[far][2] - a[2]});
+  dir.normalize();
+  double offLine = 0;
+  for (unsigned int i = 0; i < n; ++i) {
+    vpColVector p(std::vector<double>{points[i][0] - a[0], points[i][1] - a[1], points[i][2] - a[2]});
+    p -= dir * (dir * p);
+    offLine = std::max(offLine, p.frobeniusNorm());
+  }
+  if (offLine <= 1e-6 * extent)
+    throw std::invalid_argument("target.points: the points are collinear: they cannot constrain the 6 DOF");
 }
 } // namespace visp_active

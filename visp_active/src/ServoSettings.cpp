@@ -1,6 +1,8 @@
 #include <visp_active/SecondOrderIbvs.h>
 #include <visp_active/ServoSettings.h>
 
+#include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -17,6 +19,25 @@ void ServoSettings::validate() const
       {lostTimeout, "tracking.lost_timeout"}, {brakeRate, "tracking.brake_rate"}};
   for (const auto &[value, key] : positives)
     requirePositive(value, key);
+  if (!(dt >= 1e-6 && dt <= 0.1))
+    throw std::invalid_argument("simulation.dt must lie in [1e-6, 0.1] s, got " + std::to_string(dt));
+  // Explicit Euler follows a rate r only while r dt stays below 1; beyond, every run blows up.
+  const std::pair<double, const char *> rates[] = {
+      {kv, "control.kv"}, {std::sqrt(kp), "control.kp (as sqrt(kp))"}, {std::sqrt(alpha), "observer.alpha (as sqrt(alpha))"},
+      {d, "observer.d"}, {k * kSigma, "active.k * active.k_sigma"}, {k * kd, "active.k * active.k_d"},
+      {kAlign, "switching.k_align"}, {brakeRate, "tracking.brake_rate"}};
+  for (const auto &[rate, key] : rates)
+    if (rate * dt > 1) {
+      std::ostringstream msg;
+      msg << key << " = " << rate << " /s is beyond what explicit Euler at simulation.dt = " << dt
+          << " s can follow (rate x dt must stay at most 1)";
+      throw std::invalid_argument(msg.str());
+    }
+  if (chiHat0 > 1e4)
+    throw std::invalid_argument("observer.chi_hat0 must be at most 1e4 1/m (a depth of 0.1 mm), got " +
+                                std::to_string(chiHat0));
+  if (gamma > 1e6)
+    throw std::invalid_argument("active.gamma must be at most 1e6, got " + std::to_string(gamma));
   if (!(thresholdOff > 0 && thresholdOff < 1))
     throw std::invalid_argument("active.threshold_off must lie in (0, 1), got " + std::to_string(thresholdOff));
   if (!(thresholdOn >= thresholdOff && thresholdOn < 1))

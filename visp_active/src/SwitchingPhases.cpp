@@ -41,6 +41,13 @@ SwitchingPhases::SwitchingPhases(double nuSwitch, double alignRatio, double nuFl
 
 double SwitchingPhases::unreachableFraction(const vpColVector &e, const vpMatrix &L)
 {
+  if (L.getRows() != e.size() || L.getCols() != 6 || e.size() == 0)
+    throw std::invalid_argument("SwitchingPhases::unreachableFraction: L must be " + std::to_string(e.size()) +
+                                "x6 for e of " + std::to_string(e.size()) + " entries, got " +
+                                std::to_string(L.getRows()) + "x" + std::to_string(L.getCols()));
+  requireUsable(e, "SwitchingPhases::unreachableFraction: e");
+  requireUsable(L, "SwitchingPhases::unreachableFraction: L");
+  guardLinearAlgebra();
   const double nu = e.frobeniusNorm();
   if (!(nu > 0))
     throw std::domain_error("SwitchingPhases::unreachableFraction: e = 0");

@@ -86,8 +86,9 @@ struct CaseLog {
   the robot, and explicit Euler advances s_hat and chi_hat.
 
   The run ends "completed" after duration, "target_lost" once the servo has braked to rest without
-  measurements, "point_behind_camera", "diverged" (a non-finite value, or law (4) singular), or
-  with the robot's own status ("joint_limit", "singularity").
+  measurements, "point_behind_camera", "diverged" (a non-finite value, law (4) singular, a command
+  beyond limits.max_speed or limits.max_rotation_speed, an inverse-depth estimate outside
+  (0, limits.max_inverse_depth]), or with the robot's own status ("joint_limit", "singularity").
 
   With Scenario::earlyStop a converged run ends "completed" before duration, once, for
   Scenario::stopHold seconds, nu <= stopTolerance nu0 and |u| <= stopSpeed with the servo in its
@@ -132,6 +133,7 @@ private:
   void finish(const std::string &status, const std::string &message);
   void recordJointMargins();
   bool converged(double t, double nu, const vpColVector &u);
+  std::string beyondLimits() const;
   void record(double t, double nu, double nuTrue, double z, bool fresh, const vpColVector &u,
               const vpHomogeneousMatrix &cMo);
 

@@ -38,6 +38,13 @@ struct Scenario : ServoSettings {
   double stopTolerance = 1e-4;     //!< simulation.stop_tolerance: converged when nu <= this times nu0
   double stopSpeed = 1e-4;         //!< simulation.stop_speed: and |u| <= this (m/s and rad/s together)
   double stopHold = 0.5;           //!< simulation.stop_hold: for this long (s)
+  /*! simulation.converged_tolerance: a completed run converged when nu_final <= this times nu0
+      (5e-3: image mode's threshold, within the detector's sub-pixel bias; geometric runs reach 1e-6). */
+  double convergedTolerance = 5e-3;
+  /*! limits.*: beyond these a run has left physics and ends "diverged" (CaseSimulation). */
+  double maxSpeed = 10;            //!< limits.max_speed: largest |v| (m/s)
+  double maxRotationSpeed = 20;    //!< limits.max_rotation_speed: largest |w| (rad/s)
+  double maxInverseDepth = 1e3;    //!< limits.max_inverse_depth: largest chi_hat (1/m: a depth of 1 mm); and chi_hat > 0
   /*! target.displacement: at displacementTime the target moves by this (m, object frame, 3). */
   vpColVector displacement = vpColVector(3, 0.0);
   double displacementTime;         //!< target.displacement_time (s); NaN: the target never moves
@@ -62,6 +69,9 @@ struct Scenario : ServoSettings {
       cMo T(displacement) once displaced, cMo before. */
   vpHomogeneousMatrix seenFrom(const vpHomogeneousMatrix &cMo, double t) const;
 
+  /*! The most control steps a run may take, and the most bytes its kept series may need. */
+  static constexpr double kMaxSteps = 1e9, kMaxRecordBytes = 4e9;
+
   /*! Number of points N. */
   unsigned int pointCount() const { return points.getRows(); }
 
@@ -72,8 +82,12 @@ struct Scenario : ServoSettings {
   int project(const vpHomogeneousMatrix &cMo, vpColVector &s, vpColVector &chi) const;
 
   /*! Throws std::invalid_argument naming the offending key when a parameter is out of range
-      (ServoSettings::validate, RobotSettings::validate), when N < 3, or when a point is behind the
-      camera at the initial or desired pose. */
+      (ServoSettings::validate, RobotSettings::validate), when the points cannot constrain the 6 DOF
+      (N < 3, coincident or collinear points), when a point is behind the camera at the initial or
+      desired pose, when the two poses are the same, or when the run would not fit in memory. */
   void validate() const;
+
+private:
+  void checkTargetGeometry() const;
 };
 } // namespace visp_active

@@ -7,6 +7,8 @@
 #include <visp3/core/vpColVector.h>
 #include <visp3/core/vpMatrix.h>
 
+#include <visp_active/Checks.h>
+
 namespace visp_active
 {
 /*!
@@ -38,10 +40,4 @@ private:
   double m_kp, m_kv;
 };
 
-/*! Throws std::invalid_argument naming \p what unless \p value is a positive finite number. */
-void requirePositive(double value, const char *what);
-
-/*! Throws std::invalid_argument unless e is 2N, L and Ldot are 2N x 6 and u is 6. */
-void checkTaskSizes(const vpColVector &e, const vpMatrix &L, const vpMatrix &Ldot, const vpColVector &u,
-                    const char *where);
 } // namespace visp_active
