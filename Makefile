@@ -11,7 +11,7 @@ APT_PACKAGES := build-essential cmake ninja-build pkg-config git libvisp-dev lib
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 SOURCES := $(shell find CMakeLists.txt pyproject.toml visp_active python examples data benchmarks -type f \( -name '*.cpp' -o -name '*.h' -o -name '*.py' -o -name '*.txt' -o -name '*.toml' -o -name '*.png' \) 2>/dev/null)
 
-.PHONY: demo test system install cpp-test examples py-test clean
+.PHONY: demo test system install cpp-test examples py-test sanitize clean
 
 demo: install
 	$(VENV)/bin/visp-active paper --mode geometric --out results/paper
@@ -56,6 +56,17 @@ examples: system
 	  cmake -S examples/$$ex -B build/examples/$$ex -G Ninja -DCMAKE_PREFIX_PATH=$(PREFIX) > /dev/null && \
 	  cmake --build build/examples/$$ex && build/examples/$$ex/$$ex || exit 1; \
 	done
+
+# The C++ tests under AddressSanitizer and UndefinedBehaviorSanitizer (float-cast-overflow included),
+# any report fatal (halt_on_error) but the suppressed ones; run by .ci/run after `make test`.
+SANITIZE := -fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer # recoverable: for the suppressions
+sanitize: system
+	cmake -S . -B build/asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVISP_ACTIVE_BUILD_TESTS=ON \
+	  -DCMAKE_CXX_FLAGS="$(SANITIZE)" -DCMAKE_EXE_LINKER_FLAGS="$(SANITIZE)" -DCMAKE_SHARED_LINKER_FLAGS="$(SANITIZE)" > /dev/null
+	cmake --build build/asan
+	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
+	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:suppressions=$(CURDIR)/.ci/ubsan.supp \
+	  ctest --test-dir build/asan --output-on-failure
 
 py-test: install
 	VISP_ACTIVE_EXAMPLES=$(CURDIR)/build/examples $(VPY) -m pytest -q
