@@ -9,6 +9,7 @@ endif()
 include(GNUInstallDirs)
 
 find_package(GSL REQUIRED) # its error handler: ViSP's SVD may run on GSL, which aborts by default
+find_package(Eigen3 3.3 REQUIRED NO_MODULE) # header-only, inside the library's sources only (ViSP depends on it too)
 find_package(VISP REQUIRED COMPONENTS visp_core visp_visual_features visp_robot visp_detection visp_io visp_gui visp_vs)
 
 option(BUILD_SHARED_LIBS "Build libvisp_active as a shared library" OFF)

@@ -7,7 +7,7 @@ CPP_BUILD := build/cpp
 LIB_BUILD := build/install-test
 PREFIX := $(CURDIR)/build/prefix
 EXAMPLES := servo-camera servo-viper850
-APT_PACKAGES := build-essential cmake ninja-build pkg-config git libvisp-dev libgtest-dev python3-dev python3-venv xvfb xauth
+APT_PACKAGES := build-essential cmake ninja-build pkg-config git libvisp-dev libeigen3-dev libgtest-dev python3-dev python3-venv xvfb xauth
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 SOURCES := $(shell find CMakeLists.txt pyproject.toml visp_active python examples data benchmarks -type f \( -name '*.cpp' -o -name '*.h' -o -name '*.py' -o -name '*.txt' -o -name '*.toml' -o -name '*.png' \) 2>/dev/null)
 

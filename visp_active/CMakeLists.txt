@@ -29,7 +29,8 @@ target_include_directories(visp_active PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(visp_active SYSTEM PUBLIC ${VISP_INCLUDE_DIRS})
-target_link_libraries(visp_active PUBLIC ${VISP_LIBRARIES} PRIVATE GSL::gsl)
+# Eigen is used in the .cpp files only, header-only: nothing of it reaches the installed interface.
+target_link_libraries(visp_active PUBLIC ${VISP_LIBRARIES} PRIVATE GSL::gsl $<BUILD_INTERFACE:Eigen3::Eigen>)
 target_compile_options(visp_active PRIVATE -Wall -Wextra)
 
 # For C++ users: cmake --install <build> --prefix <prefix>; then find_package(visp_active 0.1).

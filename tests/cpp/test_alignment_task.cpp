@@ -60,7 +60,70 @@ TEST_P(AlignmentTaskTest, PerpendicularErrorDecaysAtKAlignWhileNuKeepsItsDynamic
     EXPECT_NEAR(rateAcross[i], -kAlign * ePerp0[i], 1e-6) << "component " << i;
 }
 
+namespace
+{
+/*! The law written with the matrices of its definition, Pi = I - e e^T / nu^2 and its derivative
+    Pi' = -(e' e^T + e e'^T) / nu^2 + 2 (e^T e') e e^T / nu^4, and ViSP's SVD for (L P)^+. */
+vpColVector alignmentBySvd(const NormTask &task, double kAlign, const vpColVector &e, const vpMatrix &L,
+                           const vpMatrix &Ld, const vpColVector &u)
+{
+  const unsigned int m = e.size();
+  const vpColVector eDot = L * u;
+  const double nu2 = e.sumSquare(), eTeDot = e.t() * eDot;
+  vpMatrix I;
+  I.eye(m);
+  const vpMatrix eeT = e * e.t();
+  const vpMatrix Pi = I - eeT / nu2;
+  const vpMatrix PiDot = -(eDot * e.t() + e * eDot.t()) / nu2 + eeT * (2 * eTeDot / (nu2 * nu2));
+  const vpColVector &a = task.mainAcceleration();
+  const vpMatrix LP = L * task.projector();
+  return a + LP.pseudoInverse() * (-kAlign * (Pi * eDot) - PiDot * eDot - Pi * (L * a + Ld * u));
+}
+} // namespace
+
+TEST_P(AlignmentTaskTest, ClosedFormAgreesWithViSPsPseudoInverseOfLP)
+{
+  // The task solves (L P)^+ on an orthonormal basis of P's range with a 5x5 Cholesky; ViSP's SVD
+  // of L P is the reference. They agree to cond(L B)^2 eps, about 1e-10 relative: 1e-9 of |u'|.
+  const unsigned int n = 3 + GetParam() % 4;
+  Scene scene(n, 300 + GetParam());
+  const vpColVector sStar = Scene(n, 400 + GetParam()).s() * 0.2 + scene.s() * 0.8;
+  const vpColVector s = scene.s(), chi = scene.chi();
+  const vpMatrix L = InteractionMatrix::compute(s, chi);
+  const vpMatrix Ld = InteractionMatrix::derivative(s, chi, L * scene.u, SfmModel::fu(s, chi, scene.u));
+  const vpColVector e = s - sStar;
+  NormTask task(4, 4);
+  task.update(e, L, Ld, scene.u);
+  const vpColVector expected = alignmentBySvd(task, 7, e, L, Ld, scene.u);
+  const vpColVector uDot = AlignmentTask(7).acceleration(task, e, L, Ld, scene.u);
+  for (unsigned int i = 0; i < 6; ++i)
+    EXPECT_NEAR(uDot[i], expected[i], 1e-9 * expected.frobeniusNorm()) << "N = " << n;
+}
+
 INSTANTIATE_TEST_SUITE_P(RandomScenes, AlignmentTaskTest, ::testing::Range(1u, 6u));
+
+TEST(AlignmentTask, RankDeficientLFallsBackOnViSPsSvd)
+{
+  // Four coincident points: L P has rank 1, the 5x5 normal matrix is singular and the task takes
+  // ViSP's least-norm solution, which the reference computes the same way (1e-12: SVD rounding).
+  vpColVector s(8), chi(4, 2.0), u(6), e(8);
+  for (unsigned int i = 0; i < 4; ++i) {
+    s[2 * i] = 0.1;
+    s[2 * i + 1] = -0.05;
+  }
+  for (unsigned int j = 0; j < 6; ++j)
+    u[j] = 0.1 * (j + 1);
+  for (unsigned int r = 0; r < 8; ++r)
+    e[r] = 0.01 * (r % 3) - 0.02;
+  const vpMatrix L = InteractionMatrix::compute(s, chi);
+  const vpMatrix Ld = InteractionMatrix::derivative(s, chi, L * u, SfmModel::fu(s, chi, u));
+  NormTask task(4, 4);
+  task.update(e, L, Ld, u);
+  const vpColVector expected = alignmentBySvd(task, 7, e, L, Ld, u);
+  const vpColVector uDot = AlignmentTask(7).acceleration(task, e, L, Ld, u);
+  for (unsigned int i = 0; i < 6; ++i)
+    EXPECT_NEAR(uDot[i], expected[i], 1e-12);
+}
 
 TEST(AlignmentTask, PerpendicularErrorIsOrthogonalToE)
 {

@@ -25,6 +25,28 @@ TEST(FreeCamera, ConstantTwistComposesToItsExponential)
       EXPECT_NEAR(camera.cMo()[i][j], expected[i][j], 1e-12);
 }
 
+TEST(FreeCamera, OneStepIsViSPsExponentialMap)
+{
+  // FreeCamera::move writes the SE(3) exponential in closed form; vpExponentialMap::direct is the
+  // reference. The rotation angle theta = |w| dt spans both sides of the series threshold (1e-2)
+  // up to 1.5 rad; the two differ by rounding only, 1e-14 on entries of order 1.
+  const vpHomogeneousMatrix cMo0 = Scenario::poseFromDegrees(0.05, -0.03, 0.65, 10, -15, 30);
+  const double axis[3] = {0.48, -0.6, 0.64}; // unit
+  for (double theta : {0.0, 1e-7, 1e-4, 9.99e-3, 1.001e-2, 0.3, 1.5}) {
+    vpColVector u(6);
+    u[0] = 0.2, u[1] = -0.1, u[2] = 0.3;
+    for (unsigned int j = 0; j < 3; ++j)
+      u[3 + j] = theta * axis[j] / 0.01;
+    FreeCamera camera(cMo0);
+    camera.setVelocity(u);
+    camera.move(0.01);
+    const vpHomogeneousMatrix expected = vpExponentialMap::direct(u, 0.01).inverse() * cMo0;
+    for (unsigned int i = 0; i < 3; ++i)
+      for (unsigned int j = 0; j < 4; ++j)
+        EXPECT_NEAR(camera.cMo()[i][j], expected[i][j], 1e-14) << "theta = " << theta << ", entry " << i << j;
+  }
+}
+
 TEST(FreeCamera, SaturationKeepsTheDirection)
 {
   FreeCamera free(vpHomogeneousMatrix(0, 0, 0.5, 0, 0, 0));

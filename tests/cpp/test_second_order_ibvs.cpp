@@ -50,6 +50,51 @@ TEST(SecondOrderIbvs, FourPointsSolveTheLeastSquaresProblem)
     EXPECT_NEAR(residual[i], 0.0, 1e-9);
 }
 
+TEST(SecondOrderIbvs, NormalEquationsAgreeWithViSPsPseudoInverse)
+{
+  // The law solves L^T L u' = L^T b by Cholesky; ViSP's SVD pseudo-inverse is the reference. The
+  // normal equations square the condition number: cond(L) ~ 1e2..1e3 here, so they agree to
+  // cond^2 eps ~ 1e-10 relative; 1e-9 of |u'|.
+  const SecondOrderIbvs law(4, 3);
+  for (unsigned int n : {3u, 4u, 6u, 10u})
+    for (unsigned int seed = 1; seed <= 5; ++seed) {
+      const LawInputs st(n, 40 + 10 * n + seed);
+      const vpColVector b = -3.0 * (st.L * st.u) - 4.0 * st.e - st.Ld * st.u;
+      const vpColVector expected = st.L.pseudoInverse() * b;
+      const vpColVector uDot = law.acceleration(st.e, st.L, st.Ld, st.u);
+      vpColVector inPlace(2, 0.0); // resized by the call
+      law.acceleration(st.e, st.L, st.Ld, st.u, inPlace);
+      for (unsigned int i = 0; i < 6; ++i) {
+        EXPECT_NEAR(uDot[i], expected[i], 1e-9 * expected.frobeniusNorm()) << "N = " << n << ", seed " << seed;
+        EXPECT_EQ(inPlace[i], uDot[i]) << "the in-place overload is the same computation";
+      }
+    }
+}
+
+TEST(SecondOrderIbvs, RankDeficientLFallsBackOnViSPsSvd)
+{
+  // Four coincident points: L has rank 2 and its normal matrix is singular, so the Cholesky is
+  // refused and the law takes ViSP's least-norm solution, the same computation as the reference
+  // here (1e-12 for the SVD's own rounding).
+  vpColVector s(8), chi(4, 2.0), u(6);
+  for (unsigned int i = 0; i < 4; ++i) {
+    s[2 * i] = 0.1;
+    s[2 * i + 1] = -0.05;
+  }
+  for (unsigned int j = 0; j < 6; ++j)
+    u[j] = 0.1 * (j + 1);
+  vpColVector e(8);
+  for (unsigned int r = 0; r < 8; ++r)
+    e[r] = 0.01 * (r % 3) - 0.02;
+  const vpMatrix L = InteractionMatrix::compute(s, chi);
+  const vpMatrix Ld = InteractionMatrix::derivative(s, chi, L * u, SfmModel::fu(s, chi, u));
+  const SecondOrderIbvs law(4, 3);
+  const vpColVector expected = L.pseudoInverse() * (-3.0 * (L * u) - 4.0 * e - Ld * u);
+  const vpColVector uDot = law.acceleration(e, L, Ld, u);
+  for (unsigned int i = 0; i < 6; ++i)
+    EXPECT_NEAR(uDot[i], expected[i], 1e-12);
+}
+
 TEST(SecondOrderIbvs, RejectsBadGainsAndSizes)
 {
   EXPECT_THROW(SecondOrderIbvs(-1, 4), std::invalid_argument);

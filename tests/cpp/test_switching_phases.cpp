@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include <visp_active/SwitchingPhases.h>
 
@@ -69,6 +70,24 @@ TEST(SwitchingPhases, AlignmentToleranceAddsTheUnreachablePart)
   EXPECT_NEAR(SwitchingPhases::unreachableFraction(e, L), std::sqrt(0.5), 1e-12);
   SwitchingPhases sw(0.05, 0.05, 0.01);
   EXPECT_EQ(sw.update(0, e, vec(-1, 0, 0), L, false), Phase::Classical) << "e' = best reachable direction";
+}
+
+TEST(SwitchingPhases, UnreachableFractionAgreesWithViSPsPseudoInverse)
+{
+  // The residual of L c = e from the normal equations against ViSP's SVD: cond(L)^2 eps ~ 1e-10
+  // apart at most, on a fraction of order 0.1; 1e-9.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> uni(-1, 1);
+  for (unsigned int trial = 0; trial < 20; ++trial) {
+    vpMatrix L(8, 6);
+    vpColVector e(8);
+    for (unsigned int i = 0; i < L.size(); ++i)
+      L.data[i] = uni(rng);
+    for (unsigned int r = 0; r < 8; ++r)
+      e[r] = uni(rng);
+    const double expected = (e - L * (L.pseudoInverse() * e)).frobeniusNorm() / e.frobeniusNorm();
+    EXPECT_NEAR(SwitchingPhases::unreachableFraction(e, L), expected, 1e-9) << "trial " << trial;
+  }
 }
 
 TEST(SwitchingPhases, SafeguardBelowTheFloor)

@@ -21,15 +21,34 @@ def measure(mode: str) -> dict:
     return _json_safe(PaperExperiment.from_config(mode=mode).run(progress=False).metrics())
 
 
+# Residuals of a converged run (nu_final is about 1e-9 nu0, z_3s 1e-3 z0) carry the rounding of the state at the
+# scale of their quantity, not at their own: they are compared relative to that scale. A reordering
+# of floating-point operations moves the whole trajectory by about 1e-13 of each quantity's scale
+# (4e-12 at most, measured between the SVD and the Cholesky builds of issue 11), which is 1e-8 of
+# nu_final and 1e-5 of case 3's z_final.
+SCALE_OF = {"nu_final": "nu0", "nu_true_final": "nu0", "z_final": "z0", "z_3s": "z0"}
+# The decay rate is the slope of log nu over the last second, where nu is such a residual: log nu
+# there carries the rounding of nu relative to nu itself (2e-8 measured), so the slope agrees to
+# about 1e-8 (5e-9 measured); 1e-6 leaves two orders of magnitude.
+REL_OF = {"nu_decay_rate": 1e-6}
+
+
 def differences(reference: dict, measured: dict, rel: float) -> list[str]:
-    """Where two metrics documents differ: numbers beyond ``rel`` relative, anything else at all."""
+    """Where two metrics documents differ: numbers beyond ``rel`` relative (to the scale of the
+    quantity for the residuals, SCALE_OF), anything else at all."""
     out = []
     for case, ref in reference["cases"].items():
         got = measured["cases"][case]
         for key, a in ref.items():
             b = got.get(key)
             numbers = isinstance(a, (int, float)) and isinstance(b, (int, float)) and not isinstance(a, bool)
-            if numbers and not math.isclose(a, b, rel_tol=rel, abs_tol=0.0) or not numbers and a != b:
+            if numbers:
+                tol = REL_OF.get(key, rel)
+                scale = abs(ref[SCALE_OF[key]]) if key in SCALE_OF else 0.0
+                same = math.isclose(a, b, rel_tol=tol, abs_tol=tol * scale)
+            else:
+                same = a == b
+            if not same:
                 out.append(f"case {case} {key}: reference {a!r}, now {b!r}")
     return out
 

@@ -48,6 +48,6 @@ def test_demo_rejects_bad_arguments():
     proc = _run([DEMO, "--case", "7"])
     assert proc.returncode == 2 and "--case" in proc.stderr
     proc = _run([DEMO, "--rate", "fast"])
-    assert proc.returncode == 2 and "not a number" in proc.stderr
+    assert proc.returncode == 2 and "not a finite number" in proc.stderr
     proc = _run([DEMO, "--robot", "hexapod"])
     assert proc.returncode == 2 and "--robot" in proc.stderr

@@ -30,7 +30,10 @@ bool ActivationCriterion::update(const vpColVector &sigma2, const vpColVector &x
   case Mode::Oracle: {
     if (chi.size() == 0 || chi.size() != chiHat.size())
       throw std::invalid_argument("ActivationCriterion: the oracle needs chi and chiHat of equal, non-zero size");
-    m_indicator = m_errorEstimate = (chi - chiHat).frobeniusNorm() / chi.frobeniusNorm();
+    double error = 0;
+    for (unsigned int i = 0; i < chi.size(); ++i)
+      error += (chi[i] - chiHat[i]) * (chi[i] - chiHat[i]);
+    m_indicator = m_errorEstimate = std::sqrt(error) / chi.frobeniusNorm();
     m_active = m_active ? m_indicator >= m_off : m_indicator > m_on;
     break;
   }

@@ -2,6 +2,8 @@
 #include <visp_active/SecondOrderIbvs.h>
 #include <visp_active/SfmModel.h>
 
+#include "PointKernels.h"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -28,19 +30,52 @@ double ActiveCost::value(const vpColVector &s, const vpColVector &u) const
   return m_kSigma * m_gamma * std::log((m_gamma + sigma2) / m_gamma) - 0.5 * m_kd * u.sumSquare();
 }
 
+double ActiveCost::excitationGradient(const vpColVector &s, const vpColVector &u, double *grad) const
+{
+  const double sigma2 = kernels::meanSigmaSquared(s.data, s.size() / 2, u.data, grad);
+  const double weight = m_kSigma * m_gamma / (m_gamma + sigma2);
+  for (unsigned int k = 0; k < 6; ++k)
+    grad[k] *= weight;
+  return sigma2;
+}
+
 vpColVector ActiveCost::gradient(const vpColVector &s, const vpColVector &u) const
 {
-  const double sigma2 = SfmModel::meanSigmaSquared(s, u);
-  return SfmModel::meanSigmaSquaredGradient(s, u) * (m_kSigma * m_gamma / (m_gamma + sigma2)) - u * m_kd;
+  vpColVector out;
+  gradient(s, u, out);
+  return out;
+}
+
+void ActiveCost::gradient(const vpColVector &s, const vpColVector &u, vpColVector &out) const
+{
+  SfmModel::checkSizes(s, nullptr, u, "ActiveCost::gradient");
+  double grad[6];
+  excitationGradient(s, u, grad);
+  out.resize(6, false);
+  for (unsigned int k = 0; k < 6; ++k)
+    out[k] = grad[k] - u[k] * m_kd;
 }
 
 vpColVector ActiveCost::term(const vpColVector &s, const vpColVector &u, bool active) const
 {
-  if (active)
-    return gradient(s, u) * m_k;
-  SfmModel::checkSizes(s, nullptr, u, "ActiveCost::term");
-  return u * (-m_k * m_kd);
+  vpColVector out;
+  term(s, u, active, out);
+  return out;
 }
+
+void ActiveCost::term(const vpColVector &s, const vpColVector &u, bool active, vpColVector &out) const
+{
+  if (active) {
+    gradient(s, u, out);
+    out *= m_k;
+    return;
+  }
+  SfmModel::checkSizes(s, nullptr, u, "ActiveCost::term");
+  out.resize(6, false);
+  for (unsigned int k = 0; k < 6; ++k)
+    out[k] = u[k] * (-m_k * m_kd);
+}
+
 double ActiveCost::ascentRatio(const vpColVector &s, const vpColVector &u, const vpMatrix &P) const
 {
   SfmModel::checkSizes(s, nullptr, u, "ActiveCost::ascentRatio");
@@ -49,10 +84,16 @@ double ActiveCost::ascentRatio(const vpColVector &s, const vpColVector &u, const
   const double speed = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
   if (speed < kMovingSpeed)
     return INFINITY; // starting from rest the main task moves the camera first; the gradient follows it
-  const double sigma2 = SfmModel::meanSigmaSquared(s, u);
-  const double gradient =
-      (P * SfmModel::meanSigmaSquaredGradient(s, u)).frobeniusNorm() * (m_kSigma * m_gamma / (m_gamma + sigma2));
-  return gradient / (m_kSigma * speed);
+  double grad[6];
+  excitationGradient(s, u, grad);
+  double projected = 0; // |P grad|^2
+  for (unsigned int i = 0; i < 6; ++i) {
+    double Pg = 0;
+    for (unsigned int k = 0; k < 6; ++k)
+      Pg += P[i][k] * grad[k];
+    projected += Pg * Pg;
+  }
+  return std::sqrt(projected) / (m_kSigma * speed);
 }
 
 vpColVector ActiveCost::seedDirection(const vpColVector &s, const vpColVector &u, const vpMatrix &P) const

@@ -2,6 +2,8 @@
 #include <visp_active/InteractionMatrix.h>
 #include <visp_active/SfmModel.h>
 
+#include "PointKernels.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -162,21 +164,28 @@ const vpColVector &ActiveServo::period(const vpColVector *s, double stamp, const
 
   m_active = false;
   if (braking()) {
-    m_uDot = u * -m_settings.brakeRate;
+    for (unsigned int k = 0; k < 6; ++k)
+      m_uDot[k] = u[k] * -m_settings.brakeRate;
   } else {
-    m_e = m_s - m_sStar;
-    m_uDot = lawAcceleration(u);
+    m_e.resize(m_s.size(), false);
+    for (unsigned int r = 0; r < m_s.size(); ++r)
+      m_e[r] = m_s[r] - m_sStar[r];
+    lawAcceleration(u);
   }
-  m_command = u + dt * m_uDot;
-  if (m_measuredOnce && !m_braking)
-    m_sPredicted = m_s + m_eDot * dt;
+  for (unsigned int k = 0; k < 6; ++k)
+    m_command[k] = u[k] + dt * m_uDot[k];
+  if (m_measuredOnce && !m_braking) {
+    m_sPredicted.resize(m_s.size(), false);
+    for (unsigned int r = 0; r < m_s.size(); ++r)
+      m_sPredicted[r] = m_s[r] + m_eDot[r] * dt;
+  }
   if (m_observer && m_measuredOnce)
     m_observer->integrate(dt);
   ++m_k;
   return m_command;
 }
 
-vpColVector ActiveServo::lawAcceleration(const vpColVector &u)
+void ActiveServo::lawAcceleration(const vpColVector &u)
 {
   bool wantActive = false;
   if (m_law == ControlLaw::Active) {
@@ -195,67 +204,77 @@ vpColVector ActiveServo::lawAcceleration(const vpColVector &u)
   }
   // Velocity of the chi the law uses, for L': the observer's whole chi_hat' (the innovation
   // alpha Omega xi included: in the first second it is several times f_u), 0 for chi*, f_u with the truth.
-  vpColVector chiDot;
+  const unsigned int n = m_chiLaw.size();
   switch (m_depth) {
   case DepthSource::Observer:
-    chiDot = m_observer->chiHatDot();
+    m_chiDot = m_observer->chiHatDot();
     break;
   case DepthSource::Constant:
-    chiDot.resize(m_chiLaw.size(), true);
+    m_chiDot.resize(n, true);
     break;
   case DepthSource::External:
-    chiDot = SfmModel::fu(m_s, m_chiLaw, u);
+    m_chiDot.resize(n, false);
+    for (unsigned int i = 0; i < n; ++i)
+      m_chiDot[i] = kernels::fu(m_s[2 * i], m_s[2 * i + 1], m_chiLaw[i], u.data);
     break;
   }
-  const vpMatrix L = InteractionMatrix::compute(m_s, m_chiLaw);
-  m_eDot = L * u;
-  const vpMatrix Ldot = InteractionMatrix::derivative(m_s, m_chiLaw, m_eDot, chiDot);
+  InteractionMatrix::compute(m_s, m_chiLaw, m_L);
+  m_eDot.resize(2 * n, false);
+  for (unsigned int r = 0; r < 2 * n; ++r)
+    m_eDot[r] = m_L[r][0] * u[0] + m_L[r][1] * u[1] + m_L[r][2] * u[2] + m_L[r][3] * u[3] + m_L[r][4] * u[4] +
+                m_L[r][5] * u[5]; // e' = L u
+  InteractionMatrix::derivative(m_s, m_chiLaw, m_eDot, m_chiDot, m_Ldot);
   if (m_law == ControlLaw::Classical)
-    return m_ibvs.acceleration(m_e, L, Ldot, u); // eq. (3)
+    return m_ibvs.acceleration(m_e, m_L, m_Ldot, u, m_uDot); // eq. (3)
 
-  switch (m_phases.update(m_time, m_e, m_eDot, L, wantActive)) {
+  switch (m_phases.update(m_time, m_e, m_eDot, m_L, wantActive)) {
   case Phase::Norm: {
     m_active = wantActive;
-    m_norm.update(m_e, L, Ldot, u);
-    vpColVector r = m_cost.term(m_s, u, m_active);
+    m_norm.update(m_e, m_L, m_Ldot, u);
+    m_cost.term(m_s, u, m_active, m_r);
     if (m_active)
-      r += seed(u);
+      addSeed(u, m_r);
     else
       m_seeding = false;
+    m_norm.acceleration(m_r, m_uDot); // eq. (4)
     // The swirl limiter: e turning about s* at w = |e_perp| / nu faster than swirl_limit is taken
     // over by the alignment law, fully at twice the limit (see ServoSettings::swirlLimit).
     const double limit = m_settings.swirlLimit;
-    const double w = limit > 0 ? AlignmentTask::perpendicularError(m_e, m_eDot).frobeniusNorm() / m_norm.nu() : 0;
+    const double w = limit > 0 ? AlignmentTask::perpendicularErrorNorm(m_e, m_eDot) / m_norm.nu() : 0;
     const double beta = limit > 0 ? std::clamp((w - limit) / limit, 0.0, 1.0) : 0;
-    if (beta > 0)
-      return m_norm.acceleration(r) * (1 - beta) + m_align.acceleration(m_norm, m_e, L, Ldot, u) * beta;
-    return m_norm.acceleration(r); // eq. (4)
+    if (beta > 0) {
+      m_align.acceleration(m_norm, m_e, m_L, m_Ldot, u, m_alignAcc);
+      for (unsigned int k = 0; k < 6; ++k)
+        m_uDot[k] = m_uDot[k] * (1 - beta) + m_alignAcc[k] * beta;
+    }
+    return;
   }
   case Phase::Align:
-    m_norm.update(m_e, L, Ldot, u);
-    return m_align.acceleration(m_norm, m_e, L, Ldot, u);
+    m_norm.update(m_e, m_L, m_Ldot, u);
+    return m_align.acceleration(m_norm, m_e, m_L, m_Ldot, u, m_uDot);
   case Phase::Classical:
     break;
   }
-  return m_ibvs.acceleration(m_e, L, Ldot, u); // eq. (3)
+  m_ibvs.acceleration(m_e, m_L, m_Ldot, u, m_uDot); // eq. (3)
 }
 
-vpColVector ActiveServo::seed(const vpColVector &u)
+void ActiveServo::addSeed(const vpColVector &u, vpColVector &r)
 {
   if (m_settings.seed == 0)
-    return vpColVector(6, 0.0);
-  const vpMatrix P = m_norm.projector();
-  if (!m_seeding && m_cost.ascentRatio(m_s, u, P) < kStuckRatio)
+    return;
+  m_norm.projector(m_P);
+  if (!m_seeding && m_cost.ascentRatio(m_s, u, m_P) < kStuckRatio)
     m_seeding = true;
   if (!m_seeding)
-    return vpColVector(6, 0.0);
-  const vpColVector d = m_cost.seedDirection(m_s, u, P);
+    return;
+  const vpColVector d = m_cost.seedDirection(m_s, u, m_P); // an eigen-decomposition: only while seeding
   const double along = d * u;
   if (along >= m_settings.seed) {
     m_seeding = false; // the ascent has started: it carries on by itself
-    return vpColVector(6, 0.0);
+    return;
   }
-  return d * (m_settings.k * kSeedRate * (m_settings.seed - along));
+  for (unsigned int k = 0; k < 6; ++k)
+    r[k] += d[k] * (m_settings.k * kSeedRate * (m_settings.seed - along));
 }
 
 Phase ActiveServo::phase() const { return m_law == ControlLaw::Active ? m_phases.phase() : Phase::Classical; }

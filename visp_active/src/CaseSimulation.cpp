@@ -5,7 +5,6 @@
 #include <sstream>
 #include <stdexcept>
 
-#include <visp3/core/vpPoseVector.h>
 
 namespace visp_active
 {
@@ -28,6 +27,14 @@ bool allFinite(const vpColVector &v)
 }
 
 void append(std::vector<double> &dst, const vpColVector &v) { dst.insert(dst.end(), v.data, v.data + v.size()); }
+
+double distance(const vpColVector &a, const vpColVector &b)
+{
+  double sum = 0;
+  for (unsigned int i = 0; i < a.size(); ++i)
+    sum += (a[i] - b[i]) * (a[i] - b[i]);
+  return std::sqrt(sum);
+}
 
 Case checkedCase(Case c)
 {
@@ -125,7 +132,8 @@ bool CaseSimulation::step()
     finish(m_robot->status(), msg.str());
     return false;
   }
-  const vpHomogeneousMatrix cMo = m_scenario.seenFrom(m_robot->cMo(), t); // from the target, moved or not
+  m_scenario.seenFrom(m_robot->cMo(), t, m_cMoSeen); // from the target, moved or not
+  const vpHomogeneousMatrix &cMo = m_cMoSeen;
   const int behind = m_scenario.project(cMo, m_sTrue, m_chi); // ground truth
   if (behind >= 0) {
     std::ostringstream msg;
@@ -133,16 +141,15 @@ bool CaseSimulation::step()
     finish("point_behind_camera", msg.str());
     return false;
   }
-  vpColVector measured;
   const bool due = !m_servo.targetLost() && m_sensor->frameDue(m_k, dt);
   if (due && m_servo.measured())
-    m_sensor->predict(m_servo.features() + m_servo.errorRate() * dt); // s' = L u from the last period
-  const bool fresh = due && m_sensor->measure(cMo, measured);
-  const vpColVector u = m_robot->velocity(); // the twist executed over this period
+    m_sensor->predict(m_servo.predictedFeatures()); // s + L u dt from the last period
+  const bool fresh = due && m_sensor->measure(cMo, m_measured);
+  const vpColVector &u = m_robot->velocity(); // the twist executed over this period (changes in move())
   m_servo.setTrueDepths(m_chi);
   try {
     if (fresh)
-      m_servo.update(measured, t, u);
+      m_servo.update(m_measured, t, u);
     else
       m_servo.update(u);
   } catch (const std::domain_error &err) {
@@ -151,9 +158,9 @@ bool CaseSimulation::step()
   }
 
   const bool seen = m_servo.measured();
-  const double nu = seen ? (m_servo.lastMeasurement() - m_servo.desiredFeatures()).frobeniusNorm() : kNaN;
-  const double nuTrue = (m_sTrue - m_servo.desiredFeatures()).frobeniusNorm();
-  const double z = (m_chi - m_servo.chiHat()).frobeniusNorm();
+  const double nu = seen ? distance(m_servo.lastMeasurement(), m_servo.desiredFeatures()) : kNaN;
+  const double nuTrue = distance(m_sTrue, m_servo.desiredFeatures());
+  const double z = distance(m_chi, m_servo.chiHat());
   m_metrics.add(t, nu, nuTrue, z, m_servo.active(), u);
   if (m_scenario.recordEvery && m_k % m_scenario.recordEvery == 0)
     record(t, nu, nuTrue, z, fresh, u, cMo);
@@ -210,11 +217,19 @@ void CaseSimulation::record(double t, double nu, double nuTrue, double z, bool f
   m_log.frame.push_back(fresh ? 1 : 0);
   m_log.indicator.push_back(m_case == Case::Active ? m_servo.activationIndicator() : kNaN);
   append(m_log.u, u);
-  append(m_log.s, seen ? m_servo.features() : m_sTrue * kNaN);
+  if (seen)
+    append(m_log.s, m_servo.features());
+  else
+    m_log.s.insert(m_log.s.end(), m_sTrue.size(), kNaN);
   append(m_log.sTrue, m_sTrue);
   append(m_log.chi, m_chi);
   append(m_log.chiHat, m_servo.chiHat());
-  append(m_log.pose, vpColVector(vpPoseVector(cMo)));
+  cMo.extract(m_R); // the pose as vpPoseVector has it: translation, then theta u
+  m_tu.buildFrom(m_R);
+  for (unsigned int i = 0; i < 3; ++i)
+    m_log.pose.push_back(cMo[i][3]);
+  for (unsigned int i = 0; i < 3; ++i)
+    m_log.pose.push_back(m_tu[i]);
   if (m_log.joints.capacity() > 0) {
     append(m_log.joints, m_robot->jointPositions());
     append(m_log.jointMargins, m_robot->jointMargins());
@@ -223,21 +238,30 @@ void CaseSimulation::record(double t, double nu, double nuTrue, double z, bool f
 
 std::string CaseSimulation::beyondLimits() const
 {
+  // the message streams are built only beyond a limit: they cost more than the control step
   const vpColVector &u = m_servo.command();
-  std::ostringstream msg;
   const double v = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]), w = std::sqrt(u[3] * u[3] + u[4] * u[4] + u[5] * u[5]);
-  if (v > m_scenario.maxSpeed)
+  if (v > m_scenario.maxSpeed) {
+    std::ostringstream msg;
     msg << "the commanded speed |v| = " << v << " m/s is beyond limits.max_speed = " << m_scenario.maxSpeed;
-  else if (w > m_scenario.maxRotationSpeed)
+    return msg.str();
+  }
+  if (w > m_scenario.maxRotationSpeed) {
+    std::ostringstream msg;
     msg << "the commanded rotation |w| = " << w << " rad/s is beyond limits.max_rotation_speed = "
         << m_scenario.maxRotationSpeed;
-  for (unsigned int i = 0; msg.tellp() == 0 && i < m_servo.chiHat().size(); ++i) {
+    return msg.str();
+  }
+  for (unsigned int i = 0; i < m_servo.chiHat().size(); ++i) {
     const double c = m_servo.chiHat()[i];
-    if (!(c > 0 && c <= m_scenario.maxInverseDepth))
+    if (!(c > 0 && c <= m_scenario.maxInverseDepth)) {
+      std::ostringstream msg;
       msg << "the inverse-depth estimate of point " << i << " is " << c << " 1/m, outside (0, "
           << m_scenario.maxInverseDepth << "] (limits.max_inverse_depth)";
+      return msg.str();
+    }
   }
-  return msg.str();
+  return {};
 }
 
 bool CaseSimulation::converged(double t, double nu, const vpColVector &u)

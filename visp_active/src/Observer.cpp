@@ -94,8 +94,10 @@ void Observer::integrate(double dt)
 {
   if (!(dt > 0) || !std::isfinite(dt))
     throw std::invalid_argument("Observer::integrate: dt must be positive, got " + std::to_string(dt));
-  m_sHat += dt * m_sHatDot;
-  m_chiHat += dt * m_chiHatDot;
+  for (unsigned int r = 0; r < m_sHat.size(); ++r)
+    m_sHat[r] += dt * m_sHatDot[r];
+  for (unsigned int i = 0; i < m_chiHat.size(); ++i)
+    m_chiHat[i] += dt * m_chiHatDot[i];
 }
 
 vpMatrix Observer::gain(unsigned int i) const

@@ -25,5 +25,29 @@ inline double fu(double x, double y, double chi, const double *u)
 {
   return u[2] * chi * chi + (y * u[3] - x * u[4]) * chi;
 }
+/*! sigma^2 = (1/N) sum_i |Omega_i(s_i, v)|^2 over the n points of s (2n), and into \p grad (6,
+    when given) its gradient in u = (v, w), zero in w. */
+inline double meanSigmaSquared(const double *s, unsigned int n, const double *u, double *grad)
+{
+  double sum = 0;
+  if (grad)
+    for (unsigned int k = 0; k < 6; ++k)
+      grad[k] = 0;
+  for (unsigned int i = 0; i < n; ++i) {
+    const double x = s[2 * i], y = s[2 * i + 1];
+    double ox, oy;
+    omega(x, y, u, ox, oy);
+    sum += ox * ox + oy * oy;
+    if (grad) { // d(ox^2 + oy^2)/dv = 2 (-ox, -oy, x ox + y oy)
+      grad[0] -= 2 * ox;
+      grad[1] -= 2 * oy;
+      grad[2] += 2 * (x * ox + y * oy);
+    }
+  }
+  if (grad)
+    for (unsigned int k = 0; k < 6; ++k)
+      grad[k] /= n;
+  return sum / n;
+}
 } // namespace kernels
 } // namespace visp_active

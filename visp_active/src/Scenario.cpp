@@ -47,9 +47,18 @@ vpColVector Scenario::poseToDegrees(const vpHomogeneousMatrix &M)
 
 vpHomogeneousMatrix Scenario::seenFrom(const vpHomogeneousMatrix &M, double t) const
 {
+  vpHomogeneousMatrix out;
+  seenFrom(M, t, out);
+  return out;
+}
+
+void Scenario::seenFrom(const vpHomogeneousMatrix &M, double t, vpHomogeneousMatrix &out) const
+{
+  out = M;
   if (!displacedAt(t))
-    return M;
-  return M * vpHomogeneousMatrix(displacement[0], displacement[1], displacement[2], 0, 0, 0);
+    return;
+  for (unsigned int i = 0; i < 3; ++i) // M T(d): the translation becomes t + R d
+    out[i][3] += M[i][0] * displacement[0] + M[i][1] * displacement[1] + M[i][2] * displacement[2];
 }
 
 int Scenario::project(const vpHomogeneousMatrix &M, vpColVector &s, vpColVector &chi) const

@@ -92,24 +92,15 @@ vpColVector SfmModel::sigmaSquared(const vpColVector &s, const vpColVector &u)
 
 double SfmModel::meanSigmaSquared(const vpColVector &s, const vpColVector &u)
 {
-  const vpColVector sigma2 = sigmaSquared(s, u);
-  return sigma2.sum() / sigma2.size();
+  checkSizes(s, nullptr, u, "SfmModel::meanSigmaSquared");
+  return kernels::meanSigmaSquared(s.data, s.size() / 2, u.data, nullptr);
 }
 
 vpColVector SfmModel::meanSigmaSquaredGradient(const vpColVector &s, const vpColVector &u)
 {
   checkSizes(s, nullptr, u, "SfmModel::meanSigmaSquaredGradient");
-  const unsigned int n = s.size() / 2;
-  vpColVector grad(6, 0.0);
-  for (unsigned int i = 0; i < n; ++i) {
-    const double x = s[2 * i], y = s[2 * i + 1];
-    double ox, oy;
-    kernels::omega(x, y, u.data, ox, oy);
-    // d(ox^2 + oy^2)/dv = 2 (-ox, -oy, x ox + y oy)
-    grad[0] -= 2 * ox;
-    grad[1] -= 2 * oy;
-    grad[2] += 2 * (x * ox + y * oy);
-  }
-  return grad / static_cast<double>(n);
+  vpColVector grad(6);
+  kernels::meanSigmaSquared(s.data, s.size() / 2, u.data, grad.data);
+  return grad;
 }
 } // namespace visp_active

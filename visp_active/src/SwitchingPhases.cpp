@@ -2,6 +2,8 @@
 #include <visp_active/SecondOrderIbvs.h>
 #include <visp_active/SwitchingPhases.h>
 
+#include "SmallLinearAlgebra.h"
+
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -47,31 +49,53 @@ double SwitchingPhases::unreachableFraction(const vpColVector &e, const vpMatrix
                                 std::to_string(L.getRows()) + "x" + std::to_string(L.getCols()));
   requireUsable(e, "SwitchingPhases::unreachableFraction: e");
   requireUsable(L, "SwitchingPhases::unreachableFraction: L");
-  guardLinearAlgebra();
-  const double nu = e.frobeniusNorm();
+  const unsigned int m = e.size();
+  const double nu = std::sqrt(detail::dot(e.data, e.data, m));
   if (!(nu > 0))
     throw std::domain_error("SwitchingPhases::unreachableFraction: e = 0");
-  return (e - L * (L.pseudoInverse() * e)).frobeniusNorm() / nu;
+  // the residual of the least squares L c = e, c = L^+ e from the normal equations, row by row
+  detail::Matrix6 G = detail::Matrix6::Zero();
+  detail::Vector6 g = detail::Vector6::Zero();
+  for (unsigned int r = 0; r < m; ++r) {
+    G.noalias() += detail::row(L, r).transpose() * detail::row(L, r);
+    g += e[r] * detail::row(L, r).transpose();
+  }
+  detail::Vector6 c;
+  if (!detail::solveSymmetric<6>(G, g, c)) {
+    guardLinearAlgebra(); // L (nearly) rank deficient: ViSP's SVD
+    return (e - L * (L.pseudoInverse() * e)).frobeniusNorm() / nu;
+  }
+  double residual = 0;
+  for (unsigned int r = 0; r < m; ++r) {
+    const double d = e[r] - detail::row(L, r).dot(c);
+    residual += d * d;
+  }
+  return std::sqrt(residual) / nu;
 }
 
 Phase SwitchingPhases::update(double t, const vpColVector &e, const vpColVector &eDot, const vpMatrix &L, bool active)
 {
-  const double nu = e.frobeniusNorm();
+  if (eDot.size() != e.size() || L.getRows() != e.size() || L.getCols() != 6)
+    throw std::invalid_argument("SwitchingPhases::update: e has " + std::to_string(e.size()) + " entries, eDot " +
+                                std::to_string(eDot.size()) + ", L is " + std::to_string(L.getRows()) + "x" +
+                                std::to_string(L.getCols()));
+  const double nu = std::sqrt(detail::dot(e.data, e.data, e.size()));
   if (m_phase != Phase::Norm && active && nu >= m_nuSwitch) {
     m_phase = Phase::Norm; // the estimate is poor again: the optimisation needs the null space of (4)
     ++m_reentries;
   }
   // once the optimisation is off, the alignment starts as soon as nu decreases: it keeps nu's
   // dynamics, so from a decreasing nu the decrease stays monotone across the phases that follow
-  const bool decreasing = nu > 0 && (e.t() * eDot) / nu < -kDecreaseRate * nu;
+  const bool decreasing = nu > 0 && detail::dot(e.data, eDot.data, e.size()) / nu < -kDecreaseRate * nu;
   if (m_phase == Phase::Norm && (nu < m_nuSwitch || (m_alignWhenInactive && !active && decreasing))) {
     m_phase = Phase::Align;
     if (std::isnan(m_switchTime))
       m_switchTime = t;
   }
   if (m_phase == Phase::Align) {
-    const bool aligned = nu > 0 && AlignmentTask::perpendicularError(e, eDot).frobeniusNorm() <=
-                                       (m_alignRatio + unreachableFraction(e, L)) * eDot.frobeniusNorm();
+    const bool aligned = nu > 0 && AlignmentTask::perpendicularErrorNorm(e, eDot) <=
+                                       (m_alignRatio + unreachableFraction(e, L)) *
+                                           std::sqrt(detail::dot(eDot.data, eDot.data, eDot.size()));
     if (aligned || nu < m_nuFloor) {
       m_forced = m_forced || !aligned;
       m_phase = Phase::Classical;

@@ -54,6 +54,7 @@ Viper850Robot::Viper850Robot(const vpColVector &q0, const vpHomogeneousMatrix &f
   const std::string singular = nearSingularity(q0);
   if (!singular.empty())
     throw std::invalid_argument("the initial configuration is at the " + singular);
+  updatePose();
 }
 
 vpColVector Viper850Robot::homeJoints()
@@ -83,7 +84,7 @@ vpColVector Viper850Robot::solveJoints(const vpHomogeneousMatrix &fMo, const vpH
   return q;
 }
 
-vpHomogeneousMatrix Viper850Robot::cMo() const { return m_model.get_fMc(m_q).inverse() * m_fMo; }
+void Viper850Robot::updatePose() { m_cMo = m_model.get_fMc(m_q).inverse() * m_fMo; }
 
 std::string Viper850Robot::nearSingularity(const vpColVector &q) const
 {
@@ -121,11 +122,13 @@ void Viper850Robot::move(double dt)
     return;
   const vpColVector qMin = m_model.getJointMin(), qMax = m_model.getJointMax();
   m_q += dt * m_qDot;
+  updatePose();
   for (unsigned int j = 0; j < 6; ++j) {
     if (m_q[j] >= qMin[j] && m_q[j] <= qMax[j])
       continue;
     const bool upper = m_q[j] > qMax[j];
     m_q[j] = upper ? qMax[j] : qMin[j]; // held at the limit
+    updatePose();
     std::ostringstream msg;
     msg << jointName(j) << " reached its " << (upper ? "upper" : "lower") << " limit (" << vpMath::deg(m_q[j])
         << " deg)";

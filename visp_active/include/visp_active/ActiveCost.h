@@ -29,8 +29,12 @@ public:
   double value(const vpColVector &s, const vpColVector &u) const;
   /*! \f$ \nabla_\mathbf{u}\mathcal{V} = \frac{k_\sigma\gamma}{\gamma + \sigma^2}\nabla_\mathbf{u}\sigma^2 - k_d\mathbf{u} \f$ (6). */
   vpColVector gradient(const vpColVector &s, const vpColVector &u) const;
+  /*! The same into \p out (6), without allocating. */
+  void gradient(const vpColVector &s, const vpColVector &u, vpColVector &out) const;
   /*! \f$ \mathbf{r} = k\nabla_\mathbf{u}\mathcal{V} \f$ when \p active, else \f$ -k k_d \mathbf{u} \f$ (6). */
   vpColVector term(const vpColVector &s, const vpColVector &u, bool active) const;
+  /*! The same into \p out (6), without allocating. */
+  void term(const vpColVector &s, const vpColVector &u, bool active, vpColVector &out) const;
 
   /*! How well the ascent is going: \f$ \|\mathbf{P}\nabla\mathcal{V}_\sigma\| / (k_\sigma\|\mathbf{v}\|) \f$, about 2 for a
       lateral motion, near 0 where the gradient ascent is stuck on its symmetric equilibrium (a pure
@@ -49,6 +53,9 @@ public:
   double kd() const { return m_kd; }
 
 private:
+  // kSigma gamma / (gamma + sigma^2) grad(sigma^2) into grad (6); returns sigma^2
+  double excitationGradient(const vpColVector &s, const vpColVector &u, double *grad) const;
+
   double m_k, m_kSigma, m_gamma, m_kd;
 };
 } // namespace visp_active

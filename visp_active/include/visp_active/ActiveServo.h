@@ -125,6 +125,9 @@ public:
   const vpColVector &error() const { return m_e; }
   /*! \f$ \dot{\mathbf{e}} = \mathbf{L}\mathbf{u} \f$ of the last period (2N). */
   const vpColVector &errorRate() const { return m_eDot; }
+  /*! The features expected at the next period, \f$ \mathbf{s} + \dot{\mathbf{e}}\,dt \f$ (2N; empty before
+      the first measurement): what update(u) uses without a measurement, and where a tracker may look. */
+  const vpColVector &predictedFeatures() const { return m_sPredicted; }
   /*! \f$ \nu = \|\mathbf{e}\| \f$ of the last period. */
   double nu() const { return m_e.frobeniusNorm(); }
   const vpColVector &desiredFeatures() const { return m_sStar; }
@@ -150,8 +153,8 @@ public:
 
 private:
   const vpColVector &period(const vpColVector *s, double stamp, const vpColVector &u);
-  vpColVector lawAcceleration(const vpColVector &u);
-  vpColVector seed(const vpColVector &u);
+  void lawAcceleration(const vpColVector &u); // into m_uDot
+  void addSeed(const vpColVector &u, vpColVector &r);
 
   ServoSettings m_settings;
   ControlLaw m_law;
@@ -165,6 +168,9 @@ private:
   std::unique_ptr<Observer> m_observer;
   vpColVector m_sStar, m_chiStar, m_chiTrue, m_s, m_sMeasured, m_sPredicted, m_e, m_eDot, m_chiLaw, m_uDot,
       m_command;
+  // the step's storage, sized once: nothing is allocated in update() (but while seeding)
+  vpMatrix m_L, m_Ldot, m_P;
+  vpColVector m_chiDot, m_r, m_alignAcc;
   double m_measurementPeriod = 0, m_time = 0, m_lastMeasurement = 0, m_lastCorrection, m_lostTime;
   bool m_measuredOnce = false, m_braking = false, m_active = false, m_seeding = false;
   unsigned int m_k = 0;

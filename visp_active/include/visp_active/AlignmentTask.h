@@ -31,10 +31,17 @@ public:
 
   /*! \f$ \mathbf{e}_\perp = \dot{\mathbf{e}} - (\mathbf{e}^T\dot{\mathbf{e}}/\nu^2)\,\mathbf{e} \f$ (2N). */
   static vpColVector perpendicularError(const vpColVector &e, const vpColVector &eDot);
+  /*! \f$ \|\mathbf{e}_\perp\| \f$, without forming e_perp. */
+  static double perpendicularErrorNorm(const vpColVector &e, const vpColVector &eDot);
 
   /*! Camera acceleration of the alignment phase; \p task must have been updated at (e, L, Ldot, u). */
   vpColVector acceleration(const NormTask &task, const vpColVector &e, const vpMatrix &L, const vpMatrix &Ldot,
                            const vpColVector &u) const;
+  /*! The same into \p out (6), without allocating: \f$ (\mathbf{L}\mathbf{P})^\dagger \f$ comes from a 5x5
+      Cholesky on an orthonormal basis of P's range while L P is well conditioned there, from
+      ViSP's SVD (vpMatrix::pseudoInverse) when it is not. */
+  void acceleration(const NormTask &task, const vpColVector &e, const vpMatrix &L, const vpMatrix &Ldot,
+                    const vpColVector &u, vpColVector &out) const;
 
   double kAlign() const { return m_kAlign; }
 

@@ -10,6 +10,8 @@
 
 #include <visp3/core/vpColVector.h>
 #include <visp3/core/vpHomogeneousMatrix.h>
+#include <visp3/core/vpRotationMatrix.h>
+#include <visp3/core/vpThetaUVector.h>
 
 #include <visp_active/ActiveServo.h>
 #include <visp_active/CaseMetrics.h>
@@ -142,7 +144,11 @@ private:
   std::shared_ptr<FeatureSensor> m_sensor;
   std::shared_ptr<Robot> m_robot;
   ActiveServo m_servo;
-  vpColVector m_sTrue, m_chi;
+  // the step's storage, sized once
+  vpColVector m_sTrue, m_chi, m_measured;
+  vpHomogeneousMatrix m_cMoSeen;
+  vpRotationMatrix m_R;
+  vpThetaUVector m_tu;
   unsigned int m_k = 0, m_steps;
   double m_settledSince;
   CaseMetrics m_metrics;

@@ -25,7 +25,7 @@ public:
   explicit FreeCamera(const vpHomogeneousMatrix &cMo0, double maxTranslationSpeed = 0, double maxRotationSpeed = 0);
 
   std::string name() const override { return "free_camera"; }
-  vpHomogeneousMatrix cMo() const override { return m_cMo; }
+  const vpHomogeneousMatrix &cMo() const override { return m_cMo; }
   void setVelocity(const vpColVector &v) override;
   void move(double dt) override;
 

@@ -20,6 +20,8 @@ class InteractionMatrix
 public:
   /*! \f$ \mathbf{L}(\mathbf{s}, \boldsymbol\chi) \f$, 2N x 6. */
   static vpMatrix compute(const vpColVector &s, const vpColVector &chi);
+  /*! The same into \p L, resized only when its size differs (no allocation in a loop). */
+  static void compute(const vpColVector &s, const vpColVector &chi, vpMatrix &L);
 
   /*!
     \f$ \dot{\mathbf{L}} = \partial_\mathbf{s}\mathbf{L}\,\dot{\mathbf{s}} + \partial_\chi \mathbf{L}\,\dot\chi \f$, 2N x 6,
@@ -28,5 +30,8 @@ public:
   */
   static vpMatrix derivative(const vpColVector &s, const vpColVector &chi, const vpColVector &sDot,
                              const vpColVector &chiDot);
+  /*! The same into \p Ldot, resized only when its size differs. */
+  static void derivative(const vpColVector &s, const vpColVector &chi, const vpColVector &sDot,
+                         const vpColVector &chiDot, vpMatrix &Ldot);
 };
 } // namespace visp_active

@@ -49,12 +49,18 @@ public:
   const vpColVector &eDot() const { return m_eDot; }
   /*! Large projection operator \f$ \mathbf{P} = \mathbf{I}_6 - \mathbf{J}_\nu^\dagger\mathbf{J}_\nu \f$ (6x6). */
   vpMatrix projector() const;
+  /*! The same into \p P (6x6), resized only when its size differs. */
+  void projector(vpMatrix &P) const;
   /*! \f$ \mathbf{P}\mathbf{r} \f$ without forming P. */
   vpColVector project(const vpColVector &r) const;
+  /*! The same into \p out (6); \p out may be \p r. */
+  void project(const vpColVector &r, vpColVector &out) const;
   /*! Main-task part \f$ \mathbf{J}_\nu^\dagger(-k_v\dot\nu - k_p\nu - \dot{\mathbf{J}}_\nu\mathbf{u}) \f$ (6). */
   const vpColVector &mainAcceleration() const { return m_main; }
   /*! eq. (4): mainAcceleration() + P r. */
   vpColVector acceleration(const vpColVector &r) const;
+  /*! The same into \p out (6), without allocating; \p out may be \p r. */
+  void acceleration(const vpColVector &r, vpColVector &out) const;
 
   double kp() const { return m_kp; }
   double kv() const { return m_kv; }

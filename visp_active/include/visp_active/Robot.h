@@ -57,7 +57,7 @@ public:
   /*! "free_camera", "viper850". */
   virtual std::string name() const = 0;
   /*! Camera pose with respect to the target frame (cMo): what a sensor measures from. */
-  virtual vpHomogeneousMatrix cMo() const = 0;
+  virtual const vpHomogeneousMatrix &cMo() const = 0;
   /*! Commands the camera twist (v, w) in the camera frame for the coming period (6 finite entries). */
   virtual void setVelocity(const vpColVector &v) = 0;
   /*! The twist the robot executes after its limits (camera frame, 6). */

@@ -68,6 +68,8 @@ struct Scenario : ServoSettings {
   /*! The camera pose from the target at time t, given the pose cMo from where the target started:
       cMo T(displacement) once displaced, cMo before. */
   vpHomogeneousMatrix seenFrom(const vpHomogeneousMatrix &cMo, double t) const;
+  /*! The same into \p out, without allocating. */
+  void seenFrom(const vpHomogeneousMatrix &cMo, double t, vpHomogeneousMatrix &out) const;
 
   /*! The most control steps a run may take, and the most bytes its kept series may need. */
   static constexpr double kMaxSteps = 1e9, kMaxRecordBytes = 4e9;

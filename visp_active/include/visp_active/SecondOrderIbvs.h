@@ -32,6 +32,11 @@ public:
     \param Ldot its time derivative (2N x 6), \param u current twist (6).
   */
   vpColVector acceleration(const vpColVector &e, const vpMatrix &L, const vpMatrix &Ldot, const vpColVector &u) const;
+  /*! The same into \p out (6), without allocating. L^+ comes from the normal equations
+      \f$ \mathbf{L}^T\mathbf{L}\,\dot{\mathbf{u}} = \mathbf{L}^T\mathbf{b} \f$ (Cholesky) while L is well conditioned,
+      from ViSP's SVD (vpMatrix::pseudoInverse) when it is not. */
+  void acceleration(const vpColVector &e, const vpMatrix &L, const vpMatrix &Ldot, const vpColVector &u,
+                    vpColVector &out) const;
 
   double kp() const { return m_kp; }
   double kv() const { return m_kv; }

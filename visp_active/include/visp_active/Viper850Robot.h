@@ -50,7 +50,7 @@ public:
                                  const vpColVector &guess);
 
   std::string name() const override { return "viper850"; }
-  vpHomogeneousMatrix cMo() const override;
+  const vpHomogeneousMatrix &cMo() const override { return m_cMo; }
   void setVelocity(const vpColVector &v) override;
   void move(double dt) override;
   vpColVector jointPositions() const override { return m_q; }
@@ -66,9 +66,11 @@ public:
 private:
   /*! The singularity the configuration q is near ("" if none). */
   std::string nearSingularity(const vpColVector &q) const;
+  /*! cMo from the joints, after each change of m_q. */
+  void updatePose();
 
   vpViper850 m_model;
-  vpHomogeneousMatrix m_fMo;
+  vpHomogeneousMatrix m_fMo, m_cMo;
   vpVelocityTwistMatrix m_eVc, m_cVe;
   vpColVector m_q, m_qDot;
   double m_maxJointSpeed;
