@@ -26,7 +26,7 @@ void bindTagScene(py::module_ &m)
       .def_readwrite("seed", &ImageFaults::seed)
       .def("validate", &ImageFaults::validate);
   visp_active_py::definePickle<ImageFaults>(faults);
-  py::class_<TagScene>(m, "TagScene", "vpImageSimulator rendering the AprilTag texture on the target plane")
+  py::class_<TagScene>(m, "TagScene", "the AprilTag texture on the target plane, rendered as a homography warp")
       .def(py::init<const std::string &, double, const CameraSettings &, const ImageFaults &>(), py::arg("texture"),
            py::arg("tag_size"), py::arg("camera"), py::arg("faults") = ImageFaults())
       .def(
@@ -38,5 +38,6 @@ void bindTagScene(py::module_ &m)
           },
           py::arg("cMo"), "grey image (height x width, uint8) seen from pose cMo")
       .def("tag_corners", &TagScene::tagCorners)
+      .def_readonly_static("background", &TagScene::kBackground, "grey level of the background")
       .def_property_readonly("tag_size", &TagScene::tagSize);
 }

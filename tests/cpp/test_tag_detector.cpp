@@ -57,10 +57,10 @@ TEST(TagDetector, CornersCarryNoOffsetFromTheProjectedGroundTruth)
       ++n;
     }
   }
-  // The accuracy targets: |mean| < 0.1 px (no systematic offset) and RMS < 0.3 px per axis.
+  // The accuracy targets: |mean| < 0.1 px (no systematic offset) and RMS <= 0.2 px per axis.
   for (unsigned int a = 0; a < 2; ++a) {
     EXPECT_LT(std::abs(sum[a] / n), 0.1) << (a ? "v" : "u") << " mean offset";
-    EXPECT_LT(std::sqrt(sq[a] / n), 0.3) << (a ? "v" : "u") << " RMS";
+    EXPECT_LE(std::sqrt(sq[a] / n), 0.2) << (a ? "v" : "u") << " RMS";
   }
   RecordProperty("mean_u", std::to_string(sum[0] / n));
   RecordProperty("mean_v", std::to_string(sum[1] / n));
@@ -83,9 +83,9 @@ TEST(TagDetector, FeaturesAreTheNormalizedCorners)
   ASSERT_TRUE(detector.detect(I, s, corners));
   sc.project(sc.cdMo, sTrue, chi);
   for (unsigned int i = 0; i < 8; ++i)
-    // At this fronto-parallel pose the tag's edges fall exactly on pixel centres (u = 240, 400), the one
-    // configuration where the detector places them up to 0.6 px outward (the half-grey edge pixel is
-    // taken as black): within 1 px here; the pose sweep above shows no bias in general.
+    // At this fronto-parallel pose the tag's edges fall exactly on pixel centres (u = 240, 400), half
+    // grey, the one configuration where the detector's threshold decides a whole pixel of edge: within
+    // 1 px here (0.21 px measured); the pose sweep above shows no bias in general.
     EXPECT_NEAR(s[i], sTrue[i], 1.0 / 800) << i;
 }
 

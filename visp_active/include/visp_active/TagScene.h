@@ -10,7 +10,7 @@
 #include <visp3/core/vpCameraParameters.h>
 #include <visp3/core/vpHomogeneousMatrix.h>
 #include <visp3/core/vpImage.h>
-#include <visp3/robot/vpImageSimulator.h>
+#include <visp3/core/vpMatrix.h>
 
 namespace visp_active
 {
@@ -22,6 +22,7 @@ struct CameraSettings {
   double py = 800;           //!< camera.py
   double u0 = 320;           //!< camera.u0: principal point (pixels)
   double v0 = 240;           //!< camera.v0
+  /*! The intrinsics as ViSP's camera model. */
   vpCameraParameters parameters() const { return vpCameraParameters(px, py, u0, v0); }
   /*! Throws std::invalid_argument naming the key ("camera.px", ...). */
   void validate() const;
@@ -32,26 +33,38 @@ struct ImageFaults {
   double noiseSigma = 0;   //!< faults.noise_sigma: std of additive Gaussian noise (grey levels)
   double blurSigma = 0;    //!< faults.blur_sigma: std of a Gaussian blur (pixels)
   unsigned int seed = 1;   //!< faults.seed: seed of the noise and of the dropped frames
+  /*! Throws std::invalid_argument naming the key. */
   void validate() const;
 };
 
 /*!
   \class TagScene
-  \brief vpImageSimulator mapping the tag texture onto the target plane z = 0 of the object frame.
+  \brief The tag texture on the target plane z = 0 of the object frame, rendered as a homography warp.
 
   The texture (data/tag36h11_0.png, made by data/make_tag.py) is 12 x 12 cells: the tag's 8-cell
   black square inside a 2-cell white margin. The black square is \p tagSize wide, centred on the
   object origin with image rows along +y and columns along +x, so its corners are
   (-h, -h), (h, -h), (h, h), (-h, h), h = tagSize / 2: the paper's four points for tagSize = 0.10 m.
-  The background is mid grey.
+  The background is mid grey (kBackground).
+
+  Pixel convention (ViSP's, held end to end): the centre of image pixel (i, j) is the point
+  (u, v) = (j, i); likewise the centre of texel (k, l) is l + 1/2 texel widths from the texture's
+  left edge, so the texture's W texels span exactly its width. Each image pixel takes the bilinear
+  interpolation of the texture at the plane point its centre sees. This is vpImageSimulator's image
+  up to interpolation, except that vpImageSimulator maps the centres of texels 0 and W - 1 onto the
+  texture's edges, stretching it by W / (W - 1) (tests/cpp/test_tag_scene.cpp compares the two).
+  Only the pixels whose centre sees the texture are computed, row by row, in one thread.
 */
 class TagScene
 {
 public:
   /*! Cells of the texture across and cells of the black square across. */
   static constexpr double kTextureCells = 12, kTagCells = 8;
+  /*! Grey level of the background. */
+  static constexpr unsigned char kBackground = 128;
 
-  /*! Loads the texture; throws std::runtime_error naming the file if it cannot be read. */
+  /*! Loads the texture; throws std::runtime_error naming the file if it cannot be read or is
+      smaller than 2 x 2 texels (bilinear interpolation), std::invalid_argument for bad settings. */
   TagScene(const std::string &texturePath, double tagSize, const CameraSettings &camera,
            const ImageFaults &faults = ImageFaults());
 
@@ -61,14 +74,21 @@ public:
   /*! Object-frame corners of the black square, in the scenario's point order (4 x 3). */
   vpMatrix tagCorners() const;
 
+  /*! The camera settings the scene renders with. */
   const CameraSettings &camera() const { return m_camera; }
+  /*! Width of the tag's black square (m). */
   double tagSize() const { return m_tagSize; }
 
 private:
+  /*! Writes the texture seen from cMo over the pixels that see it; the others are left as they are. */
+  void warpTexture(const vpHomogeneousMatrix &cMo, vpImage<unsigned char> &I) const;
+  /*! Blur, then noise, as set by the faults. */
+  void applyFaults(vpImage<unsigned char> &I);
+
   CameraSettings m_camera;
   ImageFaults m_faults;
   double m_tagSize;
-  vpImageSimulator m_simulator;
+  vpImage<unsigned char> m_texture;
   std::mt19937 m_rng;
 };
 } // namespace visp_active
