@@ -33,5 +33,10 @@ void bindTagDetector(py::module_ &m)
             }
             return py::make_tuple(s, px);
           },
-          py::arg("image"), "(s, corners (4 x 2, u v pixels)) or None when the tag is not found");
+          py::arg("image"),
+          "(s, corners (4 x 2, u v pixels)) or None when the tag is not found, or the image is too small for the "
+          "detector; ValueError for an image side over max_image_side")
+      .def_static("min_image_side", &TagDetector::minImageSide, py::arg("decimation"),
+                  "shortest image side the detector takes at a decimation")
+      .def_readonly_static("max_image_side", &TagDetector::kMaxImageSide);
 }

@@ -24,7 +24,9 @@ void bindTagScene(py::module_ &m)
       .def_readwrite("noise_sigma", &ImageFaults::noiseSigma)
       .def_readwrite("blur_sigma", &ImageFaults::blurSigma)
       .def_readwrite("seed", &ImageFaults::seed)
-      .def("validate", &ImageFaults::validate);
+      .def("validate", py::overload_cast<>(&ImageFaults::validate, py::const_))
+      .def("validate", py::overload_cast<const CameraSettings &>(&ImageFaults::validate, py::const_), py::arg("camera"),
+           "also refuses a blur kernel larger than the camera's image");
   visp_active_py::definePickle<ImageFaults>(faults);
   py::class_<TagScene>(m, "TagScene", "the AprilTag texture on the target plane, rendered as a homography warp")
       .def(py::init<const std::string &, double, const CameraSettings &, const ImageFaults &>(), py::arg("texture"),

@@ -96,3 +96,25 @@ TEST(FeatureSensor, ObserverInTheLoopWeighsEachMeasurementByItsInterval)
   for (size_t k : {size_t(500), size_t(1000)})
     EXPECT_NEAR(b.zNorm[k] / a.zNorm[k], 1.0, 3 * wT) << "t = " << a.t[k] << " s, w T = " << wT;
 }
+
+namespace
+{
+ImageSettings imageSettings()
+{
+  ImageSettings settings;
+  settings.texture = std::string(VISP_ACTIVE_DATA_DIR) + "/tag36h11_0.png";
+  return settings;
+}
+} // namespace
+
+TEST(ImageSensor, BlurWiderThanTheImageIsRefused)
+{
+  ImageSettings settings = imageSettings();
+  settings.faults.blurSigma = 85;
+  try {
+    settings.validate();
+    FAIL() << "blur_sigma 85 accepted at 640x480";
+  } catch (const std::invalid_argument &err) {
+    EXPECT_NE(std::string(err.what()).find("faults.blur_sigma"), std::string::npos) << err.what();
+  }
+}

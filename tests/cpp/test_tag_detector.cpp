@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
+#include <utility>
 
 #include <visp3/core/vpMeterPixelConversion.h>
 
@@ -70,6 +72,44 @@ TEST(TagDetector, CornersCarryNoOffsetFromTheProjectedGroundTruth)
             << std::sqrt(sq[0] / n) << ", " << std::sqrt(sq[1] / n) << ") px\n";
 }
 
+TEST(TagDetector, ImagesTooSmallForTheDetectorGiveNoDetection)
+{
+  // These sizes crashed inside the AprilTag library (SIGFPE at 0x0, SIGSEGV at 1x1, 2x2, 0x10; reads
+  // out of bounds, seen by valgrind, below 4 decimated pixels a side); each case runs the library.
+  const CameraSettings camera;
+  vpColVector s;
+  std::vector<vpImagePoint> corners;
+  for (double decimation : {1.0, 1.5, 2.0, 3.0}) {
+    DetectorSettings settings;
+    settings.decimation = decimation;
+    TagDetector detector(camera.parameters(), settings);
+    const unsigned int smallest = TagDetector::minImageSide(decimation);
+    for (const auto &[h, w] : {std::make_pair(0u, 0u), std::make_pair(1u, 1u), std::make_pair(2u, 2u),
+                               std::make_pair(0u, 10u), std::make_pair(10u, 0u), std::make_pair(3u, 16u),
+                               std::make_pair(16u, smallest - 1), std::make_pair(smallest, smallest)}) {
+      vpImage<unsigned char> I(h, w, 0);
+      for (unsigned int i = 0; i < I.getSize(); ++i)
+        I.bitmap[i] = static_cast<unsigned char>(97 * i); // some texture, so that the library looks for quads
+      EXPECT_FALSE(detector.detect(I, s, corners)) << h << "x" << w << ", decimation " << decimation;
+    }
+  }
+  EXPECT_EQ(TagDetector::minImageSide(1), 4u);
+  EXPECT_EQ(TagDetector::minImageSide(1.5), 8u);
+}
+
+TEST(TagDetector, ImagesTooLargeForTheDetectorAreRefused)
+{
+  // apriltag_quad_thresh asserts a side under 32768, aborting the process
+  TagDetector detector(CameraSettings().parameters());
+  vpColVector s;
+  std::vector<vpImagePoint> corners;
+  EXPECT_FALSE(detector.detect(vpImage<unsigned char>(16, TagDetector::kMaxImageSide, 128), s, corners));
+  EXPECT_THROW(detector.detect(vpImage<unsigned char>(16, TagDetector::kMaxImageSide + 1, 128), s, corners),
+               std::invalid_argument);
+  EXPECT_THROW(detector.detect(vpImage<unsigned char>(TagDetector::kMaxImageSide + 1, 16, 128), s, corners),
+               std::invalid_argument);
+}
+
 TEST(TagDetector, FeaturesAreTheNormalizedCorners)
 {
   const CameraSettings camera;
@@ -102,5 +142,7 @@ TEST(TagDetector, NoTagNoDetection)
   EXPECT_THROW(TagScene("/nonexistent/tag.png", 0.1, camera), std::runtime_error);
   DetectorSettings bad;
   bad.decimation = 0.5;
+  EXPECT_THROW(TagDetector(camera.parameters(), bad), std::invalid_argument);
+  bad.decimation = std::numeric_limits<double>::infinity();
   EXPECT_THROW(TagDetector(camera.parameters(), bad), std::invalid_argument);
 }

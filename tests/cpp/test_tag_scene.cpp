@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 #include <random>
 
 #include <visp3/io/vpImageIo.h>
@@ -145,5 +146,56 @@ TEST(TagScene, TextureTooSmallToInterpolateIsRefused)
     FAIL() << "a 1-row texture accepted";
   } catch (const std::runtime_error &err) {
     EXPECT_NE(std::string(err.what()).find("texture_1x2.png"), std::string::npos) << err.what();
+  }
+}
+
+TEST(TagScene, BlurWiderThanTheImageIsRefused)
+{
+  // vpImageFilter mirrors the image at its borders: a kernel of 2 ceil(3 sigma) + 1 pixels needs a
+  // side of 2 ceil(3 sigma); beyond, it reads outside the image (blur_sigma = 85 at 640x480 crashed).
+  CameraSettings camera;
+  camera.width = 64;
+  camera.height = 48;
+  ImageFaults faults;
+  faults.blurSigma = 8.0; // kernel 49: the largest that fits 48 rows
+  vpImage<unsigned char> I;
+  TagScene(kTexture, kTagSize, camera, faults).render(Scenario().cMo, I);
+  EXPECT_EQ(I.getHeight(), 48u);
+  faults.blurSigma = 8.01;
+  try {
+    TagScene(kTexture, kTagSize, camera, faults);
+    FAIL() << "blur_sigma 8.01 accepted at 64x48";
+  } catch (const std::invalid_argument &err) {
+    EXPECT_NE(std::string(err.what()).find("faults.blur_sigma"), std::string::npos) << err.what();
+    EXPECT_NE(std::string(err.what()).find("at most 8"), std::string::npos) << err.what();
+  }
+  faults.blurSigma = 85;
+  EXPECT_THROW(TagScene(kTexture, kTagSize, CameraSettings(), faults), std::invalid_argument);
+  EXPECT_THROW(faults.validate(CameraSettings()), std::invalid_argument);
+  EXPECT_NO_THROW(faults.validate()) << "without a camera, any blur_sigma >= 0 is a valid value";
+}
+
+TEST(TagScene, CameraSidesOutsideTheDetectorsRangeAreRefused)
+{
+  const auto refusal = [](unsigned int width, unsigned int height) -> std::string {
+    CameraSettings camera;
+    camera.width = width;
+    camera.height = height;
+    try {
+      camera.validate();
+    } catch (const std::invalid_argument &err) {
+      return err.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(refusal(TagDetector::kMaxImageSide, 16), "");
+  EXPECT_EQ(refusal(16, TagDetector::kMaxImageSide), "");
+  for (const auto &[width, height, key] : {std::make_tuple(32768u, 480u, "camera.width"),
+                                           std::make_tuple(640u, 32768u, "camera.height"),
+                                           std::make_tuple(15u, 480u, "camera.width"),
+                                           std::make_tuple(640u, 0u, "camera.height")}) {
+    const std::string message = refusal(width, height);
+    EXPECT_NE(message.find(key), std::string::npos) << width << "x" << height << ": " << message;
+    EXPECT_NE(message.find("[16, 32767]"), std::string::npos) << message;
   }
 }

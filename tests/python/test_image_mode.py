@@ -4,8 +4,8 @@ import json
 import numpy as np
 import pytest
 
-from visp_active import (CameraSettings, ImageSensor, ImageSettings, PaperExperiment, Scenario, TagDetector,
-                         TagScene, load_config)
+from visp_active import (CameraSettings, ImageFaults, ImageSensor, ImageSettings, PaperExperiment, Scenario,
+                         TagDetector, TagScene, load_config)
 from visp_active.cli import main
 from visp_active.config import default_texture
 from visp_active.plots import rotation_from_theta_u
@@ -81,6 +81,30 @@ def test_scene_and_detector_from_python():
     s_true, _ = sc.project(sc.cdMo)
     np.testing.assert_allclose(s, s_true, atol=1.0 / cam.px)  # edges on pixel centres here: within 1 px
     assert TagDetector(cam.px, cam.py, cam.u0, cam.v0).detect(np.full((480, 640), 128, np.uint8)) is None
+
+
+def test_sizes_the_renderer_and_detector_cannot_take_are_refused(tmp_path):
+    """These crashed the interpreter (SIGSEGV, SIGFPE, an assertion in the AprilTag library)."""
+    detector = TagDetector(800.0, 800.0, 320.0, 240.0)
+    for shape in [(0, 0), (1, 1), (2, 2), (0, 10), (3, 640)]:
+        assert detector.detect(np.full(shape, 17, np.uint8)) is None, shape
+    assert TagDetector.min_image_side(1.0) == 4
+    with pytest.raises(ValueError, match="32767"):
+        detector.detect(np.full((4, TagDetector.max_image_side + 1), 128, np.uint8))
+    cam = CameraSettings()
+    cam.width = 32768
+    with pytest.raises(ValueError, match=r"camera\.width.*\[16, 32767\]"):
+        cam.validate()
+    faults = ImageFaults()
+    faults.blur_sigma = 85.0
+    with pytest.raises(ValueError, match=r"faults\.blur_sigma"):
+        TagScene(default_texture(), 0.10, CameraSettings(), faults)
+    for text, key in [("[camera]\nwidth = 32768\n", "camera.width"),
+                      ("[faults]\nblur_sigma = 85\n", "faults.blur_sigma")]:
+        path = tmp_path / "bad.toml"
+        path.write_text(text)
+        with pytest.raises(ValueError, match=key.replace(".", r"\.")):
+            load_config(path)
 
 
 def test_rotation_helper_matches_visp():

@@ -29,7 +29,7 @@ bool GeometricSensor::measure(const vpHomogeneousMatrix &cMo, vpColVector &s)
 void ImageSettings::validate() const
 {
   camera.validate();
-  faults.validate();
+  faults.validate(camera);
   detector.validate();
   requirePositive(rate, "camera.rate");
   if (!(dropRate >= 0 && dropRate < 1))

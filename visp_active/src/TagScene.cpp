@@ -1,11 +1,13 @@
 #include <visp_active/TagScene.h>
 #include <visp_active/Scenario.h>
 #include <visp_active/SecondOrderIbvs.h>
+#include <visp_active/TagDetector.h>
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 
 #include <visp3/core/vpImageFilter.h>
@@ -15,6 +17,16 @@ namespace visp_active
 {
 namespace
 {
+void requireSide(unsigned int side, const char *key)
+{
+  if (side < 16 || side > TagDetector::kMaxImageSide)
+    throw std::invalid_argument(std::string(key) + " must lie in [16, " + std::to_string(TagDetector::kMaxImageSide) +
+                                "] pixels (the AprilTag detector's limit), got " + std::to_string(side));
+}
+
+/*! Half-width of the blur kernel: +-3 sigma, in whole pixels (double: no overflow for absurd sigmas). */
+double blurHalfWidth(double sigma) { return std::ceil(3 * sigma); }
+
 /*! Narrows [lo, hi] to the u where a u + b >= 0. */
 void keepNonNegative(double a, double b, double &lo, double &hi)
 {
@@ -29,8 +41,8 @@ void keepNonNegative(double a, double b, double &lo, double &hi)
 
 void CameraSettings::validate() const
 {
-  if (width < 16 || height < 16)
-    throw std::invalid_argument("camera.width and camera.height must be at least 16 pixels");
+  requireSide(width, "camera.width");
+  requireSide(height, "camera.height");
   requirePositive(px, "camera.px");
   requirePositive(py, "camera.py");
   if (!std::isfinite(u0) || !std::isfinite(v0))
@@ -45,12 +57,25 @@ void ImageFaults::validate() const
     throw std::invalid_argument("faults.blur_sigma must be >= 0, got " + std::to_string(blurSigma));
 }
 
+void ImageFaults::validate(const CameraSettings &camera) const
+{
+  validate();
+  const unsigned int side = std::min(camera.width, camera.height);
+  if (2 * blurHalfWidth(blurSigma) > side) {
+    std::ostringstream msg;
+    msg << "faults.blur_sigma = " << blurSigma << " needs a " << 2 * blurHalfWidth(blurSigma) + 1
+        << "-pixel Gaussian kernel (2 ceil(3 sigma) + 1), more than the image's " << side
+        << "-pixel side (camera.width, camera.height) plus one: at most " << (side / 2) / 3.0 << " for this camera";
+    throw std::invalid_argument(msg.str());
+  }
+}
+
 TagScene::TagScene(const std::string &texturePath, double tagSize, const CameraSettings &camera,
                    const ImageFaults &faults)
   : m_camera(camera), m_faults(faults), m_tagSize(tagSize), m_rng(faults.seed)
 {
   camera.validate();
-  faults.validate();
+  faults.validate(camera);
   requirePositive(tagSize, "target.tag_size");
   if (!std::ifstream(texturePath).good())
     throw std::runtime_error("TagScene: cannot read the tag texture '" + texturePath + "'");
@@ -142,7 +167,7 @@ void TagScene::applyFaults(vpImage<unsigned char> &I)
 {
   if (m_faults.blurSigma > 0) {
     vpImage<double> blurred;
-    const unsigned int size = 2 * static_cast<unsigned int>(std::ceil(3 * m_faults.blurSigma)) + 1;
+    const unsigned int size = 2 * static_cast<unsigned int>(blurHalfWidth(m_faults.blurSigma)) + 1;
     vpImageFilter::gaussianBlur(I, blurred, size, m_faults.blurSigma);
     for (unsigned int i = 0; i < I.getSize(); ++i)
       I.bitmap[i] = static_cast<unsigned char>(std::clamp(std::lround(blurred.bitmap[i]), 0L, 255L));

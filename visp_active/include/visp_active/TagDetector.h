@@ -19,6 +19,7 @@ namespace visp_active
 struct DetectorSettings {
   double decimation = 1; //!< detector.decimation: quad decimation (1 = full resolution)
   int threads = 1;       //!< detector.threads
+  /*! Throws std::invalid_argument naming the key. */
   void validate() const;
 };
 
@@ -28,28 +29,42 @@ struct DetectorSettings {
 
   Two conventions are settled here, once:
   - pixel centres: the AprilTag library puts the centre of pixel (i, j) at (j + 0.5, i + 0.5),
-    ViSP (vpImageSimulator, vpPixelMeterConversion) at (j, i). Detected corners are moved by
-    -0.5 pixel so that they carry no offset from the projected ground truth
-    (tests/cpp/test_tag_detector.cpp measures it over many poses);
+    ViSP (vpPixelMeterConversion, TagScene) at (j, i). Detected corners are moved by -0.5 pixel so
+    that they carry no offset from the projected ground truth (tests/cpp/test_tag_detector.cpp
+    measures it over many poses);
   - order: the detector lists the corners in its own fixed order, tied to the tag's code and so to
     the object frame; kCornerOrder maps it to the scenario's points (-h,-h), (h,-h), (h,h), (-h,h).
+
+  The AprilTag library cannot take every image size: it thresholds the decimated image in 4 x 4
+  tiles, reading out of bounds when a side has fewer than 4 decimated pixels, and asserts (aborting
+  the process) on a side of 32768 or more. detect() answers false for the former (no tag fits
+  there) and throws for the latter.
 */
 class TagDetector
 {
 public:
   /*! Detector corner k is scenario point kCornerOrder[k]. */
   static constexpr unsigned int kCornerOrder[4] = {1, 0, 3, 2};
+  /*! Largest image side the AprilTag library takes (apriltag_quad_thresh asserts side < 32768). */
+  static constexpr unsigned int kMaxImageSide = 32767;
 
+  /*! Throws std::invalid_argument for bad settings (see DetectorSettings::validate). */
   explicit TagDetector(const vpCameraParameters &camera, const DetectorSettings &settings = DetectorSettings());
 
   /*!
     Detects tag id 0 in I. On success fills s (8: x, y per point, normalized, scenario order) and
-    corners (pixels, ViSP convention, scenario order) and returns true; returns false otherwise.
+    corners (pixels, ViSP convention, scenario order) and returns true; returns false otherwise,
+    and for an image with a side shorter than minImageSide(settings.decimation). Throws
+    std::invalid_argument when a side exceeds kMaxImageSide.
   */
   bool detect(const vpImage<unsigned char> &I, vpColVector &s, std::vector<vpImagePoint> &corners);
 
+  /*! Shortest image side the detector takes at a decimation: 4 decimated pixels, so 4 ceil(decimation). */
+  static unsigned int minImageSide(double decimation);
+
 private:
   vpCameraParameters m_camera;
+  DetectorSettings m_settings;
   std::unique_ptr<vpDetectorAprilTag> m_detector;
 };
 } // namespace visp_active

@@ -24,7 +24,8 @@ struct CameraSettings {
   double v0 = 240;           //!< camera.v0
   /*! The intrinsics as ViSP's camera model. */
   vpCameraParameters parameters() const { return vpCameraParameters(px, py, u0, v0); }
-  /*! Throws std::invalid_argument naming the key ("camera.px", ...). */
+  /*! Throws std::invalid_argument naming the key ("camera.px", ...); width and height must lie in
+      [16, TagDetector::kMaxImageSide]. */
   void validate() const;
 };
 
@@ -35,6 +36,9 @@ struct ImageFaults {
   unsigned int seed = 1;   //!< faults.seed: seed of the noise and of the dropped frames
   /*! Throws std::invalid_argument naming the key. */
   void validate() const;
+  /*! validate(), and refuses a blur whose kernel (2 ceil(3 blurSigma) + 1 pixels) exceeds the
+      camera's image by more than one pixel: vpImageFilter's mirrored borders would read outside it. */
+  void validate(const CameraSettings &camera) const;
 };
 
 /*!
