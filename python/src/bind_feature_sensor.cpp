@@ -24,6 +24,8 @@ void bindFeatureSensor(py::module_ &m)
       .def_readwrite("faults", &ImageSettings::faults)
       .def_readwrite("drop_rate", &ImageSettings::dropRate)
       .def_readwrite("detector", &ImageSettings::detector)
+      .def_readwrite("search_window", &ImageSettings::searchWindow,
+                     "search first around the corners the controller predicts; False: always the whole image")
       .def("validate", &ImageSettings::validate);
   visp_active_py::definePickle<ImageSettings>(image);
   py::class_<ImageSensor, FeatureSensor, std::shared_ptr<ImageSensor>>(m, "ImageSensor",
@@ -32,6 +34,8 @@ void bindFeatureSensor(py::module_ &m)
       .def_property_readonly("image", &ImageSensor::image, "last rendered frame")
       .def_property_readonly("frames", &ImageSensor::frames)
       .def_property_readonly("detections", &ImageSensor::detections)
+      .def_property_readonly("window_detections", &ImageSensor::windowDetections,
+                             "frames in which the tag was found in the predicted window")
       .def_property_readonly("render_seconds", &ImageSensor::renderSeconds)
       .def_property_readonly("detect_seconds", &ImageSensor::detectSeconds);
 }

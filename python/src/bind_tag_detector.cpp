@@ -21,10 +21,22 @@ void bindTagDetector(py::module_ &m)
            py::arg("px"), py::arg("py"), py::arg("u0"), py::arg("v0"), py::arg("settings") = DetectorSettings())
       .def(
           "detect",
-          [](TagDetector &det, const vpImage<unsigned char> &I) -> py::object {
+          [](TagDetector &det, const vpImage<unsigned char> &I, py::object window, double decimation) -> py::object {
             vpColVector s;
             std::vector<vpImagePoint> corners;
-            if (!det.detect(I, s, corners))
+            bool found;
+            if (window.is_none()) {
+              found = det.detect(I, s, corners);
+            } else {
+              const auto bounds = window.cast<py::sequence>();
+              if (bounds.size() != 4)
+                throw py::value_error("TagDetector.detect: window must be (u_min, v_min, u_max, v_max)");
+              double w[4];
+              for (size_t k = 0; k < 4; ++k)
+                w[k] = bounds[k].cast<double>();
+              found = det.detect(I, vpRect(vpImagePoint(w[1], w[0]), vpImagePoint(w[3], w[2])), decimation, s, corners);
+            }
+            if (!found)
               return py::none();
             py::array_t<double> px({4, 2});
             for (unsigned int k = 0; k < 4; ++k) {
@@ -33,10 +45,13 @@ void bindTagDetector(py::module_ &m)
             }
             return py::make_tuple(s, px);
           },
-          py::arg("image"),
+          py::arg("image"), py::arg("window") = py::none(), py::arg("decimation") = 1.0,
           "(s, corners (4 x 2, u v pixels)) or None when the tag is not found, or the image is too small for the "
-          "detector; ValueError for an image side over max_image_side")
+          "detector; window = (u_min, v_min, u_max, v_max) pixels searches that crop only, at that decimation; "
+          "ValueError for an image side over max_image_side")
       .def_static("min_image_side", &TagDetector::minImageSide, py::arg("decimation"),
                   "shortest image side the detector takes at a decimation")
+      .def_static("decimation_for", &TagDetector::decimationFor, py::arg("cell_pixels"),
+                  "decimation that keeps the corners' accuracy for tag cells this wide")
       .def_readonly_static("max_image_side", &TagDetector::kMaxImageSide);
 }

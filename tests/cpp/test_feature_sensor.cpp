@@ -107,6 +107,67 @@ ImageSettings imageSettings()
 }
 } // namespace
 
+TEST(ImageSensor, SearchesThePredictedWindowFirst)
+{
+  Scenario sc;
+  sc.duration = 0.5;
+  auto windowed = std::make_shared<ImageSensor>(imageSettings(), sc);
+  CaseSimulation(sc, Case::Active, windowed).run();
+  // every frame but the first, which has no prediction, is found in its window
+  EXPECT_EQ(windowed->detections(), windowed->frames());
+  EXPECT_EQ(windowed->windowDetections(), windowed->frames() - 1);
+
+  ImageSettings settings = imageSettings();
+  settings.searchWindow = false;
+  auto whole = std::make_shared<ImageSensor>(settings, sc);
+  CaseSimulation(sc, Case::Active, whole).run();
+  EXPECT_EQ(whole->detections(), whole->frames());
+  EXPECT_EQ(whole->windowDetections(), 0u);
+}
+
+TEST(ImageSensor, WrongPredictionFallsBackToTheWholeImage)
+{
+  const Scenario sc;
+  ImageSensor sensor(imageSettings(), sc);
+  vpColVector s, chi;
+  sc.project(sc.cMo, s, chi);
+  vpColVector elsewhere = s;
+  for (unsigned int i = 0; i < 8; i += 2)
+    elsewhere[i] += 0.25; // 200 px to the right
+  sensor.predict(elsewhere);
+  EXPECT_GT(sensor.window().getArea(), 0);
+  vpColVector measured;
+  ASSERT_TRUE(sensor.measure(sc.cMo, measured));
+  EXPECT_EQ(sensor.windowDetections(), 0u);
+  EXPECT_LT((measured - s).frobeniusNorm(), 4.0 / 800) << "found in the whole image";
+  EXPECT_EQ(sensor.window().getArea(), 0) << "a prediction serves one frame";
+
+  sensor.predict(s);
+  ASSERT_TRUE(sensor.measure(sc.cMo, measured));
+  EXPECT_EQ(sensor.windowDetections(), 1u);
+  EXPECT_THROW(sensor.predict(vpColVector(6, 0.0)), std::invalid_argument);
+}
+
+TEST(ImageSensor, WindowDecimationFollowsThePredictedCells)
+{
+  const Scenario sc;
+  ImageSettings settings = imageSettings();
+  ImageSensor sensor(settings, sc);
+  vpColVector s, chi;
+  sc.project(Scenario::poseFromDegrees(0, 0, 0.3, 0, 0, 0), s, chi); // 267-px square, 33-px cells
+  sensor.predict(s);
+  EXPECT_EQ(sensor.windowDecimation(), TagDetector::kMaxDecimation);
+  const double side = 0.1 * 800 / 0.3, margin = ImageSensor::kWindowMargin * side;
+  EXPECT_NEAR(sensor.window().getWidth(), side + 2 * margin + 1, 1e-6) << "vpRect counts both ends";
+  sc.project(Scenario::poseFromDegrees(0, 0, 3.0, 0, 0, 0), s, chi); // 3.3-px cells
+  sensor.predict(s);
+  EXPECT_EQ(sensor.windowDecimation(), 1.0);
+  settings.detector.decimation = 2;
+  ImageSensor coarse(settings, sc);
+  coarse.predict(s);
+  EXPECT_EQ(coarse.windowDecimation(), 2.0) << "never finer than detector.decimation";
+}
+
 TEST(ImageSensor, BlurWiderThanTheImageIsRefused)
 {
   ImageSettings settings = imageSettings();

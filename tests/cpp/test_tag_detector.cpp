@@ -1,12 +1,15 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <iostream>
 #include <random>
 #include <utility>
 
 #include <visp3/core/vpMeterPixelConversion.h>
 
+#include <visp_active/FeatureSensor.h>
 #include <visp_active/Scenario.h>
 #include <visp_active/TagDetector.h>
 #include <visp_active/TagScene.h>
@@ -28,6 +31,55 @@ std::vector<vpHomogeneousMatrix> scenarioPoses(unsigned int count)
                                               20 * u(rng), 45 * u(rng)));
   return poses;
 }
+
+/*! Corner errors against the projected ground truth over poses, per axis. */
+struct CornerErrors {
+  double sum[2] = {0, 0}, sq[2] = {0, 0};
+  unsigned int n = 0;
+  double mean(unsigned int a) const { return sum[a] / n; }
+  double rms(unsigned int a) const { return std::sqrt(sq[a] / n); }
+};
+
+/*! The black square's projected corners at cMo (pixels, scenario order). */
+std::vector<vpImagePoint> projectedCorners(const TagScene &scene, const vpHomogeneousMatrix &cMo)
+{
+  const vpMatrix P = scene.tagCorners();
+  std::vector<vpImagePoint> corners(4);
+  for (unsigned int k = 0; k < 4; ++k) {
+    double c[3];
+    for (unsigned int r = 0; r < 3; ++r)
+      c[r] = cMo[r][0] * P[k][0] + cMo[r][1] * P[k][1] + cMo[r][3];
+    vpMeterPixelConversion::convertPoint(scene.camera().parameters(), c[0] / c[2], c[1] / c[2], corners[k]);
+  }
+  return corners;
+}
+
+/*! The window ImageSensor would search for a perfect prediction, and its decimation. */
+vpRect windowAround(const std::vector<vpImagePoint> &corners, double &decimation)
+{
+  double left = 1e9, right = -1e9, top = 1e9, bottom = -1e9, shortest = 1e9;
+  for (unsigned int k = 0; k < 4; ++k) {
+    left = std::min(left, corners[k].get_u());
+    right = std::max(right, corners[k].get_u());
+    top = std::min(top, corners[k].get_v());
+    bottom = std::max(bottom, corners[k].get_v());
+    shortest = std::min(shortest, vpImagePoint::distance(corners[k], corners[(k + 1) % 4]));
+  }
+  const double margin = ImageSensor::kWindowMargin * std::max(right - left, bottom - top);
+  decimation = TagDetector::decimationFor(shortest / TagScene::kTagCells);
+  return vpRect(vpImagePoint(top - margin, left - margin), vpImagePoint(bottom + margin, right + margin));
+}
+
+void expectAccurate(const CornerErrors &e, const std::string &path)
+{
+  // The accuracy targets: |mean| < 0.1 px (no systematic offset) and RMS <= 0.2 px per axis.
+  for (unsigned int a = 0; a < 2; ++a) {
+    EXPECT_LT(std::abs(e.mean(a)), 0.1) << path << ": " << (a ? "v" : "u") << " mean offset";
+    EXPECT_LE(e.rms(a), 0.2) << path << ": " << (a ? "v" : "u") << " RMS";
+  }
+  std::cout << path << ": corner error over " << e.n / 4 << " poses: mean (" << e.mean(0) << ", " << e.mean(1)
+            << ") px, RMS (" << e.rms(0) << ", " << e.rms(1) << ") px\n";
+}
 } // namespace
 
 TEST(TagDetector, CornersCarryNoOffsetFromTheProjectedGroundTruth)
@@ -35,41 +87,88 @@ TEST(TagDetector, CornersCarryNoOffsetFromTheProjectedGroundTruth)
   const CameraSettings camera;
   TagScene scene(kTexture, 0.10, camera);
   TagDetector detector(camera.parameters());
-  const vpMatrix P = scene.tagCorners();
-  double sum[2] = {0, 0}, sq[2] = {0, 0};
-  unsigned int n = 0;
+  CornerErrors full, window;
   vpImage<unsigned char> I;
   for (const auto &cMo : scenarioPoses(60)) {
     scene.render(cMo, I);
-    vpColVector s;
-    std::vector<vpImagePoint> corners;
-    ASSERT_TRUE(detector.detect(I, s, corners)) << "tag not found at pose\n" << cMo;
-    for (unsigned int k = 0; k < 4; ++k) {
-      double c[3];
-      for (unsigned int r = 0; r < 3; ++r)
-        c[r] = cMo[r][0] * P[k][0] + cMo[r][1] * P[k][1] + cMo[r][3];
-      double u, v;
-      vpMeterPixelConversion::convertPoint(camera.parameters(), c[0] / c[2], c[1] / c[2], u, v);
-      const double du = corners[k].get_u() - u, dv = corners[k].get_v() - v;
-      ASSERT_LT(std::hypot(du, dv), 2.0) << "corner " << k << " matched to the wrong point";
-      sum[0] += du;
-      sum[1] += dv;
-      sq[0] += du * du;
-      sq[1] += dv * dv;
-      ++n;
+    const std::vector<vpImagePoint> truth = projectedCorners(scene, cMo);
+    double decimation;
+    const vpRect around = windowAround(truth, decimation);
+    for (CornerErrors *e : {&full, &window}) {
+      vpColVector s;
+      std::vector<vpImagePoint> corners;
+      const bool found =
+          e == &full ? detector.detect(I, s, corners) : detector.detect(I, around, decimation, s, corners);
+      ASSERT_TRUE(found) << (e == &full ? "full image" : "window") << ": tag not found at pose\n" << cMo;
+      for (unsigned int k = 0; k < 4; ++k) {
+        const double du = corners[k].get_u() - truth[k].get_u(), dv = corners[k].get_v() - truth[k].get_v();
+        ASSERT_LT(std::hypot(du, dv), 2.0) << "corner " << k << " matched to the wrong point";
+        e->sum[0] += du;
+        e->sum[1] += dv;
+        e->sq[0] += du * du;
+        e->sq[1] += dv * dv;
+        ++e->n;
+      }
     }
   }
-  // The accuracy targets: |mean| < 0.1 px (no systematic offset) and RMS <= 0.2 px per axis.
-  for (unsigned int a = 0; a < 2; ++a) {
-    EXPECT_LT(std::abs(sum[a] / n), 0.1) << (a ? "v" : "u") << " mean offset";
-    EXPECT_LE(std::sqrt(sq[a] / n), 0.2) << (a ? "v" : "u") << " RMS";
-  }
-  RecordProperty("mean_u", std::to_string(sum[0] / n));
-  RecordProperty("mean_v", std::to_string(sum[1] / n));
-  RecordProperty("rms_u", std::to_string(std::sqrt(sq[0] / n)));
-  RecordProperty("rms_v", std::to_string(std::sqrt(sq[1] / n)));
-  std::cout << "corner error over " << n / 4 << " poses: mean (" << sum[0] / n << ", " << sum[1] / n << ") px, RMS ("
-            << std::sqrt(sq[0] / n) << ", " << std::sqrt(sq[1] / n) << ") px\n";
+  expectAccurate(full, "full image, decimation 1");
+  expectAccurate(window, "window, decimationFor()");
+  RecordProperty("rms_u", std::to_string(full.rms(0)));
+  RecordProperty("rms_v", std::to_string(full.rms(1)));
+  RecordProperty("window_rms_u", std::to_string(window.rms(0)));
+  RecordProperty("window_rms_v", std::to_string(window.rms(1)));
+}
+
+TEST(TagDetector, DecimationForKeepsTheCornersAtEveryDistance)
+{
+  // From 0.3 m (cells of 33 px: decimation 4) to 4 m (2.5 px: 1). At full resolution the worst
+  // corner over such poses is 0.7 px off; coarser decimations miss tags and place corners pixels
+  // off (measured: decimation 3 at 4-px cells missed 7 tags of 20 and put a corner 5.6 px off).
+  const CameraSettings camera;
+  TagScene scene(kTexture, 0.10, camera);
+  TagDetector detector(camera.parameters());
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  vpImage<unsigned char> I;
+  for (double z : {0.3, 0.5, 0.8, 1.2, 1.6, 2.0, 2.5, 3.0, 4.0})
+    for (unsigned int k = 0; k < 8; ++k) {
+      const vpHomogeneousMatrix cMo =
+          Scenario::poseFromDegrees(0.02 * z * u(rng), 0.02 * z * u(rng), z, 30 * u(rng), 30 * u(rng), 180 * u(rng));
+      scene.render(cMo, I);
+      const std::vector<vpImagePoint> truth = projectedCorners(scene, cMo);
+      double decimation;
+      const vpRect around = windowAround(truth, decimation);
+      vpColVector s;
+      std::vector<vpImagePoint> corners;
+      ASSERT_TRUE(detector.detect(I, around, decimation, s, corners)) << "z = " << z << ", decimation " << decimation;
+      for (unsigned int c = 0; c < 4; ++c)
+        EXPECT_LT(vpImagePoint::distance(corners[c], truth[c]), 1.0) << "z = " << z << ", decimation " << decimation;
+    }
+  EXPECT_EQ(TagDetector::decimationFor(33.3), TagDetector::kMaxDecimation);
+  EXPECT_EQ(TagDetector::decimationFor(2.5), 1.0);
+}
+
+TEST(TagDetector, WindowSearchFindsOnlyWhatIsInside)
+{
+  const CameraSettings camera;
+  TagScene scene(kTexture, 0.10, camera);
+  TagDetector detector(camera.parameters());
+  vpImage<unsigned char> I;
+  const Scenario sc;
+  scene.render(sc.cMo, I);
+  const std::vector<vpImagePoint> truth = projectedCorners(scene, sc.cMo);
+  double decimation;
+  const vpRect around = windowAround(truth, decimation);
+  vpColVector s;
+  std::vector<vpImagePoint> corners;
+  ASSERT_TRUE(detector.detect(I, around, decimation, s, corners));
+  for (unsigned int c = 0; c < 4; ++c)
+    EXPECT_LT(vpImagePoint::distance(corners[c], truth[c]), 1.0) << "corners given in the whole image's pixels";
+  const vpRect half(around.getLeft(), around.getTop(), around.getWidth() / 2, around.getHeight());
+  EXPECT_FALSE(detector.detect(I, half, decimation, s, corners)) << "half the tag";
+  EXPECT_FALSE(detector.detect(I, vpRect(-100, -100, 50, 50), 1, s, corners)) << "outside the image";
+  EXPECT_FALSE(detector.detect(I, vpRect(around.getLeft(), around.getTop(), 3, 3), 1, s, corners)) << "3x3 pixels";
+  EXPECT_THROW(detector.detect(I, around, 0.5, s, corners), std::invalid_argument);
 }
 
 TEST(TagDetector, ImagesTooSmallForTheDetectorGiveNoDetection)

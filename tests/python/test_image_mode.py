@@ -83,6 +83,20 @@ def test_scene_and_detector_from_python():
     assert TagDetector(cam.px, cam.py, cam.u0, cam.v0).detect(np.full((480, 640), 128, np.uint8)) is None
 
 
+def test_window_search_from_python():
+    cam = CameraSettings()
+    sc = Scenario()
+    image = TagScene(default_texture(), 0.10, cam).render(sc.cMo)
+    detector = TagDetector(cam.px, cam.py, cam.u0, cam.v0)
+    s, corners = detector.detect(image)
+    (u_min, v_min), (u_max, v_max) = corners.min(axis=0) - 40, corners.max(axis=0) + 40
+    s_window, corners_window = detector.detect(image, window=(u_min, v_min, u_max, v_max), decimation=2.0)
+    np.testing.assert_allclose(corners_window, corners, atol=0.5)  # both within 0.2 px RMS of the truth
+    assert detector.detect(image, window=(0, 0, 60, 60)) is None  # the tag is not there
+    with pytest.raises(ValueError, match="window"):
+        detector.detect(image, window=(0, 0, 60))
+
+
 def test_sizes_the_renderer_and_detector_cannot_take_are_refused(tmp_path):
     """These crashed the interpreter (SIGSEGV, SIGFPE, an assertion in the AprilTag library)."""
     detector = TagDetector(800.0, 800.0, 320.0, 240.0)
@@ -130,3 +144,4 @@ def test_bad_image_settings_are_rejected(tmp_path):
     settings.texture = default_texture()
     with pytest.raises(ValueError, match="target.points"):
         ImageSensor(settings, square)
+

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -23,7 +24,6 @@ TagDetector::TagDetector(const vpCameraParameters &camera, const DetectorSetting
   : m_camera(camera), m_settings((settings.validate(), settings)),
     m_detector(std::make_unique<vpDetectorAprilTag>(vpDetectorAprilTag::TAG_36h11))
 {
-  m_detector->setAprilTagQuadDecimate(static_cast<float>(settings.decimation));
   m_detector->setAprilTagNbThreads(settings.threads);
 }
 
@@ -34,14 +34,48 @@ unsigned int TagDetector::minImageSide(double decimation)
   return 4 * static_cast<unsigned int>(std::min(std::ceil(decimation), double(kMaxImageSide)));
 }
 
+double TagDetector::decimationFor(double cellPixels)
+{
+  const double d = std::floor(cellPixels / kMinDecimatedCell);
+  return d >= 1 ? std::min(d, kMaxDecimation) : 1; // also for NaN
+}
+
 bool TagDetector::detect(const vpImage<unsigned char> &I, vpColVector &s, std::vector<vpImagePoint> &corners)
 {
-  if (I.getWidth() > kMaxImageSide || I.getHeight() > kMaxImageSide)
+  return detectShifted(I, 0, 0, m_settings.decimation, s, corners);
+}
+
+bool TagDetector::detect(const vpImage<unsigned char> &I, const vpRect &window, double decimation, vpColVector &s,
+                         std::vector<vpImagePoint> &corners)
+{
+  if (!(decimation >= 1) || !std::isfinite(decimation))
+    throw std::invalid_argument("TagDetector: the decimation must be >= 1, got " + std::to_string(decimation));
+  if (!std::isfinite(window.getLeft() + window.getRight() + window.getTop() + window.getBottom()))
+    return false;
+  const double left = std::max(0.0, std::floor(window.getLeft())), top = std::max(0.0, std::floor(window.getTop())),
+               right = std::min(I.getWidth() - 1.0, std::ceil(window.getRight())),
+               bottom = std::min(I.getHeight() - 1.0, std::ceil(window.getBottom()));
+  if (!(std::min(right - left, bottom - top) + 1 >= minImageSide(decimation)))
+    return false; // also for a window outside I
+  const auto j0 = static_cast<unsigned int>(left), i0 = static_cast<unsigned int>(top);
+  const auto width = static_cast<unsigned int>(right - left) + 1, height = static_cast<unsigned int>(bottom - top) + 1;
+  m_crop.resize(height, width, false);
+  for (unsigned int i = 0; i < height; ++i)
+    std::memcpy(m_crop[i], I[i0 + i] + j0, width);
+  return detectShifted(m_crop, i0, j0, decimation, s, corners);
+}
+
+bool TagDetector::detectShifted(const vpImage<unsigned char> &J, unsigned int top, unsigned int left,
+                                double decimation, vpColVector &s, std::vector<vpImagePoint> &corners)
+{
+  if (J.getWidth() > kMaxImageSide || J.getHeight() > kMaxImageSide)
     throw std::invalid_argument("TagDetector: the AprilTag detector takes images of at most " +
-                                std::to_string(kMaxImageSide) + " pixels a side, got " + std::to_string(I.getWidth()) +
-                                "x" + std::to_string(I.getHeight()));
-  const unsigned int smallest = minImageSide(m_settings.decimation);
-  if (I.getWidth() < smallest || I.getHeight() < smallest || !m_detector->detect(I))
+                                std::to_string(kMaxImageSide) + " pixels a side, got " + std::to_string(J.getWidth()) +
+                                "x" + std::to_string(J.getHeight()));
+  if (J.getWidth() < minImageSide(decimation) || J.getHeight() < minImageSide(decimation))
+    return false;
+  m_detector->setAprilTagQuadDecimate(static_cast<float>(decimation));
+  if (!m_detector->detect(J))
     return false;
   const std::vector<int> ids = m_detector->getTagsId();
   for (size_t k = 0; k < m_detector->getNbObjects(); ++k) {
@@ -54,7 +88,8 @@ bool TagDetector::detect(const vpImage<unsigned char> &I, vpColVector &s, std::v
     corners.assign(4, vpImagePoint());
     for (unsigned int c = 0; c < 4; ++c) {
       const unsigned int p = kCornerOrder[c];
-      corners[p] = vpImagePoint(polygon[c].get_i() - 0.5, polygon[c].get_j() - 0.5); // AprilTag -> ViSP centres
+      // AprilTag -> ViSP centres, and from J's pixels to the caller's
+      corners[p] = vpImagePoint(polygon[c].get_i() - 0.5 + top, polygon[c].get_j() - 0.5 + left);
       vpPixelMeterConversion::convertPoint(m_camera, corners[p], s[2 * p], s[2 * p + 1]);
     }
     return true;

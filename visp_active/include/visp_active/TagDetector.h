@@ -11,6 +11,7 @@
 #include <visp3/core/vpColVector.h>
 #include <visp3/core/vpImage.h>
 #include <visp3/core/vpImagePoint.h>
+#include <visp3/core/vpRect.h>
 #include <visp3/detection/vpDetectorAprilTag.h>
 
 namespace visp_active
@@ -54,17 +55,46 @@ public:
   /*!
     Detects tag id 0 in I. On success fills s (8: x, y per point, normalized, scenario order) and
     corners (pixels, ViSP convention, scenario order) and returns true; returns false otherwise,
-    and for an image with a side shorter than minImageSide(settings.decimation). Throws
-    std::invalid_argument when a side exceeds kMaxImageSide.
+    and for an image with a side shorter than minImageSide(settings.decimation). Throws std::invalid_argument when a
+    side exceeds kMaxImageSide.
   */
   bool detect(const vpImage<unsigned char> &I, vpColVector &s, std::vector<vpImagePoint> &corners);
+
+  /*!
+    Detects tag id 0 in the crop of I spanning window (vpRect's inclusive bounds, rounded outward
+    to whole pixels, clipped to I) at quad decimation \p decimation; the corners are returned in
+    I's pixels, as detect(I, s, corners) does. False when the tag is not found wholly inside the
+    crop, or when the crop has a side shorter than minImageSide(decimation).
+  */
+  bool detect(const vpImage<unsigned char> &I, const vpRect &window, double decimation, vpColVector &s,
+              std::vector<vpImagePoint> &corners);
 
   /*! Shortest image side the detector takes at a decimation: 4 decimated pixels, so 4 ceil(decimation). */
   static unsigned int minImageSide(double decimation);
 
+  /*!
+    The quad decimation that keeps the corners as accurate as at full resolution for a tag whose
+    cells are \p cellPixels wide: the largest integer up to kMaxDecimation leaving a cell at least
+    kMinDecimatedCell decimated pixels (1 below 2 kMinDecimatedCell). The corners are refined on the
+    full-resolution image either way; with cells under about 1.5 decimated pixels the quads are
+    missed or, worse, wrong by pixels (measured over distances of 0.3-4 m,
+    tests/cpp/test_tag_detector.cpp checks the rule).
+  */
+  static double decimationFor(double cellPixels);
+
+  /*! Smallest cell width, in decimated pixels, that decimationFor() leaves. */
+  static constexpr double kMinDecimatedCell = 3;
+  /*! Largest decimation decimationFor() answers. */
+  static constexpr double kMaxDecimation = 4;
+
 private:
+  /*! Detection in J at a decimation, J's pixel (0, 0) being pixel (top, left) of the caller's image. */
+  bool detectShifted(const vpImage<unsigned char> &J, unsigned int top, unsigned int left, double decimation,
+                     vpColVector &s, std::vector<vpImagePoint> &corners);
+
   vpCameraParameters m_camera;
   DetectorSettings m_settings;
   std::unique_ptr<vpDetectorAprilTag> m_detector;
+  vpImage<unsigned char> m_crop;
 };
 } // namespace visp_active
