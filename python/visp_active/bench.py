@@ -22,12 +22,17 @@ def _summary(values: list[float]) -> dict:
     return {"median": statistics.median(values), "min": min(values), "max": max(values), "repeats": len(values)}
 
 
-def image_loop(repeats: int = 5, duration: float = 3.0, rate: float = 60.0) -> dict:
+def image_loop(repeats: int = 5, duration: float = 3.0, rate: float = 60.0, search_window: bool = False) -> dict:
     """Closed-loop image mode, case 1, one thread: frames rendered and detected per second of wall
-    time with the control steps in between (1 kHz), and the share of the time in each part."""
+    time with the control steps in between (1 kHz), and the share of the time in each part.
+
+    ``search_window``: search each frame first in the window around the corners the controller
+    predicts (at the decimation the predicted tag's size allows), the whole image when the tag is not
+    there; False (the comparison): always the whole image at detector.decimation."""
     config = load_config(camera_rate=rate)
     config.scenario.duration = duration
-    fps, shares = [], {"render": [], "detect": [], "control": []}
+    config.image.search_window = search_window
+    fps, in_window, shares = [], [], {"render": [], "detect": [], "control": []}
     for _ in range(repeats):
         sensor = ImageSensor(config.image, config.scenario)
         sim = CaseSimulation(config.scenario, Case.ACTIVE, sensor)
@@ -35,12 +40,14 @@ def image_loop(repeats: int = 5, duration: float = 3.0, rate: float = 60.0) -> d
         sim.run()
         wall = time.perf_counter() - start
         fps.append(sensor.frames / wall)
+        in_window.append(sensor.window_detections / sensor.frames)
         shares["render"].append(sensor.render_seconds / wall)
         shares["detect"].append(sensor.detect_seconds / wall)
         shares["control"].append(1 - (sensor.render_seconds + sensor.detect_seconds) / wall)
     return {
         "fps": _summary(fps),
         "share": {k: statistics.median(v) for k, v in shares.items()},
+        "found_in_window": statistics.median(in_window),
         "resolution": [config.image.camera.width, config.image.camera.height],
         "camera_rate": rate,
         "control_rate": 1 / config.scenario.dt,
@@ -132,10 +139,12 @@ def batch(repeats: int = 5, scenarios: int = 100, workers: int | None = None) ->
 
 def run_all(repeats: int = 5, batch_scenarios: int = 100) -> dict:
     """Every figure, with the summary keys of the issue: step_ratio_vs_visp, step_speedup_vs_mvtb,
-    image_fps, paper_wall_s, scaling (N -> seconds per step)."""
+    image_fps (whole-image search), image_fps_roi (predicted-window search), paper_wall_s, scaling
+    (N -> seconds per step)."""
     step = step_vs_visp(repeats)
     mvtb = mvtb_step_seconds(repeats)
     loop = image_loop(repeats)
+    loop_roi = image_loop(repeats, search_window=True)
     wall = paper_wall(repeats)
     scale = scaling(repeats=max(3, repeats // 2))
     study = batch(repeats, batch_scenarios)
@@ -143,10 +152,12 @@ def run_all(repeats: int = 5, batch_scenarios: int = 100) -> dict:
         "step_ratio_vs_visp": step["ratio"],
         "step_speedup_vs_mvtb": None if mvtb is None else mvtb["median"] / step["ours_s"]["median"],
         "image_fps": loop["fps"]["median"],
+        "image_fps_roi": loop_roi["fps"]["median"],
         "paper_wall_s": wall["median"],
         "scaling": {str(n): v["median"] for n, v in scale.items()},
         "batch_runs_per_s": study["runs_per_s"]["median"],
         "batch_efficiency": study["efficiency"],
-        "details": {"step": step, "mvtb_step_s": mvtb, "image_loop": loop, "paper_wall_s": wall,
+        "details": {"step": step, "mvtb_step_s": mvtb, "image_loop": loop, "image_loop_roi": loop_roi,
+                    "paper_wall_s": wall,
                     "scaling_s": {str(n): v for n, v in scale.items()}, "batch": study},
     }

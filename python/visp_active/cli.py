@@ -74,10 +74,15 @@ def _run_bench(args) -> int:
     print(_row("(b) machinevision-toolbox IBVS step (us)", d["mvtb_step_s"], 1e6))
     if figures["step_speedup_vs_mvtb"] is not None:
         print(f"    speed-up of ours{figures['step_speedup_vs_mvtb']:>44.0f}x")
+    def shares(loop: dict) -> str:
+        share = loop["share"]
+        return (f"    shares: render {share['render']:.0%}, detect {share['detect']:.0%}, "
+                f"control and the rest {share['control']:.0%}")
+
     print(_row(f"(c) image loop {w}x{h}, frames/s, 1 thread", d["image_loop"]["fps"], 1, ".1f"))
-    share = d["image_loop"]["share"]
-    print(f"    shares: render {share['render']:.0%}, detect {share['detect']:.0%}, "
-          f"control and the rest {share['control']:.0%}")
+    print(shares(d["image_loop"]))
+    print(_row("    searching the predicted window first (ROI)", d["image_loop_roi"]["fps"], 1, ".1f"))
+    print(shares(d["image_loop_roi"]) + f", {d['image_loop_roi']['found_in_window']:.1%} found in the window")
     print(_row("(d) paper experiment, 4 cases, geometric (s)", d["paper_wall_s"], 1, ".3f"))
     base = d["scaling_s"]["4"]["median"]
     for n, v in d["scaling_s"].items():

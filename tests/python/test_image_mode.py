@@ -145,3 +145,11 @@ def test_bad_image_settings_are_rejected(tmp_path):
     with pytest.raises(ValueError, match="target.points"):
         ImageSensor(settings, square)
 
+
+def test_benchmark_loops_take_each_search_path():
+    from visp_active import bench
+
+    roi = bench.image_loop(1, duration=0.5, search_window=True)
+    whole = bench.image_loop(1, duration=0.5)
+    assert roi["found_in_window"] > 0.9  # all frames but the first, which has no prediction
+    assert whole["found_in_window"] == 0
