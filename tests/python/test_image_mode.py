@@ -4,8 +4,8 @@ import json
 import numpy as np
 import pytest
 
-from visp_active import (CameraSettings, ImageSensor, ImageSettings, PaperExperiment, Scenario, TagDetector,
-                         TagScene, load_config)
+from visp_active import (CameraSettings, ImageFaults, ImageSensor, ImageSettings, PaperExperiment, Scenario,
+                         TagDetector, TagScene, load_config)
 from visp_active.cli import main
 from visp_active.config import default_texture
 from visp_active.plots import rotation_from_theta_u
@@ -83,6 +83,44 @@ def test_scene_and_detector_from_python():
     assert TagDetector(cam.px, cam.py, cam.u0, cam.v0).detect(np.full((480, 640), 128, np.uint8)) is None
 
 
+def test_window_search_from_python():
+    cam = CameraSettings()
+    sc = Scenario()
+    image = TagScene(default_texture(), 0.10, cam).render(sc.cMo)
+    detector = TagDetector(cam.px, cam.py, cam.u0, cam.v0)
+    s, corners = detector.detect(image)
+    (u_min, v_min), (u_max, v_max) = corners.min(axis=0) - 40, corners.max(axis=0) + 40
+    s_window, corners_window = detector.detect(image, window=(u_min, v_min, u_max, v_max), decimation=2.0)
+    np.testing.assert_allclose(corners_window, corners, atol=0.5)  # both within 0.2 px RMS of the truth
+    assert detector.detect(image, window=(0, 0, 60, 60)) is None  # the tag is not there
+    with pytest.raises(ValueError, match="window"):
+        detector.detect(image, window=(0, 0, 60))
+
+
+def test_sizes_the_renderer_and_detector_cannot_take_are_refused(tmp_path):
+    """These crashed the interpreter (SIGSEGV, SIGFPE, an assertion in the AprilTag library)."""
+    detector = TagDetector(800.0, 800.0, 320.0, 240.0)
+    for shape in [(0, 0), (1, 1), (2, 2), (0, 10), (3, 640)]:
+        assert detector.detect(np.full(shape, 17, np.uint8)) is None, shape
+    assert TagDetector.min_image_side(1.0) == 4
+    with pytest.raises(ValueError, match="32767"):
+        detector.detect(np.full((4, TagDetector.max_image_side + 1), 128, np.uint8))
+    cam = CameraSettings()
+    cam.width = 32768
+    with pytest.raises(ValueError, match=r"camera\.width.*\[16, 32767\]"):
+        cam.validate()
+    faults = ImageFaults()
+    faults.blur_sigma = 85.0
+    with pytest.raises(ValueError, match=r"faults\.blur_sigma"):
+        TagScene(default_texture(), 0.10, CameraSettings(), faults)
+    for text, key in [("[camera]\nwidth = 32768\n", "camera.width"),
+                      ("[faults]\nblur_sigma = 85\n", "faults.blur_sigma")]:
+        path = tmp_path / "bad.toml"
+        path.write_text(text)
+        with pytest.raises(ValueError, match=key.replace(".", r"\.")):
+            load_config(path)
+
+
 def test_rotation_helper_matches_visp():
     M = Scenario.pose_from_degrees(0.1, -0.2, 0.7, 10, -25, 40)
     tu = np.radians(Scenario.pose_to_degrees(M)[3:])
@@ -106,3 +144,12 @@ def test_bad_image_settings_are_rejected(tmp_path):
     settings.texture = default_texture()
     with pytest.raises(ValueError, match="target.points"):
         ImageSensor(settings, square)
+
+
+def test_benchmark_loops_take_each_search_path():
+    from visp_active import bench
+
+    roi = bench.image_loop(1, duration=0.5, search_window=True)
+    whole = bench.image_loop(1, duration=0.5)
+    assert roi["found_in_window"] > 0.9  # all frames but the first, which has no prediction
+    assert whole["found_in_window"] == 0
