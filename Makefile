@@ -11,7 +11,7 @@ APT_PACKAGES := build-essential cmake ninja-build pkg-config git libvisp-dev lib
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 SOURCES := $(shell find CMakeLists.txt pyproject.toml visp_active python examples data benchmarks -type f \( -name '*.cpp' -o -name '*.h' -o -name '*.py' -o -name '*.txt' -o -name '*.toml' -o -name '*.png' \) 2>/dev/null)
 
-.PHONY: demo test system install cpp-test examples py-test sanitize clean
+.PHONY: demo test system install cpp-test examples py-test sanitize bench bench-venv clean
 
 demo: install
 	$(VENV)/bin/visp-active paper --mode geometric --out results/paper
@@ -68,8 +68,21 @@ sanitize: system
 	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:suppressions=$(CURDIR)/.ci/ubsan.supp \
 	  ctest --test-dir build/asan --output-on-failure
 
+# machinevision-toolbox-python for figure (b) of `visp-active bench`, in its own venv: it pulls
+# opencv-python and opencv-contrib-python, which must not sit beside the project's headless OpenCV.
+BENCH_VENV := .venv-bench
+$(BENCH_VENV)/.installed: | system
+	$(PYTHON) -m venv $(BENCH_VENV)
+	$(BENCH_VENV)/bin/python -m pip install -q --upgrade pip
+	$(BENCH_VENV)/bin/python -m pip install -q 'machinevision-toolbox-python>=2.4'
+	touch $@
+bench-venv: $(BENCH_VENV)/.installed
+
+bench: install bench-venv
+	$(VENV)/bin/visp-active bench --mvtb-python $(BENCH_VENV)/bin/python --json results/bench.json
+
 py-test: install
 	VISP_ACTIVE_EXAMPLES=$(CURDIR)/build/examples $(VPY) -m pytest -q
 
 clean:
-	rm -rf build $(VENV) results
+	rm -rf build $(VENV) $(BENCH_VENV) results

@@ -5,8 +5,11 @@ in the tests.
 """
 from __future__ import annotations
 
+import json
 import statistics
+import subprocess
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -66,29 +69,39 @@ def step_vs_visp(repeats: int = 5) -> dict:
             "ratio": statistics.median(ours) / statistics.median(visp)}
 
 
-def mvtb_step_seconds(repeats: int = 5, steps: int = 200) -> dict | None:
-    """Peter Corke's machinevision-toolbox-python IBVS step (graphics off) on the same scenario, or
-    None when the toolbox is not installed (pip install 'visp-active[bench]')."""
-    try:
-        from machinevisiontoolbox import IBVS, CentralCamera
-        from spatialmath import SE3
-    except ImportError:
+class BenchError(RuntimeError):
+    """A benchmark that cannot run as asked (the --mvtb-python interpreter, for instance)."""
+
+
+def mvtb_step_seconds(python: str | None, repeats: int = 5, steps: int = 200) -> dict | None:
+    """Peter Corke's machinevision-toolbox-python IBVS step (graphics off) on the same scenario,
+    timed in the interpreter ``python`` (a venv with the toolbox: ``make bench-venv``), or None
+    without one. BenchError when that interpreter cannot run or lacks the toolbox."""
+    if python is None:
         return None
     sc = Scenario()
-    P = np.asarray(sc.points).T
-    camera = CentralCamera.Default()  # f = 8 mm, 10 um pixels: 800 px, as our camera
     s_star, _ = sc.project(sc.cdMo)
-    p_d = camera.rho[0] ** -1 * camera.f[0] * s_star.reshape(-1, 2).T + np.c_[camera.pp]
-    pose_0 = SE3(np.linalg.inv(sc.cMo), check=False)
-    times = []
-    for _ in range(repeats):
-        ibvs = IBVS(camera, P=P, p_d=p_d, pose_0=pose_0, graphics=False, lmbda=0.5 * sc.dt)
-        ibvs.init()
-        start = time.perf_counter()
-        for k in range(steps):
-            ibvs.step(k * sc.dt)
-        times.append((time.perf_counter() - start) / steps)
-    return _summary(times)
+    job = {"points": np.asarray(sc.points).tolist(), "s_star": np.asarray(s_star).tolist(),
+           "wMc0": np.linalg.inv(np.asarray(sc.cMo)).tolist(), "dt": sc.dt, "repeats": repeats, "steps": steps}
+    probe = Path(__file__).with_name("mvtb_probe.py")
+    try:
+        proc = subprocess.run([python, str(probe)], input=json.dumps(job), capture_output=True, text=True,
+                              timeout=600)
+    except FileNotFoundError:
+        raise BenchError(f"--mvtb-python {python}: no such interpreter (make bench-venv creates "
+                         f".venv-bench/bin/python)") from None
+    except PermissionError:
+        raise BenchError(f"--mvtb-python {python}: not executable") from None
+    except subprocess.TimeoutExpired:
+        raise BenchError(f"--mvtb-python {python}: the toolbox's steps took over 600 s") from None
+    try:
+        out = json.loads(proc.stdout.strip().splitlines()[-1])
+    except (IndexError, json.JSONDecodeError):
+        raise BenchError(f"--mvtb-python {python}: the probe failed (exit {proc.returncode}): "
+                         f"{proc.stderr.strip()[-800:]}") from None
+    if "error" in out:
+        raise BenchError(f"--mvtb-python {python}: {out['error']} (make bench-venv installs it in .venv-bench)")
+    return {**_summary(out["times"]), "toolbox_version": out["version"], "python": out["python"]}
 
 
 def paper_wall(repeats: int = 5) -> dict:
@@ -137,12 +150,12 @@ def batch(repeats: int = 5, scenarios: int = 100, workers: int | None = None) ->
             "efficiency": statistics.median(rates) / (cores / single)}
 
 
-def run_all(repeats: int = 5, batch_scenarios: int = 100) -> dict:
+def run_all(repeats: int = 5, batch_scenarios: int = 100, mvtb_python: str | None = None) -> dict:
     """Every figure, with the summary keys of the issue: step_ratio_vs_visp, step_speedup_vs_mvtb,
     image_fps (whole-image search), image_fps_roi (predicted-window search), paper_wall_s, scaling
-    (N -> seconds per step)."""
+    (N -> seconds per step); the toolbox's step only with ``mvtb_python``, its interpreter."""
+    mvtb = mvtb_step_seconds(mvtb_python, repeats)  # first: a wrong interpreter fails before the long figures
     step = step_vs_visp(repeats)
-    mvtb = mvtb_step_seconds(repeats)
     loop = image_loop(repeats)
     loop_roi = image_loop(repeats, search_window=True)
     wall = paper_wall(repeats)

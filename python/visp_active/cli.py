@@ -48,12 +48,15 @@ def _parser() -> argparse.ArgumentParser:
     bench.add_argument("--repeats", type=int, default=5, help="repeats per figure (default 5)")
     bench.add_argument("--batch-scenarios", type=int, default=100, metavar="N",
                        help="scenarios of the example study timed for batch_runs_per_s (default 100)")
+    bench.add_argument("--mvtb-python", metavar="PATH",
+                       help="interpreter with machinevision-toolbox-python, for figure (b) "
+                            "(make bench-venv creates .venv-bench/bin/python); without it (b) is not measured")
     return parser
 
 
 def _row(label: str, summary: dict | None, scale: float = 1.0, fmt: str = ".2f") -> str:
     if summary is None:
-        return f"{label:<52}{'not installed':>30}"
+        return f"{label:<52}{'not measured (--mvtb-python)':>30}"
     return (f"{label:<52}{summary['median'] * scale:>10{fmt}}{summary['min'] * scale:>10{fmt}}"
             f"{summary['max'] * scale:>10{fmt}}")
 
@@ -65,7 +68,11 @@ def _run_bench(args) -> int:
     if args.batch_scenarios < 1:
         print("visp-active: --batch-scenarios must be at least 1", file=sys.stderr)
         return 2
-    figures = bench.run_all(args.repeats, args.batch_scenarios)
+    try:
+        figures = bench.run_all(args.repeats, args.batch_scenarios, args.mvtb_python)
+    except bench.BenchError as err:
+        print(f"visp-active bench: {err}", file=sys.stderr)
+        return 2
     d = figures["details"]
     w, h = d["image_loop"]["resolution"]
     print(f"{'figure':<52}{'median':>10}{'min':>10}{'max':>10}")

@@ -155,6 +155,7 @@ KEYS: dict[str, tuple[str, str, Callable[[Any], Any], Callable[[Any], Any]]] = {
     "faults.seed": ("image", "faults.seed", _count, int),
     "detector.decimation": ("image", "detector.decimation", _number, float),
     "detector.threads": ("image", "detector.threads", _count, int),
+    "detector.search_window": ("image", "search_window", _boolean, bool),
 }
 
 

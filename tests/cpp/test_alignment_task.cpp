@@ -24,6 +24,22 @@ void perpendicularErrorAt(const Scenario &sc, const vpColVector &sStar, const vp
   e = s - sStar;
   ePerp = AlignmentTask::perpendicularError(e, InteractionMatrix::compute(s, chi) * (u + uDot * h));
 }
+/*! A random scene of n points, a goal 20 % of the way to another scene's features, and the norm
+    task (kp = kv = 4) updated there. */
+struct AlignmentInputs {
+  Scene scene;
+  vpColVector sStar, s, chi, e;
+  vpMatrix L, Ld;
+  NormTask task{4, 4};
+  AlignmentInputs(unsigned int n, unsigned int seed, unsigned int goalSeed)
+    : scene(n, seed), sStar(Scene(n, goalSeed).s() * 0.2 + scene.s() * 0.8), s(scene.s()), chi(scene.chi())
+  {
+    L = InteractionMatrix::compute(s, chi);
+    Ld = InteractionMatrix::derivative(s, chi, L * scene.u, SfmModel::fu(s, chi, scene.u));
+    e = s - sStar;
+    task.update(e, L, Ld, scene.u);
+  }
+};
 } // namespace
 
 class AlignmentTaskTest : public ::testing::TestWithParam<unsigned int>
@@ -35,14 +51,11 @@ TEST_P(AlignmentTaskTest, PerpendicularErrorDecaysAtKAlignWhileNuKeepsItsDynamic
   // N = 3: L is invertible, e is in its range and e_perp is fully controllable, so the part of
   // de_perp/dt orthogonal to e must be exactly -k_a e_perp (its part along e is fixed by geometry:
   // e^T e_perp = 0 gives e^T e_perp' = -|e_perp|^2).
-  Scene scene(3, GetParam());
-  const vpColVector sStar = Scene(3, GetParam() + 70).s() * 0.2 + scene.s() * 0.8;
-  const vpColVector s = scene.s(), chi = scene.chi();
-  const vpMatrix L = InteractionMatrix::compute(s, chi);
-  const vpMatrix Ld = InteractionMatrix::derivative(s, chi, L * scene.u, SfmModel::fu(s, chi, scene.u));
-  const vpColVector e = s - sStar;
-  NormTask task(4, 4);
-  task.update(e, L, Ld, scene.u);
+  const AlignmentInputs in(3, GetParam(), GetParam() + 70);
+  const Scene &scene = in.scene;
+  const vpColVector &sStar = in.sStar, &e = in.e;
+  const vpMatrix &L = in.L, &Ld = in.Ld;
+  const NormTask &task = in.task;
   const double kAlign = 7;
   const vpColVector uDot = AlignmentTask(kAlign).acceleration(task, e, L, Ld, scene.u);
 
@@ -86,16 +99,9 @@ TEST_P(AlignmentTaskTest, ClosedFormAgreesWithViSPsPseudoInverseOfLP)
   // The task solves (L P)^+ on an orthonormal basis of P's range with a 5x5 Cholesky; ViSP's SVD
   // of L P is the reference. They agree to cond(L B)^2 eps, about 1e-10 relative: 1e-9 of |u'|.
   const unsigned int n = 3 + GetParam() % 4;
-  Scene scene(n, 300 + GetParam());
-  const vpColVector sStar = Scene(n, 400 + GetParam()).s() * 0.2 + scene.s() * 0.8;
-  const vpColVector s = scene.s(), chi = scene.chi();
-  const vpMatrix L = InteractionMatrix::compute(s, chi);
-  const vpMatrix Ld = InteractionMatrix::derivative(s, chi, L * scene.u, SfmModel::fu(s, chi, scene.u));
-  const vpColVector e = s - sStar;
-  NormTask task(4, 4);
-  task.update(e, L, Ld, scene.u);
-  const vpColVector expected = alignmentBySvd(task, 7, e, L, Ld, scene.u);
-  const vpColVector uDot = AlignmentTask(7).acceleration(task, e, L, Ld, scene.u);
+  const AlignmentInputs in(n, 300 + GetParam(), 400 + GetParam());
+  const vpColVector expected = alignmentBySvd(in.task, 7, in.e, in.L, in.Ld, in.scene.u);
+  const vpColVector uDot = AlignmentTask(7).acceleration(in.task, in.e, in.L, in.Ld, in.scene.u);
   for (unsigned int i = 0; i < 6; ++i)
     EXPECT_NEAR(uDot[i], expected[i], 1e-9 * expected.frobeniusNorm()) << "N = " << n;
 }

@@ -2,7 +2,7 @@
 that should not move any number (a refactor, a speed-up) is caught.
 
 Regenerate only when a change is meant to alter the results, and say so in its commit:
-    python tests/python/reference.py
+    python tests/python/reference.py [geometric] [image]
 """
 from __future__ import annotations
 
@@ -54,5 +54,12 @@ def differences(reference: dict, measured: dict, rel: float) -> list[str]:
 
 
 if __name__ == "__main__":
-    PATH.write_text(json.dumps({mode: measure(mode) for mode in MODES}, indent=1) + "\n")
-    print(f"wrote {PATH}")
+    import sys
+
+    modes = sys.argv[1:] or list(MODES)  # e.g. `reference.py image`: regenerate that mode only
+    if not set(modes) <= set(MODES):
+        sys.exit(f"usage: reference.py [{' | '.join(MODES)}]...")
+    document = json.loads(PATH.read_text()) if PATH.exists() else {}
+    document.update({mode: measure(mode) for mode in modes})
+    PATH.write_text(json.dumps(document, indent=1) + "\n")
+    print(f"wrote {', '.join(modes)} into {PATH}")

@@ -58,3 +58,33 @@ def test_bench_prints_and_writes_json(tmp_path, capsys):
     assert doc["image_fps"] > 0 and doc["step_ratio_vs_visp"] > 0 and doc["batch_runs_per_s"] > 0
     assert set(doc["scaling"]) == {"4", "16", "64", "256"}
     assert main(["bench", "--repeats", "0"]) == 2
+
+
+def test_bench_checks_the_mvtb_interpreter_before_measuring(tmp_path, capsys):
+    assert main(["bench", "--mvtb-python", str(tmp_path / "nope")]) == 2
+    assert "no such interpreter" in capsys.readouterr().err
+    try:
+        import machinevisiontoolbox  # noqa: F401  (the project's venv never has it: make bench-venv)
+    except ImportError:
+        assert main(["bench", "--mvtb-python", sys.executable]) == 2
+        assert "not importable" in capsys.readouterr().err
+
+
+def test_mvtb_probe_protocol(tmp_path, monkeypatch):
+    # A stand-in toolbox on PYTHONPATH: the probe gets the scenario on stdin, steps IBVS, and its
+    # times come back as a summary; the real toolbox runs the same code (make bench-venv).
+    fake = tmp_path / "machinevisiontoolbox"
+    fake.mkdir()
+    (fake / "__init__.py").write_text(
+        "import numpy as np\n__version__ = 'stand-in'\nSTEPS = []\n"
+        "class CentralCamera:\n    rho = np.array([1e-5, 1e-5]); f = np.array([8e-3, 8e-3]); pp = np.array([320., 240.])\n"
+        "    @classmethod\n    def Default(cls): return cls()\n"
+        "class IBVS:\n    def __init__(self, camera, P, p_d, pose_0, graphics, lmbda):\n"
+        "        assert P.shape == (3, 4) and p_d.shape == (2, 4) and not graphics\n"
+        "    def init(self): pass\n    def step(self, t): STEPS.append(t)\n")
+    (tmp_path / "spatialmath.py").write_text("class SE3:\n    def __init__(self, M, check=True): self.M = M\n")
+    monkeypatch.setenv("PYTHONPATH", str(tmp_path))
+    from visp_active import bench
+
+    out = bench.mvtb_step_seconds(sys.executable, repeats=2, steps=3)
+    assert out["repeats"] == 2 and out["toolbox_version"] == "stand-in" and 0 < out["min"] <= out["max"]

@@ -83,6 +83,13 @@ ActiveServo::ActiveServo(const vpColVector &sStar, const vpColVector &chiStar, C
     m_observer = std::make_unique<Observer>(settings.alpha, settings.d); // initialised at the first measurement
   m_chiLaw.resize(n, false);
   m_chiLaw = depth == DepthSource::Constant ? chiStar : vpColVector(n, settings.chiHat0);
+  // the law's storage, sized once: update() allocates nothing but at the first measurement and while seeding
+  m_L.resize(2 * n, 6);
+  m_Ldot.resize(2 * n, 6);
+  m_P.resize(6, 6);
+  m_chiDot.resize(n);
+  m_r.resize(6);
+  m_alignAcc.resize(6);
 }
 
 ActiveServo::ActiveServo(const std::vector<vpFeaturePoint> &desired, ControlLaw law, DepthSource depth,

@@ -33,9 +33,15 @@ void CaseMetrics::add(double t, double nu, double nuTrue, double z, bool active,
     if (nu > 0) {
       if (std::isnan(m_firstMeasured))
         m_firstMeasured = t;
+      if (m_recent.size() == m_recent.capacity() && m_head > 0) {
+        if (2 * m_head < m_recent.capacity()) // the window fills more than half: room for twice it
+          m_recent.reserve(2 * m_recent.capacity());
+        m_recent.erase(m_recent.begin(), m_recent.begin() + static_cast<std::ptrdiff_t>(m_head));
+        m_head = 0;
+      }
       m_recent.emplace_back(t, nu);
-      while (m_recent.front().first < t - kDecayWindow)
-        m_recent.pop_front();
+      while (m_recent[m_head].first < t - kDecayWindow)
+        ++m_head;
     }
   }
   nuTrueFinal = nuTrue;
@@ -53,11 +59,17 @@ void CaseMetrics::add(double t, double nu, double nuTrue, double z, bool active,
   tEnd = t;
 }
 
+void CaseMetrics::reserve(double dt)
+{
+  if (dt > 0 && std::isfinite(dt))
+    m_recent.reserve(2 * (static_cast<size_t>(std::ceil(kDecayWindow / dt)) + 2)); // twice the window: rare compactions
+}
+
 void CaseMetrics::finish()
 {
-  if (m_recent.size() < 2 || m_recent.back().first - m_firstMeasured < kDecayWindow)
+  if (m_recent.size() - m_head < 2 || m_recent.back().first - m_firstMeasured < kDecayWindow)
     return;
-  const auto &[t0, nu0] = m_recent.front();
+  const auto &[t0, nu0] = m_recent[m_head];
   const auto &[t1, nu1] = m_recent.back();
   nuDecayRate = -std::log(nu1 / nu0) / (t1 - t0);
 }

@@ -89,6 +89,7 @@ CaseSimulation::CaseSimulation(const Scenario &scenario, Case c, std::shared_ptr
     m_steps(static_cast<unsigned int>(std::lround(scenario.duration / scenario.dt))), m_settledSince(kNaN)
 {
   m_servo.setMeasurementPeriod(m_sensor->period());
+  m_metrics.reserve(scenario.dt);
   const size_t samples = scenario.recordEvery ? m_steps / scenario.recordEvery + 1 : 0, n = scenario.pointCount();
   m_log.pointCount = static_cast<unsigned int>(n);
   m_log.robot = m_robot->name();

@@ -168,7 +168,7 @@ private:
   std::unique_ptr<Observer> m_observer;
   vpColVector m_sStar, m_chiStar, m_chiTrue, m_s, m_sMeasured, m_sPredicted, m_e, m_eDot, m_chiLaw, m_uDot,
       m_command;
-  // the step's storage, sized once: nothing is allocated in update() (but while seeding)
+  // the step's storage, sized in the constructor and at the first measurement
   vpMatrix m_L, m_Ldot, m_P;
   vpColVector m_chiDot, m_r, m_alignAcc;
   double m_measurementPeriod = 0, m_time = 0, m_lastMeasurement = 0, m_lastCorrection, m_lostTime;

@@ -4,7 +4,7 @@
 */
 #pragma once
 
-#include <deque>
+#include <vector>
 #include <utility>
 
 #include <visp3/core/vpColVector.h>
@@ -43,11 +43,16 @@ struct CaseMetrics {
   CaseMetrics();
   /*! Adds the sample of one control step. */
   void add(double t, double nu, double nuTrue, double z, bool active, const vpColVector &u);
+  /*! Sizes the buffer of the last kDecayWindow seconds for steps of dt, so that add() never allocates. */
+  void reserve(double dt);
   /*! Computes the figures that need the whole run (nuDecayRate). */
   void finish();
 
 private:
   double m_firstMeasured;
-  std::deque<std::pair<double, double>> m_recent; // (t, nu) of the last decayWindow seconds
+  // (t, nu) of the last decayWindow seconds: m_recent[m_head...], compacted in place when full, so
+  // that the buffer stops growing once it holds twice the window (no allocation in a run's steady state)
+  std::vector<std::pair<double, double>> m_recent;
+  size_t m_head = 0;
 };
 } // namespace visp_active

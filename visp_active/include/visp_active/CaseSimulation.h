@@ -84,7 +84,7 @@ struct CaseLog {
 
   The fixed integration scheme: at step k, measure s_k at pose k; the servo computes u'_k and the
   observer's derivatives with the executed u_k; the robot moves by u_k for dt (the free camera:
-  cMo <- exp(u_k dt)^-1 cMo, vpExponentialMap); then the command u_{k+1} = u_k + dt u'_k goes to
+  cMo <- exp(u_k dt)^-1 cMo, the SE(3) exponential); then the command u_{k+1} = u_k + dt u'_k goes to
   the robot, and explicit Euler advances s_hat and chi_hat.
 
   The run ends "completed" after duration, "target_lost" once the servo has braked to rest without

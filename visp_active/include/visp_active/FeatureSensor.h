@@ -72,7 +72,7 @@ struct ImageSettings {
   DetectorSettings detector;    //!< detector.*
   /*! Search each frame first in the window around the corners the controller predicts
       (ImageSensor::predict), in the whole image when the tag is not there; false: always the whole
-      image, as the benchmarks' comparison figure does. No TOML key (Python: search_window). */
+      image, as the benchmarks' comparison figure does (detector.search_window). */
   bool searchWindow = true;
   /*! Throws std::invalid_argument naming the key. */
   void validate() const;

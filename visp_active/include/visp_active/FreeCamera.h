@@ -11,8 +11,10 @@ namespace visp_active
 /*!
   \class FreeCamera
   \brief A camera moved by its twist u = (v, w) (camera frame): over dt,
-  \f$ {}^c\mathbf{M}_o \leftarrow \exp(\mathbf{u}\,dt)^{-1}\,{}^c\mathbf{M}_o \f$ (vpExponentialMap), what
-  vpSimulatorCamera does, written on cMo so that the fixed integration scheme is explicit.
+  \f$ {}^c\mathbf{M}_o \leftarrow \exp(\mathbf{u}\,dt)^{-1}\,{}^c\mathbf{M}_o \f$, what vpSimulatorCamera
+  does, written on cMo so that the fixed integration scheme is explicit. The exponential is
+  vpExponentialMap::direct's, in closed form on cMo's entries (no heap allocation; the test holds
+  them to 1e-14).
 
   No saturation unless configured: with maxTranslationSpeed or maxRotationSpeed positive the
   command is scaled as vpRobot::saturateVelocities does, keeping its direction.
