@@ -8,10 +8,10 @@ from pathlib import Path
 from typing import Iterable, Sequence
 
 import numpy as np
-from tqdm.auto import tqdm
 
 from . import _io
 from . import plots
+from ._progress import ProgressBar
 from ._core import Case, CaseSimulation, ImageSensor, ImageSettings, Scenario, TagScene, robot_kind_name
 from .config import ConfigError, default_texture, load_config, scenario_to_toml
 from .results import CASE_NAMES, CaseResult
@@ -91,7 +91,7 @@ class PaperExperiment:
             done[c] = sims[c].step_count + 1
 
         total = sum(s.step_count + 1 for s in sims.values())
-        with tqdm(total=total, desc=f"{self.mode} cases {cases}", unit="step", unit_scale=True,
+        with ProgressBar(total=total, desc=f"{self.mode} cases {cases}", unit="step", unit_scale=True,
                   disable=None if progress is None else not progress, leave=False) as bar:
             if threads == 1:
                 for c in cases:

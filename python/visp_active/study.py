@@ -24,12 +24,15 @@ from numpy's generator seeded with (seed, draw), so any scenario can be run agai
 """
 from __future__ import annotations
 
+import ctypes
 import fcntl
 import hashlib
 import itertools
 import json
 import math
 import os
+import signal
+import threading
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass, field
 from functools import lru_cache
@@ -38,9 +41,9 @@ from pathlib import Path
 from typing import Any, Callable, Iterable, Iterator
 
 import numpy as np
-from tqdm.auto import tqdm
 
 from . import _io
+from ._progress import ProgressBar
 from .config import KEYS, ConfigError, config_items, load_config, read_toml
 from .experiment import MODES, PaperExperiment
 from .results import CASE_COLORS, CASE_NAMES
@@ -323,10 +326,11 @@ class Study:
             done = dict(journal.records) if journal else dict(self.records)
             todo = [i for i in range(self.spec.total) if i not in done]
             failures = sum(_failed(r) for r in done.values())
-            bar = tqdm(total=self.spec.total, initial=len(done), desc="scenarios", unit="scenario",
+            bar = ProgressBar(total=self.spec.total, initial=len(done), desc="scenarios", unit="scenario",
                        disable=None if progress is None else not progress)
             bar.set_postfix(failed=failures)
-            for record in _execute(self.spec, todo, workers, client):
+            inherited = (journal.fd, journal.lock.fileno()) if journal else ()
+            for record in _execute(self.spec, todo, workers, client, inherited):
                 series = record.pop("series", None)
                 if journal:
                     if series is not None:
@@ -360,7 +364,10 @@ class Study:
         return plot_summary(self.results, self.spec, path)
 
 
-def _execute(spec: StudySpec, todo: list[int], workers: int | None, client) -> Iterator[dict]:
+def _execute(spec: StudySpec, todo: list[int], workers: int | None, client,
+             inherited: tuple[int, ...] = ()) -> Iterator[dict]:
+    """Records of the scenarios ``todo``, as they finish; ``inherited``: this process's file
+    descriptors that the workers must not keep open (the study folder's lock and journal)."""
     if not todo:
         return
     text = json.dumps(spec.canonical(), sort_keys=True)
@@ -374,9 +381,37 @@ def _execute(spec: StudySpec, todo: list[int], workers: int | None, client) -> I
         for i in todo:
             yield run_scenario(text, i)
         return
-    with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("forkserver")) as pool:
+    with _pool(workers, inherited) as pool:
         yield from _bounded(lambda i: pool.submit(run_scenario, text, i), todo, 4 * workers,
                             lambda pending: wait(pending, return_when=FIRST_COMPLETED).done)
+
+
+def _pool(workers: int, inherited: tuple[int, ...]) -> ProcessPoolExecutor:
+    """The local pool. Its workers are forked from this process when it runs no other thread:
+    they start at once, with ViSP's libraries already loaded. Otherwise (a notebook, a program
+    with threads of its own) fork could copy a lock another thread holds, and they come from a
+    fork server, a fresh interpreter that first loads the ~270 shared libraries ViSP links
+    (0.4 s on the 2-core reference machine, a tenth of a 100-scenario study)."""
+    method = "fork" if threading.active_count() == 1 else "forkserver"
+    return ProcessPoolExecutor(max_workers=workers, mp_context=get_context(method),
+                               initializer=_worker_init, initargs=(method, os.getpid(), inherited))
+
+
+_PR_SET_PDEATHSIG = 1  # linux/prctl.h
+
+
+def _worker_init(method: str, batch: int, inherited: tuple[int, ...]) -> None:
+    """A worker dies with its parent (the batch, or the fork server, which exits with the
+    batch): killed alone, a batch leaves no orphan blocked forever on its task queue. A forked
+    worker also closes its copies of the folder's lock and journal, which would keep the folder
+    locked while it lives."""
+    if method == "fork":
+        for fd in inherited:
+            os.close(fd)
+    if ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGKILL) != 0:
+        raise OSError(ctypes.get_errno(), "prctl(PR_SET_PDEATHSIG) failed")
+    if method == "fork" and os.getppid() != batch:  # the batch died before prctl
+        os._exit(1)
 
 
 def _on_dask(text: str, todo: list[int], client) -> Iterator[dict]:

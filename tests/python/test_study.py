@@ -5,6 +5,7 @@ import pickle
 import signal
 import subprocess
 import sys
+import threading
 import time
 
 import numpy as np
@@ -13,6 +14,7 @@ import pytest
 
 from visp_active import ConfigError, Scenario, Study, StudySpec, load_config
 from visp_active.cli import main
+from visp_active import study as study_module
 from visp_active.study import run_scenario
 
 BOX = {"low": [-0.05, -0.05, 0.55, -20, -20, -45], "high": [0.05, 0.05, 0.8, 20, 20, 45]}
@@ -101,6 +103,57 @@ def test_a_killed_batch_resumes_to_the_records_of_an_uninterrupted_one(tmp_path)
     lines = journal.read_text().splitlines()
     assert sorted(json.loads(line)["index"] for line in lines) == list(range(16)), "every scenario exactly once"
     assert _records(journal) == _records(whole / "runs.jsonl")
+
+
+def _group_alive(pgid):
+    try:
+        os.killpg(pgid, 0)
+        return True
+    except ProcessLookupError:
+        return False
+
+
+def test_a_batch_killed_alone_takes_its_workers_with_it_and_frees_its_folder(tmp_path):
+    spec = _write(tmp_path, _spec(16, duration=4.0))
+    out = tmp_path / "out"
+    proc = subprocess.Popen([sys.executable, "-m", "visp_active.cli", "batch", "--spec", str(spec), "--out", str(out),
+                             "--workers", "2"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
+    journal = out / "runs.jsonl"
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and not (journal.exists() and journal.read_text().count("\n") >= 2):
+        time.sleep(0.01)
+    os.kill(proc.pid, signal.SIGKILL)  # the batch only, as `kill -9 PID` does; its workers are left to die
+    proc.wait()
+    deadline = time.monotonic() + 30  # a scenario here takes well under a second; 30 s is only a hang guard
+    while time.monotonic() < deadline and _group_alive(proc.pid):
+        time.sleep(0.01)
+    alive = _group_alive(proc.pid)
+    if alive:
+        os.killpg(proc.pid, signal.SIGKILL)
+    assert not alive, "no worker outlives the batch"
+    assert main(["batch", "--spec", str(spec), "--out", str(out), "--workers", "2"]) == 0, "the folder is free again"
+    assert sorted(json.loads(line)["index"] for line in journal.read_text().splitlines()) == list(range(16))
+
+
+def test_forked_workers_and_fork_server_workers_give_the_same_records(tmp_path, monkeypatch):
+    methods = []
+    get_context = study_module.get_context
+    monkeypatch.setattr(study_module, "get_context", lambda method: methods.append(method) or get_context(method))
+    spec = _spec(6, duration=1.0)
+    assert threading.active_count() == 1, "the test process runs no other thread, so the pool forks"
+    forked = Study.from_spec(spec).run(out=tmp_path / "forked", workers=2)
+    stop = threading.Event()
+    other = threading.Thread(target=stop.wait)
+    other.start()
+    try:
+        served = Study.from_spec(spec).run(out=tmp_path / "served", workers=2)
+    finally:
+        stop.set()
+        other.join()
+    assert methods == ["fork", "forkserver"]
+    assert forked.records == served.records
+    assert _records(tmp_path / "forked" / "runs.jsonl") == _records(tmp_path / "served" / "runs.jsonl")
 
 
 def test_a_dask_local_cluster_gives_the_records_of_the_local_pool(tmp_path):
