@@ -84,24 +84,34 @@ def test_malformed_specs_are_refused_before_anything_runs(tmp_path, capsys, chan
     assert not out.exists(), "nothing is written"
 
 
+def _batch_in_background(spec, out, records):
+    """A batch in a session of its own (the group id is its pid), once it has written ``records``."""
+    proc = subprocess.Popen([sys.executable, "-m", "visp_active.cli", "batch", "--spec", str(spec), "--out", str(out),
+                             "--workers", "2"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
+    journal = out / "runs.jsonl"
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and not (journal.exists() and journal.read_text().count("\n") >= records):
+        time.sleep(0.01)
+    return proc
+
+
+def _indices(journal):
+    return sorted(json.loads(line)["index"] for line in journal.read_text().splitlines())
+
+
 def test_a_killed_batch_resumes_to_the_records_of_an_uninterrupted_one(tmp_path):
     spec = _write(tmp_path, _spec(16, duration=4.0))
     whole, cut = tmp_path / "whole", tmp_path / "cut"
     assert main(["batch", "--spec", str(spec), "--out", str(whole), "--workers", "2"]) == 0
-    proc = subprocess.Popen([sys.executable, "-m", "visp_active.cli", "batch", "--spec", str(spec), "--out", str(cut),
-                             "--workers", "2"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                            start_new_session=True)
-    journal = cut / "runs.jsonl"
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and not (journal.exists() and journal.read_text().count("\n") >= 4):
-        time.sleep(0.01)
+    proc = _batch_in_background(spec, cut, 4)
     os.killpg(proc.pid, signal.SIGKILL)  # the batch and its workers, mid-run
     proc.wait()
+    journal = cut / "runs.jsonl"
     written = journal.read_text().count("\n")
     assert 4 <= written < 16, "killed mid-batch"
     assert main(["batch", "--spec", str(spec), "--out", str(cut), "--workers", "2"]) == 0
-    lines = journal.read_text().splitlines()
-    assert sorted(json.loads(line)["index"] for line in lines) == list(range(16)), "every scenario exactly once"
+    assert _indices(journal) == list(range(16)), "every scenario exactly once"
     assert _records(journal) == _records(whole / "runs.jsonl")
 
 
@@ -116,13 +126,7 @@ def _group_alive(pgid):
 def test_a_batch_killed_alone_takes_its_workers_with_it_and_frees_its_folder(tmp_path):
     spec = _write(tmp_path, _spec(16, duration=4.0))
     out = tmp_path / "out"
-    proc = subprocess.Popen([sys.executable, "-m", "visp_active.cli", "batch", "--spec", str(spec), "--out", str(out),
-                             "--workers", "2"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                            start_new_session=True)
-    journal = out / "runs.jsonl"
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and not (journal.exists() and journal.read_text().count("\n") >= 2):
-        time.sleep(0.01)
+    proc = _batch_in_background(spec, out, 2)
     os.kill(proc.pid, signal.SIGKILL)  # the batch only, as `kill -9 PID` does; its workers are left to die
     proc.wait()
     deadline = time.monotonic() + 30  # a scenario here takes well under a second; 30 s is only a hang guard
@@ -133,7 +137,7 @@ def test_a_batch_killed_alone_takes_its_workers_with_it_and_frees_its_folder(tmp
         os.killpg(proc.pid, signal.SIGKILL)
     assert not alive, "no worker outlives the batch"
     assert main(["batch", "--spec", str(spec), "--out", str(out), "--workers", "2"]) == 0, "the folder is free again"
-    assert sorted(json.loads(line)["index"] for line in journal.read_text().splitlines()) == list(range(16))
+    assert _indices(out / "runs.jsonl") == list(range(16)), "every scenario exactly once"
 
 
 def test_forked_workers_and_fork_server_workers_give_the_same_records(tmp_path, monkeypatch):
