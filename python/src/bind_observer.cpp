@@ -23,5 +23,8 @@ void bindObserver(py::module_ &m)
       .def_property_readonly("sigma_squared", &Observer::sigmaSquared)
       .def_property_readonly("s_hat_dot", &Observer::sHatDot)
       .def_property_readonly("chi_hat_dot", &Observer::chiHatDot)
-      .def_property_readonly("chi_hat_model_dot", &Observer::chiHatModelDot);
+      .def_property_readonly("chi_hat_model_dot", &Observer::chiHatModelDot)
+      .def_property_readonly("chi_hat_rate", &Observer::chiHatRate,
+                             "f_u + alpha Omega^T xi: the rate of the estimate, the innovation at weight 1 "
+                             "(what the control laws differentiate)");
 }

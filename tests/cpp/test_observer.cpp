@@ -136,3 +136,31 @@ TEST(Observer, RejectsBadInput)
   EXPECT_THROW(obs.integrate(0), std::invalid_argument);
   EXPECT_THROW(obs.gain(4), std::out_of_range);
 }
+
+TEST(Observer, RateCountsTheInnovationOnceWhateverItsWeight)
+{
+  // A measurement covering w steps applies w times the innovation at once (the catch-up of the
+  // interval); chiHatRate() keeps it at weight 1, the rate the control laws differentiate.
+  Scene scene(4, 3);
+  Observer once(500, 1), caughtUp(500, 1);
+  vpColVector chiHat0 = scene.chi();
+  for (unsigned int i = 0; i < chiHat0.size(); ++i)
+    chiHat0[i] *= 0.7;
+  vpColVector sHat0 = scene.s();
+  for (unsigned int r = 0; r < sHat0.size(); ++r)
+    sHat0[r] += 0.002 * (r % 3 ? 1.0 : -1.0); // a nonzero innovation xi
+  once.initialize(sHat0, chiHat0);
+  caughtUp.initialize(sHat0, chiHat0);
+  const double w = 17;
+  once.computeDerivatives(scene.s(), scene.u);
+  caughtUp.computeDerivatives(scene.s(), scene.u, w);
+  for (unsigned int i = 0; i < 4; ++i) {
+    const double model = caughtUp.chiHatModelDot()[i], innovation = once.chiHatDot()[i] - model;
+    ASSERT_GT(std::abs(innovation), 1e-3) << "the test needs an innovation";
+    EXPECT_DOUBLE_EQ(caughtUp.chiHatRate()[i], once.chiHatDot()[i]) << "point " << i;
+    EXPECT_DOUBLE_EQ(once.chiHatRate()[i], once.chiHatDot()[i]) << "point " << i;
+    // the same sum in another order: rounding of the larger of the terms
+    EXPECT_NEAR(caughtUp.chiHatDot()[i], model + w * innovation, 1e-14 * (std::abs(model) + w * std::abs(innovation)))
+        << "point " << i;
+  }
+}

@@ -59,6 +59,19 @@ def test_tag_partly_outside_the_image_ends_target_lost_with_files(tmp_path, caps
     assert "never detected" in capsys.readouterr().err
 
 
+# Poses of the user box where case 1 diverged at 30 Hz while L' took the observer's catch-up of each
+# frame's innovation (30 times the innovation in one step) as a rate: the twist got a kick at every
+# frame and grew in the alignment phase. L' needs the innovation at its rate (Observer::chiHatRate),
+# held between frames.
+@pytest.mark.parametrize("pose", [[0.0096, 0.0095, 0.6169, -13.2243, 10.6587, 15.5408],
+                                  [0.043, -0.0491, 0.725, 16.5827, -5.0267, -23.6849]], ids=["pose_a", "pose_b"])
+def test_case_1_at_30_hz_converges_where_frame_catch_ups_kicked_the_twist(pose):
+    config = load_config({"poses": {"initial": pose}, "camera": {"rate": 30.0}})
+    m = PaperExperiment(config.scenario, mode="image", image=config.image).run(cases=[1]).metrics()["cases"]["1"]
+    assert m["status"] == "completed", m["message"]
+    assert m["nu_final"] <= 5e-3 * m["nu0"]  # issue 3's bound in image mode
+
+
 def test_dropped_frames_and_noise_are_survived():
     config = load_config(camera_rate=60)
     config.image.drop_rate = 0.3

@@ -50,6 +50,20 @@ def test_exposes_sigma_xi_and_estimates():
     np.testing.assert_allclose(H, np.diag([2 * np.sqrt(500) * 0.1, 1.0]), atol=1e-12)
 
 
+def test_rate_counts_the_innovation_once_whatever_its_weight():
+    caught_up, once = Observer(500, 1), Observer(500, 1)
+    for obs in (caught_up, once):
+        obs.initialize(np.full(8, 0.02), np.full(4, 1.5))
+    s, u = np.linspace(-0.1, 0.1, 8), np.array([0.1, -0.05, 0.02, 0.1, 0, 0.2])
+    caught_up.compute_derivatives(s, u, 17.0)
+    once.compute_derivatives(s, u)
+    innovation = once.chi_hat_dot - once.chi_hat_model_dot
+    assert np.all(np.abs(innovation) > 1e-3), "the test needs an innovation"
+    np.testing.assert_array_equal(caught_up.chi_hat_rate, once.chi_hat_dot)
+    # the same sum in another order: rounding of its larger term
+    np.testing.assert_allclose(caught_up.chi_hat_dot, once.chi_hat_model_dot + 17 * innovation, rtol=0, atol=1e-13)
+
+
 def test_bad_use_raises_instead_of_crashing():
     with pytest.raises(ValueError, match="alpha"):
         Observer(-1, 1)

@@ -88,6 +88,7 @@ ActiveServo::ActiveServo(const vpColVector &sStar, const vpColVector &chiStar, C
   m_Ldot.resize(2 * n, 6);
   m_P.resize(6, 6);
   m_chiDot.resize(n);
+  m_innovationRate.resize(n); // zeros
   m_r.resize(6);
   m_alignAcc.resize(6);
 }
@@ -139,6 +140,7 @@ const vpColVector &ActiveServo::period(const vpColVector *s, double stamp, const
   const double dt = m_settings.dt;
   m_time = m_k * dt;
   const bool fresh = s != nullptr;
+  m_fresh = fresh;
   if (fresh) {
     m_sMeasured = *s;
     m_lastMeasurement = stamp;
@@ -207,14 +209,22 @@ void ActiveServo::lawAcceleration(const vpColVector &u)
                                   " diverged to " + std::to_string(m_chiLaw[i]));
       m_observer->initialize(m_s, m_observer->chiHat());
       m_observer->computeDerivatives(m_s, u);
+      m_fresh = true; // the innovation held for L' restarts too
     }
   }
-  // Velocity of the chi the law uses, for L': the observer's whole chi_hat' (the innovation
-  // alpha Omega xi included: in the first second it is several times f_u), 0 for chi*, f_u with the truth.
+  // Velocity of the chi the law uses, for L': 0 for chi*, f_u with the truth, and for the observer
+  // f_u plus the innovation alpha Omega xi (in the first second it is several times f_u) at its
+  // rate, the last measurement's held until the next: not the observer's catch-up of a whole
+  // interval at a measurement (chiHatDot()), which L' u would turn into a kick of the twist at
+  // every frame.
   const unsigned int n = m_chiLaw.size();
   switch (m_depth) {
   case DepthSource::Observer:
-    m_chiDot = m_observer->chiHatDot();
+    if (m_fresh)
+      for (unsigned int i = 0; i < n; ++i)
+        m_innovationRate[i] = m_observer->chiHatRate()[i] - m_observer->chiHatModelDot()[i];
+    for (unsigned int i = 0; i < n; ++i)
+      m_chiDot[i] = m_observer->chiHatModelDot()[i] + m_innovationRate[i];
     break;
   case DepthSource::Constant:
     m_chiDot.resize(n, true);

@@ -45,6 +45,7 @@ void Observer::initialize(const vpColVector &sHat0, const vpColVector &chiHat0)
   m_sHatDot.resize(2 * n, true);
   m_chiHatDot.resize(n, true);
   m_chiHatModelDot.resize(n, true);
+  m_chiHatRate.resize(n, true);
   m_omega.resize(2 * n, true);
 }
 
@@ -86,7 +87,9 @@ void Observer::computeDerivatives(const vpColVector &s, const vpColVector &u, do
     m_sHatDot[2 * i] = fmx + ox * chi + w * (h00 * xix + h01 * xiy); // eq. (2), first row
     m_sHatDot[2 * i + 1] = fmy + oy * chi + w * (h01 * xix + h11 * xiy);
     m_chiHatModelDot[i] = kernels::fu(x, y, chi, u.data);
-    m_chiHatDot[i] = m_chiHatModelDot[i] + w * m_alpha * (ox * xix + oy * xiy); // eq. (2), second row
+    const double innovation = m_alpha * (ox * xix + oy * xiy);
+    m_chiHatRate[i] = m_chiHatModelDot[i] + innovation;
+    m_chiHatDot[i] = m_chiHatModelDot[i] + w * innovation; // eq. (2), second row
   }
 }
 

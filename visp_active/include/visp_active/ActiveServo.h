@@ -170,9 +170,9 @@ private:
       m_command;
   // the step's storage, sized in the constructor and at the first measurement
   vpMatrix m_L, m_Ldot, m_P;
-  vpColVector m_chiDot, m_r, m_alignAcc;
+  vpColVector m_chiDot, m_innovationRate, m_r, m_alignAcc;
   double m_measurementPeriod = 0, m_time = 0, m_lastMeasurement = 0, m_lastCorrection, m_lostTime;
-  bool m_measuredOnce = false, m_braking = false, m_active = false, m_seeding = false;
+  bool m_measuredOnce = false, m_fresh = false, m_braking = false, m_active = false, m_seeding = false;
   unsigned int m_k = 0;
 };
 } // namespace visp_active

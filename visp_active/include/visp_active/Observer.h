@@ -62,11 +62,16 @@ public:
   const vpColVector &sigmaSquared() const { return m_sigma2; }
   /*! \f$ \dot{\hat{\mathbf{s}}} \f$ (2N). */
   const vpColVector &sHatDot() const { return m_sHatDot; }
-  /*! \f$ \dot{\hat{\boldsymbol\chi}} \f$ (N), innovation included. */
+  /*! \f$ \dot{\hat{\boldsymbol\chi}} \f$ (N), innovation included at innovationWeight: what integrate() applies. */
   const vpColVector &chiHatDot() const { return m_chiHatDot; }
   /*! \f$ \mathbf{f}_u(\mathbf{s}, \hat{\boldsymbol\chi}, \mathbf{u}) \f$: the model part of
-      \f$ \dot{\hat{\boldsymbol\chi}} \f$, without the innovation; what the control laws differentiate. */
+      \f$ \dot{\hat{\boldsymbol\chi}} \f$, without the innovation. */
   const vpColVector &chiHatModelDot() const { return m_chiHatModelDot; }
+  /*! \f$ \mathbf{f}_u + \alpha\boldsymbol\Omega^T\boldsymbol\xi \f$ (N): the rate of the estimate, the
+      innovation at weight 1 whatever innovationWeight; what the control laws differentiate (L').
+      With innovationWeight w > 1, chiHatDot() adds the catch-up of a whole interval, (w - 1) times
+      the innovation: a jump of chi_hat over one step, which the features do not follow. */
+  const vpColVector &chiHatRate() const { return m_chiHatRate; }
   /*! The 2x2 gain \f$ \mathbf{H}_i \f$ of point i at the last computeDerivatives. */
   vpMatrix gain(unsigned int i) const;
 
@@ -74,7 +79,7 @@ private:
   void gainEntries(unsigned int i, double &h00, double &h01, double &h11) const;
 
   double m_alpha, m_d;
-  vpColVector m_sHat, m_chiHat, m_xi, m_sigma2, m_sHatDot, m_chiHatDot, m_chiHatModelDot;
+  vpColVector m_sHat, m_chiHat, m_xi, m_sigma2, m_sHatDot, m_chiHatDot, m_chiHatModelDot, m_chiHatRate;
   vpColVector m_omega; // Omega_i stacked (2N), at the last computeDerivatives
 };
 } // namespace visp_active
