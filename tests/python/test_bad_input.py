@@ -147,7 +147,7 @@ def test_bad_texture_is_refused(tmp_path, capsys, kind):
     elif TEXTURES[kind] is not None:
         texture.write_bytes(TEXTURES[kind])
     code, err = _run(tmp_path, capsys, f'[target]\ntexture = "{texture}"\n', ["--mode", "image"])
-    assert code == 2 and "target.texture" in err and "Traceback" not in err, err
+    assert code == 2 and "target.texture" in err and str(texture) in err and "Traceback" not in err, err
 
 
 @pytest.mark.parametrize("kind, points", [

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <visp3/core/vpException.h>
 #include <visp3/core/vpImageFilter.h>
 #include <visp3/io/vpImageIo.h>
 
@@ -79,7 +80,11 @@ TagScene::TagScene(const std::string &texturePath, double tagSize, const CameraS
   requirePositive(tagSize, "target.tag_size");
   if (!std::ifstream(texturePath).good())
     throw std::runtime_error("TagScene: cannot read the tag texture '" + texturePath + "'");
-  vpImageIo::read(m_texture, texturePath);
+  try {
+    vpImageIo::read(m_texture, texturePath);
+  } catch (const vpException &e) { // ViSP's message ("PNG read error") does not name the file
+    throw std::runtime_error("TagScene: cannot read the tag texture '" + texturePath + "': " + e.getStringMessage());
+  }
   if (m_texture.getWidth() < 2 || m_texture.getHeight() < 2)
     throw std::runtime_error("TagScene: the tag texture '" + texturePath + "' must be at least 2 x 2 pixels");
 }
