@@ -131,6 +131,15 @@ def test_bad_input_is_refused_with_a_message_and_nothing_written(tmp_path, capsy
     assert not (tmp_path / "out").exists()
 
 
+@pytest.mark.parametrize("text, shown", [("[simulation]\ndt = 1e-9\n", "got 1e-09"),
+                                         ("[active]\nthreshold_on = 1.5\n", "got 1.5\n"),
+                                         ("[faults]\ndrop_rate = 1.5\n", "got 1.5\n")])
+def test_a_refused_value_is_shown_as_given(tmp_path, capsys, text, shown):
+    # not as std::to_string's six fixed decimals, which print 1e-9 as 0.000000
+    code, err = _run(tmp_path, capsys, text, [])
+    assert code == 2 and shown in err, err
+
+
 TEXTURES = {
     "missing": None, "empty": b"", "truncated": (Path(__file__).parents[2] / "data" / "tag36h11_0.png").read_bytes()[:200],
     "not an image": b"hello\n" * 10,

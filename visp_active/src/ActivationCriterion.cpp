@@ -1,4 +1,5 @@
 #include <visp_active/ActivationCriterion.h>
+#include <visp_active/Checks.h>
 #include <visp_active/SecondOrderIbvs.h>
 
 #include <algorithm>
@@ -11,10 +12,10 @@ ActivationCriterion::ActivationCriterion(Mode mode, double thresholdOn, double t
   : m_mode(mode), m_on(thresholdOn), m_off(thresholdOff), m_sqrtAlpha(std::sqrt(alpha))
 {
   if (!(thresholdOff > 0 && thresholdOff < 1))
-    throw std::invalid_argument("active.threshold_off must lie in (0, 1), got " + std::to_string(thresholdOff));
+    throw std::invalid_argument("active.threshold_off must lie in (0, 1), got " + formatNumber(thresholdOff));
   if (!(thresholdOn >= thresholdOff && thresholdOn < 1))
     throw std::invalid_argument("active.threshold_on must lie in [active.threshold_off, 1), got " +
-                                std::to_string(thresholdOn));
+                                formatNumber(thresholdOn));
   requirePositive(alpha, "ActivationCriterion: alpha");
 }
 

@@ -1,4 +1,5 @@
 #include <visp_active/ActiveServo.h>
+#include <visp_active/Checks.h>
 #include <visp_active/InteractionMatrix.h>
 #include <visp_active/SfmModel.h>
 
@@ -103,7 +104,7 @@ void ActiveServo::setMeasurementPeriod(double period)
 {
   if (!(period >= 0) || !std::isfinite(period))
     throw std::invalid_argument("ActiveServo::setMeasurementPeriod: the period must be >= 0 s, got " +
-                                std::to_string(period));
+                                formatNumber(period));
   m_measurementPeriod = period;
 }
 

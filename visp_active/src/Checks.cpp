@@ -8,6 +8,13 @@
 
 namespace visp_active
 {
+std::string formatNumber(double value)
+{
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
 void requirePositive(double value, const char *what)
 {
   if (!(value > 0) || !std::isfinite(value)) {

@@ -1,4 +1,5 @@
 #include <visp_active/FeatureSensor.h>
+#include <visp_active/Checks.h>
 #include <visp_active/SecondOrderIbvs.h>
 
 #include <visp3/core/vpMeterPixelConversion.h>
@@ -14,7 +15,7 @@ namespace visp_active
 FeatureSensor::FeatureSensor(double rate) : m_rate(rate)
 {
   if (!(rate >= 0) || !std::isfinite(rate))
-    throw std::invalid_argument("camera.rate must be positive (or 0: every control step), got " + std::to_string(rate));
+    throw std::invalid_argument("camera.rate must be positive (or 0: every control step), got " + formatNumber(rate));
 }
 
 bool FeatureSensor::frameDue(unsigned int k, double dt) const
@@ -37,7 +38,7 @@ void ImageSettings::validate() const
   detector.validate();
   requirePositive(rate, "camera.rate");
   if (!(dropRate >= 0 && dropRate < 1))
-    throw std::invalid_argument("faults.drop_rate must lie in [0, 1), got " + std::to_string(dropRate));
+    throw std::invalid_argument("faults.drop_rate must lie in [0, 1), got " + formatNumber(dropRate));
   if (texture.empty())
     throw std::invalid_argument("target.texture: no tag texture given");
 }

@@ -1,4 +1,5 @@
 #include <visp_active/FreeCamera.h>
+#include <visp_active/Checks.h>
 
 #include <cmath>
 #include <stdexcept>
@@ -39,7 +40,7 @@ void FreeCamera::setVelocity(const vpColVector &v)
 void FreeCamera::move(double dt)
 {
   if (!(dt > 0) || !std::isfinite(dt))
-    throw std::invalid_argument("FreeCamera::move: dt must be positive, got " + std::to_string(dt));
+    throw std::invalid_argument("FreeCamera::move: dt must be positive, got " + formatNumber(dt));
   // cMo <- exp(u dt)^-1 cMo with exp the SE(3) exponential of vpExponentialMap::direct, written on
   // cMo's 3x4 block in place (vpExponentialMap builds several heap-allocated matrices per call):
   // with W = [w dt]x and theta = |w dt|, R = I + a W + b W^2 and t = (I + b W + c W^2) v dt.

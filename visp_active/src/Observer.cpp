@@ -1,4 +1,5 @@
 #include <visp_active/Observer.h>
+#include <visp_active/Checks.h>
 #include <visp_active/SfmModel.h>
 
 #include "PointKernels.h"
@@ -18,9 +19,9 @@ constexpr double kSigmaFloor = 1e-12;
 Observer::Observer(double alpha, double d) : m_alpha(alpha), m_d(d)
 {
   if (!(alpha > 0) || !std::isfinite(alpha))
-    throw std::invalid_argument("Observer: alpha must be a positive finite gain, got " + std::to_string(alpha));
+    throw std::invalid_argument("Observer: alpha must be a positive finite gain, got " + formatNumber(alpha));
   if (!(d > 0) || !std::isfinite(d))
-    throw std::invalid_argument("Observer: d must be a positive finite gain, got " + std::to_string(d));
+    throw std::invalid_argument("Observer: d must be a positive finite gain, got " + formatNumber(d));
 }
 
 void Observer::initialize(const vpColVector &sHat0, const vpColVector &chiHat0)
@@ -96,7 +97,7 @@ void Observer::computeDerivatives(const vpColVector &s, const vpColVector &u, do
 void Observer::integrate(double dt)
 {
   if (!(dt > 0) || !std::isfinite(dt))
-    throw std::invalid_argument("Observer::integrate: dt must be positive, got " + std::to_string(dt));
+    throw std::invalid_argument("Observer::integrate: dt must be positive, got " + formatNumber(dt));
   for (unsigned int r = 0; r < m_sHat.size(); ++r)
     m_sHat[r] += dt * m_sHatDot[r];
   for (unsigned int i = 0; i < m_chiHat.size(); ++i)

@@ -1,4 +1,5 @@
 #include <visp_active/Scenario.h>
+#include <visp_active/Checks.h>
 #include <visp_active/SecondOrderIbvs.h>
 
 #include <cmath>
@@ -100,7 +101,7 @@ void Scenario::validate() const
       throw std::invalid_argument("target.displacement: not finite");
   if (!std::isnan(displacementTime) && !(displacementTime >= 0 && std::isfinite(displacementTime)))
     throw std::invalid_argument("target.displacement_time must be a time >= 0 (s), got " +
-                                std::to_string(displacementTime));
+                                formatNumber(displacementTime));
   ServoSettings::validate();
   robot.validate();
   requirePositive(duration, "simulation.duration");
@@ -109,7 +110,7 @@ void Scenario::validate() const
   requirePositive(stopHold, "simulation.stop_hold");
   if (!(convergedTolerance > 0 && convergedTolerance < 1))
     throw std::invalid_argument("simulation.converged_tolerance must lie in (0, 1), got " +
-                                std::to_string(convergedTolerance));
+                                formatNumber(convergedTolerance));
   requirePositive(maxSpeed, "limits.max_speed");
   requirePositive(maxRotationSpeed, "limits.max_rotation_speed");
   requirePositive(maxInverseDepth, "limits.max_inverse_depth");

@@ -1,4 +1,5 @@
 #include <visp_active/SecondOrderIbvs.h>
+#include <visp_active/Checks.h>
 #include <visp_active/ServoSettings.h>
 
 #include <cmath>
@@ -20,7 +21,7 @@ void ServoSettings::validate() const
   for (const auto &[value, key] : positives)
     requirePositive(value, key);
   if (!(dt >= 1e-6 && dt <= 0.1))
-    throw std::invalid_argument("simulation.dt must lie in [1e-6, 0.1] s, got " + std::to_string(dt));
+    throw std::invalid_argument("simulation.dt must lie in [1e-6, 0.1] s, got " + formatNumber(dt));
   // Explicit Euler follows a rate r only while r dt stays below 1; beyond, every run blows up.
   const std::pair<double, const char *> rates[] = {
       {kv, "control.kv"}, {std::sqrt(kp), "control.kp (as sqrt(kp))"}, {std::sqrt(alpha), "observer.alpha (as sqrt(alpha))"},
@@ -35,22 +36,22 @@ void ServoSettings::validate() const
     }
   if (chiHat0 > 1e4)
     throw std::invalid_argument("observer.chi_hat0 must be at most 1e4 1/m (a depth of 0.1 mm), got " +
-                                std::to_string(chiHat0));
+                                formatNumber(chiHat0));
   if (gamma > 1e6)
-    throw std::invalid_argument("active.gamma must be at most 1e6, got " + std::to_string(gamma));
+    throw std::invalid_argument("active.gamma must be at most 1e6, got " + formatNumber(gamma));
   if (!(thresholdOff > 0 && thresholdOff < 1))
-    throw std::invalid_argument("active.threshold_off must lie in (0, 1), got " + std::to_string(thresholdOff));
+    throw std::invalid_argument("active.threshold_off must lie in (0, 1), got " + formatNumber(thresholdOff));
   if (!(thresholdOn >= thresholdOff && thresholdOn < 1))
     throw std::invalid_argument("active.threshold_on must lie in [active.threshold_off, 1), got " +
-                                std::to_string(thresholdOn));
+                                formatNumber(thresholdOn));
   if (!(seed >= 0) || !std::isfinite(seed))
-    throw std::invalid_argument("active.seed must be >= 0, got " + std::to_string(seed));
+    throw std::invalid_argument("active.seed must be >= 0, got " + formatNumber(seed));
   if (!(swirlLimit >= 0) || !std::isfinite(swirlLimit))
-    throw std::invalid_argument("switching.swirl_limit must be >= 0 (0: none), got " + std::to_string(swirlLimit));
+    throw std::invalid_argument("switching.swirl_limit must be >= 0 (0: none), got " + formatNumber(swirlLimit));
   if (!(alignRatio > 0 && alignRatio < 1))
-    throw std::invalid_argument("switching.align_ratio must lie in (0, 1), got " + std::to_string(alignRatio));
+    throw std::invalid_argument("switching.align_ratio must lie in (0, 1), got " + formatNumber(alignRatio));
   if (!(nuFloor > 0 && nuFloor < nuSwitch))
     throw std::invalid_argument("switching.nu_floor must lie in (0, switching.nu_switch), got " +
-                                std::to_string(nuFloor));
+                                formatNumber(nuFloor));
 }
 } // namespace visp_active

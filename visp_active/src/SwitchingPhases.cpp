@@ -1,4 +1,5 @@
 #include <visp_active/AlignmentTask.h>
+#include <visp_active/Checks.h>
 #include <visp_active/SecondOrderIbvs.h>
 #include <visp_active/SwitchingPhases.h>
 
@@ -36,9 +37,9 @@ SwitchingPhases::SwitchingPhases(double nuSwitch, double alignRatio, double nuFl
 {
   requirePositive(nuSwitch, "SwitchingPhases: nuSwitch");
   if (!(alignRatio > 0 && alignRatio < 1))
-    throw std::invalid_argument("SwitchingPhases: alignRatio must lie in (0, 1), got " + std::to_string(alignRatio));
+    throw std::invalid_argument("SwitchingPhases: alignRatio must lie in (0, 1), got " + formatNumber(alignRatio));
   if (!(nuFloor > 0 && nuFloor < nuSwitch))
-    throw std::invalid_argument("SwitchingPhases: nuFloor must lie in (0, nuSwitch), got " + std::to_string(nuFloor));
+    throw std::invalid_argument("SwitchingPhases: nuFloor must lie in (0, nuSwitch), got " + formatNumber(nuFloor));
 }
 
 double SwitchingPhases::unreachableFraction(const vpColVector &e, const vpMatrix &L)

@@ -1,4 +1,5 @@
 #include <visp_active/TagDetector.h>
+#include <visp_active/Checks.h>
 
 #include <algorithm>
 #include <cmath>
@@ -15,7 +16,7 @@ constexpr unsigned int TagDetector::kCornerOrder[4];
 void DetectorSettings::validate() const
 {
   if (!(decimation >= 1) || !std::isfinite(decimation))
-    throw std::invalid_argument("detector.decimation must be >= 1, got " + std::to_string(decimation));
+    throw std::invalid_argument("detector.decimation must be >= 1, got " + formatNumber(decimation));
   if (threads < 1)
     throw std::invalid_argument("detector.threads must be >= 1, got " + std::to_string(threads));
 }
@@ -49,7 +50,7 @@ bool TagDetector::detect(const vpImage<unsigned char> &I, const vpRect &window, 
                          std::vector<vpImagePoint> &corners)
 {
   if (!(decimation >= 1) || !std::isfinite(decimation))
-    throw std::invalid_argument("TagDetector: the decimation must be >= 1, got " + std::to_string(decimation));
+    throw std::invalid_argument("TagDetector: the decimation must be >= 1, got " + formatNumber(decimation));
   if (!std::isfinite(window.getLeft() + window.getRight() + window.getTop() + window.getBottom()))
     return false;
   const double left = std::max(0.0, std::floor(window.getLeft())), top = std::max(0.0, std::floor(window.getTop())),

@@ -1,4 +1,5 @@
 #include <visp_active/TagScene.h>
+#include <visp_active/Checks.h>
 #include <visp_active/Scenario.h>
 #include <visp_active/SecondOrderIbvs.h>
 #include <visp_active/TagDetector.h>
@@ -53,9 +54,9 @@ void CameraSettings::validate() const
 void ImageFaults::validate() const
 {
   if (!(noiseSigma >= 0) || !std::isfinite(noiseSigma))
-    throw std::invalid_argument("faults.noise_sigma must be >= 0, got " + std::to_string(noiseSigma));
+    throw std::invalid_argument("faults.noise_sigma must be >= 0, got " + formatNumber(noiseSigma));
   if (!(blurSigma >= 0) || !std::isfinite(blurSigma))
-    throw std::invalid_argument("faults.blur_sigma must be >= 0, got " + std::to_string(blurSigma));
+    throw std::invalid_argument("faults.blur_sigma must be >= 0, got " + formatNumber(blurSigma));
 }
 
 void ImageFaults::validate(const CameraSettings &camera) const

@@ -1,4 +1,5 @@
 #include <visp_active/SecondOrderIbvs.h>
+#include <visp_active/Checks.h>
 #include <visp_active/Viper850Robot.h>
 
 #include <cmath>
@@ -117,7 +118,7 @@ void Viper850Robot::setVelocity(const vpColVector &v)
 void Viper850Robot::move(double dt)
 {
   if (!(dt > 0) || !std::isfinite(dt))
-    throw std::invalid_argument("Viper850Robot::move: dt must be positive, got " + std::to_string(dt));
+    throw std::invalid_argument("Viper850Robot::move: dt must be positive, got " + formatNumber(dt));
   if (stopped())
     return;
   const vpColVector qMin = m_model.getJointMin(), qMax = m_model.getJointMax();

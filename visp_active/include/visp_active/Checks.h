@@ -4,6 +4,8 @@
 */
 #pragma once
 
+#include <string>
+
 #include <visp3/core/vpArray2D.h>
 #include <visp3/core/vpColVector.h>
 #include <visp3/core/vpMatrix.h>
@@ -14,6 +16,10 @@ namespace visp_active
     twists): physical values are below 1e6 (inverse depths under 1e4 1/m, features under 1e2), and
     beyond about 1e150 the squares inside ViSP's SVD overflow and the decomposition fails. */
 constexpr double kMaxMagnitude = 1e12;
+
+/*! \p value as the error messages print it, in its shortest form (1e-09, 0.1, 4294.97): not
+    std::to_string's fixed six decimals, which show 1e-9 as 0.000000. */
+std::string formatNumber(double value);
 
 /*! Throws std::invalid_argument naming \p what unless \p value is a positive finite number. */
 void requirePositive(double value, const char *what);
