@@ -51,3 +51,22 @@ def test_demo_rejects_bad_arguments():
     assert proc.returncode == 2 and "not a finite number" in proc.stderr
     proc = _run([DEMO, "--robot", "hexapod"])
     assert proc.returncode == 2 and "--robot" in proc.stderr
+
+
+@pytest.mark.parametrize("args, key", [
+    (["--save", "FILE"], "--save"), (["--save-every", "1e20"], "--save-every"), (["--save-every", "0"], "--save-every"),
+    (["--case", "2.7"], "--case"), (["--rate", "1e9"], "--rate"), (["--texture", "/etc/passwd"], "--texture")])
+def test_demo_refuses_what_it_once_crashed_on_or_accepted(tmp_path, args, key):
+    # issue 10: a filesystem_error, SIGFPE, a substr out of range, and silent acceptance
+    afile = tmp_path / "afile"
+    afile.write_text("x")
+    proc = _run([DEMO, "--no-display", *[str(afile) if a == "FILE" else a for a in args]])
+    assert proc.returncode == 2 and key in proc.stderr and "terminate" not in proc.stderr, proc.stderr
+
+
+def test_demo_help_describes_every_option():
+    proc = _run([DEMO, "--help"])
+    assert proc.returncode == 0
+    for option in ["--case", "--robot", "--rate", "--duration", "--initial-pose", "--save", "--save-every",
+                   "--texture", "--no-display"]:
+        assert option in proc.stdout + proc.stderr, option
