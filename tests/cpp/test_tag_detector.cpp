@@ -82,13 +82,19 @@ void expectAccurate(const CornerErrors &e, const std::string &path)
 }
 } // namespace
 
-TEST(TagDetector, CornersCarryNoOffsetFromTheProjectedGroundTruth)
+/*! The default camera (640x480), the tag's texture at 0.10 m, ViSP's detector, an image to render into. */
+class RenderedTag : public ::testing::Test
 {
+protected:
   const CameraSettings camera;
-  TagScene scene(kTexture, 0.10, camera);
-  TagDetector detector(camera.parameters());
-  CornerErrors full, window;
+  TagScene scene{kTexture, 0.10, camera};
+  TagDetector detector{camera.parameters()};
   vpImage<unsigned char> I;
+};
+
+TEST_F(RenderedTag, CornersCarryNoOffsetFromTheProjectedGroundTruth)
+{
+  CornerErrors full, window;
   for (const auto &cMo : scenarioPoses(60)) {
     scene.render(cMo, I);
     const std::vector<vpImagePoint> truth = projectedCorners(scene, cMo);
@@ -119,17 +125,13 @@ TEST(TagDetector, CornersCarryNoOffsetFromTheProjectedGroundTruth)
   RecordProperty("window_rms_v", std::to_string(window.rms(1)));
 }
 
-TEST(TagDetector, DecimationForKeepsTheCornersAtEveryDistance)
+TEST_F(RenderedTag, DecimationForKeepsTheCornersAtEveryDistance)
 {
   // From 0.3 m (cells of 33 px: decimation 4) to 4 m (2.5 px: 1). At full resolution the worst
   // corner over such poses is 0.7 px off; coarser decimations miss tags and place corners pixels
   // off (measured: decimation 3 at 4-px cells missed 7 tags of 20 and put a corner 5.6 px off).
-  const CameraSettings camera;
-  TagScene scene(kTexture, 0.10, camera);
-  TagDetector detector(camera.parameters());
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-1, 1);
-  vpImage<unsigned char> I;
   for (double z : {0.3, 0.5, 0.8, 1.2, 1.6, 2.0, 2.5, 3.0, 4.0})
     for (unsigned int k = 0; k < 8; ++k) {
       const vpHomogeneousMatrix cMo =
@@ -148,12 +150,8 @@ TEST(TagDetector, DecimationForKeepsTheCornersAtEveryDistance)
   EXPECT_EQ(TagDetector::decimationFor(2.5), 1.0);
 }
 
-TEST(TagDetector, WindowSearchFindsOnlyWhatIsInside)
+TEST_F(RenderedTag, WindowSearchFindsOnlyWhatIsInside)
 {
-  const CameraSettings camera;
-  TagScene scene(kTexture, 0.10, camera);
-  TagDetector detector(camera.parameters());
-  vpImage<unsigned char> I;
   const Scenario sc;
   scene.render(sc.cMo, I);
   const std::vector<vpImagePoint> truth = projectedCorners(scene, sc.cMo);
@@ -209,12 +207,8 @@ TEST(TagDetector, ImagesTooLargeForTheDetectorAreRefused)
                std::invalid_argument);
 }
 
-TEST(TagDetector, FeaturesAreTheNormalizedCorners)
+TEST_F(RenderedTag, FeaturesAreTheNormalizedCorners)
 {
-  const CameraSettings camera;
-  TagScene scene(kTexture, 0.10, camera);
-  TagDetector detector(camera.parameters());
-  vpImage<unsigned char> I;
   const Scenario sc;
   scene.render(sc.cdMo, I);
   vpColVector s, sTrue, chi;
@@ -228,12 +222,8 @@ TEST(TagDetector, FeaturesAreTheNormalizedCorners)
     EXPECT_NEAR(s[i], sTrue[i], 1.0 / 800) << i;
 }
 
-TEST(TagDetector, NoTagNoDetection)
+TEST_F(RenderedTag, NoTagNoDetection)
 {
-  const CameraSettings camera;
-  TagScene scene(kTexture, 0.10, camera);
-  TagDetector detector(camera.parameters());
-  vpImage<unsigned char> I;
   scene.render(Scenario::poseFromDegrees(0.5, 0, 0.5, 0, 0, 0), I); // tag far outside the view
   vpColVector s;
   std::vector<vpImagePoint> corners;
