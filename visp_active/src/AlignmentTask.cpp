@@ -9,7 +9,6 @@
 namespace visp_active
 {
 using detail::map6;
-using detail::row;
 using detail::Matrix6;
 using detail::Vector6;
 
@@ -81,12 +80,9 @@ void AlignmentTask::acceleration(const NormTask &task, const vpColVector &e, con
     const double PiEAcc = eAcc(r) - e[r] * (eTeAcc / nu2);
     return -m_kAlign * ePerp - PiDotEDot - PiEAcc;
   };
-  Matrix6 G = Matrix6::Zero(); // L^T L
-  Vector6 g = Vector6::Zero(); // L^T target
-  for (unsigned int r = 0; r < m; ++r) {
-    G.noalias() += row(L, r).transpose() * row(L, r);
-    g += target(r) * row(L, r).transpose();
-  }
+  Matrix6 G; // L^T L
+  Vector6 g; // L^T target
+  detail::normalEquations(L, target, G, g);
   // P = I - J^+ J = B B^T with B (6x5) an orthonormal basis of J's null space: the Householder
   // reflection that maps the first axis onto J / |J|, less its first column. Then L P = (L B) B^T
   // and, L B having full column rank 5, (L P)^+ = B (B^T L^T L B)^{-1} B^T L^T.
@@ -101,10 +97,7 @@ void AlignmentTask::acceleration(const NormTask &task, const vpColVector &e, con
     return;
   }
   guardLinearAlgebra(); // L P (nearly) of rank below 5: ViSP's SVD pseudo-inverse, least norm
-  vpColVector t(m);
-  for (unsigned int r = 0; r < m; ++r)
-    t[r] = target(r);
   const vpMatrix LP = L - (L * task.jacobianPseudoInverse()) * task.jacobian();
-  out = a + LP.pseudoInverse() * t;
+  out = a + LP.pseudoInverse() * detail::stackRows(m, target);
 }
 } // namespace visp_active

@@ -8,8 +8,6 @@
 
 namespace visp_active
 {
-using detail::map6;
-using detail::row;
 using detail::Matrix6;
 using detail::Vector6;
 
@@ -38,21 +36,15 @@ void SecondOrderIbvs::acceleration(const vpColVector &e, const vpMatrix &L, cons
   // eq. (3): u' = L^+ b, b = -kv e' - kp e - L' u with e' = L u, one entry per feature
   auto b = [&](unsigned int r) { return -m_kv * detail::dot(L[r], u.data, 6) - m_kp * e[r] - detail::dot(Ldot[r], u.data, 6); };
   // L has full column rank 6 (N >= 3 points in general position): L^+ b solves L^T L x = L^T b
-  Matrix6 G = Matrix6::Zero();
-  Vector6 g = Vector6::Zero();
-  for (unsigned int r = 0; r < e.size(); ++r) {
-    G.noalias() += row(L, r).transpose() * row(L, r);
-    g += b(r) * row(L, r).transpose();
-  }
+  Matrix6 G;
+  Vector6 g;
+  detail::normalEquations(L, b, G, g);
   Vector6 x;
   if (detail::solveSymmetric<6>(G, g, x)) {
     detail::assign6(out, x);
     return;
   }
   guardLinearAlgebra(); // L (nearly) rank deficient: ViSP's SVD pseudo-inverse, least norm
-  vpColVector bv(e.size());
-  for (unsigned int r = 0; r < e.size(); ++r)
-    bv[r] = b(r);
-  out = L.pseudoInverse() * bv;
+  out = L.pseudoInverse() * detail::stackRows(e.size(), b);
 }
 } // namespace visp_active

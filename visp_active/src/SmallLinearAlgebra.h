@@ -38,6 +38,30 @@ inline double dot(const double *a, const double *b, unsigned int n)
   return sum;
 }
 
+/*! The normal equations of the least squares L x = b, b given row by row (b(r) for feature row r):
+    G = L^T L and g = L^T b, L having 6 columns. */
+template <class Rhs>
+void normalEquations(const vpMatrix &L, Rhs b, Matrix6 &G, Vector6 &g)
+{
+  G.setZero();
+  g.setZero();
+  for (unsigned int r = 0; r < L.getRows(); ++r) {
+    G.noalias() += row(L, r).transpose() * row(L, r);
+    g += b(r) * row(L, r).transpose();
+  }
+}
+
+/*! b(0), ..., b(m - 1) as a vector: the right-hand side for ViSP's SVD when the normal equations
+    are not trusted. */
+template <class Rhs>
+vpColVector stackRows(unsigned int m, Rhs b)
+{
+  vpColVector v(m);
+  for (unsigned int r = 0; r < m; ++r)
+    v[r] = b(r);
+  return v;
+}
+
 /*! out := v, sized to 6 (allocates only the first time). */
 inline void assign6(vpColVector &out, const Vector6 &v)
 {

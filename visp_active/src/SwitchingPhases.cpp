@@ -55,12 +55,9 @@ double SwitchingPhases::unreachableFraction(const vpColVector &e, const vpMatrix
   if (!(nu > 0))
     throw std::domain_error("SwitchingPhases::unreachableFraction: e = 0");
   // the residual of the least squares L c = e, c = L^+ e from the normal equations, row by row
-  detail::Matrix6 G = detail::Matrix6::Zero();
-  detail::Vector6 g = detail::Vector6::Zero();
-  for (unsigned int r = 0; r < m; ++r) {
-    G.noalias() += detail::row(L, r).transpose() * detail::row(L, r);
-    g += e[r] * detail::row(L, r).transpose();
-  }
+  detail::Matrix6 G;
+  detail::Vector6 g;
+  detail::normalEquations(L, [&](unsigned int r) { return e[r]; }, G, g);
   detail::Vector6 c;
   if (!detail::solveSymmetric<6>(G, g, c)) {
     guardLinearAlgebra(); // L (nearly) rank deficient: ViSP's SVD
