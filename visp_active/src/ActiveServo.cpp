@@ -141,7 +141,6 @@ const vpColVector &ActiveServo::period(const vpColVector *s, double stamp, const
   const double dt = m_settings.dt;
   m_time = m_k * dt;
   const bool fresh = s != nullptr;
-  m_fresh = fresh;
   if (fresh) {
     m_sMeasured = *s;
     m_lastMeasurement = stamp;
@@ -180,7 +179,7 @@ const vpColVector &ActiveServo::period(const vpColVector *s, double stamp, const
     m_e.resize(m_s.size(), false);
     for (unsigned int r = 0; r < m_s.size(); ++r)
       m_e[r] = m_s[r] - m_sStar[r];
-    lawAcceleration(u);
+    lawAcceleration(u, fresh);
   }
   for (unsigned int k = 0; k < 6; ++k)
     m_command[k] = u[k] + dt * m_uDot[k];
@@ -195,7 +194,7 @@ const vpColVector &ActiveServo::period(const vpColVector *s, double stamp, const
   return m_command;
 }
 
-void ActiveServo::lawAcceleration(const vpColVector &u)
+void ActiveServo::lawAcceleration(const vpColVector &u, bool fresh)
 {
   bool wantActive = false;
   if (m_law == ControlLaw::Active) {
@@ -210,7 +209,7 @@ void ActiveServo::lawAcceleration(const vpColVector &u)
                                   " diverged to " + std::to_string(m_chiLaw[i]));
       m_observer->initialize(m_s, m_observer->chiHat());
       m_observer->computeDerivatives(m_s, u);
-      m_fresh = true; // the innovation held for L' restarts too
+      fresh = true; // the innovation held for L' restarts too
     }
   }
   // Velocity of the chi the law uses, for L': 0 for chi*, f_u with the truth, and for the observer
@@ -221,7 +220,7 @@ void ActiveServo::lawAcceleration(const vpColVector &u)
   const unsigned int n = m_chiLaw.size();
   switch (m_depth) {
   case DepthSource::Observer:
-    if (m_fresh)
+    if (fresh)
       for (unsigned int i = 0; i < n; ++i)
         m_innovationRate[i] = m_observer->chiHatRate()[i] - m_observer->chiHatModelDot()[i];
     for (unsigned int i = 0; i < n; ++i)

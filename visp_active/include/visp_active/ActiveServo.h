@@ -153,7 +153,7 @@ public:
 
 private:
   const vpColVector &period(const vpColVector *s, double stamp, const vpColVector &u);
-  void lawAcceleration(const vpColVector &u); // into m_uDot
+  void lawAcceleration(const vpColVector &u, bool fresh); // into m_uDot; fresh: a measurement came in
   void addSeed(const vpColVector &u, vpColVector &r);
 
   ServoSettings m_settings;
@@ -172,7 +172,7 @@ private:
   vpMatrix m_L, m_Ldot, m_P;
   vpColVector m_chiDot, m_innovationRate, m_r, m_alignAcc;
   double m_measurementPeriod = 0, m_time = 0, m_lastMeasurement = 0, m_lastCorrection, m_lostTime;
-  bool m_measuredOnce = false, m_fresh = false, m_braking = false, m_active = false, m_seeding = false;
+  bool m_measuredOnce = false, m_braking = false, m_active = false, m_seeding = false;
   unsigned int m_k = 0;
 };
 } // namespace visp_active

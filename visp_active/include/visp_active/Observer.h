@@ -68,7 +68,8 @@ public:
       \f$ \dot{\hat{\boldsymbol\chi}} \f$, without the innovation. */
   const vpColVector &chiHatModelDot() const { return m_chiHatModelDot; }
   /*! \f$ \mathbf{f}_u + \alpha\boldsymbol\Omega^T\boldsymbol\xi \f$ (N): the rate of the estimate, the
-      innovation at weight 1 whatever innovationWeight; what the control laws differentiate (L').
+      innovation at weight 1 whatever innovationWeight. ActiveServo takes its innovation part at each
+      measurement and holds it until the next for L'.
       With innovationWeight w > 1, chiHatDot() adds the catch-up of a whole interval, (w - 1) times
       the innovation: a jump of chi_hat over one step, which the features do not follow. */
   const vpColVector &chiHatRate() const { return m_chiHatRate; }
