@@ -92,7 +92,7 @@ class PaperExperiment:
 
         total = sum(s.step_count + 1 for s in sims.values())
         with ProgressBar(total=total, desc=f"{self.mode} cases {cases}", unit="step", unit_scale=True,
-                  disable=None if progress is None else not progress, leave=False) as bar:
+                         disable=None if progress is None else not progress, leave=False) as bar:
             if threads == 1:
                 for c in cases:
                     drive(c)

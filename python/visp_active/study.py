@@ -327,7 +327,7 @@ class Study:
             todo = [i for i in range(self.spec.total) if i not in done]
             failures = sum(_failed(r) for r in done.values())
             bar = ProgressBar(total=self.spec.total, initial=len(done), desc="scenarios", unit="scenario",
-                       disable=None if progress is None else not progress)
+                              disable=None if progress is None else not progress)
             bar.set_postfix(failed=failures)
             inherited = (journal.fd, journal.lock.fileno()) if journal else ()
             for record in _execute(self.spec, todo, workers, client, inherited):

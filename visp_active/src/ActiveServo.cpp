@@ -206,7 +206,7 @@ void ActiveServo::lawAcceleration(const vpColVector &u, bool fresh)
       for (unsigned int i = 0; i < m_chiLaw.size(); ++i)
         if (!(m_chiLaw[i] > 0))
           throw std::domain_error("ActiveServo: the inverse-depth estimate of point " + std::to_string(i) +
-                                  " diverged to " + std::to_string(m_chiLaw[i]));
+                                  " diverged to " + formatNumber(m_chiLaw[i]));
       m_observer->initialize(m_s, m_observer->chiHat());
       m_observer->computeDerivatives(m_s, u);
       fresh = true; // the innovation held for L' restarts too

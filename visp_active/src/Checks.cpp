@@ -17,11 +17,8 @@ std::string formatNumber(double value)
 
 void requirePositive(double value, const char *what)
 {
-  if (!(value > 0) || !std::isfinite(value)) {
-    std::ostringstream msg;
-    msg << what << " must be a positive finite number, got " << value;
-    throw std::invalid_argument(msg.str());
-  }
+  if (!(value > 0) || !std::isfinite(value))
+    throw std::invalid_argument(std::string(what) + " must be a positive finite number, got " + formatNumber(value));
 }
 
 void checkTaskSizes(const vpColVector &e, const vpMatrix &L, const vpMatrix &Ldot, const vpColVector &u,
