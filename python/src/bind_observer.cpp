@@ -11,7 +11,11 @@ void bindObserver(py::module_ &m)
       .def(py::init<double, double>(), py::arg("alpha"), py::arg("d"))
       .def("initialize", &Observer::initialize, py::arg("s_hat0"), py::arg("chi_hat0"))
       .def("compute_derivatives", &Observer::computeDerivatives, py::arg("s"), py::arg("u"),
-           py::arg("innovation_weight") = 1.0)
+           "a measurement s at this step: eq. (2) at (s, u), applied by integrate()")
+      .def("predict", &Observer::predict, py::arg("u"), "no measurement at this step: the model alone (xi = 0)")
+      .def("correct", &Observer::correct, py::arg("s"), py::arg("u"), py::arg("interval"),
+           "a measurement closing an interval (s) since the previous one: the exact discrete correction, now")
+      .def("reset_predicted_error", &Observer::resetPredictedError)
       .def("integrate", &Observer::integrate, py::arg("dt"), "explicit Euler step")
       .def("gain", &Observer::gain, py::arg("i"), "2x2 gain H_i")
       .def_property_readonly("alpha", &Observer::alpha)
@@ -24,7 +28,6 @@ void bindObserver(py::module_ &m)
       .def_property_readonly("s_hat_dot", &Observer::sHatDot)
       .def_property_readonly("chi_hat_dot", &Observer::chiHatDot)
       .def_property_readonly("chi_hat_model_dot", &Observer::chiHatModelDot)
-      .def_property_readonly("chi_hat_rate", &Observer::chiHatRate,
-                             "f_u + alpha Omega^T xi: the rate of the estimate, the innovation at weight 1 "
-                             "(what the control laws differentiate)");
+      .def_property_readonly("predicted_error", &Observer::predictedError,
+                             "fraction of the error at the last reset left now, by the linearised error dynamics");
 }

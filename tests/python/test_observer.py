@@ -50,18 +50,47 @@ def test_exposes_sigma_xi_and_estimates():
     np.testing.assert_allclose(H, np.diag([2 * np.sqrt(500) * 0.1, 1.0]), atol=1e-12)
 
 
-def test_rate_counts_the_innovation_once_whatever_its_weight():
-    caught_up, once = Observer(500, 1), Observer(500, 1)
-    for obs in (caught_up, once):
-        obs.initialize(np.full(8, 0.02), np.full(4, 1.5))
-    s, u = np.linspace(-0.1, 0.1, 8), np.array([0.1, -0.05, 0.02, 0.1, 0, 0.2])
-    caught_up.compute_derivatives(s, u, 17.0)
-    once.compute_derivatives(s, u)
-    innovation = once.chi_hat_dot - once.chi_hat_model_dot
-    assert np.all(np.abs(innovation) > 1e-3), "the test needs an innovation"
-    np.testing.assert_array_equal(caught_up.chi_hat_rate, once.chi_hat_dot)
-    # the same sum in another order: rounding of its larger term
-    np.testing.assert_allclose(caught_up.chi_hat_dot, once.chi_hat_model_dot + 17 * innovation, rtol=0, atol=1e-13)
+def test_a_frame_correction_has_the_continuous_poles_at_any_rate():
+    """Frames every T corrected with Observer.correct: the error before the k-th correction is the
+    double pole p = exp(-kappa)'s z0 p^k (1 + k (1 - p) / p), kappa = sqrt(alpha) sigma T, stable at
+    any kappa (one Euler step per frame diverges past kappa = 0.83). Same scene as above; the
+    features move linearly, so the gap is rounding (1e-9)."""
+    v = np.array([0.1, -0.04, 0.0, 0.0, 0.0, 0.0])
+    chi = np.array([1.6, 1.2, 2.0])
+    s0 = np.array([0.1, 0.0, -0.2, 0.1, 0.05, -0.1])
+    alpha, sigma, m = 500.0, np.hypot(0.1, 0.04), 25
+    for kappa in (1.0, 1.5, 2.0):
+        T = kappa / (np.sqrt(alpha) * sigma)
+        obs = Observer(alpha, 1.0)
+        obs.initialize(s0, np.ones(3))
+        p = np.exp(-kappa)
+        for k in range(10):
+            t = k * T
+            z = (chi - obs.chi_hat) / (chi - 1.0)
+            np.testing.assert_allclose(z, p**k * (1 + k * (1 - p) / p), rtol=0, atol=1e-9)
+            obs.correct(s0 + t * np.repeat(chi, 2) * -np.tile(v[:2], 3), v, T)
+            obs.integrate(T / m)
+            for _ in range(m - 1):
+                obs.predict(v)
+                obs.integrate(T / m)
+
+
+def test_the_predicted_error_is_the_fraction_left():
+    """Under a fixed excitation the error dynamics are linear: predicted_error equals |z / z0| (the
+    features stepped with the observer's own Euler step so that nothing else differs)."""
+    v = np.array([0.1, -0.04, 0.0, 0.0, 0.0, 0.0])
+    chi = np.array([1.6, 1.2, 2.0])
+    s = np.array([0.1, 0.0, -0.2, 0.1, 0.05, -0.1])
+    obs, dt = Observer(500, 1.0), 1e-3
+    obs.initialize(s, np.ones(3))
+    for _ in range(3000):  # sqrt(alpha) sigma t = 7.2: (1 + 7.2) e^-7.2 = 0.6 % left
+        np.testing.assert_allclose(obs.predicted_error, np.abs((chi - obs.chi_hat) / (chi - 1.0)), rtol=0, atol=1e-12)
+        obs.compute_derivatives(s, v)
+        s = s + dt * np.repeat(chi, 2) * -np.tile(v[:2], 3)
+        obs.integrate(dt)
+    assert np.all(obs.predicted_error < 0.05)
+    obs.reset_predicted_error()
+    np.testing.assert_array_equal(obs.predicted_error, 1.0)
 
 
 def test_bad_use_raises_instead_of_crashing():
@@ -72,7 +101,11 @@ def test_bad_use_raises_instead_of_crashing():
         obs.compute_derivatives(np.zeros(8), np.zeros(6))
     with pytest.raises(ValueError, match="positive"):
         obs.initialize(np.zeros(8), np.array([1.0, -1.0, 1.0, 1.0]))
+    with pytest.raises(RuntimeError, match="initialize"):
+        obs.predict(np.zeros(6))
     obs.initialize(np.zeros(8), np.ones(4))
+    with pytest.raises(ValueError, match="interval"):
+        obs.correct(np.zeros(8), np.zeros(6), 0.0)
     with pytest.raises(IndexError):
         obs.gain(10)
     with pytest.raises(ValueError):

@@ -157,11 +157,16 @@ const vpColVector &ActiveServo::period(const vpColVector *s, double stamp, const
   else if (m_measuredOnce)
     m_s = m_sPredicted; // between measurements: s' = L(s, chi_law) u from the last one
   if (m_observer && m_measuredOnce) {
-    // The observer runs on its model between measurements (s = s_hat: xi = 0); a measurement's
-    // innovation covers the time since the previous one, at most a measurement interval (period + dt,
-    // as measurements fall on control periods) so that the correction after dropped frames stays stable.
-    const double weight = fresh ? std::min(stamp - m_lastCorrection, m_measurementPeriod + dt) / dt : 1.0;
-    m_observer->computeDerivatives(fresh ? m_s : m_observer->sHat(), u, weight);
+    // The observer runs on its model between measurements (xi = 0). A measurement at every period
+    // is eq. (2) itself; a slower one corrects the estimates for the time since the previous one
+    // (Observer::correct, exact at any rate), at most a measurement interval (period + dt, as
+    // measurements fall on control periods) so that the correction after dropped frames stays stable.
+    if (!fresh)
+      m_observer->predict(u);
+    else if (m_measurementPeriod == 0)
+      m_observer->computeDerivatives(m_s, u);
+    else
+      m_observer->correct(m_s, u, std::min(stamp - m_lastCorrection, m_measurementPeriod + dt));
     if (fresh)
       m_lastCorrection = stamp;
     m_chiLaw = m_observer->chiHat();
@@ -213,16 +218,16 @@ void ActiveServo::lawAcceleration(const vpColVector &u, bool fresh)
     }
   }
   // Velocity of the chi the law uses, for L': 0 for chi*, f_u with the truth, and for the observer
-  // f_u plus the innovation alpha Omega xi (in the first second it is several times f_u) at its
-  // rate, the last measurement's held until the next: not the observer's catch-up of a whole
-  // interval at a measurement (chiHatDot()), which L' u would turn into a kick of the twist at
-  // every frame.
+  // f_u plus the innovation (in the first second it is several times f_u) at its rate, the last
+  // measurement's held until the next: a slower camera's correction spread over its interval
+  // (Observer::chiHatDot), not the jump of the correction, which L' u would turn into a kick of the
+  // twist at every frame.
   const unsigned int n = m_chiLaw.size();
   switch (m_depth) {
   case DepthSource::Observer:
     if (fresh)
       for (unsigned int i = 0; i < n; ++i)
-        m_innovationRate[i] = m_observer->chiHatRate()[i] - m_observer->chiHatModelDot()[i];
+        m_innovationRate[i] = m_observer->chiHatDot()[i] - m_observer->chiHatModelDot()[i];
     for (unsigned int i = 0; i < n; ++i)
       m_chiDot[i] = m_observer->chiHatModelDot()[i] + m_innovationRate[i];
     break;
