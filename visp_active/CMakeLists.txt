@@ -10,6 +10,7 @@ add_library(visp_active
   src/FeatureSensor.cpp
   src/FreeCamera.cpp
   src/InteractionMatrix.cpp
+  src/MotionLimits.cpp
   src/NormTask.cpp
   src/Observer.cpp
   src/Robot.cpp

@@ -12,15 +12,18 @@ void bindFeatureSensor(py::module_ &m)
 {
   py::class_<FeatureSensor, std::shared_ptr<FeatureSensor>>(m, "FeatureSensor", "Source of the point features")
       .def_property_readonly("period", &FeatureSensor::period)
+      .def_property_readonly("latency", &FeatureSensor::latency, "s from a frame's exposure to its arrival")
       .def_property_readonly("mode", &FeatureSensor::mode);
   py::class_<GeometricSensor, FeatureSensor, std::shared_ptr<GeometricSensor>>(m, "GeometricSensor",
                                                                                "Exact projection every step")
-      .def(py::init<const visp_active::Scenario &, double>(), py::arg("scenario"), py::arg("rate") = 0.0);
+      .def(py::init<const visp_active::Scenario &, double, double>(), py::arg("scenario"), py::arg("rate") = 0.0,
+           py::arg("latency") = 0.0);
   auto image = py::class_<ImageSettings>(m, "ImageSettings", "Camera, faults and detector of image mode")
       .def(py::init<>())
       .def_readwrite("texture", &ImageSettings::texture)
       .def_readwrite("camera", &ImageSettings::camera)
       .def_readwrite("rate", &ImageSettings::rate)
+      .def_readwrite("latency", &ImageSettings::latency, "camera.latency (s): from a frame's exposure to its arrival")
       .def_readwrite("faults", &ImageSettings::faults)
       .def_readwrite("drop_rate", &ImageSettings::dropRate)
       .def_readwrite("detector", &ImageSettings::detector)

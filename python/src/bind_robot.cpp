@@ -9,6 +9,18 @@ using visp_active::RobotSettings;
 
 void bindRobot(py::module_ &m)
 {
+  py::register_exception<visp_active::UnreachablePose>(m, "UnreachablePose", PyExc_ValueError);
+  auto limits = py::class_<visp_active::MotionLimits>(
+      m, "MotionLimits", "The robot's limits in the camera twist: bounded rates A u, margins m with m' = G u")
+      .def(py::init<>())
+      .def_readwrite("rates", &visp_active::MotionLimits::rates, "A (m x 6): the rates a twist drives")
+      .def_readwrite("rate_bound", &visp_active::MotionLimits::rateBound, "b (m): |A u|_j <= b_j")
+      .def_readwrite("margin_rates", &visp_active::MotionLimits::marginRates, "G (p x 6): m' = G u")
+      .def_readwrite("margins", &visp_active::MotionLimits::margins, "m (p): distances to the limits")
+      .def_readwrite("bands", &visp_active::MotionLimits::bands, "beta (p): moved away from below this margin")
+      .def("validate", &visp_active::MotionLimits::validate)
+      .def("empty", &visp_active::MotionLimits::empty);
+  visp_active_py::definePickle<visp_active::MotionLimits>(limits);
   py::enum_<RobotKind>(m, "RobotKind", "Which robot carries the camera (robot.kind)")
       .value("FREE_CAMERA", RobotKind::FreeCamera)
       .value("VIPER850", RobotKind::Viper850);
@@ -37,6 +49,15 @@ void bindRobot(py::module_ &m)
       .def("move", &Robot::move, py::arg("dt"), "moves for dt seconds with velocity")
       .def_property_readonly("joint_positions", &Robot::jointPositions, "rad; empty without joints")
       .def_property_readonly("joint_margins", &Robot::jointMargins, "distance of each joint to its nearest limit, rad")
+      .def(
+          "motion_limits",
+          [](const Robot &r) -> py::object {
+            visp_active::MotionLimits limits;
+            if (!r.motionLimits(limits))
+              return py::none();
+            return py::cast(limits);
+          },
+          "the robot's limits at its configuration for ActiveServo.set_motion_limits; None without any")
       .def_property_readonly("status", &Robot::status, "'ok', 'joint_limit' or 'singularity'")
       .def_property_readonly("message", &Robot::message)
       .def_property_readonly("stopped", &Robot::stopped);

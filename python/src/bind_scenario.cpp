@@ -24,9 +24,9 @@ void bindScenario(py::module_ &m)
       .def_readwrite("stop_hold", &Scenario::stopHold, "simulation.stop_hold: for this long (s)")
       .def_readwrite("converged_tolerance", &Scenario::convergedTolerance,
                      "simulation.converged_tolerance: converged when nu_final <= this nu0")
-      .def_readwrite("max_speed", &Scenario::maxSpeed, "limits.max_speed (m/s): beyond it a run ends diverged")
-      .def_readwrite("max_rotation_speed", &Scenario::maxRotationSpeed, "limits.max_rotation_speed (rad/s)")
-      .def_readwrite("max_inverse_depth", &Scenario::maxInverseDepth, "limits.max_inverse_depth (1/m)")
+      .def_readwrite("period_jitter", &Scenario::periodJitter,
+                     "simulation.period_jitter: each period drawn in [(1 - j) dt, (1 + j) dt]; 0: every period dt")
+      .def_readwrite("simulation_seed", &Scenario::simulationSeed, "simulation.seed: of the period jitter's draws")
       .def_readwrite("displacement", &Scenario::displacement,
                      "target.displacement: at displacement_time the target moves by this (m, object frame)")
       .def_readwrite("displacement_time", &Scenario::displacementTime,

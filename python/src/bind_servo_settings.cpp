@@ -35,7 +35,21 @@ void bindServoSettings(py::module_ &m)
       .def_readwrite("align_when_inactive", &ServoSettings::alignWhenInactive, "switching.align_when_inactive")
       .def_readwrite("lost_timeout", &ServoSettings::lostTimeout, "tracking.lost_timeout (s)")
       .def_readwrite("brake_rate", &ServoSettings::brakeRate, "tracking.brake_rate (1/s)")
-      .def_readwrite("dt", &ServoSettings::dt, "simulation.dt: the control period (s)")
+      .def_readwrite("max_latency", &ServoSettings::maxLatency,
+                     "tracking.max_latency (s): how late a measurement may come; 0: none")
+      .def_readwrite("dt", &ServoSettings::dt, "simulation.dt: the nominal control period (s)")
+      .def_readwrite("max_translation_speed", &ServoSettings::maxTranslationSpeed,
+                     "control.max_translation_speed (m/s): bound of the command's |v|, the null-space part first; 0: none")
+      .def_readwrite("max_rotation_speed", &ServoSettings::maxRotationSpeed,
+                     "control.max_rotation_speed (rad/s): the same for |w|; 0: none")
+      .def_readwrite("limit_rate", &ServoSettings::limitRate,
+                     "active.limit_rate (1/s): rate of recovery of a margin of MotionLimits below its band")
+      .def_readwrite("divergence_speed", &ServoSettings::divergenceSpeed,
+                     "limits.max_speed (m/s): a command beyond it has diverged")
+      .def_readwrite("divergence_rotation_speed", &ServoSettings::divergenceRotationSpeed,
+                     "limits.max_rotation_speed (rad/s)")
+      .def_readwrite("max_inverse_depth", &ServoSettings::maxInverseDepth,
+                     "limits.max_inverse_depth (1/m): chi_hat must stay in (0, this]")
       .def("validate", &ServoSettings::validate, "raises ValueError naming the TOML key of a value out of range");
   visp_active_py::definePickle<ServoSettings>(servo);
 }

@@ -13,6 +13,10 @@ __version__ = _version("visp-active")
 from ._core import (
     ActiveServo,
     ControlLaw,
+    MotionLimits,
+    ServoStatus,
+    UnreachablePose,
+    servo_status_name,
     DepthSource,
     FreeCamera,
     Robot,
@@ -57,7 +61,7 @@ from .results import CaseResult
 from .study import Study, StudySpec
 
 __all__ = [
-    "ActiveServo", "ControlLaw", "DepthSource", "FreeCamera", "Robot", "RobotKind", "RobotSettings", "ServoSettings",
+    "ActiveServo", "ControlLaw", "MotionLimits", "ServoStatus", "UnreachablePose", "servo_status_name", "DepthSource", "FreeCamera", "Robot", "RobotKind", "RobotSettings", "ServoSettings",
     "Viper850Robot", "case_depth_source", "case_law", "make_robot", "robot_kind_from_name", "robot_kind_name",
     "ActivationCriterion", "ActiveCost", "AlignmentTask", "CameraSettings", "Config", "DetectorSettings",
     "FeatureSensor", "GeometricSensor", "ImageFaults", "ImageSensor", "ImageSettings", "TagDetector", "TagScene",

@@ -109,6 +109,8 @@ KEYS: dict[str, tuple[str, str, Callable[[Any], Any], Callable[[Any], Any]]] = {
     "observer.chi_hat0": ("scenario", "chi_hat0", _number, float),
     "control.kp": ("scenario", "kp", _number, float),
     "control.kv": ("scenario", "kv", _number, float),
+    "control.max_translation_speed": ("scenario", "max_translation_speed", _number, float),
+    "control.max_rotation_speed": ("scenario", "max_rotation_speed", _number, float),
     "active.k": ("scenario", "k", _number, float),
     "active.gamma": ("scenario", "gamma", _number, float),
     "active.k_sigma": ("scenario", "k_sigma", _number, float),
@@ -117,6 +119,7 @@ KEYS: dict[str, tuple[str, str, Callable[[Any], Any], Callable[[Any], Any]]] = {
     "active.threshold_on": ("scenario", "threshold_on", _number, float),
     "active.threshold_off": ("scenario", "threshold_off", _number, float),
     "active.seed": ("scenario", "seed", _number, float),
+    "active.limit_rate": ("scenario", "limit_rate", _number, float),
     "switching.nu_switch": ("scenario", "nu_switch", _number, float),
     "switching.align_ratio": ("scenario", "align_ratio", _number, float),
     "switching.nu_floor": ("scenario", "nu_floor", _number, float),
@@ -131,6 +134,7 @@ KEYS: dict[str, tuple[str, str, Callable[[Any], Any], Callable[[Any], Any]]] = {
     "robot.max_joint_speed": ("scenario", "robot.max_joint_speed", _number, float),
     "tracking.lost_timeout": ("scenario", "lost_timeout", _number, float),
     "tracking.brake_rate": ("scenario", "brake_rate", _number, float),
+    "tracking.max_latency": ("scenario", "max_latency", _number, float),
     "simulation.dt": ("scenario", "dt", _number, float),
     "simulation.duration": ("scenario", "duration", _number, float),
     "simulation.record_every": ("scenario", "record_every", _count, int),
@@ -139,8 +143,10 @@ KEYS: dict[str, tuple[str, str, Callable[[Any], Any], Callable[[Any], Any]]] = {
     "simulation.stop_speed": ("scenario", "stop_speed", _number, float),
     "simulation.stop_hold": ("scenario", "stop_hold", _number, float),
     "simulation.converged_tolerance": ("scenario", "converged_tolerance", _number, float),
-    "limits.max_speed": ("scenario", "max_speed", _number, float),
-    "limits.max_rotation_speed": ("scenario", "max_rotation_speed", _number, float),
+    "simulation.period_jitter": ("scenario", "period_jitter", _number, float),
+    "simulation.seed": ("scenario", "simulation_seed", _count, int),
+    "limits.max_speed": ("scenario", "divergence_speed", _number, float),
+    "limits.max_rotation_speed": ("scenario", "divergence_rotation_speed", _number, float),
     "limits.max_inverse_depth": ("scenario", "max_inverse_depth", _number, float),
     "camera.width": ("image", "camera.width", _count, int),
     "camera.height": ("image", "camera.height", _count, int),
@@ -149,6 +155,7 @@ KEYS: dict[str, tuple[str, str, Callable[[Any], Any], Callable[[Any], Any]]] = {
     "camera.u0": ("image", "camera.u0", _number, float),
     "camera.v0": ("image", "camera.v0", _number, float),
     "camera.rate": ("image", "rate", _number, float),
+    "camera.latency": ("image", "latency", _number, float),
     "faults.noise_sigma": ("image", "faults.noise_sigma", _number, float),
     "faults.blur_sigma": ("image", "faults.blur_sigma", _number, float),
     "faults.drop_rate": ("image", "drop_rate", _number, float),
@@ -263,6 +270,9 @@ def load_config(path: str | Path | dict | None = None, *, initial_pose: Sequence
         config.image.validate()
     except ValueError as err:
         raise ConfigError(f"{source}: {err}") from None
+    if config.image.latency > config.scenario.max_latency:
+        raise ConfigError(f"{source}: camera.latency = {config.image.latency:g} s is beyond tracking.max_latency = "
+                          f"{config.scenario.max_latency:g} s, the history the servo keeps to use a late frame")
     if config.image.rate * config.scenario.dt > 1 + 1e-9:
         raise ConfigError(f"{source}: camera.rate = {config.image.rate:g} /s is faster than the control loop "
                           f"(1 / simulation.dt = {1 / config.scenario.dt:g} /s): a frame is read at a control step")

@@ -12,7 +12,7 @@ import numpy as np
 from . import _io
 from . import plots
 from ._progress import ProgressBar
-from ._core import Case, CaseSimulation, ImageSensor, ImageSettings, Scenario, TagScene, robot_kind_name
+from ._core import Case, CaseSimulation, GeometricSensor, ImageSensor, ImageSettings, Scenario, TagScene, robot_kind_name
 from .config import ConfigError, default_texture, load_config, scenario_to_toml
 from .results import CASE_NAMES, CaseResult
 
@@ -63,7 +63,10 @@ class PaperExperiment:
             raise ConfigError(f"{path if path is not None else 'defaults'}: {err}") from None
 
     def _sensor(self):
-        return ImageSensor(self.image, self.scenario) if self.mode == "image" else None
+        if self.mode == "image":
+            return ImageSensor(self.image, self.scenario)
+        # geometric: exact features at every step, late by camera.latency if it is set
+        return GeometricSensor(self.scenario, 0.0, self.image.latency) if self.image.latency > 0 else None
 
     def run(self, cases: Iterable[int] = CASES, progress: bool | None = None,
             threads: int | None = None) -> "PaperExperiment":

@@ -8,6 +8,7 @@
 #include <visp_active/ActiveServo.h>
 #include <visp_active/CaseSimulation.h>
 #include <visp_active/FreeCamera.h>
+#include <visp_active/InteractionMatrix.h>
 
 using namespace visp_active;
 
@@ -141,13 +142,267 @@ TEST(ActiveServo, AMovedTargetRestartsTheObserverFromTheMeasurement)
   CaseSimulation sim(sc, Case::Active);
   while (sim.servo().time() < 6 - 1.5 * sc.dt) // the last step before the move, at 5.999 s
     ASSERT_TRUE(sim.step());
-  const vpColVector before = sim.servo().observer()->chiHat();
+  const Observer &obs = *sim.servo().observer();
+  vpColVector before = obs.chiHat(); // carried over the next period: the Euler step of its derivative
+  for (unsigned int i = 0; i < 4; ++i)
+    before[i] += sc.dt * obs.chiHatDot()[i];
   ASSERT_FALSE(sim.servo().active());
   ASSERT_TRUE(sim.step()); // the step at which the target has moved
   EXPECT_TRUE(sim.servo().active());
   EXPECT_EQ(sim.servo().observer()->xi().frobeniusNorm(), 0.0) << "restarted at the measurement";
   for (unsigned int i = 0; i < 4; ++i)
-    EXPECT_NEAR(sim.servo().chiHat()[i], before[i], 1e-9) << "chi_hat is kept";
+    EXPECT_NEAR(sim.servo().chiHat()[i], before[i], 1e-12) << "chi_hat is kept";
   ASSERT_TRUE(sim.step());
   EXPECT_LT(sim.servo().observer()->xi().frobeniusNorm(), 1e-4) << "against a 0.1 jump of the features";
+}
+
+namespace
+{
+/*! A fixed twist sequence (open loop) and the exact features of the default scenario's target
+    seen from a free camera moved by it: what two servos can be fed identically. */
+struct OpenLoop {
+  Scenario sc;
+  vpColVector sStar, chiStar;
+  std::vector<vpColVector> s, u;
+  explicit OpenLoop(unsigned int steps)
+  {
+    desired(sc, sStar, chiStar);
+    FreeCamera camera(sc.cMo);
+    vpColVector chi;
+    for (unsigned int k = 0; k < steps; ++k) {
+      vpColVector twist(6);
+      for (unsigned int j = 0; j < 6; ++j)
+        twist[j] = 0.05 * std::sin(0.01 * k + j);
+      twist[0] += 0.1; // a lateral motion: the depth is observable
+      camera.setVelocity(twist);
+      vpColVector features;
+      sc.project(camera.cMo(), features, chi);
+      s.push_back(features);
+      u.push_back(camera.velocity());
+      camera.move(sc.dt);
+    }
+  }
+};
+} // namespace
+
+TEST(ActiveServo, ALateMeasurementIsUsedAtItsStamp)
+{
+  // A frame exposed at step 50 arrives at step 83 (33 ms late). The servo that gets it late ends
+  // at step 83 with the estimate of the servo that got it on time at step 50, predicted since:
+  // the innovation is taken against the prediction at the stamp, then carried through the
+  // twists executed since. Rounding only: the carried features are computed with the per-point
+  // kernels, the on-time servo's with L u (1e-12 of quantities of order 1).
+  OpenLoop loop(120);
+  ActiveServo onTime(loop.sStar, loop.chiStar, ControlLaw::Classical, DepthSource::Observer, loop.sc);
+  ActiveServo late(loop.sStar, loop.chiStar, ControlLaw::Classical, DepthSource::Observer, loop.sc);
+  onTime.setMeasurementPeriod(1.0 / 30);
+  late.setMeasurementPeriod(1.0 / 30);
+  const double dt = loop.sc.dt;
+  for (unsigned int k = 0; k <= 83; ++k) {
+    if (k == 0) {
+      onTime.update(loop.s[0], 0, loop.u[0]);
+      late.update(loop.s[0], 0, loop.u[0]);
+      continue;
+    }
+    if (k == 50)
+      onTime.update(loop.s[50], 50 * dt, loop.u[k]);
+    else
+      onTime.update(loop.u[k]);
+    if (k == 83)
+      late.update(loop.s[50], 50 * dt, loop.u[k]);
+    else
+      late.update(loop.u[k]);
+  }
+  for (unsigned int i = 0; i < 4; ++i)
+    EXPECT_NEAR(late.chiHat()[i], onTime.chiHat()[i], 1e-12) << "point " << i;
+  for (unsigned int r = 0; r < 8; ++r)
+    EXPECT_NEAR(late.features()[r], onTime.features()[r], 1e-12) << "feature " << r;
+  EXPECT_GT((late.chiHat() - vpColVector(4, loop.sc.chiHat0)).frobeniusNorm(), 1e-3)
+      << "the frame moved the estimate";
+  EXPECT_EQ(late.lastMeasurementTime(), 50 * dt);
+}
+
+TEST(ActiveServo, StampsItCannotUseAreRefusedAndChangeNothing)
+{
+  OpenLoop loop(300);
+  ActiveServo servo(loop.sStar, loop.chiStar, ControlLaw::Active, DepthSource::Observer, loop.sc);
+  const double dt = loop.sc.dt;
+  for (unsigned int k = 0; k < 200; ++k)
+    servo.update(loop.s[k], k * dt, loop.u[k]);
+  const vpColVector command = servo.command(), chiHat = servo.chiHat();
+  const unsigned int periods = servo.periods();
+  auto unchanged = [&] {
+    EXPECT_EQ(servo.periods(), periods);
+    for (unsigned int j = 0; j < 6; ++j)
+      EXPECT_EQ(servo.command()[j], command[j]);
+    for (unsigned int i = 0; i < 4; ++i)
+      EXPECT_EQ(servo.chiHat()[i], chiHat[i]);
+  };
+  auto refusal = [&](double stamp) {
+    try {
+      servo.update(loop.s[200], stamp, loop.u[200]);
+    } catch (const std::invalid_argument &err) {
+      return std::string(err.what());
+    }
+    return std::string();
+  };
+  // now would be 0.2 s: a stamp after it, one not after the previous measurement (0.199 s), one
+  // older than tracking.max_latency (0.1 s)
+  EXPECT_NE(refusal(0.25).find("later than now (0.2 s"), std::string::npos) << refusal(0.25);
+  unchanged();
+  EXPECT_NE(refusal(0.199).find("not after the previous one's 0.199 s"), std::string::npos) << refusal(0.199);
+  unchanged();
+  ActiveServo quiet(loop.sStar, loop.chiStar, ControlLaw::Active, DepthSource::Observer, loop.sc);
+  quiet.update(loop.s[0], 0, loop.u[0]);
+  for (unsigned int k = 1; k < 150; ++k)
+    quiet.update(loop.u[k]);
+  EXPECT_THROW(quiet.update(loop.s[20], 20 * dt, loop.u[150]), std::invalid_argument) << "0.13 s late, 0.1 allowed";
+  EXPECT_THROW(servo.update(loop.u[200], -1e-3), std::invalid_argument) << "a negative period";
+  EXPECT_THROW(servo.update(loop.u[200], NAN), std::invalid_argument);
+  vpColVector bad = loop.s[200];
+  bad[3] = NAN;
+  EXPECT_THROW(servo.update(bad, 0.2, loop.u[200]), std::invalid_argument);
+  unchanged();
+  servo.update(loop.s[200], 0.2, loop.u[200]);
+  EXPECT_EQ(servo.periods(), periods + 1) << "a good call after the refusals goes through";
+}
+
+TEST(ActiveServo, TheClockIsTheSumOfThePeriodsAndTheObserverIntegratesOverEach)
+{
+  // Periods that jitter: time() is their sum, and the observer carries its estimate over each
+  // (the same derivatives integrated by hand over the same periods give the same estimate).
+  OpenLoop loop(400);
+  ActiveServo servo(loop.sStar, loop.chiStar, ControlLaw::Classical, DepthSource::Observer, loop.sc);
+  Observer byHand(loop.sc.alpha, loop.sc.d);
+  double t = 0;
+  for (unsigned int k = 0; k < 400; ++k) {
+    const double h = loop.sc.dt * (1 + 0.3 * std::sin(1.7 * k)); // the period that elapsed before step k
+    if (k == 0) {
+      byHand.initialize(loop.s[0], vpColVector(4, loop.sc.chiHat0));
+    } else {
+      t += h;
+      byHand.integrate(h);
+    }
+    servo.update(loop.s[k], t, loop.u[k], h);
+    byHand.computeDerivatives(loop.s[k], loop.u[k]);
+    ASSERT_NEAR(servo.time(), t, 1e-12);
+    for (unsigned int i = 0; i < 4; ++i)
+      ASSERT_EQ(servo.chiHat()[i], byHand.chiHat()[i]) << "step " << k;
+  }
+}
+
+TEST(ActiveServo, DivergenceIsAStatusNotAnException)
+{
+  // An estimate beyond limits.max_inverse_depth and a command beyond limits.max_speed: update()
+  // returns, the servo brakes (u' = -b u) and says why; it stays diverged.
+  OpenLoop loop(2000);
+  ServoSettings tight = loop.sc;
+  tight.maxInverseDepth = 1.2; // the target is at 0.5 to 0.65 m: chi_hat must pass 1.5
+  ActiveServo servo(loop.sStar, loop.chiStar, ControlLaw::Active, DepthSource::Observer, tight);
+  unsigned int k = 0;
+  for (; k < 1999 && servo.status() != ServoStatus::Diverged; ++k)
+    EXPECT_NO_THROW(servo.update(loop.s[k], k * tight.dt, loop.u[k]));
+  ASSERT_EQ(servo.status(), ServoStatus::Diverged);
+  EXPECT_NE(servo.message().find("outside (0, 1.2] (limits.max_inverse_depth) at t = "), std::string::npos)
+      << servo.message();
+  for (unsigned int j = 0; j < 6; ++j)
+    EXPECT_DOUBLE_EQ(servo.acceleration()[j], -tight.brakeRate * loop.u[k - 1][j]);
+  servo.update(loop.s[k], k * tight.dt, loop.u[k]);
+  EXPECT_EQ(servo.status(), ServoStatus::Diverged) << "for good";
+
+  ServoSettings slow = loop.sc;
+  slow.divergenceSpeed = 0.01;
+  ActiveServo fast(loop.sStar, loop.chiStar, ControlLaw::Classical, DepthSource::Observer, slow);
+  for (k = 0; k < 200 && fast.status() != ServoStatus::Diverged; ++k)
+    fast.update(loop.s[k], k * slow.dt, loop.u[k]);
+  EXPECT_NE(fast.message().find("is beyond limits.max_speed = 0.01"), std::string::npos) << fast.message();
+  EXPECT_EQ(servoStatusName(fast.status()), "diverged");
+}
+
+TEST(ActiveServo, BeforeTheFirstMeasurementNuIsNotANumber)
+{
+  Scenario sc;
+  vpColVector sStar, chiStar;
+  desired(sc, sStar, chiStar);
+  ActiveServo servo(sStar, chiStar, ControlLaw::Classical, DepthSource::Observer, sc);
+  servo.update(vpColVector(6, 0.0));
+  EXPECT_TRUE(std::isnan(servo.nu())) << "a loop checking nu must not read success";
+  EXPECT_EQ(servo.status(), ServoStatus::Braking);
+}
+
+TEST(ActiveServo, SpeedBoundsTakeTheNullSpacePartFirst)
+{
+  // control.max_translation_speed: the command's |v| stays within it; while the main task's part
+  // alone fits, only the null-space part is cut, so J_nu u, nu's rate, is that of the unbounded
+  // command: the main task is untouched.
+  const double bound = 0.3;
+  Scenario sc;
+  sc.maxTranslationSpeed = bound;
+  vpColVector sStar, chiStar, s, chi;
+  desired(sc, sStar, chiStar);
+  ActiveServo servo(sStar, chiStar, ControlLaw::Active, DepthSource::Observer, sc);
+  FreeCamera camera(sc.cMo);
+  unsigned int cut = 0;
+  for (unsigned int k = 0; k < 1500; ++k) {
+    sc.project(camera.cMo(), s, chi);
+    servo.update(s, k * sc.dt, camera.velocity());
+    const vpColVector &c = servo.command();
+    const double v = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+    ASSERT_LE(v, bound * (1 + 1e-12)) << "step " << k;
+    const vpColVector unbounded = camera.velocity() + servo.acceleration() * sc.dt;
+    const double vu = std::sqrt(unbounded[0] * unbounded[0] + unbounded[1] * unbounded[1] + unbounded[2] * unbounded[2]);
+    if (servo.phase() == Phase::Norm && vu > bound * (1 + 1e-9)) {
+      ++cut;
+      const vpMatrix L = InteractionMatrix::compute(servo.features(), servo.chiHat());
+      const vpRowVector J = servo.error().t() * L / servo.nu();
+      const double mainAlone = std::abs((J * unbounded) / J.sumSquare()) * std::sqrt(J[0] * J[0] + J[1] * J[1] + J[2] * J[2]);
+      if (mainAlone < bound)
+        EXPECT_NEAR(J * c, J * unbounded, 1e-12 * std::abs(J * unbounded) + 1e-15) << "step " << k;
+    }
+    camera.move(sc.dt);
+    camera.setVelocity(c);
+  }
+  EXPECT_GT(cut, 50u) << "the bound was reached";
+}
+
+TEST(ActiveServo, MotionLimitsBoundTheRatesAndKeepMarginsFromFallingFast)
+{
+  // A rate row on v_x bounded at 0.05 m/s, and a margin m = 0.02 whose rate is -v_y (the limit
+  // lies along +y): the command keeps |v_x| <= 0.05 and -v_y >= -limit_rate m, and pushes away in
+  // the null space, k k_d limit_rate (band - m) G^T / |G|^2 added to r.
+  Scenario sc;
+  vpColVector sStar, chiStar, s, chi;
+  desired(sc, sStar, chiStar);
+  ActiveServo servo(sStar, chiStar, ControlLaw::Active, DepthSource::Observer, sc);
+  MotionLimits limits;
+  limits.rates.resize(1, 6, true);
+  limits.rates[0][0] = 1;
+  limits.rateBound.resize(1);
+  limits.rateBound[0] = 0.05;
+  limits.marginRates.resize(1, 6, true);
+  limits.marginRates[0][1] = -1;
+  limits.margins.resize(1);
+  limits.bands.resize(1);
+  limits.bands[0] = 0.05;
+  FreeCamera camera(sc.cMo);
+  double margin = 0.02;
+  for (unsigned int k = 0; k < 800; ++k) {
+    limits.margins[0] = margin;
+    servo.setMotionLimits(limits);
+    sc.project(camera.cMo(), s, chi);
+    servo.update(s, k * sc.dt, camera.velocity());
+    const vpColVector &c = servo.command();
+    ASSERT_LE(std::abs(c[0]), 0.05 * (1 + 1e-12)) << "step " << k;
+    ASSERT_GE(-c[1], -sc.limitRate * margin * (1 + 1e-12) - 1e-15) << "step " << k;
+    camera.move(sc.dt);
+    camera.setVelocity(c);
+    margin += -c[1] * sc.dt;
+  }
+  EXPECT_GT(margin, 0.0) << "never reached";
+  MotionLimits bad = limits;
+  bad.bands[0] = 0;
+  EXPECT_THROW(servo.setMotionLimits(bad), std::invalid_argument);
+  bad = limits;
+  bad.rates.resize(2, 6);
+  EXPECT_THROW(servo.setMotionLimits(bad), std::invalid_argument);
 }

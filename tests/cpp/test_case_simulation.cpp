@@ -154,3 +154,66 @@ TEST(CaseSimulation, DisplacedTargetMovesTheTruthAndTurnsTheOptimisationBackOn)
     ++on;
   EXPECT_LE(log.t[on] - 6, 0.2) << "the innovation shows the moved target";
 }
+
+TEST(CaseSimulation, ALateCameraDeliversEachFrameAfterItsLatencyStampedAtItsExposure)
+{
+  // 30 Hz, 20 ms late: the first frame (exposed at 0) reaches the servo at 20 ms, and each frame
+  // carries its exposure time; before the first, the servo brakes.
+  Scenario sc;
+  sc.duration = 0.3;
+  auto sensor = std::make_shared<GeometricSensor>(sc, 30, 0.02);
+  CaseSimulation sim(sc, Case::Observer, sensor);
+  const CaseLog &log = sim.run();
+  ASSERT_EQ(log.status, "completed") << log.message;
+  std::vector<double> arrivals;
+  for (size_t k = 0; k < log.size(); ++k)
+    if (log.frame[k])
+      arrivals.push_back(log.t[k]);
+  ASSERT_GE(arrivals.size(), 9u);
+  for (size_t f = 0; f < arrivals.size(); ++f) {
+    const double exposure = std::ceil(f * 1000.0 / 30 - 1e-9) * 1e-3; // the first step at or after f / 30 s
+    EXPECT_NEAR(arrivals[f], exposure + 0.02, 1e-12) << "frame " << f;
+  }
+  EXPECT_NEAR(sim.servo().lastMeasurementTime(), arrivals.back() - 0.02, 1e-12);
+  EXPECT_TRUE(std::isnan(log.nu[0])) << "nothing measured before the first arrival";
+  Scenario tooLate = sc;
+  tooLate.maxLatency = 0.01;
+  EXPECT_THROW(CaseSimulation(tooLate, Case::Observer, sensor), std::invalid_argument);
+}
+
+TEST(CaseSimulation, APeriodThatJittersIsDrawnInItsBandAndTheClockSumsThePeriods)
+{
+  Scenario sc;
+  sc.duration = 1;
+  sc.periodJitter = 0.2;
+  CaseSimulation sim(sc, Case::Active);
+  const CaseLog &log = sim.run();
+  ASSERT_EQ(log.status, "completed") << log.message;
+  ASSERT_EQ(log.size(), 1001u) << "duration / dt periods, whatever their length";
+  double shortest = 1, longest = 0;
+  for (size_t k = 1; k < log.size(); ++k) {
+    shortest = std::min(shortest, log.t[k] - log.t[k - 1]);
+    longest = std::max(longest, log.t[k] - log.t[k - 1]);
+  }
+  EXPECT_GE(shortest, 0.8 * sc.dt - 1e-12);
+  EXPECT_LE(longest, 1.2 * sc.dt + 1e-12);
+  EXPECT_LT(shortest, 0.82 * sc.dt) << "the band is used";
+  EXPECT_GT(longest, 1.18 * sc.dt);
+  EXPECT_NEAR(sim.servo().time(), log.t.back(), 1e-12);
+  sc.simulationSeed = 2;
+  CaseSimulation other(sc, Case::Active);
+  EXPECT_NE(other.run().t[10], log.t[10]) << "another seed, other periods";
+}
+
+TEST(CaseSimulation, AnUnreachableInitialPoseEndsTheCaseWithThatStatus)
+{
+  Scenario sc;
+  sc.robot.kind = RobotKind::Viper850;
+  sc.cMo = Scenario::poseFromDegrees(0, 0, 2.5, 0, 0, 0);
+  ASSERT_NO_THROW(sc.validate()) << "not an error of the scenario";
+  CaseSimulation sim(sc, Case::Active);
+  EXPECT_FALSE(sim.step());
+  EXPECT_EQ(sim.log().status, "unreachable");
+  EXPECT_NE(sim.log().message.find("cannot reach"), std::string::npos) << sim.log().message;
+  EXPECT_EQ(sim.robot(), nullptr);
+}

@@ -108,3 +108,48 @@ TEST(Viper850Robot, RejectsSingularAndOutOfRangeConfigurations)
                std::invalid_argument)
       << "3 m away is out of reach";
 }
+
+TEST(Viper850Robot, MotionLimitsAreTheJointRatesAndTheMarginsWithTheirDerivatives)
+{
+  // The rates A u are the joint velocities setVelocity() commands (below the speed limit); the
+  // margin rates G u are the margins' derivatives along the motion: central differences over
+  // +-h of the joints moved by q' = A u (h = 1e-6 s: truncation h^2 |m'''| ~ 1e-12, rounding
+  // eps / h ~ 1e-10, so 1e-7 catches a wrong term of order 0.01).
+  const Scenario sc;
+  vpColVector q = Viper850Robot::homeJoints();
+  q[0] = 0.2; // off the middle of each range, where the nearer limit changes and the margin has a kink
+  q[1] += 0.3;
+  q[2] -= 0.4;
+  q[3] = -0.3;
+  q[4] = 0.5;
+  q[5] = 0.7;
+  const double speed = vpMath::rad(40);
+  Viper850Robot robot(q, sc.robot.fMo, speed);
+  MotionLimits limits;
+  ASSERT_TRUE(robot.motionLimits(limits));
+  ASSERT_NO_THROW(limits.validate());
+  ASSERT_EQ(limits.margins.size(), 9u);
+  vpColVector u(6);
+  const double v[6] = {0.03, -0.02, 0.04, 0.1, -0.15, 0.12};
+  for (unsigned int j = 0; j < 6; ++j)
+    u[j] = v[j];
+  robot.setVelocity(u);
+  const vpColVector qDot = limits.rates * u;
+  for (unsigned int j = 0; j < 6; ++j) {
+    EXPECT_NEAR(qDot[j], robot.jointVelocities()[j], 1e-12);
+    EXPECT_DOUBLE_EQ(limits.rateBound[j], speed);
+  }
+  const double h = 1e-6;
+  MotionLimits ahead, behind;
+  Viper850Robot(q + qDot * h, sc.robot.fMo, speed).motionLimits(ahead);
+  Viper850Robot(q - qDot * h, sc.robot.fMo, speed).motionLimits(behind);
+  const vpColVector rates = limits.marginRates * u;
+  for (unsigned int k = 0; k < 9; ++k) {
+    EXPECT_NEAR(rates[k], (ahead.margins[k] - behind.margins[k]) / (2 * h), 1e-7) << "margin " << k;
+    EXPECT_GT(limits.bands[k], 0) << "margin " << k;
+  }
+  // the margins themselves: the joints' to their nearer limit, the wrist's |sin q5| - 0.1
+  for (unsigned int j = 0; j < 6; ++j)
+    EXPECT_NEAR(limits.margins[j], robot.jointMargins()[j], 1e-12);
+  EXPECT_NEAR(limits.margins[6], std::sin(0.5) - 0.1, 1e-12);
+}

@@ -214,6 +214,8 @@ SCENARIO_FIELDS = {
     "kp": (0.1, 40), "kv": (0.1, 40), "alpha": (1, 5e4), "d": (0.1, 10), "chi_hat0": (0.05, 20), "k": (0.1, 10),
     "gamma": (0.1, 10), "k_sigma": (0.1, 50), "k_d": (0.1, 20), "nu_switch": (0.005, 0.3), "k_align": (0.5, 50),
     "seed": (0, 1), "swirl_limit": (0, 100), "threshold_on": (0.001, 0.99), "threshold_off": (0.001, 0.5),
+    "max_translation_speed": (0, 2), "max_rotation_speed": (0, 5), "limit_rate": (0.1, 10), "period_jitter": (0, 0.5),
+    "max_latency": (0, 0.3),
 }
 
 
@@ -238,4 +240,4 @@ def test_random_validated_scenarios_run_to_a_status(fields, pose, case, duration
     log = va.CaseSimulation(sc, va.Case(case)).run()
     assert log.status in {"completed", "diverged", "point_behind_camera", "target_lost"}, log.status
     m = log.metrics
-    assert log.status != "completed" or (math.isfinite(m.nu_final) and m.v_max <= sc.max_speed)
+    assert log.status != "completed" or (math.isfinite(m.nu_final) and m.v_max <= sc.divergence_speed)

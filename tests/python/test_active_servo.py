@@ -6,8 +6,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from visp_active import (ActiveServo, Case, CaseSimulation, ControlLaw, DepthSource, FreeCamera, Phase, Scenario,
-                         ServoSettings, case_depth_source, case_law)
+from visp_active import (ActiveServo, Case, CaseSimulation, ControlLaw, DepthSource, FreeCamera, MotionLimits, Phase,
+                         Scenario, ServoSettings, ServoStatus, case_depth_source, case_law, servo_status_name)
 
 EXAMPLES = os.environ.get("VISP_ACTIVE_EXAMPLES")
 
@@ -83,3 +83,94 @@ def test_servo_queries_and_errors():
     truth = ActiveServo(s_star, chi_star, ControlLaw.CLASSICAL, DepthSource.EXTERNAL)
     with pytest.raises(RuntimeError, match="set_true_depths|setTrueDepths"):
         truth.update(s, 0.0, np.zeros(6))
+
+
+def _open_loop(steps: int):
+    """A fixed twist sequence and the exact features of the default target seen from a free camera moved by it."""
+    sc = Scenario()
+    camera = FreeCamera(sc.cMo)
+    s, u = [], []
+    for k in range(steps):
+        twist = 0.05 * np.sin(0.01 * k + np.arange(6))
+        twist[0] += 0.1
+        camera.set_velocity(twist)
+        s.append(sc.project(camera.cMo())[0])
+        u.append(camera.velocity.copy())
+        camera.move(sc.dt)
+    return sc, s, u
+
+
+def test_a_late_frame_is_used_at_its_stamp():
+    """The frame exposed at step 50 given at step 83 leaves the estimate the on-time frame leaves
+    (the C++ test's twin; rounding of the carried features, 1e-12)."""
+    sc, s, u = _open_loop(90)
+    s_star, chi_star = sc.project(sc.cdMo)
+    on_time, late = (ActiveServo(s_star, chi_star, ControlLaw.CLASSICAL, DepthSource.OBSERVER, sc) for _ in range(2))
+    for servo in (on_time, late):
+        servo.set_measurement_period(1 / 30)
+        servo.update(s[0], 0.0, u[0])
+    for k in range(1, 84):
+        on_time.update(s[50], 50 * sc.dt, u[k]) if k == 50 else on_time.update(u[k])
+        late.update(s[50], 50 * sc.dt, u[k]) if k == 83 else late.update(u[k])
+    np.testing.assert_allclose(late.chi_hat, on_time.chi_hat, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(late.features, on_time.features, rtol=0, atol=1e-12)
+    assert not np.allclose(late.chi_hat, sc.chi_hat0), "the frame moved the estimate"
+
+
+def test_refused_stamps_name_the_times_and_change_nothing():
+    sc, s, u = _open_loop(210)
+    s_star, chi_star = sc.project(sc.cdMo)
+    servo = ActiveServo(s_star, chi_star, ControlLaw.ACTIVE, DepthSource.OBSERVER, sc)
+    for k in range(200):
+        servo.update(s[k], k * sc.dt, u[k])
+    before = servo.command.copy(), servo.periods
+    with pytest.raises(ValueError, match=r"later than now \(0\.2 s"):
+        servo.update(s[200], 0.25, u[200])
+    with pytest.raises(ValueError, match="not after the previous one's 0.199 s"):
+        servo.update(s[200], 0.199, u[200])
+    with pytest.raises(ValueError, match="period"):
+        servo.update(u[200], -1e-3)
+    np.testing.assert_array_equal(servo.command, before[0])
+    assert servo.periods == before[1]
+    servo.update(s[200], 0.2, u[200])
+    assert servo.periods == before[1] + 1 and servo.status == ServoStatus.OK
+
+
+def test_status_nu_and_divergence_without_an_exception():
+    sc, s, u = _open_loop(2000)
+    s_star, chi_star = sc.project(sc.cdMo)
+    waiting = ActiveServo(s_star, chi_star, ControlLaw.CLASSICAL, DepthSource.OBSERVER, sc)
+    waiting.update(np.zeros(6))
+    assert waiting.status == ServoStatus.BRAKING and np.isnan(waiting.nu)
+    tight = ServoSettings()
+    tight.max_inverse_depth = 1.2  # chi must pass 1.5 at the target's distance
+    servo = ActiveServo(s_star, chi_star, ControlLaw.ACTIVE, DepthSource.OBSERVER, tight)
+    for k in range(1999):
+        servo.update(s[k], k * sc.dt, u[k])
+        if servo.status == ServoStatus.DIVERGED:
+            break
+    assert servo.status == ServoStatus.DIVERGED and servo_status_name(servo.status) == "diverged"
+    assert "limits.max_inverse_depth" in servo.message
+    np.testing.assert_allclose(servo.acceleration, -tight.brake_rate * u[k])
+
+
+def test_motion_limits_from_a_robot_bound_the_command():
+    """A free camera limited to 0.05 m/s per axis: its motion_limits() handed to the servo keep
+    every command within them."""
+    sc = Scenario()
+    camera = FreeCamera(sc.cMo, 0.05, 0.0)
+    limits = camera.motion_limits()
+    assert isinstance(limits, MotionLimits) and limits.rates.shape == (3, 6)
+    assert FreeCamera(sc.cMo).motion_limits() is None
+    s_star, chi_star = sc.project(sc.cdMo)
+    servo = ActiveServo(s_star, chi_star, ControlLaw.ACTIVE, DepthSource.OBSERVER, sc)
+    for k in range(500):
+        servo.set_motion_limits(camera.motion_limits())
+        servo.update(sc.project(camera.cMo())[0], k * sc.dt, camera.velocity)
+        assert np.all(np.abs(servo.command[:3]) <= 0.05 * (1 + 1e-12))
+        camera.move(sc.dt)
+        camera.set_velocity(servo.command)
+    bad = MotionLimits()
+    bad.rates = np.eye(6)[:2]
+    with pytest.raises(ValueError, match="rates"):
+        servo.set_motion_limits(bad)

@@ -97,8 +97,6 @@ CASES += [
     ("--initial-pose of 5", None, ["--initial-pose", "0", "0", "0.6", "0", "0"], "--initial-pose"),
     ("--initial-pose nan", None, ["--initial-pose", "0", "0", "nan", "0", "0", "0"], "--initial-pose"),
     ("--initial-pose behind", None, ["--initial-pose", "0", "0", "-1", "0", "0", "0"], "poses.initial"),
-    ("--initial-pose out of the Viper's reach", None, ["--robot", "viper850", "--initial-pose", "0", "0", "2.5", "0",
-                                                      "0", "0"], "poses.initial"),
     ("--camera-rate 2000", None, ["--mode", "image", "--camera-rate", "2000"], "camera.rate"),
     ("--camera-rate -1", None, ["--mode", "image", "--camera-rate", "-1"], "camera.rate"),
     ("--camera-rate nan", None, ["--mode", "image", "--camera-rate", "nan"], "--camera-rate"),

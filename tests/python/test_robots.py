@@ -30,28 +30,34 @@ def test_viper850_from_the_default_scenario_converges(viper_run):
     assert "[robot]" in (out / "scenario.toml").read_text() and 'kind = "viper850"' in (out / "scenario.toml").read_text()
 
 
-def test_a_pose_that_drives_a_joint_into_its_limit(tmp_path, capsys):
-    # Half a turn about the optical axis: joint 5 is driven to its 120 deg limit on the way.
+def test_a_pose_that_drives_a_joint_into_its_limit_holds_the_arm_short_of_it(tmp_path, capsys):
+    # Half a turn about the optical axis: joint 5 is driven towards its 120 deg limit on the way.
+    # The servo knows the arm's limits (Viper850Robot.motion_limits): no margin may fall faster
+    # than active.limit_rate times itself, so every case holds the arm short of the limit, completed
+    # without converging, instead of running into it.
     out = tmp_path / "limit"
     assert main(["paper", "--robot", "viper850", "--out", str(out), "--initial-pose", "0", "0", "0.6", "0", "0",
                  "170"]) == 1
     doc = json.loads((out / "metrics.json").read_text())
-    ended = [m for m in doc["cases"].values() if m["status"] == "joint_limit"]
-    assert ended, doc
-    for m in ended:
-        assert "joint 5" in m["message"] and m["joint_margin_min_deg"] == pytest.approx(0, abs=1e-9)
-        assert m["joint_margin_joint"] == 5
+    for m in doc["cases"].values():
+        assert m["status"] == "completed" and not m["converged"], m
+        assert m["joint_margin_joint"] == 5 and m["joint_margin_min_deg"] > 0, m
+    assert min(m["joint_margin_min_deg"] for m in doc["cases"].values()) < 1, "held at the edge of the limit"
     for name in FILES:
         assert (out / name).stat().st_size > 0, name
-    assert "joint_limit" in capsys.readouterr().err
+    assert "did not converge" in capsys.readouterr().err
 
 
-def test_unreachable_initial_pose_is_refused_before_running(tmp_path, capsys):
+def test_an_unreachable_initial_pose_is_an_outcome_not_an_error(tmp_path, capsys):
+    # 2.5 m away is out of the arm's reach: every case ends "unreachable" with the reason, the files
+    # are written, and the exit status is that of a named outcome.
     out = tmp_path / "far"
     assert main(["paper", "--robot", "viper850", "--out", str(out), "--initial-pose", "0", "0", "2.5", "0", "0",
-                 "0"]) == 2
-    assert "poses.initial" in capsys.readouterr().err
-    assert not out.exists()
+                 "0"]) == 1
+    doc = json.loads((out / "metrics.json").read_text())
+    for m in doc["cases"].values():
+        assert m["status"] == "unreachable" and "cannot reach" in m["message"], m
+    assert "unreachable" in capsys.readouterr().err
 
 
 def test_free_camera_is_the_default_and_keeps_the_cases_numbers(paper):

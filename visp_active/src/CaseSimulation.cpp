@@ -1,5 +1,7 @@
 #include <visp_active/CaseSimulation.h>
+#include <visp_active/Checks.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -16,14 +18,6 @@ const Scenario &validated(const Scenario &scenario)
 {
   scenario.validate();
   return scenario;
-}
-
-bool allFinite(const vpColVector &v)
-{
-  for (unsigned int i = 0; i < v.size(); ++i)
-    if (!std::isfinite(v[i]))
-      return false;
-  return true;
 }
 
 void append(std::vector<double> &dst, const vpColVector &v) { dst.insert(dst.end(), v.data, v.data + v.size()); }
@@ -84,15 +78,28 @@ CaseSimulation::CaseSimulation(const Scenario &scenario, Case c, std::shared_ptr
                                std::shared_ptr<Robot> robot)
   : m_scenario(validated(scenario)), m_case(checkedCase(c)),
     m_sensor(sensor ? std::move(sensor) : std::make_shared<GeometricSensor>(scenario)),
-    m_robot(robot ? std::move(robot) : makeRobot(scenario.robot, scenario.cMo)),
+    m_robot(robotOrUnreachable(std::move(robot))),
     m_servo(desired(scenario, false), desired(scenario, true), caseLaw(c), caseDepthSource(c), scenario),
-    m_steps(static_cast<unsigned int>(std::lround(scenario.duration / scenario.dt))), m_settledSince(kNaN)
+    m_zeroTwist(6, 0.0), m_jitterRng(scenario.simulationSeed),
+    m_steps(static_cast<unsigned int>(std::lround(scenario.duration / scenario.dt))), m_period(scenario.dt),
+    m_settledSince(kNaN)
 {
+  const double latency = m_sensor->latency();
+  if (latency > scenario.maxLatency)
+    throw std::invalid_argument("camera.latency = " + formatNumber(latency) + " s is beyond tracking.max_latency = " +
+                                formatNumber(scenario.maxLatency) + " s, the history the servo keeps to use a late frame");
   m_servo.setMeasurementPeriod(m_sensor->period());
-  m_metrics.reserve(scenario.dt);
+  if (latency > 0) { // the frames exposed within one latency, and two more
+    const double interval = std::max(m_sensor->period(), (1 - scenario.periodJitter) * scenario.dt);
+    m_pendingSlots = static_cast<unsigned int>(std::ceil(latency / interval)) + 2;
+    m_pending.assign(static_cast<size_t>(m_pendingSlots) * (1 + 2 * scenario.pointCount()), 0.0);
+  }
+  m_metrics.reserve(scenario.dt * (1 - scenario.periodJitter));
   const size_t samples = scenario.recordEvery ? m_steps / scenario.recordEvery + 1 : 0, n = scenario.pointCount();
   m_log.pointCount = static_cast<unsigned int>(n);
-  m_log.robot = m_robot->name();
+  m_log.robot = robotKindName(scenario.robot.kind);
+  if (m_robot)
+    m_log.robot = m_robot->name();
   for (auto *v : {&m_log.t, &m_log.nu, &m_log.nuTrue, &m_log.zNorm, &m_log.indicator})
     v->reserve(samples);
   for (auto *v : {&m_log.phase, &m_log.active, &m_log.frame})
@@ -103,13 +110,29 @@ CaseSimulation::CaseSimulation(const Scenario &scenario, Case c, std::shared_ptr
   m_log.sTrue.reserve(2 * n * samples);
   m_log.chi.reserve(n * samples);
   m_log.chiHat.reserve(n * samples);
-  if (samples > 0 && m_robot->jointPositions().size() > 0) {
+  if (samples > 0 && m_robot && m_robot->jointPositions().size() > 0) {
     m_log.joints.reserve(6 * samples);
     m_log.jointMargins.reserve(6 * samples);
   }
   m_log.status = "running";
   m_log.tSwitch = m_log.tClassical = m_log.tLost = m_log.minJointMargin = kNaN;
+  if (!m_robot) {
+    finish("unreachable", m_unreachable);
+    return;
+  }
   recordJointMargins();
+}
+
+std::shared_ptr<Robot> CaseSimulation::robotOrUnreachable(std::shared_ptr<Robot> robot)
+{
+  if (robot)
+    return robot;
+  try {
+    return makeRobot(m_scenario.robot, m_scenario.cMo);
+  } catch (const UnreachablePose &err) {
+    m_unreachable = err.what();
+    return nullptr;
+  }
 }
 
 void CaseSimulation::recordJointMargins()
@@ -122,11 +145,37 @@ void CaseSimulation::recordJointMargins()
     }
 }
 
+double CaseSimulation::nextPeriod()
+{
+  const double dt = m_scenario.dt, j = m_scenario.periodJitter;
+  if (j == 0)
+    return dt;
+  return dt * std::uniform_real_distribution<double>(1 - j, 1 + j)(m_jitterRng);
+}
+
+void CaseSimulation::deliver(double t, vpColVector &s, double &stamp, bool &fresh)
+{
+  // the oldest frame on its way whose latency has passed
+  if (m_pendingCount == 0)
+    return;
+  const unsigned int stride = 1 + m_sTrue.size();
+  const double *slot = &m_pending[static_cast<size_t>((m_pendingHead + m_pendingSlots - m_pendingCount) % m_pendingSlots) * stride];
+  if (slot[0] + m_sensor->latency() > t + 1e-9 * std::max(1.0, t))
+    return;
+  stamp = slot[0];
+  s.resize(m_sTrue.size(), false);
+  std::copy(slot + 1, slot + stride, s.data);
+  --m_pendingCount;
+  fresh = true;
+}
+
 bool CaseSimulation::step()
 {
   if (m_log.status != "running")
     return false;
-  const double dt = m_scenario.dt, t = m_k * dt;
+  const double dt = m_scenario.dt;
+  // t = k dt + the sum of the periods' departures from dt, the servo's own clock
+  const double t = m_time;
   if (m_robot->stopped()) {
     std::ostringstream msg;
     msg << m_robot->message() << " at t = " << t << " s";
@@ -142,21 +191,34 @@ bool CaseSimulation::step()
     finish("point_behind_camera", msg.str());
     return false;
   }
-  const bool due = !m_servo.targetLost() && m_sensor->frameDue(m_k, dt);
+  const bool due = !m_servo.targetLost() &&
+                   (m_k == 0 || m_sensor->frameDueAt(t - m_period, t)); // exposed at this step
   if (due && m_servo.measured())
     m_sensor->predict(m_servo.predictedFeatures()); // s + L u dt from the last period
-  const bool fresh = due && m_sensor->measure(cMo, m_measured);
+  bool fresh = false;
+  double stamp = t;
+  if (due && m_pendingSlots == 0)
+    fresh = m_sensor->measure(cMo, m_measured);
+  else if (due) {
+    const unsigned int stride = 1 + m_sTrue.size();
+    if (m_sensor->measure(cMo, m_measured)) { // on its way: a full ring drops its oldest frame
+      double *slot = &m_pending[static_cast<size_t>(m_pendingHead) * stride];
+      slot[0] = t;
+      std::copy(m_measured.data, m_measured.data + m_measured.size(), slot + 1);
+      m_pendingHead = (m_pendingHead + 1) % m_pendingSlots;
+      m_pendingCount = std::min(m_pendingCount + 1, m_pendingSlots);
+    }
+  }
+  if (m_pendingSlots > 0)
+    deliver(t, m_measured, stamp, fresh);
   const vpColVector &u = m_robot->velocity(); // the twist executed over this period (changes in move())
   m_servo.setTrueDepths(m_chi);
-  try {
-    if (fresh)
-      m_servo.update(m_measured, t, u);
-    else
-      m_servo.update(u);
-  } catch (const std::domain_error &err) {
-    finish("diverged", err.what());
-    return false;
-  }
+  if (m_robot->motionLimits(m_limits))
+    m_servo.setMotionLimits(m_limits);
+  if (fresh)
+    m_servo.update(m_measured, stamp, u, m_period);
+  else
+    m_servo.update(u, m_period);
 
   const bool seen = m_servo.measured();
   const double nu = seen ? distance(m_servo.lastMeasurement(), m_servo.desiredFeatures()) : kNaN;
@@ -165,25 +227,20 @@ bool CaseSimulation::step()
   m_metrics.add(t, nu, nuTrue, z, m_servo.active(), u);
   if (m_scenario.recordEvery && m_k % m_scenario.recordEvery == 0)
     record(t, nu, nuTrue, z, fresh, u, cMo);
-  if (!allFinite(m_servo.acceleration()) || !allFinite(m_servo.chiHat())) {
-    finish("diverged", "non-finite acceleration or estimate at t = " + std::to_string(t) + " s");
-    return false;
-  }
-  const std::string beyond = beyondLimits();
-  if (!beyond.empty()) {
-    finish("diverged", beyond + " at t = " + std::to_string(t) + " s");
+  if (m_servo.status() == ServoStatus::Diverged) {
+    finish("diverged", m_servo.message());
     return false;
   }
   const bool lost = m_servo.targetLost(), atRest = lost && u.frobeniusNorm() < 1e-4;
   if (converged(t, nu, u)) {
     m_metrics.earlyStop = true;
-    finish("completed", "converged: stopped early at t = " + std::to_string(t) + " s");
+    finish("completed", "converged: stopped early at t = " + formatNumber(t) + " s");
     return false;
   }
   if (atRest || m_k == m_steps) {
     std::ostringstream msg;
     if (lost) {
-      msg << (seen ? "no measurement since t = " + std::to_string(m_servo.lastMeasurementTime()) + " s"
+      msg << (seen ? "no measurement since t = " + formatNumber(m_servo.lastMeasurementTime()) + " s"
                    : std::string("the target was never detected"))
           << "; declared lost at t = " << m_servo.lostTime() << " s" << (atRest ? ", camera at rest at t = " : ", t = ")
           << t << " s";
@@ -191,10 +248,13 @@ bool CaseSimulation::step()
     finish(lost ? "target_lost" : "completed", msg.str());
     return false;
   }
-  m_robot->move(dt);
+  m_period = nextPeriod();
+  m_robot->move(m_period);
   m_robot->setVelocity(m_servo.command());
   recordJointMargins();
   ++m_k;
+  m_timeOffset += m_period - dt;
+  m_time = m_k * dt + m_timeOffset;
   return true;
 }
 
@@ -235,34 +295,6 @@ void CaseSimulation::record(double t, double nu, double nuTrue, double z, bool f
     append(m_log.joints, m_robot->jointPositions());
     append(m_log.jointMargins, m_robot->jointMargins());
   }
-}
-
-std::string CaseSimulation::beyondLimits() const
-{
-  // the message streams are built only beyond a limit: they cost more than the control step
-  const vpColVector &u = m_servo.command();
-  const double v = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]), w = std::sqrt(u[3] * u[3] + u[4] * u[4] + u[5] * u[5]);
-  if (v > m_scenario.maxSpeed) {
-    std::ostringstream msg;
-    msg << "the commanded speed |v| = " << v << " m/s is beyond limits.max_speed = " << m_scenario.maxSpeed;
-    return msg.str();
-  }
-  if (w > m_scenario.maxRotationSpeed) {
-    std::ostringstream msg;
-    msg << "the commanded rotation |w| = " << w << " rad/s is beyond limits.max_rotation_speed = "
-        << m_scenario.maxRotationSpeed;
-    return msg.str();
-  }
-  for (unsigned int i = 0; i < m_servo.chiHat().size(); ++i) {
-    const double c = m_servo.chiHat()[i];
-    if (!(c > 0 && c <= m_scenario.maxInverseDepth)) {
-      std::ostringstream msg;
-      msg << "the inverse-depth estimate of point " << i << " is " << c << " 1/m, outside (0, "
-          << m_scenario.maxInverseDepth << "] (limits.max_inverse_depth)";
-      return msg.str();
-    }
-  }
-  return {};
 }
 
 bool CaseSimulation::converged(double t, double nu, const vpColVector &u)

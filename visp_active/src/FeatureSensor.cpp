@@ -12,18 +12,27 @@
 
 namespace visp_active
 {
-FeatureSensor::FeatureSensor(double rate) : m_rate(rate)
+FeatureSensor::FeatureSensor(double rate, double latency) : m_rate(rate), m_latency(latency)
 {
   if (!(rate >= 0) || !std::isfinite(rate))
     throw std::invalid_argument("camera.rate must be positive (or 0: every control step), got " + formatNumber(rate));
+  if (!(latency >= 0) || !std::isfinite(latency))
+    throw std::invalid_argument("camera.latency must be a time >= 0 (s), got " + formatNumber(latency));
 }
 
 bool FeatureSensor::frameDue(unsigned int k, double dt) const
 {
   if (m_rate <= 0 || k == 0)
     return true;
-  // 1e-9: k dt r lands on an integer in exact arithmetic; keep floating-point rounding from missing it
-  return std::floor(k * dt * m_rate + 1e-9) > std::floor((k - 1) * dt * m_rate + 1e-9);
+  return frameDueAt((k - 1) * dt, k * dt);
+}
+
+bool FeatureSensor::frameDueAt(double tPrevious, double t) const
+{
+  if (m_rate <= 0)
+    return true;
+  // 1e-9: t r lands on an integer in exact arithmetic; keep floating-point rounding from missing it
+  return std::floor(t * m_rate + 1e-9) > std::floor(tPrevious * m_rate + 1e-9);
 }
 
 bool GeometricSensor::measure(const vpHomogeneousMatrix &cMo, vpColVector &s)
@@ -37,6 +46,8 @@ void ImageSettings::validate() const
   faults.validate(camera);
   detector.validate();
   requirePositive(rate, "camera.rate");
+  if (!(latency >= 0) || !std::isfinite(latency))
+    throw std::invalid_argument("camera.latency must be a time >= 0 (s), got " + formatNumber(latency));
   if (!(dropRate >= 0 && dropRate < 1))
     throw std::invalid_argument("faults.drop_rate must lie in [0, 1), got " + formatNumber(dropRate));
   if (texture.empty())
@@ -65,7 +76,7 @@ double tagSizeOf(const Scenario &scenario)
 } // namespace
 
 ImageSensor::ImageSensor(const ImageSettings &settings, const Scenario &scenario)
-  : FeatureSensor((settings.validate(), settings.rate)), m_settings(settings),
+  : FeatureSensor((settings.validate(), settings.rate), settings.latency), m_settings(settings),
     m_scene(settings.texture, tagSizeOf(scenario), settings.camera, settings.faults),
     m_detector(settings.camera.parameters(), settings.detector), m_dropRng(settings.faults.seed + 1)
 {

@@ -37,6 +37,27 @@ void FreeCamera::setVelocity(const vpColVector &v)
   m_velocity = vpRobot::saturateVelocities(v, vMax);
 }
 
+bool FreeCamera::motionLimits(MotionLimits &out) const
+{
+  const unsigned int rows = (m_maxTranslation > 0 ? 3 : 0) + (m_maxRotation > 0 ? 3 : 0);
+  if (rows == 0)
+    return false;
+  out.rates.resize(rows, 6, true);
+  out.rateBound.resize(rows, false);
+  unsigned int r = 0;
+  for (unsigned int i = 0; i < 6; ++i) {
+    const double bound = i < 3 ? m_maxTranslation : m_maxRotation;
+    if (bound <= 0)
+      continue;
+    out.rates[r][i] = 1;
+    out.rateBound[r++] = bound;
+  }
+  out.marginRates.resize(0, 0);
+  out.margins.resize(0);
+  out.bands.resize(0);
+  return true;
+}
+
 void FreeCamera::move(double dt)
 {
   if (!(dt > 0) || !std::isfinite(dt))

@@ -4,6 +4,7 @@
 
 #include "PointKernels.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -181,6 +182,24 @@ void Observer::integrate(double dt)
     m_pz[i] += dt * m_pzDot[i];
     m_predicted[i] = std::abs(m_pz[i]);
   }
+}
+
+void Observer::copyState(double *dst) const
+{
+  for (const vpColVector *v : {&m_sHat, &m_chiHat, &m_pxi, &m_pz, &m_sHatDot, &m_chiHatStep, &m_pxiDot, &m_pzDot}) {
+    std::copy(v->data, v->data + v->size(), dst);
+    dst += v->size();
+  }
+}
+
+void Observer::setState(const double *src)
+{
+  for (vpColVector *v : {&m_sHat, &m_chiHat, &m_pxi, &m_pz, &m_sHatDot, &m_chiHatStep, &m_pxiDot, &m_pzDot}) {
+    std::copy(src, src + v->size(), v->data);
+    src += v->size();
+  }
+  for (unsigned int i = 0; i < m_pz.size(); ++i)
+    m_predicted[i] = std::abs(m_pz[i]);
 }
 
 vpMatrix Observer::gain(unsigned int i) const

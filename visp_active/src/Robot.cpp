@@ -85,10 +85,10 @@ std::shared_ptr<Robot> makeRobot(const RobotSettings &settings, const vpHomogene
       vpColVector q0;
       try {
         q0 = Viper850Robot::solveJoints(settings.fMo, cMo0, Viper850Robot::homeJoints());
-      } catch (const std::invalid_argument &err) {
-        throw std::invalid_argument(std::string("poses.initial: ") + err.what());
+        return std::make_shared<Viper850Robot>(q0, settings.fMo, speed);
+      } catch (const std::invalid_argument &err) { // out of reach, or reached only at a singularity
+        throw UnreachablePose(std::string("poses.initial: ") + err.what());
       }
-      return std::make_shared<Viper850Robot>(q0, settings.fMo, speed);
     }
     // joints given: the target is where poses.initial puts it from the camera they place
     const vpColVector q0 = settings.joints * (M_PI / 180);

@@ -111,9 +111,8 @@ void Scenario::validate() const
   if (!(convergedTolerance > 0 && convergedTolerance < 1))
     throw std::invalid_argument("simulation.converged_tolerance must lie in (0, 1), got " +
                                 formatNumber(convergedTolerance));
-  requirePositive(maxSpeed, "limits.max_speed");
-  requirePositive(maxRotationSpeed, "limits.max_rotation_speed");
-  requirePositive(maxInverseDepth, "limits.max_inverse_depth");
+  if (!(periodJitter >= 0 && periodJitter <= 0.5))
+    throw std::invalid_argument("simulation.period_jitter must lie in [0, 0.5], got " + formatNumber(periodJitter));
   if (duration < dt)
     throw std::invalid_argument("simulation.duration must be at least simulation.dt");
   const double steps = std::round(duration / dt);
@@ -154,8 +153,13 @@ void Scenario::validate() const
   for (unsigned int i = 0; i < chiStar.size(); ++i)
     if (chiStar[i] > maxInverseDepth || chi[i] > maxInverseDepth)
       throw std::invalid_argument("poses: point " + std::to_string(i) + " is closer than 1 / limits.max_inverse_depth");
-  if (robot.kind != RobotKind::FreeCamera)
-    makeRobot(robot, cMo); // the initial pose must be reachable: throws naming the key
+  if (robot.kind != RobotKind::FreeCamera) {
+    try {
+      makeRobot(robot, cMo); // throws naming the key for settings out of range (robot.joints beyond a limit)
+    } catch (const UnreachablePose &) {
+      // not an error of the scenario: the case ends "unreachable"
+    }
+  }
 }
 
 void Scenario::checkTargetGeometry() const

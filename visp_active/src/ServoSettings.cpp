@@ -17,7 +17,9 @@ void ServoSettings::validate() const
       {kp, "control.kp"},             {kv, "control.kv"},            {k, "active.k"},
       {gamma, "active.gamma"},        {kSigma, "active.k_sigma"},    {kd, "active.k_d"},
       {nuSwitch, "switching.nu_switch"}, {kAlign, "switching.k_align"}, {dt, "simulation.dt"},
-      {lostTimeout, "tracking.lost_timeout"}, {brakeRate, "tracking.brake_rate"}};
+      {lostTimeout, "tracking.lost_timeout"}, {brakeRate, "tracking.brake_rate"}, {limitRate, "active.limit_rate"},
+      {divergenceSpeed, "limits.max_speed"}, {divergenceRotationSpeed, "limits.max_rotation_speed"},
+      {maxInverseDepth, "limits.max_inverse_depth"}};
   for (const auto &[value, key] : positives)
     requirePositive(value, key);
   if (!(dt >= 1e-6 && dt <= 0.1))
@@ -26,7 +28,7 @@ void ServoSettings::validate() const
   const std::pair<double, const char *> rates[] = {
       {kv, "control.kv"}, {std::sqrt(kp), "control.kp (as sqrt(kp))"}, {std::sqrt(alpha), "observer.alpha (as sqrt(alpha))"},
       {d, "observer.d"}, {k * kSigma, "active.k * active.k_sigma"}, {k * kd, "active.k * active.k_d"},
-      {kAlign, "switching.k_align"}, {brakeRate, "tracking.brake_rate"}};
+      {kAlign, "switching.k_align"}, {brakeRate, "tracking.brake_rate"}, {limitRate, "active.limit_rate"}};
   for (const auto &[rate, key] : rates)
     if (rate * dt > 1) {
       std::ostringstream msg;
@@ -46,6 +48,12 @@ void ServoSettings::validate() const
                                 formatNumber(thresholdOn));
   if (!(seed >= 0) || !std::isfinite(seed))
     throw std::invalid_argument("active.seed must be >= 0, got " + formatNumber(seed));
+  const std::pair<double, const char *> optional[] = {{maxTranslationSpeed, "control.max_translation_speed"},
+                                                      {maxRotationSpeed, "control.max_rotation_speed"},
+                                                      {maxLatency, "tracking.max_latency"}};
+  for (const auto &[value, key] : optional)
+    if (!(value >= 0) || !std::isfinite(value))
+      throw std::invalid_argument(std::string(key) + " must be >= 0 (0: none), got " + formatNumber(value));
   if (!(swirlLimit >= 0) || !std::isfinite(swirlLimit))
     throw std::invalid_argument("switching.swirl_limit must be >= 0 (0: none), got " + formatNumber(swirlLimit));
   if (!(alignRatio > 0 && alignRatio < 1))

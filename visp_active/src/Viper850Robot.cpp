@@ -18,8 +18,20 @@ struct Viper850Geometry : vpViper850 {
   {
     return a2 * std::cos(q[1]) - a3 * std::cos(q[1] + q[2]) + std::sin(q[1] + q[2]) * d4 + a1;
   }
+  // its derivatives in q2 and q3
+  double shoulderDq2(const vpColVector &q) const
+  {
+    return -a2 * std::sin(q[1]) + a3 * std::sin(q[1] + q[2]) + std::cos(q[1] + q[2]) * d4;
+  }
+  double shoulderDq3(const vpColVector &q) const
+  {
+    return a3 * std::sin(q[1] + q[2]) + std::cos(q[1] + q[2]) * d4;
+  }
   double elbow(const vpColVector &q) const { return a3 * std::sin(q[2]) + std::cos(q[2]) * d4; }
+  double elbowDq3(const vpColVector &q) const { return a3 * std::cos(q[2]) - std::sin(q[2]) * d4; }
 };
+// the bands of the singularities' margins: |sin q5| and metres
+constexpr double kWristBand = 0.15, kLengthBand = 0.1;
 
 // vpSimulatorViper850's distances to the singularities (singularityTest): |sin q5|, and metres for the others
 constexpr double kSingularityDistance = 0.1;
@@ -142,6 +154,53 @@ void Viper850Robot::move(double dt)
     stop("singularity", "reached the " + singular);
     m_qDot = 0;
   }
+}
+
+bool Viper850Robot::motionLimits(MotionLimits &out) const
+{
+  static const Viper850Geometry geometry;
+  vpMatrix eJe;
+  m_model.get_eJe(m_q, eJe);
+  const vpMatrix A = eJe.inverseByLU() * vpMatrix(m_eVc); // q' = A u
+  out.rates = A;
+  out.rateBound.resize(6, false);
+  out.rateBound = m_maxJointSpeed;
+  out.marginRates.resize(9, 6, false);
+  out.margins.resize(9, false);
+  out.bands.resize(9, false);
+  const vpColVector qMin = m_model.getJointMin(), qMax = m_model.getJointMax();
+  auto margin = [&](unsigned int k, double m, double band, const double *gradient) { // gradient: d m / d q
+    out.margins[k] = m;
+    out.bands[k] = band;
+    for (unsigned int c = 0; c < 6; ++c) {
+      double g = 0;
+      for (unsigned int j = 0; j < 6; ++j)
+        g += gradient[j] * A[j][c];
+      out.marginRates[k][c] = g;
+    }
+  };
+  for (unsigned int j = 0; j < 6; ++j) {
+    double gradient[6] = {0, 0, 0, 0, 0, 0};
+    const bool upper = qMax[j] - m_q[j] < m_q[j] - qMin[j];
+    gradient[j] = upper ? -1 : 1;
+    margin(j, upper ? qMax[j] - m_q[j] : m_q[j] - qMin[j], kJointBand * (qMax[j] - qMin[j]), gradient);
+  }
+  {
+    const double s5 = std::sin(m_q[4]);
+    double gradient[6] = {0, 0, 0, 0, (s5 >= 0 ? 1 : -1) * std::cos(m_q[4]), 0};
+    margin(6, std::abs(s5) - kSingularityDistance, kWristBand, gradient);
+  }
+  {
+    const double f = geometry.elbow(m_q), sign = f >= 0 ? 1 : -1;
+    double gradient[6] = {0, 0, sign * geometry.elbowDq3(m_q), 0, 0, 0};
+    margin(7, std::abs(f) - kSingularityDistance, kLengthBand, gradient);
+  }
+  {
+    const double f = geometry.shoulder(m_q), sign = f >= 0 ? 1 : -1;
+    double gradient[6] = {0, sign * geometry.shoulderDq2(m_q), sign * geometry.shoulderDq3(m_q), 0, 0, 0};
+    margin(8, std::abs(f) - kSingularityDistance, kLengthBand, gradient);
+  }
+  return true;
 }
 
 vpColVector Viper850Robot::jointMargins() const

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <memory>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -62,7 +63,8 @@ struct CaseLog {
   double minJointMargin;         //!< smallest distance of a joint to its limit over the run, the last pose included (rad; NaN without joints)
   int minMarginJoint = -1;       //!< the joint (0-5) of minJointMargin, -1 without joints
   std::string robot;             //!< Robot::name()
-  /*! "running", "completed", "point_behind_camera", "target_lost", "diverged", "joint_limit" or "singularity" */
+  /*! "running", "completed", "unreachable", "point_behind_camera", "target_lost", "diverged", "joint_limit"
+      or "singularity" */
   std::string status;
   std::string message;           //!< detail when status is not "completed"
   double tSwitch;                //!< time law (4) was left (NaN outside case 1 or if never)
@@ -83,14 +85,22 @@ struct CaseLog {
   no control logic of its own; it wires the three, keeps the ground truth and logs.
 
   The fixed integration scheme: at step k, measure s_k at pose k; the servo computes u'_k and the
-  observer's derivatives with the executed u_k; the robot moves by u_k for dt (the free camera:
-  cMo <- exp(u_k dt)^-1 cMo, the SE(3) exponential); then the command u_{k+1} = u_k + dt u'_k goes to
-  the robot, and explicit Euler advances s_hat and chi_hat.
+  observer's derivatives with the executed u_k; the robot moves by u_k for the period h_{k+1} (the
+  free camera: cMo <- exp(u_k h)^-1 cMo, the SE(3) exponential); then the command u_{k+1} = u_k +
+  dt u'_k goes to the robot, and the servo's next update carries s_hat and chi_hat over h_{k+1}
+  with explicit Euler. h is dt, or with Scenario::periodJitter drawn in [(1 - j) dt, (1 + j) dt].
 
-  The run ends "completed" after duration, "target_lost" once the servo has braked to rest without
-  measurements, "point_behind_camera", "diverged" (a non-finite value, law (4) singular, a command
-  beyond limits.max_speed or limits.max_rotation_speed, an inverse-depth estimate outside
-  (0, limits.max_inverse_depth]), or with the robot's own status ("joint_limit", "singularity").
+  A sensor with a latency (FeatureSensor::latency) delivers each frame that much after its
+  exposure, at the first step at or after it, stamped with the exposure time; the servo uses it
+  there (ActiveServo). At most one frame is delivered per step.
+
+  The run ends "completed" after duration / dt steps, "target_lost" once the servo has braked to
+  rest without measurements, "point_behind_camera", "diverged" (the servo's ServoStatus::Diverged:
+  a non-finite value, law (4) singular, a command beyond limits.max_speed or
+  limits.max_rotation_speed, an inverse-depth estimate outside (0, limits.max_inverse_depth]), with
+  the robot's own status ("joint_limit", "singularity"), or before its first step "unreachable"
+  when the robot cannot take the camera to the initial pose. The robot's limits
+  (Robot::motionLimits) go to the servo at every step.
 
   With Scenario::earlyStop a converged run ends "completed" before duration, once, for
   Scenario::stopHold seconds, nu <= stopTolerance nu0 and |u| <= stopSpeed with the servo in its
@@ -104,7 +114,9 @@ class CaseSimulation
 public:
   /*! Validates the scenario (std::invalid_argument naming the key) and sets the initial state.
       Without a sensor the features are the exact projection at every step (geometric mode);
-      without a robot, the scenario's (Scenario::robot) starts at Scenario::cMo. */
+      without a robot, the scenario's (Scenario::robot) starts at Scenario::cMo, and when it cannot
+      the run has ended "unreachable" (step() returns false). A sensor later than the servo's
+      tracking.max_latency is refused. */
   CaseSimulation(const Scenario &scenario, Case c, std::shared_ptr<FeatureSensor> sensor = nullptr,
                  std::shared_ptr<Robot> robot = nullptr);
 
@@ -118,39 +130,49 @@ public:
   Case caseId() const { return m_case; }
   /*! Desired features s* (2N). */
   const vpColVector &desiredFeatures() const { return m_servo.desiredFeatures(); }
-  /*! Current camera pose cMo. */
-  vpHomogeneousMatrix pose() const { return m_robot->cMo(); }
+  /*! Current camera pose cMo (the initial pose when unreachable). */
+  vpHomogeneousMatrix pose() const { return m_robot ? m_robot->cMo() : m_scenario.cMo; }
   /*! The twist the robot executes now, u_k. */
-  const vpColVector &twist() const { return m_robot->velocity(); }
+  const vpColVector &twist() const { return m_robot ? m_robot->velocity() : m_zeroTwist; }
+  /*! The time of the next step (s). */
+  double time() const { return m_time; }
   /*! Control steps K = round(duration / dt); the log holds K + 1 samples. */
   unsigned int stepCount() const { return m_steps; }
   /*! The feature source. */
   const std::shared_ptr<FeatureSensor> &sensor() const { return m_sensor; }
   /*! The controller. */
   const ActiveServo &servo() const { return m_servo; }
-  /*! The robot. */
+  /*! The robot (nullptr when unreachable). */
   const std::shared_ptr<Robot> &robot() const { return m_robot; }
 
 private:
+  std::shared_ptr<Robot> robotOrUnreachable(std::shared_ptr<Robot> robot);
+  void deliver(double t, vpColVector &s, double &stamp, bool &fresh);
+  double nextPeriod();
   void finish(const std::string &status, const std::string &message);
   void recordJointMargins();
   bool converged(double t, double nu, const vpColVector &u);
-  std::string beyondLimits() const;
   void record(double t, double nu, double nuTrue, double z, bool fresh, const vpColVector &u,
               const vpHomogeneousMatrix &cMo);
 
   Scenario m_scenario;
   Case m_case;
+  std::string m_unreachable; // why the robot cannot start, if it cannot (before m_robot: set by its initialiser)
   std::shared_ptr<FeatureSensor> m_sensor;
   std::shared_ptr<Robot> m_robot;
   ActiveServo m_servo;
   // the step's storage, sized once
-  vpColVector m_sTrue, m_chi, m_measured;
+  vpColVector m_sTrue, m_chi, m_measured, m_zeroTwist;
   vpHomogeneousMatrix m_cMoSeen;
   vpRotationMatrix m_R;
   vpThetaUVector m_tu;
+  MotionLimits m_limits;
+  // frames on their way to the servo (latency): a ring of (exposure time, 2N features)
+  std::vector<double> m_pending;
+  unsigned int m_pendingSlots = 0, m_pendingCount = 0, m_pendingHead = 0;
+  std::mt19937 m_jitterRng;
   unsigned int m_k = 0, m_steps;
-  double m_settledSince;
+  double m_time = 0, m_timeOffset = 0, m_period, m_settledSince;
   CaseMetrics m_metrics;
   CaseLog m_log;
 };

@@ -28,12 +28,16 @@ namespace visp_active
 class FeatureSensor
 {
 public:
-  /*! \param rate frames per second; 0 reads the sensor at every control step. */
-  explicit FeatureSensor(double rate = 0);
+  /*! \param rate frames per second; 0 reads the sensor at every control step. \param latency
+      seconds from a frame's exposure to its arrival at the controller (>= 0). */
+  explicit FeatureSensor(double rate = 0, double latency = 0);
   virtual ~FeatureSensor() = default;
   /*! True when a frame is taken at control step k (period dt): the first step at or after each
       multiple of 1 / rate, so a 60 Hz camera on a 1 ms loop alternates 16 and 17 ms between frames. */
   bool frameDue(unsigned int k, double dt) const;
+  /*! The same for a loop whose periods vary: a frame is due at the step at time t, the previous
+      one having been at tPrevious, when a multiple of 1 / rate lies in (tPrevious, t]. */
+  bool frameDueAt(double tPrevious, double t) const;
   /*! Measures the features at pose cMo (scenario point order); false when the target is not found. */
   virtual bool measure(const vpHomogeneousMatrix &cMo, vpColVector &s) = 0;
   /*! Where the controller expects the features at the next measurement (2N, normalized): its
@@ -42,18 +46,25 @@ public:
   virtual void predict(const vpColVector &s) { (void)s; }
   /*! Nominal time between frames (s); 0 for a sensor read at every control step. */
   double period() const { return m_rate > 0 ? 1 / m_rate : 0; }
+  /*! Seconds from a frame's exposure to its arrival (camera.latency): the loop delivers it that
+      much later, stamped with its exposure time. */
+  double latency() const { return m_latency; }
   /*! "geometric" or "image". */
   virtual std::string mode() const = 0;
 
 private:
-  double m_rate;
+  double m_rate, m_latency;
 };
 
 /*! Exact projection (geometric mode), at every control step or at a camera rate. */
 class GeometricSensor : public FeatureSensor
 {
 public:
-  explicit GeometricSensor(const Scenario &scenario, double rate = 0) : FeatureSensor(rate), m_scenario(scenario) {}
+  /*! \param rate frames per second (0: every control step), \param latency see FeatureSensor. */
+  explicit GeometricSensor(const Scenario &scenario, double rate = 0, double latency = 0)
+    : FeatureSensor(rate, latency), m_scenario(scenario)
+  {
+  }
   bool measure(const vpHomogeneousMatrix &cMo, vpColVector &s) override;
   std::string mode() const override { return "geometric"; }
 
@@ -67,6 +78,7 @@ struct ImageSettings {
   std::string texture;          //!< target.texture: the tag PNG (data/tag36h11_0.png)
   CameraSettings camera;        //!< camera.*
   double rate = 60;             //!< camera.rate: frames per second
+  double latency = 0;           //!< camera.latency: seconds from a frame's exposure to its arrival
   ImageFaults faults;           //!< faults.noise_sigma, faults.blur_sigma, faults.seed
   double dropRate = 0;          //!< faults.drop_rate: probability that a frame is lost
   DetectorSettings detector;    //!< detector.*

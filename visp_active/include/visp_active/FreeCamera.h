@@ -30,6 +30,8 @@ public:
   const vpHomogeneousMatrix &cMo() const override { return m_cMo; }
   void setVelocity(const vpColVector &v) override;
   void move(double dt) override;
+  /*! Its speed limits as rates of the twist (one row per bounded component); false without any. */
+  bool motionLimits(MotionLimits &out) const override;
 
 private:
   vpHomogeneousMatrix m_cMo;

@@ -91,6 +91,15 @@ public:
   /*! Restarts the predicted error from 1 at every point (the estimate is found poor again). */
   void resetPredictedError();
 
+  /*! Doubles copyState() writes (12N): the estimates, the predicted error, and the derivatives
+      integrate() applies to them. */
+  unsigned int stateSize() const { return 12 * pointCount(); }
+  /*! Writes the state to \p dst (stateSize() doubles): what integrate() goes on from. ActiveServo
+      keeps a history of them to correct a late measurement at its stamp. */
+  void copyState(double *dst) const;
+  /*! Restores a state copyState() wrote for the same number of points. */
+  void setState(const double *src);
+
   double alpha() const { return m_alpha; }
   double d() const { return m_d; }
   /*! Number of points N. */

@@ -7,8 +7,12 @@
 #include <memory>
 #include <string>
 
+#include <stdexcept>
+
 #include <visp3/core/vpColVector.h>
 #include <visp3/core/vpHomogeneousMatrix.h>
+
+#include <visp_active/MotionLimits.h>
 
 namespace visp_active
 {
@@ -22,6 +26,13 @@ enum class RobotKind {
 std::string robotKindName(RobotKind kind);
 /*! Inverse of robotKindName; throws std::invalid_argument listing the valid names. */
 RobotKind robotKindFromName(const std::string &name);
+
+/*! The robot cannot take the camera to the pose asked (out of reach, or only at a singularity). */
+class UnreachablePose : public std::invalid_argument
+{
+public:
+  using std::invalid_argument::invalid_argument;
+};
 
 /*! Settings of the robot (TOML section [robot]). */
 struct RobotSettings {
@@ -68,6 +79,13 @@ public:
   virtual vpColVector jointPositions() const { return vpColVector(); }
   /*! Distance of each joint to its nearest limit (rad); empty for a robot without joints. */
   virtual vpColVector jointMargins() const { return vpColVector(); }
+  /*! The robot's limits at its present configuration, in the camera twist, for the controller
+      (ActiveServo::setMotionLimits); false, \p out untouched, for a robot without any. */
+  virtual bool motionLimits(MotionLimits &out) const
+  {
+    (void)out;
+    return false;
+  }
 
   /*! "ok", "joint_limit" or "singularity". */
   const std::string &status() const { return m_status; }
@@ -87,6 +105,8 @@ private:
   std::string m_status = "ok", m_message;
 };
 
-/*! The robot of \p settings with the camera at pose cMo0 from the target (poses.initial). */
+/*! The robot of \p settings with the camera at pose cMo0 from the target (poses.initial); throws
+    UnreachablePose when the robot cannot take the camera there, std::invalid_argument naming the
+    key for settings out of range. */
 std::shared_ptr<Robot> makeRobot(const RobotSettings &settings, const vpHomogeneousMatrix &cMo0);
 } // namespace visp_active

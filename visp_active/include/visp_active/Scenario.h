@@ -41,10 +41,11 @@ struct Scenario : ServoSettings {
   /*! simulation.converged_tolerance: a completed run converged when nu_final <= this times nu0
       (5e-3: image mode's threshold, within the detector's sub-pixel bias; geometric runs reach 1e-6). */
   double convergedTolerance = 5e-3;
-  /*! limits.*: beyond these a run has left physics and ends "diverged" (CaseSimulation). */
-  double maxSpeed = 10;            //!< limits.max_speed: largest |v| (m/s)
-  double maxRotationSpeed = 20;    //!< limits.max_rotation_speed: largest |w| (rad/s)
-  double maxInverseDepth = 1e3;    //!< limits.max_inverse_depth: largest chi_hat (1/m: a depth of 1 mm); and chi_hat > 0
+  /*! simulation.period_jitter: each control period is drawn uniformly in [(1 - j) dt, (1 + j) dt]
+      (from simulation.seed), the loop of a real-time system that does not keep its period; the run
+      still takes duration / dt periods. 0: every period is dt. In [0, 0.5]. */
+  double periodJitter = 0;
+  unsigned int simulationSeed = 1; //!< simulation.seed: of the simulation's random draws (the period jitter)
   /*! target.displacement: at displacementTime the target moves by this (m, object frame, 3). */
   vpColVector displacement = vpColVector(3, 0.0);
   double displacementTime;         //!< target.displacement_time (s); NaN: the target never moves
@@ -86,7 +87,9 @@ struct Scenario : ServoSettings {
   /*! Throws std::invalid_argument naming the offending key when a parameter is out of range
       (ServoSettings::validate, RobotSettings::validate), when the points cannot constrain the 6 DOF
       (N < 3, coincident or collinear points), when a point is behind the camera at the initial or
-      desired pose, when the two poses are the same, or when the run would not fit in memory. */
+      desired pose, when the two poses are the same, or when the run would not fit in memory. An
+      initial pose the robot cannot reach is not an error of the scenario: the case ends
+      "unreachable" (CaseSimulation). */
   void validate() const;
 
 private:

@@ -64,7 +64,20 @@ struct ServoSettings {
   bool alignWhenInactive = false;
   double lostTimeout = 0.2;        //!< tracking.lost_timeout: run on predictions this long without a measurement (s)
   double brakeRate = 10;           //!< tracking.brake_rate: then u' = -brake_rate u until at rest (1/s)
-  double dt = 1e-3;                //!< simulation.dt: the control period (s)
+  /*! tracking.max_latency (s): how late a measurement may come (its stamp before now); the servo
+      keeps this much history of its states and of the twists to use it at its stamp. 0: none. */
+  double maxLatency = 0.1;
+  double dt = 1e-3;                //!< simulation.dt: the nominal control period (s)
+  /*! control.max_translation_speed (m/s): the command's |v| is bounded to this, the part in the null
+      space of the main task giving way first; 0: no bound. */
+  double maxTranslationSpeed = 0;
+  double maxRotationSpeed = 0;     //!< control.max_rotation_speed (rad/s): the same for |w|; 0: no bound
+  /*! active.limit_rate (1/s): below a band of MotionLimits the null-space motion recovers the
+      margin at this rate, and the command never lets a margin fall faster than this rate times it. */
+  double limitRate = 2;
+  double divergenceSpeed = 10;         //!< limits.max_speed: a command |v| beyond this (m/s) has left physics: ServoStatus::Diverged
+  double divergenceRotationSpeed = 20; //!< limits.max_rotation_speed: the same for |w| (rad/s)
+  double maxInverseDepth = 1e3;        //!< limits.max_inverse_depth: chi_hat must stay in (0, this] (1/m: a depth of 1 mm)
 
   /*! Throws std::invalid_argument naming the TOML key of the first value out of range. */
   void validate() const;

@@ -55,6 +55,17 @@ public:
   void move(double dt) override;
   vpColVector jointPositions() const override { return m_q; }
   vpColVector jointMargins() const override;
+  /*!
+    The arm's limits in the camera twist, at its configuration: the joint velocities
+    \f$ \dot{\mathbf{q}} = {}^e\mathbf{J}_e^{-1}\,{}^e\mathbf{V}_c\,\mathbf{u} \f$ bounded by the joint speed
+    limit, and nine margins with their rates: each joint's distance to its nearer limit (rad,
+    band kJointBand of its range), and the distances to the three singularities beyond the
+    distance at which the arm stops (wrist |sin q5| - 0.1, band 0.15; elbow and shoulder in metres,
+    band 0.1 m).
+  */
+  bool motionLimits(MotionLimits &out) const override;
+  /*! The fraction of a joint's range within which the controller moves away from its limit. */
+  static constexpr double kJointBand = 0.1;
 
   /*! Joint velocities of the last command after saturation (rad/s). */
   const vpColVector &jointVelocities() const { return m_qDot; }
