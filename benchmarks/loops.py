@@ -5,8 +5,9 @@ each loop, and the figures of the issue's "Done when".
     python benchmarks/loops.py image --rate 30 --poses 300 --seed 1516
     python benchmarks/loops.py viper --poses 300 --seed 1517
     python benchmarks/loops.py displacement
-    python benchmarks/loops.py latency --latency 0.033 --rate 60
+    python benchmarks/loops.py latency --latency 0.033 --rate 60   # exact features, 33 ms late
     python benchmarks/loops.py jitter --jitter 0.2
+    python benchmarks/loops.py orbit [--pose TX TY TZ RX RY RZ]   # case 1's active twist, sampled
 
 Each prints its table; --json FILE keeps every pose's outcome. Poses are drawn uniformly in the
 box of visp_active.sweep.user_poses (tx, ty +-0.05 m, tz 0.55-0.8 m, rx, ry +-20 deg, rz +-45
@@ -62,7 +63,7 @@ def _experiment(job: dict):
     cases = job.get("cases", (1, 2, 3, 4))
     if job["loop"] == "exact":  # exact features at the camera rate
         for c in cases:
-            log = CaseSimulation(sc, Case(c), GeometricSensor(sc, job["rate"])).run()
+            log = CaseSimulation(sc, Case(c), GeometricSensor(sc, job["rate"], config.image.latency)).run()
             exp.results[c] = CaseResult.from_log(c, log)
     else:
         exp.run(cases=cases, progress=False, threads=1)
@@ -82,7 +83,7 @@ def run_job(job: dict) -> dict:
         out["unreachable"] = reason
         return out
     m = exp.metrics()["cases"]
-    out["cases"] = {c: {k: m[c].get(k) for k in ("status", "message", "nu0", "nu_final", "z0", "z_final",
+    out["cases"] = {c: {k: m[c].get(k) for k in ("status", "message", "converged", "nu0", "nu_final", "z0", "z_final",
                                                   "t_z_10pct", "t_nu_1pct", "v_max", "w_max",
                                                   "joint_margin_min_deg")} for c in m}
     if set(m) == {"1", "2", "3", "4"}:
@@ -172,8 +173,8 @@ def report_rate(results: list[dict], claims_count: int) -> dict:
 
 
 def report_viper(results: list[dict]) -> dict:
-    reach = [r for r in results if "cases" in r]
     unreachable = [r for r in results if "unreachable" in r or (r.get("cases") and r["cases"]["1"]["status"] == "unreachable")]
+    reach = [r for r in results if "cases" in r and r not in unreachable]
     errors = [r for r in results if "error" in r]
     print(f"{len(results)} poses: {len(reach)} ran, {len(unreachable)} unreachable, {len(errors)} exceptions")
     c1 = [r["cases"]["1"] for r in reach]
@@ -193,7 +194,7 @@ def report_displacement(results: list[dict]) -> dict:
     rows = []
     for r in results:
         m = r["cases"]
-        conv = {c: m[c]["status"] == "completed" and _rel(m[c]) <= 1e-4 for c in "134"}
+        conv = {c: bool(m[c]["converged"]) for c in "134"}  # nu_final <= simulation.converged_tolerance nu0
         ratio = m["2"]["z_final"] / m["1"]["z_final"] if m["1"]["z_final"] else math.inf
         rec = r["t_recover"]
         ok = rec is not None and rec <= 1.5 and ratio >= 5
@@ -206,11 +207,33 @@ def report_displacement(results: list[dict]) -> dict:
     return {"rows": rows}
 
 
+def report_orbit(pose, table) -> None:
+    """Case 1's active phase at one pose: the share of the twist in L's two weakest directions
+    (the orbits about the target) and the direction of Omega_0, every 50 ms."""
+    from visp_active import InteractionMatrix, PaperExperiment, load_config
+
+    config = load_config(table, initial_pose=pose)
+    r = PaperExperiment(config.scenario).run(cases=[1], progress=False).results[1]
+    on = np.nonzero(r.active)[0]
+    for k in range(on[0], on[-1] + 1, round(0.05 / config.scenario.dt)):
+        s, u = r.s[k], r.u[k]
+        if np.linalg.norm(u) < 1e-6:
+            continue
+        _, _, vt = np.linalg.svd(InteractionMatrix.compute(s, r.chi_hat[k]))
+        share = np.linalg.norm(vt[-2:] @ u) / np.linalg.norm(u)
+        omega = np.array([s[0] * u[2] - u[0], s[1] * u[2] - u[1]])
+        print(f"t {r.t[k]:.2f} s: {100 * share:3.0f} % of the twist in the orbits, Omega_0 at "
+              f"{np.degrees(np.arctan2(omega[1], omega[0])):6.1f} deg, |z| / |z0| {r.z_norm[k] / r.z_norm[0]:.3f}")
+
+
 def main(argv=None) -> int:
     from visp_active.sweep import claim_poses
 
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("loop", choices=["geometric", "exact", "image", "viper", "displacement", "latency", "jitter"])
+    p.add_argument("loop", choices=["geometric", "exact", "image", "viper", "displacement", "latency", "jitter",
+                                    "orbit"])
+    p.add_argument("--pose", type=float, nargs=6, default=[0.05, -0.03, 0.65, 10.0, -15.0, 30.0],
+                   help="orbit: the initial pose (the default scenario's)")
     p.add_argument("--poses", type=int, default=300)
     p.add_argument("--seed", type=int, default=1515)
     p.add_argument("--claim-poses", action="store_true", help="the 24 claim poses first")
@@ -222,6 +245,9 @@ def main(argv=None) -> int:
     p.add_argument("--json", type=Path)
     args = p.parse_args(argv)
     table = _overrides(args.set)
+    if args.loop == "orbit":
+        report_orbit(args.pose, table)
+        return 0
     claims = claim_poses() if args.claim_poses else []
     poses = claims + random_poses(args.poses, args.seed)
     loop = args.loop
@@ -235,8 +261,8 @@ def main(argv=None) -> int:
     elif loop == "displacement":
         default = [0.05, -0.03, 0.65, 10.0, -15.0, 30.0]
         jobs = [{**base, "pose": default, "displacement": d} for d in DISPLACEMENTS]
-    elif loop == "latency":
-        jobs = [{**base, "loop": "image", "rate": args.rate, "pose": q,
+    elif loop == "latency":  # exact features at the camera rate, late: the claims are geometric mode's
+        jobs = [{**base, "loop": "exact", "rate": args.rate, "pose": q,
                  "set": {**table, "camera.latency": args.latency}} for q in poses]
     else:
         jobs = [{**base, "pose": q, "set": {**table, "simulation.period_jitter": args.jitter}} for q in poses]

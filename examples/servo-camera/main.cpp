@@ -55,6 +55,7 @@ int main(int argc, char **argv)
   vpColVector u(6, 0.0), chi(points.size());
   double nu0 = 0;
   const unsigned int periods = 12000; // 12 s at 1 kHz
+  //! [loop]
   for (unsigned int k = 0; k <= periods; ++k) {
     const double t = k * settings.dt;
     const vpHomogeneousMatrix cMo = robot.getPosition().inverse();
@@ -63,7 +64,13 @@ int main(int argc, char **argv)
       vpFeatureBuilder::create(current[i], points[i]);
       chi[static_cast<unsigned int>(i)] = 1 / points[i].get_Z(); // the truth, only to report |z|
     }
-    servo.update(current, t, u); // a measurement every period
+    // a measurement every period, exposed now; u is the twist the camera executes (vpSimulatorCamera
+    // has no getVelocity(): it executes the last command, after its saturation below)
+    servo.update(current, t, u);
+    if (servo.status() == visp_active::ServoStatus::Diverged) {
+      std::cerr << "servo-camera: " << servo.message() << "\n";
+      return 1;
+    }
     if (k == 0)
       nu0 = servo.nu();
     if (csvPath) {
@@ -80,6 +87,7 @@ int main(int argc, char **argv)
     robot.setVelocity(vpRobot::CAMERA_FRAME, u);      // moves the camera by u for dt
     u = vpRobot::saturateVelocities(servo.command(), vMax); // what vpSimulatorCamera will execute next
   }
+  //! [loop]
   const double nuFinal = servo.nu(), zFinal = (chi - servo.chiHat()).frobeniusNorm();
   const bool converged = nuFinal <= 1e-4 * nu0;
   std::cout << "servo-camera: nu " << nu0 << " -> " << nuFinal << " (" << nuFinal / nu0 << " nu0), |z| -> " << zFinal

@@ -2,8 +2,9 @@
 // (visp_active::Viper850Robot), four vpFeaturePoint, visp_active::ActiveServo (the paper's case 1).
 //
 // The arm takes the camera twist through its Jacobian, saturates its joint speeds and stops at a
-// joint limit; the servo is told the twist the arm actually executed. Prints its figures; exit
-// status 0 when it converged (nu_final <= 1e-4 nu0), 1 otherwise.
+// joint limit; the servo is told the arm's limits (MotionLimits: it bounds its command, the
+// null-space part first, and keeps away from the limits) and the twist the arm actually executed.
+// Prints its figures; exit status 0 when it converged (nu_final <= 1e-4 nu0), 1 otherwise.
 #include <iostream>
 #include <vector>
 
@@ -14,6 +15,20 @@
 #include <visp_active/ActiveServo.h>
 #include <visp_active/Robot.h>
 #include <visp_active/Viper850Robot.h>
+
+namespace
+{
+/*! The true inverse depths of the points at cMo, only to report the estimate's error. */
+vpColVector chiTrue(std::vector<vpPoint> points, const vpHomogeneousMatrix &cMo)
+{
+  vpColVector chi(static_cast<unsigned int>(points.size()));
+  for (unsigned int i = 0; i < chi.size(); ++i) {
+    points[i].track(cMo);
+    chi[i] = 1 / points[i].get_Z();
+  }
+  return chi;
+}
+} // namespace
 
 int main()
 {
@@ -38,12 +53,15 @@ int main()
                                  settings);
   double nu0 = 0, margin = 1e9;
   const unsigned int periods = 12000;
+  visp_active::MotionLimits limits;
   for (unsigned int k = 0; k <= periods && !robot.stopped(); ++k) {
     const vpHomogeneousMatrix cMo = robot.cMo();
     for (size_t i = 0; i < points.size(); ++i) {
       points[i].track(cMo);
       vpFeatureBuilder::create(current[i], points[i]);
     }
+    robot.motionLimits(limits); // joint speeds, joint limits and singularities at this configuration
+    servo.setMotionLimits(limits);
     servo.update(current, k * settings.dt, robot.velocity()); // the twist the arm executes
     if (k == 0)
       nu0 = servo.nu();
@@ -53,7 +71,8 @@ int main()
   }
   const bool converged = !robot.stopped() && servo.nu() <= 1e-4 * nu0;
   std::cout << "servo-viper850: nu " << nu0 << " -> " << servo.nu() << " (" << servo.nu() / nu0
-            << " nu0), smallest joint margin " << margin << " deg, robot " << robot.status()
+            << " nu0), |z| -> " << (chiTrue(points, robot.cMo()) - servo.chiHat()).frobeniusNorm()
+            << ", smallest joint margin " << margin << " deg, robot " << robot.status()
             << (robot.stopped() ? " (" + robot.message() + ")" : "") << ": "
             << (converged ? "converged" : "NOT converged") << "\n";
   return converged ? 0 : 1;

@@ -14,10 +14,12 @@ void bindActivationCriterion(py::module_ &m)
       .value("ALWAYS", ActivationCriterion::Mode::Always);
   cls.def(py::init<ActivationCriterion::Mode, double, double, double>(), py::arg("mode"), py::arg("threshold_on"),
           py::arg("threshold_off"), py::arg("alpha"))
-      .def("update", &ActivationCriterion::update, py::arg("sigma_squared"), py::arg("xi"), py::arg("chi_hat"),
-           py::arg("dt"), py::arg("chi") = vpColVector(),
-           "decision for this step from the observer's sigma_i^2, innovation xi and estimate chi_hat "
+      .def("update", &ActivationCriterion::update, py::arg("predicted_error"), py::arg("xi"), py::arg("chi_hat"),
+           py::arg("chi") = vpColVector(),
+           "decision for this step from the observer's predicted error, innovation xi and estimate chi_hat "
            "(chi: the truth, for the oracle)")
+      .def_property_readonly("restarted", &ActivationCriterion::restarted,
+                             "the last update found the estimate poor again: restart the predicted error")
       .def_property_readonly("error_estimate", &ActivationCriterion::errorEstimate)
       .def_property_readonly("reactivations", &ActivationCriterion::reactivations)
       .def_property_readonly("active", &ActivationCriterion::active)

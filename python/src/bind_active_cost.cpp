@@ -8,8 +8,16 @@ using visp_active::ActiveCost;
 void bindActiveCost(py::module_ &m)
 {
   py::class_<ActiveCost>(m, "ActiveCost", "V(u) = k_sigma gamma log((gamma + sigma^2)/gamma) - k_d/2 |u|^2, r = k grad V")
-      .def(py::init<double, double, double, double>(), py::arg("k"), py::arg("k_sigma"), py::arg("gamma"),
-           py::arg("k_d"))
+      .def(py::init<double, double, double, double, double>(), py::arg("k"), py::arg("k_sigma"), py::arg("gamma"),
+           py::arg("k_d"), py::arg("k_e") = 0.0)
+      .def(
+          "add_swirl_penalty",
+          [](const ActiveCost &c, const vpColVector &e, const vpColVector &eDot, const vpMatrix &L, vpColVector r) {
+            c.addSwirlPenalty(e, eDot, L, r);
+            return r;
+          },
+          py::arg("e"), py::arg("e_dot"), py::arg("L"), py::arg("r"),
+          "r plus k grad of -(k_e / 2) |e_perp|^2 / nu^2, e_perp = e' - (e^T e' / nu^2) e (returns the sum)")
       .def("ascent_ratio", &ActiveCost::ascentRatio, py::arg("s"), py::arg("u"), py::arg("P"),
            "|P grad V_sigma| / (k_sigma |v|): about 2 for a lateral motion, near 0 where the ascent is stuck")
       .def("seed_direction", &ActiveCost::seedDirection, py::arg("s"), py::arg("u"), py::arg("P"),
@@ -20,5 +28,6 @@ void bindActiveCost(py::module_ &m)
       .def_property_readonly("k", &ActiveCost::k)
       .def_property_readonly("k_sigma", &ActiveCost::kSigma)
       .def_property_readonly("gamma", &ActiveCost::gamma)
-      .def_property_readonly("k_d", &ActiveCost::kd);
+      .def_property_readonly("k_d", &ActiveCost::kd)
+      .def_property_readonly("k_e", &ActiveCost::kE);
 }

@@ -20,12 +20,15 @@ void bindServoSettings(py::module_ &m)
       .def_readwrite("gamma", &ServoSettings::gamma, "active.gamma: saturation of the log reward of V")
       .def_readwrite("k_sigma", &ServoSettings::kSigma, "active.k_sigma: weight of the excitation reward of V")
       .def_readwrite("k_d", &ServoSettings::kd, "active.k_d: damping of the whole twist in V")
+      .def_readwrite("k_e", &ServoSettings::kE, "active.k_e: weight of the swirl penalty in V; 0: none")
       .def_readwrite("activation", &ServoSettings::activation, "active.activation")
       .def_readwrite("threshold_on", &ServoSettings::thresholdOn,
                      "active.threshold_on: the optimisation turns on again above this")
       .def_readwrite("threshold_off", &ServoSettings::thresholdOff,
                      "active.threshold_off: the optimisation turns off below this")
       .def_readwrite("seed", &ServoSettings::seed, "active.seed (m/s): the speed the seed brings a stuck ascent to")
+      .def_readwrite("orbit_speed", &ServoSettings::orbitSpeed,
+                     "active.orbit_speed (m/s): the orbit's lateral speed below nu_switch while the estimate is poor")
       .def_readwrite("nu_switch", &ServoSettings::nuSwitch, "switching.nu_switch: law (4) is left below this nu")
       .def_readwrite("align_ratio", &ServoSettings::alignRatio, "switching.align_ratio: rho of the alignment test")
       .def_readwrite("nu_floor", &ServoSettings::nuFloor, "switching.nu_floor: law (3) below this nu, aligned or not")

@@ -109,7 +109,7 @@ class PaperExperiment:
             bar.update(total - bar.n)
         for c in cases:
             s = sensors[c]
-            self.results[c] = CaseResult.from_log(c, sims[c].log, s.frames if s else 0, s.detections if s else 0)
+            self.results[c] = CaseResult.from_log(c, sims[c].log, getattr(s, "frames", 0), getattr(s, "detections", 0))
         return self
 
     def _require(self) -> None:

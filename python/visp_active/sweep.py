@@ -70,11 +70,12 @@ def check_claims(exp: PaperExperiment) -> dict[str, bool]:
     tail = r1.nu[r1.after_norm_phase()]
     t1, t4 = m["1"]["t_nu_1pct"], m["4"]["t_nu_1pct"]
     aligned = r1.t_switch is not None and r1.t_classical is not None and r1.t_classical > r1.t_switch
+    z1, z2 = m["1"]["z_final"], m["2"]["z_final"]  # None for a case that could not start (unreachable)
     return {
         "cases_1_3_4_converge": all(m[c]["status"] == "completed" and m[c]["nu_final"] <= 1e-4 * m[c]["nu0"]
                                     for c in "134"),
         "fast_estimation": m["1"]["t_z_10pct"] is not None and m["1"]["t_z_10pct"] <= 1.0,
-        "better_estimate": m["2"]["z_final"] >= 5 * m["1"]["z_final"],
+        "better_estimate": z1 is not None and z2 is not None and z2 >= 5 * z1,
         "fast_servo": t1 is not None and t4 is not None and t1 <= 1.25 * t4,
         "monotone": tail.size > 0 and bool(np.all(np.diff(tail) <= 0)) and aligned and not r1.alignment_forced,
     }

@@ -4,6 +4,7 @@
 #include <random>
 
 #include <visp_active/ActiveCost.h>
+#include <visp_active/InteractionMatrix.h>
 #include <visp_active/SfmModel.h>
 
 #include "TrueMotion.h"
@@ -103,4 +104,40 @@ TEST(ActiveCost, SeedDirectionIsTheFastestGrowthOfSigmaInTheNullSpace)
     }
     EXPECT_GE(d * scene.u, 0) << "oriented along the current twist";
   }
+}
+
+TEST(ActiveCost, SwirlPenaltyIsKTimesTheGradientOfMinusHalfKeTimesTheSwirlRateSquared)
+{
+  // addSwirlPenalty adds k grad_u of W(u) = -(k_e / 2) |Pi L u|^2 / nu^2, Pi = I - e e^T / nu^2:
+  // checked against central differences of W (quadratic in u: the difference is exact up to
+  // rounding, eps |W| / h ~ 1e-9).
+  const double k = 1.5, kE = 0.005;
+  const ActiveCost cost(k, 10, 1, 4, kE);
+  for (unsigned int seed = 1; seed < 5; ++seed) {
+    Scene scene(4, seed);
+    const vpColVector s = scene.s(), chi = scene.chi();
+    const vpMatrix L = InteractionMatrix::compute(s, chi);
+    vpColVector e = s;
+    for (unsigned int r = 0; r < e.size(); ++r)
+      e[r] = 0.1 * std::sin(3.0 * r + seed); // any error
+    auto W = [&](const vpColVector &u) {
+      const vpColVector eDot = L * u;
+      const double c = (e * eDot) / e.sumSquare();
+      const vpColVector ePerp = eDot - e * c;
+      return -0.5 * kE * ePerp.sumSquare() / e.sumSquare();
+    };
+    vpColVector r(6, 0.0);
+    cost.addSwirlPenalty(e, L * scene.u, L, r);
+    const double h = 1e-6;
+    for (unsigned int j = 0; j < 6; ++j) {
+      vpColVector up = scene.u, um = scene.u;
+      up[j] += h;
+      um[j] -= h;
+      EXPECT_NEAR(r[j], k * (W(up) - W(um)) / (2 * h), 1e-7) << "seed " << seed << " j " << j;
+    }
+  }
+  vpColVector r(6, 1.0);
+  ActiveCost(1, 10, 1, 4).addSwirlPenalty(vpColVector(8, 0.1), vpColVector(8, 0.2), vpMatrix(8, 6, 1.0), r);
+  EXPECT_EQ(r.sum(), 6.0) << "k_e = 0: nothing added";
+  EXPECT_THROW(ActiveCost(1, 10, 1, 4, -1), std::invalid_argument);
 }

@@ -222,6 +222,35 @@ TEST(ActiveServo, ALateMeasurementIsUsedAtItsStamp)
   EXPECT_EQ(late.lastMeasurementTime(), 50 * dt);
 }
 
+TEST(ActiveServo, AStreamOfLateFramesFromTheFirstGivesTheOnTimeEstimate)
+{
+  // A 60 Hz camera whose frames all arrive 33 ms late, the first included (the observer then
+  // starts at the first frame's stamp): after the last frame has arrived, the estimate is the one
+  // of the same frames given on time. Several frames are on their way at once (33 ms > 17 ms), so
+  // each replay passes through the corrections of the ones before. Rounding only, as above.
+  OpenLoop loop(400);
+  ActiveServo onTime(loop.sStar, loop.chiStar, ControlLaw::Classical, DepthSource::Observer, loop.sc);
+  ActiveServo late(loop.sStar, loop.chiStar, ControlLaw::Classical, DepthSource::Observer, loop.sc);
+  onTime.setMeasurementPeriod(1.0 / 60);
+  late.setMeasurementPeriod(1.0 / 60);
+  const double dt = loop.sc.dt;
+  auto exposed = [](unsigned int k) { return k == 0 || std::floor(k * 60e-3 + 1e-9) > std::floor((k - 1) * 60e-3 + 1e-9); };
+  const unsigned int last = 300;
+  for (unsigned int k = 0; k <= last + 33; ++k) {
+    if (exposed(k) && k <= last)
+      onTime.update(loop.s[k], k * dt, loop.u[k]);
+    else
+      onTime.update(loop.u[k]);
+    if (k >= 33 && exposed(k - 33) && k - 33 <= last)
+      late.update(loop.s[k - 33], (k - 33) * dt, loop.u[k]);
+    else
+      late.update(loop.u[k]);
+    ASSERT_EQ(late.status() == ServoStatus::Diverged, false) << late.message();
+  }
+  for (unsigned int i = 0; i < 4; ++i)
+    EXPECT_NEAR(late.chiHat()[i], onTime.chiHat()[i], 1e-12) << "point " << i;
+}
+
 TEST(ActiveServo, StampsItCannotUseAreRefusedAndChangeNothing)
 {
   OpenLoop loop(300);

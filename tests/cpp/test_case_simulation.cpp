@@ -69,11 +69,15 @@ TEST(CaseSimulation, SwirlOutrunningExplicitEulerIsWhatTheLimiterStops)
   // Why ServoSettings::swirlLimit exists. With the norm law's null space idle (alignWhenInactive
   // false) e swirls about s*; at this pose the swirl grows past sqrt(2 k k_d / dt) and the camera
   // diverges at dt = 1 ms. It is the discretisation, not the law: at dt = 0.2 ms the same run
-  // completes. The limiter hands the swirl to the alignment law and the 1 ms run completes.
+  // completes. The limiter hands the swirl to the alignment law and the 1 ms run completes; so
+  // does the swirl penalty of the cost alone (active.k_e), which keeps e from turning that fast.
   Scenario sc;
   sc.cMo = Scenario::poseFromDegrees(0.02, 0.05, 0.8, -20, 5, -30);
   sc.alignWhenInactive = false;
   sc.swirlLimit = 0;
+  CaseSimulation penalised(sc, Case::Active);
+  EXPECT_EQ(penalised.run().status, "completed") << penalised.log().message;
+  sc.kE = 0;
   CaseSimulation unlimited(sc, Case::Active);
   EXPECT_NE(unlimited.run().status, "completed");
   sc.dt = 2e-4;
@@ -116,17 +120,19 @@ TEST(CaseSimulation, AlignmentPhaseRunsAndEndsOnItsBetaTest)
 TEST(CaseSimulation, PureRotationAboutTheOpticalAxisIsSeeded)
 {
   // Symmetric pose: without the seed the ascent never leaves v_lateral = 0 and the estimate barely
-  // moves; with it the observer converges (issue 8: z_final 1e-4 against 1.7).
+  // moves while law (4) runs (the orbits of law (3) then excite it, below nu_switch); with it the
+  // observer converges within the norm phase.
   Scenario sc;
   sc.cMo = Scenario::poseFromDegrees(0, 0, 0.6, 0, 0, 45);
   sc.seed = 0;
   CaseSimulation stuck(sc, Case::Active);
   const CaseLog &a = stuck.run();
-  EXPECT_GT(a.zNorm.back(), 0.5 * a.zNorm.front());
+  const size_t switched = static_cast<size_t>(std::lround(a.tSwitch / sc.dt));
+  EXPECT_GT(a.zNorm[switched], 0.5 * a.zNorm.front());
   sc.seed = 0.1;
   CaseSimulation seeded(sc, Case::Active);
   const CaseLog &b = seeded.run();
-  EXPECT_LT(b.zNorm.back(), 1e-2 * b.zNorm.front());
+  EXPECT_LT(b.zNorm[static_cast<size_t>(std::lround(b.tSwitch / sc.dt))], 1e-2 * b.zNorm.front());
   EXPECT_EQ(b.status, "completed");
 }
 

@@ -103,3 +103,35 @@ TEST(SecondOrderIbvs, RejectsBadGainsAndSizes)
   EXPECT_THROW(law.acceleration(vpColVector(8), vpMatrix(6, 6), vpMatrix(8, 6), vpColVector(6)),
                std::invalid_argument);
 }
+
+TEST(SecondOrderIbvs, FreedDirectionsLeaveTheDominantOnesTheLawAndTakeR)
+{
+  // With the two weakest directions of L freed: the error along the dominant left singular
+  // vectors u_i follows e_i'' = -kv e_i' - kp e_i exactly, whatever r; the acceleration along the
+  // freed right singular vectors is r's projection; with freed = 0 it is eq. (3) itself.
+  const LawInputs st(4, 23);
+  const SecondOrderIbvs law(4, 3);
+  vpColVector r(6);
+  for (unsigned int j = 0; j < 6; ++j)
+    r[j] = 0.3 * std::cos(1.0 + j);
+  vpColVector uDot, plain;
+  law.acceleration(st.e, st.L, st.Ld, st.u, r, 2, uDot);
+  vpMatrix U, V;
+  vpColVector S;
+  U = st.L;
+  U.svd(S, V); // U <- left singular vectors, S descending
+  const vpColVector eDdot = st.L * uDot + st.Ld * st.u, target = -3.0 * (st.L * st.u) - 4.0 * st.e;
+  for (unsigned int i = 0; i < 4; ++i) {
+    const vpColVector ui = U.getCol(i);
+    EXPECT_NEAR(ui * eDdot, ui * target, 1e-9) << "dominant direction " << i; // cond(L) eps |e''|
+  }
+  for (unsigned int i = 4; i < 6; ++i) {
+    const vpColVector vi = V.getCol(i);
+    EXPECT_NEAR(vi * uDot, vi * r, 1e-9) << "freed direction " << i;
+  }
+  law.acceleration(st.e, st.L, st.Ld, st.u, r, 0, uDot);
+  law.acceleration(st.e, st.L, st.Ld, st.u, plain);
+  for (unsigned int j = 0; j < 6; ++j)
+    EXPECT_NEAR(uDot[j], plain[j], 1e-9 * plain.frobeniusNorm());
+  EXPECT_THROW(law.acceleration(st.e, st.L, st.Ld, st.u, r, 6, uDot), std::invalid_argument);
+}

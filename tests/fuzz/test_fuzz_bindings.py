@@ -74,7 +74,9 @@ def test_observer(alpha, d, s0, chi0, u, weight, dt):
     except REFUSALS:
         obs = va.Observer(500, 1)
     call(obs.initialize, s0, chi0)
-    call(obs.compute_derivatives, s0, u, weight)
+    call(obs.compute_derivatives, s0, u)
+    call(obs.correct, s0, u, weight)
+    call(obs.predict, u)
     call(obs.integrate, dt)
     call(obs.gain, 3)
 
@@ -87,6 +89,7 @@ def test_second_order_ibvs(kp, kv, e, L, Ld, u):
     except REFUSALS:
         law = va.SecondOrderIbvs(4, 4)
     call(law.acceleration, e, L, Ld, u)
+    call(law.acceleration, e, L, Ld, u, u, 2)
 
 
 @FUZZ
@@ -106,7 +109,7 @@ def test_norm_and_alignment_tasks(e, L, Ld, u, r, k_align):
 
 
 @FUZZ
-@given(st.tuples(floats, floats, floats, floats), anything, anything, anything)
+@given(st.tuples(floats, floats, floats, floats, floats), anything, anything, anything)
 def test_active_cost(gains, s, u, P):
     try:
         cost = va.ActiveCost(*gains)
@@ -117,17 +120,18 @@ def test_active_cost(gains, s, u, P):
     call(cost.term, s, u, True)
     call(cost.ascent_ratio, s, u, P)
     call(cost.seed_direction, s, u, P)
+    call(cost.add_swirl_penalty, s, u, P, u)
 
 
 @FUZZ
-@given(floats, floats, floats, anything, anything, anything, floats, anything)
-def test_activation_criterion(on, off, alpha, sigma2, xi, chi_hat, dt, chi):
+@given(floats, floats, floats, anything, anything, anything, anything)
+def test_activation_criterion(on, off, alpha, predicted, xi, chi_hat, chi):
     for mode in va.ActivationCriterion.Mode.__members__.values():
         try:
             crit = va.ActivationCriterion(mode, on, off, alpha)
         except REFUSALS:
             crit = va.ActivationCriterion(mode, 0.1, 0.01, 500)
-        call(crit.update, sigma2, xi, chi_hat, dt, chi)
+        call(crit.update, predicted, xi, chi_hat, chi)
 
 
 @FUZZ

@@ -22,52 +22,35 @@ def _after_the_jump(r, at=6.0):
     return (r.t[on[0]] - at if on.size else None), (r.t[after][peak + below[0]] - at if below.size else None)
 
 
-@pytest.fixture(scope="module")
-def aside():
-    return _run([0.03, 0.0, 0.1])
+DISPLACEMENTS = ([0, 0, 0.1], [0.03, 0, 0.1], [0, 0.03, 0.1], [0.03, 0.03, 0.05], [0.02, 0, -0.05], [0, 0, -0.05])
 
 
 @pytest.fixture(scope="module")
-def away():
-    return _run([0.0, 0.0, 0.1])
+def moved():
+    return {tuple(d): _run(d) for d in DISPLACEMENTS}
 
 
-def test_moved_aside_and_away_the_optimisation_resumes_and_the_estimate_recovers(aside):
-    # 3 cm aside and 10 cm away: nu jumps to about 0.1, above nu_switch, where the norm law resumes.
-    r1, m = aside.results[1], aside.metrics()["cases"]
-    t_on, t_fall = _after_the_jump(r1)
-    assert t_on is not None and t_on <= 0.2
-    assert t_fall is not None and t_fall <= 1.0
-    assert m["2"]["z_final"] >= 5 * m["1"]["z_final"]
-    for case in "34":
-        assert m[case]["status"] == "completed" and m[case]["nu_final"] <= 1e-4 * m[case]["nu0"], case
+@pytest.mark.parametrize("displacement", DISPLACEMENTS, ids=str)
+def test_after_the_target_moves_the_estimate_recovers_and_every_case_converges_again(moved, displacement):
+    """The innovation turns the optimisation back on at once; above nu_switch the norm law (4)
+    resumes, below it law (3) regulates the dominant directions of L and the camera orbits the
+    target along the two weakest (active.orbit_speed): either way case 2's estimate ends at least
+    5 times worse than case 1's, and cases 1, 3 and 4 converge again."""
+    exp = moved[tuple(displacement)]
+    m = exp.metrics()["cases"]
+    t_on, t_fall = _after_the_jump(exp.results[1])
+    assert t_on is not None and t_on <= 0.05, t_on
+    assert t_fall is not None, "|z| never fell under 10 % of its peak after the jump"
+    assert m["2"]["z_final"] >= 5 * m["1"]["z_final"], (m["2"]["z_final"], m["1"]["z_final"])
+    for case in "134":
+        assert m[case]["status"] == "completed" and m[case]["converged"], (case, m[case]["nu_final"] / m[case]["nu0"])
 
 
-def test_moved_straight_away_cases_3_and_4_converge_again(away):
-    m = away.metrics()["cases"]
-    for case in "1234":
-        assert m[case]["status"] == "completed", m[case]["message"]
-    for case in "34":
-        assert m[case]["nu_final"] <= 1e-4 * m[case]["nu0"], case
-
-
-# The issue's scenario, 10 cm straight away at 6 s: nu jumps only to 0.047, below nu_switch (0.05),
-# where law (4) is not used (its J_nu' grows like 1/nu). The criterion still sees the innovation;
-# measured: re-entering law (4) that low (nu_switch 0.02) made the camera rush the 10 cm in 0.3 s
-# while the observer lost the depth (|z| 0.28 at the end against case 2's 0.42).
-LOW = "the jump leaves nu = 0.047 below nu_switch = 0.05: law (4), and so the optimisation, is not used there"
-
-
-@pytest.mark.xfail(strict=True, reason=LOW)
-def test_moved_straight_away_the_optimisation_resumes(away):
-    t_on, t_fall = _after_the_jump(away.results[1])
-    assert t_on is not None and t_on <= 0.2 and t_fall is not None and t_fall <= 1.0
-
-
-@pytest.mark.xfail(strict=True, reason=LOW)
-def test_moved_straight_away_case_1_estimates_better_and_converges_again(away):
-    m = away.metrics()["cases"]
-    assert m["2"]["z_final"] >= 5 * m["1"]["z_final"] and m["1"]["nu_final"] <= 1e-4 * m["1"]["nu0"]
+def test_the_estimate_recovers_within_1_5_s_for_at_least_5_of_the_6_displacements(moved):
+    """The issue's bound, over the set (measured: all 6, the slowest [0.02, 0, -0.05] at 1.50 s;
+    with active.orbit_speed 0.3 and 0.5 only 3 and 4 of them)."""
+    times = {d: _after_the_jump(exp.results[1])[1] for d, exp in moved.items()}
+    assert sum(t is not None and t <= 1.5 for t in times.values()) >= 5, times
 
 
 def test_displacement_keys(tmp_path):

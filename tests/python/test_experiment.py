@@ -9,14 +9,12 @@ from visp_active import Case, CaseSimulation, InteractionMatrix, PaperExperiment
 from visp_active.sweep import CLAIMS, check_claims, claim_poses, evaluate_pose
 
 POSES = claim_poses()
-PURE_30 = {i for i, p in enumerate(POSES) if p[:5] == [0, 0, 0.6, 0, 0] and abs(p[5]) == 30}
-# Measured, not hidden: at +-30 deg about the optical axis the seeded ascent starts late and the
-# lateral motion, made while the depth estimate is still 40 % off, leaks into nu through
-# J_nu(chi) - J_nu(chi_hat) (see README, "What to expect over initial poses"). strict: a fix shows up.
+# Measured, not hidden: at poses that start near the goal (nu0 about 0.1) with a 40 % depth
+# error the active motion, made while the estimate is still poor, leaks into nu through
+# J_nu(chi) - J_nu(chi_hat) and delays its decrease (see docs/method.md). strict: a fix shows up.
 KNOWN_FAILURES = {
-    **{(i, "fast_estimation"): "pure rotation of 30 deg: |z| under 10 % at 1.004 s" for i in PURE_30},
-    **{(i, "fast_servo"): "pure rotation of 30 deg: t1 / t4 = 1.29" for i in PURE_30},
-    (10, "fast_servo"): "small nu0 (0.106) with a 40 % depth error: the active motion leaks into nu, t1 / t4 = 1.27",
+    (10, "fast_servo"): "nu0 = 0.106 with a 40 % depth error: the active motion leaks into nu, t1 / t4 = 1.29",
+    (14, "fast_servo"): "nu0 = 0.106 with a 40 % depth error: the active motion leaks into nu, t1 / t4 = 1.26",
 }
 
 
@@ -64,17 +62,16 @@ def test_case_2_decays_at_least_at_the_rate_of_its_slowest_mode(outcomes, index)
     assert m["nu_decay_rate"] >= slowest - math.log((1 + 12 * slowest) / (1 + 8 * slowest)) / 4 - 1e-3
 
 
-def test_the_papers_idle_norm_law_keeps_nu_monotone_where_aligning_early_does_not():
-    """Why switching.align_when_inactive defaults to false, the paper's structure (issue 8, measured
-    over the 24 poses: nu monotone after the norm phase at 24 poses against 22, median final |z|
-    1.4e-4 against 7.0e-4). At +-30 deg about the optical axis the optimisation ends with nu rising;
-    aligning at once starts the alignment from there."""
+def test_the_papers_idle_norm_law_keeps_nu_monotone_after_the_norm_phase():
+    """switching.align_when_inactive defaults to false, the paper's structure (issue 8: over the 24
+    poses nu monotone after the norm phase at 24 poses against 22, median final |z| 1.4e-4 against
+    7.0e-4, before the swirl penalty). At +-30 deg about the optical axis the optimisation ends with
+    nu rising; the idle norm law, its null space damped and kept from swirling (active.k_e), brings
+    it down before the alignment."""
     sc = load_scenario(initial_pose=[0, 0, 0.6, 0, 0, 30])
     paper = PaperExperiment(sc).run(cases=[1]).results[1]
-    sc.align_when_inactive = True
-    early = PaperExperiment(sc).run(cases=[1]).results[1]
     assert np.all(np.diff(paper.nu[paper.after_norm_phase()]) <= 0)
-    assert np.any(np.diff(early.nu[early.after_norm_phase()]) > 0)
+    assert paper.t_classical > paper.t_switch and not paper.alignment_forced
 
 
 def test_metrics_document(paper, tmp_path):

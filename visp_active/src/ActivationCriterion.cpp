@@ -19,10 +19,11 @@ ActivationCriterion::ActivationCriterion(Mode mode, double thresholdOn, double t
   requirePositive(alpha, "ActivationCriterion: alpha");
 }
 
-bool ActivationCriterion::update(const vpColVector &sigma2, const vpColVector &xi, const vpColVector &chiHat,
-                                 double dt, const vpColVector &chi)
+bool ActivationCriterion::update(const vpColVector &predictedError, const vpColVector &xi, const vpColVector &chiHat,
+                                 const vpColVector &chi)
 {
   const bool wasActive = m_active;
+  m_restarted = false;
   switch (m_mode) {
   case Mode::Always:
     m_indicator = 1;
@@ -39,24 +40,21 @@ bool ActivationCriterion::update(const vpColVector &sigma2, const vpColVector &x
     break;
   }
   case Mode::Excitation: {
-    const unsigned int n = sigma2.size();
+    const unsigned int n = predictedError.size();
     if (xi.size() != 2 * n || chiHat.size() != n)
-      throw std::invalid_argument("ActivationCriterion: sigma2 and chiHat need N entries and xi 2N");
-    if (m_phi.size() != n)
-      m_phi.resize(n, true);
+      throw std::invalid_argument("ActivationCriterion: predictedError and chiHat need N entries and xi 2N");
     m_errorEstimate = 0;
     for (unsigned int i = 0; i < n; ++i)
       m_errorEstimate =
           std::max(m_errorEstimate, m_sqrtAlpha * std::hypot(xi[2 * i], xi[2 * i + 1]) / std::abs(chiHat[i]));
     if (!m_active && m_errorEstimate > m_on) {
-      m_active = true;
-      m_phi = 0; // the estimate is poor again: its predicted decay restarts
+      m_active = m_restarted = true; // the estimate is poor again: its predicted error restarts from 1
+      m_indicator = 1;
+      break;
     }
     m_indicator = 0;
-    for (unsigned int i = 0; i < n; ++i) {
-      m_indicator = std::max(m_indicator, (1 + m_phi[i]) * std::exp(-m_phi[i]));
-      m_phi[i] += m_sqrtAlpha * std::sqrt(sigma2[i]) * dt;
-    }
+    for (unsigned int i = 0; i < n; ++i)
+      m_indicator = std::max(m_indicator, predictedError[i]);
     if (m_active && m_indicator < m_off)
       m_active = false;
     break;

@@ -4,6 +4,8 @@
 
 #include "PointKernels.h"
 
+#include <visp_active/Checks.h>
+
 #include <cmath>
 #include <stdexcept>
 
@@ -15,9 +17,11 @@ namespace
 constexpr double kMovingSpeed = 0.01;
 } // namespace
 
-ActiveCost::ActiveCost(double k, double kSigma, double gamma, double kd)
-  : m_k(k), m_kSigma(kSigma), m_gamma(gamma), m_kd(kd)
+ActiveCost::ActiveCost(double k, double kSigma, double gamma, double kd, double kE)
+  : m_k(k), m_kSigma(kSigma), m_gamma(gamma), m_kd(kd), m_kE(kE)
 {
+  if (!(kE >= 0) || !std::isfinite(kE))
+    throw std::invalid_argument("ActiveCost: kE must be >= 0 (0: no swirl penalty), got " + formatNumber(kE));
   requirePositive(k, "ActiveCost: k");
   requirePositive(kSigma, "ActiveCost: kSigma");
   requirePositive(gamma, "ActiveCost: gamma");
@@ -74,6 +78,29 @@ void ActiveCost::term(const vpColVector &s, const vpColVector &u, bool active, v
   out.resize(6, false);
   for (unsigned int k = 0; k < 6; ++k)
     out[k] = u[k] * (-m_k * m_kd);
+}
+
+void ActiveCost::addSwirlPenalty(const vpColVector &e, const vpColVector &eDot, const vpMatrix &L,
+                                 vpColVector &r) const
+{
+  if (m_kE == 0)
+    return;
+  const unsigned int m = e.size();
+  if (eDot.size() != m || L.getRows() != m || L.getCols() != 6 || r.size() != 6)
+    throw std::invalid_argument("ActiveCost::addSwirlPenalty: e and e' need 2N entries, L 2N x 6 and r 6");
+  double nu2 = 0, along = 0;
+  for (unsigned int i = 0; i < m; ++i) {
+    nu2 += e[i] * e[i];
+    along += e[i] * eDot[i];
+  }
+  if (!(nu2 > 0))
+    return;
+  const double c = along / nu2, gain = -m_k * m_kE / nu2;
+  for (unsigned int i = 0; i < m; ++i) { // r += gain L^T e_perp, row by row
+    const double ePerp = eDot[i] - c * e[i];
+    for (unsigned int k = 0; k < 6; ++k)
+      r[k] += gain * L[i][k] * ePerp;
+  }
 }
 
 double ActiveCost::ascentRatio(const vpColVector &s, const vpColVector &u, const vpMatrix &P) const

@@ -48,6 +48,9 @@ constexpr double kSeedRate = 40;
 // A stamp within this of now, relative to max(1 s, now), is now: the caller's clock and the servo's
 // sums of the periods may round differently.
 constexpr double kStampTolerance = 1e-9;
+// The directions of L that law (3) leaves to the optimisation below nu_switch: the two orbits about
+// the target, L's weakest by a factor 15 at the default desired pose (SecondOrderIbvs).
+constexpr unsigned int kFreedDirections = 2;
 // The most memory the history of late measurements may take.
 constexpr double kMaxHistoryBytes = 1e9;
 
@@ -78,7 +81,7 @@ ActiveServo::ActiveServo(const vpColVector &sStar, const vpColVector &chiStar, C
                          const ServoSettings &settings)
   : m_settings(validated(settings)), m_law(law), m_depth(depth), m_ibvs(settings.kp, settings.kv),
     m_norm(settings.kp, settings.kv), m_align(settings.kAlign),
-    m_cost(settings.k, settings.kSigma, settings.gamma, settings.kd),
+    m_cost(settings.k, settings.kSigma, settings.gamma, settings.kd, settings.kE),
     m_criterion(settings.activation, settings.thresholdOn, settings.thresholdOff, settings.alpha),
     m_phases(settings.nuSwitch, settings.alignRatio, settings.nuFloor, settings.alignWhenInactive), m_sStar(sStar), m_chiStar(chiStar),
     m_uDot(6, 0.0), m_command(6, 0.0), m_lastCorrection(-settings.dt),
@@ -309,27 +312,22 @@ void ActiveServo::takeMeasurement(const vpColVector &s, double stamp, const vpCo
   const double tolerance = kStampTolerance * std::max(1.0, std::abs(m_time));
   const bool late = stamp < m_time - tolerance;
   m_sMeasured = s;
-  m_lastMeasurement = stamp;
-  if (!m_measuredOnce) {
-    m_s = s;
-    if (late) // before the first measurement nothing is estimated yet: the features are carried to now
-      replayFrom(s, stamp);
+  if (late) {
+    replayFrom(s, stamp); // the observer corrected (or started) at the stamp, carried to now
     if (m_observer)
-      m_observer->initialize(m_s, vpColVector(m_s.size() / 2, m_settings.chiHat0)); // s_hat(0) = s(0)
-    m_measuredOnce = true;
-    if (m_observer)
-      m_observer->computeDerivatives(m_s, u); // xi = 0: the model
-  } else if (late) {
-    replayFrom(s, stamp);
-    if (m_observer)
-      m_observer->predict(u); // the measurement was used at its stamp
+      m_observer->predict(u);
   } else {
     m_s = s;
-    if (m_observer)
+    if (m_observer && !m_measuredOnce) {
+      m_observer->initialize(m_s, vpColVector(m_s.size() / 2, m_settings.chiHat0)); // s_hat(0) = s(0)
+      m_observer->computeDerivatives(m_s, u);                                         // xi = 0: the model
+    } else if (m_observer) {
       correctObserver(s, u, stamp);
+    }
   }
-  if (m_observer) {
-    // the innovation of this measurement for the criterion and L', wherever it was applied
+  m_measuredOnce = true;
+  m_lastMeasurement = stamp;
+  if (m_observer) { // the innovation of this measurement for the criterion and L', wherever it was applied
     for (unsigned int i = 0; i < m_chiLaw.size(); ++i)
       m_innovationRate[i] = m_frameInnovationRate[i];
   }
@@ -355,11 +353,11 @@ void ActiveServo::lawAcceleration(const vpColVector &u, bool fresh)
   bool wantActive = false;
   if (m_law == ControlLaw::Active) {
     const vpColVector &xi = fresh ? m_xiFrame : m_observer->xi(); // a late frame's, applied at its stamp
-    wantActive = m_criterion.update(m_observer->sigmaSquared(), xi, m_chiLaw, m_settings.dt, m_chiTrue);
-    if (wantActive && m_phases.phase() != Phase::Norm && m_e.frobeniusNorm() >= m_settings.nuSwitch) {
-      // The optimisation resumes (SwitchingPhases re-enters the norm law): the estimate is poor
-      // again, a target that moved, and the innovation carries the features' jump rather than depth
-      // information, so the observer restarts from the measurement, keeping chi_hat.
+    wantActive = m_criterion.update(m_observer->predictedError(), xi, m_chiLaw, m_chiTrue);
+    if (m_criterion.restarted()) {
+      // The estimate is poor again, a target that moved: the innovation carries the features' jump
+      // rather than depth information, so the observer restarts from the measurement, keeping
+      // chi_hat, and its predicted error from 1.
       for (unsigned int i = 0; i < m_chiLaw.size(); ++i)
         if (!(m_chiLaw[i] > 0))
           throw std::domain_error("the inverse-depth estimate of point " + std::to_string(i) + " is " +
@@ -405,6 +403,7 @@ void ActiveServo::lawAcceleration(const vpColVector &u, bool fresh)
     m_norm.update(m_e, m_L, m_Ldot, u);
     m_nullSpace = true;
     m_cost.term(m_s, u, m_active, m_r);
+    m_cost.addSwirlPenalty(m_e, m_eDot, m_L, m_r);
     if (m_active)
       addSeed(u, m_r);
     else
@@ -428,7 +427,14 @@ void ActiveServo::lawAcceleration(const vpColVector &u, bool fresh)
     m_nullSpace = true;
     return m_align.acceleration(m_norm, m_e, m_L, m_Ldot, u, m_uDot);
   case Phase::Classical:
-    break;
+    if (!wantActive)
+      break;
+    // the estimate is poor below nu_switch (a target that moved, a slow robot): law (3) on the
+    // dominant directions of L, the optimisation in the weakest, the orbits about the target
+    m_active = true;
+    orbitExcitation(u, m_r);
+    addLimitAvoidance(m_r);
+    return m_ibvs.acceleration(m_e, m_L, m_Ldot, u, m_r, kFreedDirections, m_uDot);
   }
   m_ibvs.acceleration(m_e, m_L, m_Ldot, u, m_uDot); // eq. (3)
 }
@@ -450,6 +456,21 @@ void ActiveServo::addSeed(const vpColVector &u, vpColVector &r)
   }
   for (unsigned int k = 0; k < 6; ++k)
     r[k] += d[k] * (m_settings.k * kSeedRate * (m_settings.seed - along));
+}
+
+void ActiveServo::orbitExcitation(const vpColVector &u, vpColVector &r)
+{
+  // In the freed directions (the orbits about the target) sigma^2 is largest along the direction d
+  // seedDirection() picks, and grows with the speed: the optimum at a bounded speed is the orbit
+  // along d at active.orbit_speed of lateral translation, the rest of the twist damped as the idle
+  // null space is (r = -k k_d u). A gradient ascent cannot find it: in those directions the reward
+  // of sigma^2 never outgrows the damping of the whole twist.
+  SecondOrderIbvs::freedProjector(m_L, kFreedDirections, m_P);
+  const vpColVector d = m_cost.seedDirection(m_s, u, m_P); // an eigen-decomposition: only in this mode
+  const double lateral = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  const double target = lateral > 0 ? m_settings.orbitSpeed / lateral : 0, along = d * u;
+  for (unsigned int k = 0; k < 6; ++k)
+    r[k] = -m_settings.k * m_settings.kd * u[k] + d[k] * (m_settings.k * kSeedRate * (target - along));
 }
 
 void ActiveServo::addLimitAvoidance(vpColVector &r) const
@@ -626,31 +647,35 @@ void ActiveServo::replayFrom(const vpColVector &s, double stamp)
   unsigned int j = m_historyCount - 1;
   while (j > 0 && slot(j)[0] > stamp)
     --j;
-  const bool estimate = m_observer && m_measuredOnce;
-  if (estimate) {
-    // the state at the stamp: the period's state carried over the part of it before the stamp
-    m_observer->setState(slot(j) + 7);
-    if (stamp > slot(j)[0])
-      m_observer->integrate(stamp - slot(j)[0]);
-    std::copy(slot(j) + 1, slot(j) + 7, m_uHistory.data);
-    correctObserver(s, m_uHistory, stamp);
-    if (stamp == slot(j)[0])
-      m_observer->copyState(slot(j) + 7);
+  double *at = slot(j);
+  std::copy(at + 1, at + 7, m_uHistory.data);
+  if (m_observer) {
+    if (!m_measuredOnce) { // the first measurement starts the observer at its stamp
+      m_observer->initialize(s, vpColVector(s.size() / 2, m_settings.chiHat0));
+      m_observer->computeDerivatives(s, m_uHistory);
+    } else { // the state at the stamp, the period's carried over the part of it before the stamp, corrected
+      m_observer->setState(at + 7);
+      if (stamp > at[0])
+        m_observer->integrate(stamp - at[0]);
+      correctObserver(s, m_uHistory, stamp);
+    }
+    at[0] = stamp; // the history now holds the corrected state, at the stamp
+    m_observer->copyState(at + 7);
   }
   // then on to now through the twists executed since, the measured features with the estimates
   m_s = s;
   for (unsigned int i = j; i < m_historyCount; ++i) {
     const double *u = slot(i) + 1;
-    if (estimate && i > j) {
+    if (m_observer && i > j) {
       std::copy(u, u + 6, m_uHistory.data);
       m_observer->predict(m_uHistory);
       m_observer->copyState(slot(i) + 7);
     }
-    const double from = i == j ? stamp : slot(i)[0], to = i + 1 < m_historyCount ? slot(i + 1)[0] : m_time;
+    const double from = slot(i)[0], to = i + 1 < m_historyCount ? slot(i + 1)[0] : m_time;
     const double h = to - from;
     if (!(h > 0))
       continue;
-    const vpColVector &chi = estimate ? m_observer->chiHat() : m_chiLaw;
+    const vpColVector &chi = m_observer ? m_observer->chiHat() : m_chiLaw;
     for (unsigned int p = 0; p < chi.size(); ++p) {
       const double x = m_s[2 * p], y = m_s[2 * p + 1];
       double fx, fy, ox, oy;
@@ -659,7 +684,7 @@ void ActiveServo::replayFrom(const vpColVector &s, double stamp)
       m_s[2 * p] += h * (fx + ox * chi[p]);
       m_s[2 * p + 1] += h * (fy + oy * chi[p]);
     }
-    if (estimate)
+    if (m_observer)
       m_observer->integrate(h);
   }
 }

@@ -19,7 +19,7 @@ void ServoSettings::validate() const
       {nuSwitch, "switching.nu_switch"}, {kAlign, "switching.k_align"}, {dt, "simulation.dt"},
       {lostTimeout, "tracking.lost_timeout"}, {brakeRate, "tracking.brake_rate"}, {limitRate, "active.limit_rate"},
       {divergenceSpeed, "limits.max_speed"}, {divergenceRotationSpeed, "limits.max_rotation_speed"},
-      {maxInverseDepth, "limits.max_inverse_depth"}};
+      {maxInverseDepth, "limits.max_inverse_depth"}, {orbitSpeed, "active.orbit_speed"}};
   for (const auto &[value, key] : positives)
     requirePositive(value, key);
   if (!(dt >= 1e-6 && dt <= 0.1))
@@ -50,7 +50,8 @@ void ServoSettings::validate() const
     throw std::invalid_argument("active.seed must be >= 0, got " + formatNumber(seed));
   const std::pair<double, const char *> optional[] = {{maxTranslationSpeed, "control.max_translation_speed"},
                                                       {maxRotationSpeed, "control.max_rotation_speed"},
-                                                      {maxLatency, "tracking.max_latency"}};
+                                                      {maxLatency, "tracking.max_latency"},
+                                                      {kE, "active.k_e"}};
   for (const auto &[value, key] : optional)
     if (!(value >= 0) || !std::isfinite(value))
       throw std::invalid_argument(std::string(key) + " must be >= 0 (0: none), got " + formatNumber(value));

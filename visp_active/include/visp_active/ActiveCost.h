@@ -11,7 +11,8 @@ namespace visp_active
 {
 /*!
   \class ActiveCost
-  \brief \f$ \mathcal{V}(\mathbf{u}) = k_\sigma\gamma\log\frac{\gamma + \sigma^2}{\gamma} - \frac{k_d}{2}\|\mathbf{u}\|^2 \f$,
+  \brief \f$ \mathcal{V}(\mathbf{u}) = k_\sigma\gamma\log\frac{\gamma + \sigma^2}{\gamma} - \frac{k_d}{2}\|\mathbf{u}\|^2 \f$
+  (and the swirl penalty \f$ -\frac{k_e}{2}\|\mathbf{e}_\perp\|^2/\nu^2 \f$ of addSwirlPenalty(), ours),
   \f$ \sigma^2 = \frac1N\sum_i\sigma_i^2 \f$ (paper Sect. IV), and the secondary term
   \f$ \mathbf{r} = k\nabla_\mathbf{u}\mathcal{V} \f$ of eq. (4).
 
@@ -22,8 +23,8 @@ namespace visp_active
 class ActiveCost
 {
 public:
-  /*! All gains must be positive: k (gradient step), kSigma, gamma, kd. */
-  ActiveCost(double k, double kSigma, double gamma, double kd);
+  /*! All gains must be positive: k (gradient step), kSigma, gamma, kd; kE >= 0 (the swirl penalty). */
+  ActiveCost(double k, double kSigma, double gamma, double kd, double kE = 0);
 
   /*! \f$ \mathcal{V}(\mathbf{u}) \f$ at features s. */
   double value(const vpColVector &s, const vpColVector &u) const;
@@ -47,15 +48,32 @@ public:
       so the pick must not jump from step to step); at rest, a fixed orientation. */
   vpColVector seedDirection(const vpColVector &s, const vpColVector &u, const vpMatrix &P) const;
 
+  /*!
+    The swirl penalty's term of r while the optimisation is on: \f$ k\nabla_\mathbf{u} \f$ of
+    \f$ -\frac{k_e}{2}\|\mathbf{e}_\perp\|^2/\nu^2 \f$, \f$ \mathbf{e}_\perp = \boldsymbol\Pi\mathbf{L}\mathbf{u} \f$,
+    \f$ \boldsymbol\Pi = \mathbf{I} - \mathbf{e}\mathbf{e}^T/\nu^2 \f$, that is
+    \f$ -k\,k_e\,\mathbf{L}^T\mathbf{e}_\perp/\nu^2 \f$, added to \p r (6).
+
+    Why: in the null space of \f$ \mathbf{J}_\nu \f$ the ascent of \f$ \sigma^2 \f$ moves the camera
+    sideways, which turns e about s* at \f$ w = \|\mathbf{e}_\perp\|/\nu \f$; the null space turns with e,
+    so the direction of the excitation \f$ \boldsymbol\Omega_i \f$ spins (15 to 30 rad/s measured), faster
+    than the observer's gains act, and the depth error stalls however large \f$ \sigma^2 \f$ is (see
+    Observer, predicted error). The penalty \f$ k_e w^2/2 \f$ makes the ascent prefer the motions that
+    excite without moving the features, the orbit about the target (L's near-null direction).
+    \p eDot is \f$ \mathbf{L}\mathbf{u} \f$.
+  */
+  void addSwirlPenalty(const vpColVector &e, const vpColVector &eDot, const vpMatrix &L, vpColVector &r) const;
+
   double k() const { return m_k; }
   double kSigma() const { return m_kSigma; }
   double gamma() const { return m_gamma; }
   double kd() const { return m_kd; }
+  double kE() const { return m_kE; }
 
 private:
   // kSigma gamma / (gamma + sigma^2) grad(sigma^2) into grad (6); returns sigma^2
   double excitationGradient(const vpColVector &s, const vpColVector &u, double *grad) const;
 
-  double m_k, m_kSigma, m_gamma, m_kd;
+  double m_k, m_kSigma, m_gamma, m_kd, m_kE;
 };
 } // namespace visp_active

@@ -88,17 +88,16 @@ std::string servoStatusName(ServoStatus status);
   (ServoStatus::Braking). Only calls that cannot be used are refused, with std::invalid_argument,
   and leave the servo as it was.
 
-  A loop with a vpSimulatorCamera (the camera twist applied exactly, so the command is the executed
-  twist; with a real vpRobot pass vpRobot::getVelocity(vpRobot::CAMERA_FRAME) instead):
+  The loop of examples/servo-camera (built and run by `make test`), with ViSP's vpSimulatorCamera,
+  whose executed twist is the last command after its saturation (it has no getVelocity(); with a
+  real vpRobot pass vpRobot::getVelocity(vpRobot::CAMERA_FRAME)):
+  \snippet servo-camera/main.cpp loop
+  A late camera passes each frame's exposure time as its stamp; a loop whose period varies passes
+  the time that elapsed; an arm passes its limits first (examples/servo-viper850):
   \code
-  vpSimulatorCamera robot;
-  visp_active::ActiveServo servo(desired, visp_active::ControlLaw::Active, visp_active::DepthSource::Observer);
-  vpColVector u(6, 0.0);
-  for (unsigned int k = 0; servo.status() != visp_active::ServoStatus::Diverged; ++k) {
-    // ... features: the points tracked at robot.getPosition().inverse() * wMo, exposed at k dt
-    u = servo.update(features, k * servo.settings().dt, u);
-    robot.setVelocity(vpRobot::CAMERA_FRAME, u);
-  }
+  robot.motionLimits(limits);          // visp_active::MotionLimits, the arm's at its configuration
+  servo.setMotionLimits(limits);
+  servo.update(features, exposure, robot.velocity(), elapsed);
   \endcode
 */
 class ActiveServo
@@ -214,6 +213,7 @@ private:
   void lawAcceleration(const vpColVector &u, bool fresh);        // into m_uDot; fresh: a measurement came in
   void addSeed(const vpColVector &u, vpColVector &r);
   void addLimitAvoidance(vpColVector &r) const;
+  void orbitExcitation(const vpColVector &u, vpColVector &r);
   void bound();                                                  // m_command within the bounds
   bool checkDivergence();                                        // sets Diverged; true if so
   void diverge(const std::string &message);

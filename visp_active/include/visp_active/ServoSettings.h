@@ -28,6 +28,10 @@ struct ServoSettings {
   double gamma = 1;                //!< active.gamma: saturation of the log reward of V
   double kSigma = 10;              //!< active.k_sigma: weight of the excitation reward of V
   double kd = 4;                   //!< active.k_d: damping of the whole twist in V
+  /*! active.k_e: weight of the swirl penalty -(k_e / 2) |e_perp|^2 / nu^2 added to V while the
+      optimisation is on (ActiveCost::addSwirlPenalty): the ascent excites without turning e, so
+      that the observer can follow the excitation's direction. 0: none. */
+  double kE = 0.005;
   /*!
     active.seed (m/s): where the gradient ascent of V is stuck on its symmetric equilibrium (a pure
     rotation about the optical axis, an approach along it: the lateral gradient
@@ -36,6 +40,11 @@ struct ServoSettings {
     0.1 m/s is a tenth of the speeds the ascent reaches elsewhere; 0 disables it.
   */
   double seed = 0.1;
+  /*! active.orbit_speed (m/s): below switching.nu_switch, while the estimate is poor (a target that
+      moved, a robot too slow to finish the estimate within the norm law), law (3) regulates the
+      dominant directions of L and the camera orbits the target along the weakest at this lateral
+      speed (SecondOrderIbvs, the freed directions). */
+  double orbitSpeed = 0.8;
   ActivationCriterion::Mode activation = ActivationCriterion::Mode::Excitation; //!< active.activation
   double thresholdOn = 0.1;        //!< active.threshold_on: on again when the estimated depth error exceeds this (ActivationCriterion)
   double thresholdOff = 0.01;      //!< active.threshold_off: off when the predicted fraction left falls below this

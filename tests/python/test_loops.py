@@ -1,0 +1,90 @@
+"""The controller in the loops users run (issue 15): a late camera, a period that jitters, a camera at
+10 Hz. The populations are measured by benchmarks/loops.py (figures in docs); these are the
+checks that fail when a mechanism is taken away."""
+import collections
+
+import numpy as np
+import pytest
+
+from visp_active import (ActiveServo, Case, CaseSimulation, ControlLaw, DepthSource, FreeCamera, GeometricSensor,
+                         PaperExperiment, ServoStatus, load_config)
+from visp_active.sweep import claim_poses
+
+POSES = claim_poses()
+
+
+def _late_camera_loop(pose, honest: bool, latency=0.033, rate=60.0, duration=5.0):
+    """Case 1 in a Python loop: exact features exposed at 60 Hz, given to the servo `latency` later,
+    stamped with their exposure time (honest) or with their arrival (the stamp ignored). Returns
+    the final nu / nu0 and the servo's status (NaN when a point went behind the camera)."""
+    sc = load_config(initial_pose=pose).scenario
+    s_star, chi_star = sc.project(sc.cdMo)
+    servo = ActiveServo(s_star, chi_star, ControlLaw.ACTIVE, DepthSource.OBSERVER, sc)
+    servo.set_measurement_period(1 / rate)
+    camera, pending = FreeCamera(sc.cMo), collections.deque()
+    nu0 = None
+    for k in range(round(duration / sc.dt) + 1):
+        t = k * sc.dt
+        try:
+            s, _ = sc.project(camera.cMo())
+        except ValueError:  # behind the camera: the run left physics
+            return float("nan"), servo.status
+        nu0 = nu0 or float(np.linalg.norm(s - s_star))
+        if k == 0 or np.floor(t * rate + 1e-9) > np.floor((t - sc.dt) * rate + 1e-9):
+            pending.append((t, s))
+        if pending and pending[0][0] + latency <= t + 1e-9:
+            exposed, features = pending.popleft()
+            servo.update(features, exposed if honest else t, camera.velocity)
+        else:
+            servo.update(camera.velocity)
+        camera.move(sc.dt)
+        camera.set_velocity(servo.command)
+    return float(np.linalg.norm(s - s_star)) / nu0, servo.status
+
+
+@pytest.mark.parametrize("index", [0, 2, 5])
+def test_a_late_frame_is_used_at_its_stamp_and_ignoring_the_stamp_does_worse(index):
+    """33 ms late at 60 Hz: used at its exposure time the servo converges; taken as current (the
+    stamp ignored) the innovation is compared with the wrong prediction and case 1 diverges (measured
+    at the first 8 claim poses: every one, a point behind the camera or the servo's own divergence)."""
+    honest, status = _late_camera_loop(POSES[index], honest=True)
+    assert status == ServoStatus.OK and honest < 1e-2, honest  # 1 % of nu0 within the 5 s run (case 4: 3.3 s)
+    ignored, status = _late_camera_loop(POSES[index], honest=False)
+    assert not ignored < 1e-2 or status == ServoStatus.DIVERGED, ignored
+
+
+@pytest.fixture(scope="module")
+def jittered():
+    out = {}
+    for i, pose in enumerate(POSES):
+        sc = load_config({"simulation.period_jitter": 0.2}, initial_pose=pose).scenario
+        out[i] = CaseSimulation(sc, Case.ACTIVE).run().metrics
+    return out
+
+
+@pytest.mark.parametrize("index", range(len(POSES)), ids=lambda i: f"pose{i}")
+def test_case_1_converges_with_a_period_that_jitters_by_20_percent(jittered, index):
+    m = jittered[index]
+    assert m.converged and m.nu_final <= 1e-4 * m.nu0, (POSES[index], m.nu_final / m.nu0)
+
+
+@pytest.mark.parametrize("index", [0, 4, 7, 22])
+def test_at_10_hz_every_case_ends_with_a_named_status(index):
+    """A 10 Hz camera used to make the observer's Euler correction diverge and throw out of
+    ActiveServo.update; the discrete correction holds, and whatever happens is a status."""
+    exp = PaperExperiment.from_config(initial_pose=POSES[index], mode="image", camera_rate=10.0)
+    exp.run(cases=(1, 3, 4), progress=False)
+    for case, r in exp.results.items():
+        assert r.status in {"completed", "target_lost", "diverged", "point_behind_camera"}, (case, r.status)
+        assert r.status == "completed", (case, r.message)
+
+
+def test_a_geometric_run_can_be_late_too():
+    """camera.latency applies to geometric mode's exact features: the frames reach the servo 33 ms
+    after their exposure, stamped with it."""
+    config = load_config({"camera.latency": 0.033})
+    exp = PaperExperiment(config.scenario, image=config.image).run(cases=[1], progress=False)
+    r = exp.results[1]
+    first = int(np.argmax(r.frame))
+    assert r.t[first] == pytest.approx(0.033)
+    assert r.status == "completed" and r.figures.nu_final <= 1e-4 * r.figures.nu0
