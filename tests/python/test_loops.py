@@ -88,3 +88,22 @@ def test_a_geometric_run_can_be_late_too():
     first = int(np.argmax(r.frame))
     assert r.t[first] == pytest.approx(0.033)
     assert r.status == "completed" and r.figures.nu_final <= 1e-4 * r.figures.nu0
+
+
+def test_on_the_viper_the_criterion_sees_the_error_the_observer_has():
+    """The excitation criterion's indicator is the observer's predicted error: it follows the
+    actual fraction of the depth error left, max_i |z_i| / |z_i(0)|, also where the arm's joint
+    speed limits make the excitation's direction turn. At this pose the accumulated rate
+    Phi = integral of sqrt(alpha) sigma_i, the criterion before, predicts 1 % left at 2.22 s while
+    12.7 % is: the indicator then says 12.3 %. Tolerance: the linearisation (f_u's curvature and
+    chi's own motion over a 40 % initial error), measured 0.017 at most while the norm law runs."""
+    config = load_config({"robot.kind": "viper850"}, initial_pose=[-0.0251, 0.04, 0.7199, -7.3298, -1.944, 8.7201])
+    r = PaperExperiment(config.scenario).run(cases=[1], progress=False).results[1]
+    actual = (np.abs(r.chi - r.chi_hat) / np.abs(r.chi - r.chi_hat)[0]).max(axis=1)
+    norm = r.phase == 0
+    norm[np.argmax(~norm):] = False  # up to the first switch
+    assert np.abs(r.indicator - actual)[norm].max() <= 0.03
+    omega = np.stack([r.s[:, 0::2] * r.u[:, [2]] - r.u[:, [0]], r.s[:, 1::2] * r.u[:, [2]] - r.u[:, [1]]], axis=2)
+    phi = np.cumsum(np.sqrt(config.scenario.alpha) * np.linalg.norm(omega, axis=2) * config.scenario.dt, axis=0)
+    k = int(np.argmax(((1 + phi) * np.exp(-phi)).max(axis=1) < 0.01))  # the old criterion's "1 % left"
+    assert k > 0 and actual[k] > 0.1 and abs(r.indicator[k] - actual[k]) <= 0.03, (r.t[k], actual[k], r.indicator[k])
