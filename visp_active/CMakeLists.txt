@@ -6,6 +6,7 @@ add_library(visp_active
   src/AlignmentTask.cpp
   src/CaseMetrics.cpp
   src/CaseSimulation.cpp
+  src/ExclusiveUse.cpp
   src/Checks.cpp
   src/FeatureSensor.cpp
   src/FreeCamera.cpp

@@ -7,7 +7,8 @@
 // With a display (DISPLAY set): the camera image with the detected (red) and desired (green) corners
 // in a vpDisplayX window, and nu(t), |z(t)| live in a vpPlot. With --save DIR the annotated frames
 // are written as PNG (DIR/case<c>_<frame>.png), with or without a display.
-// Exit status: 0 when every case completed, 1 when one ended early, 2 on bad arguments.
+// Exit status: 0 when every case completed, 1 when one ended early, 2 on bad arguments, 3 when a
+// frame could not be written (a full or read-only disk): what it says it wrote, it wrote.
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -218,6 +219,20 @@ void annotate(const vpImage<unsigned char> &grey, const std::vector<vpImagePoint
   for (const auto &p : detected)
     vpImageDraw::drawCircle(out, p, 7, vpColor::red, 2);
 }
+/*! Writes the frame and reads it back: true only when the file holds the whole image (a full disk
+    can leave a cut PNG without ViSP saying so). */
+bool writeFrame(const vpImage<vpRGBa> &view, const std::string &path)
+{
+  try {
+    vpImageIo::write(view, path);
+    vpImage<vpRGBa> back;
+    vpImageIo::read(back, path);
+    return back.getWidth() == view.getWidth() && back.getHeight() == view.getHeight();
+  } catch (const std::exception &) {
+    return false;
+  }
+}
+
 } // namespace
 
 int main(int argc, char **argv)
@@ -297,7 +312,12 @@ int main(int argc, char **argv)
       if (!opt.save.empty() && frame % opt.saveEvery == 0) {
         std::ostringstream name;
         name << "case" << static_cast<int>(c) << "_" << std::setw(5) << std::setfill('0') << frame << ".png";
-        vpImageIo::write(view, (fs::path(opt.save) / name.str()).string());
+        const std::string path = (fs::path(opt.save) / name.str()).string();
+        if (!writeFrame(view, path)) {
+          std::cerr << "visp-active-demo: cannot write " << path << " (a full or read-only disk?); " << saved
+                    << " frames of case " << static_cast<int>(c) << " were written before it\n";
+          return 3;
+        }
         ++saved;
       }
       ++frame;

@@ -12,6 +12,7 @@ void bindActivationCriterion(py::module_ &m)
       .value("EXCITATION", ActivationCriterion::Mode::Excitation)
       .value("ORACLE", ActivationCriterion::Mode::Oracle)
       .value("ALWAYS", ActivationCriterion::Mode::Always);
+  cls.def_property_readonly("_address", visp_active_py::address<ActivationCriterion>());
   cls.def(py::init<ActivationCriterion::Mode, double, double, double>(), py::arg("mode"), py::arg("threshold_on"),
           py::arg("threshold_off"), py::arg("alpha"))
       .def("update", &ActivationCriterion::update, py::arg("predicted_error"), py::arg("xi"), py::arg("chi_hat"),

@@ -33,6 +33,7 @@ void bindActiveServo(py::module_ &m)
            py::arg("settings") = visp_active::ServoSettings(),
            "s_star: desired features (2N); chi_star: inverse depths at the desired pose (N), needed for "
            "DepthSource.CONSTANT")
+      .def_property_readonly("_address", visp_active_py::address<ActiveServo>())
       .def("set_measurement_period", &ActiveServo::setMeasurementPeriod, py::arg("period"),
            "nominal time between measurements (s), 0 when one comes every period")
       .def("set_true_depths", &ActiveServo::setTrueDepths, py::arg("chi"),

@@ -20,6 +20,7 @@ void bindCaseSimulation(py::module_ &m)
   m.def("case_depth_source", &visp_active::caseDepthSource, py::arg("case"));
 
   py::class_<CaseLog>(m, "CaseLog", "Time histories of one run, one row per control step (copies as numpy)")
+      .def_property_readonly("_address", visp_active_py::address<CaseLog>())
       .def_readonly("point_count", &CaseLog::pointCount)
       .def_property_readonly("t", [](const CaseLog &l) { return samples(l.t); })
       .def_property_readonly("nu", [](const CaseLog &l) { return samples(l.nu); })
@@ -55,18 +56,15 @@ void bindCaseSimulation(py::module_ &m)
                     std::shared_ptr<visp_active::Robot>>(),
            py::arg("scenario"), py::arg("case"), py::arg("sensor") = nullptr, py::arg("robot") = nullptr,
            "sensor -> ActiveServo -> robot; defaults: exact projection, the scenario's robot")
+      .def_property_readonly("_address", visp_active_py::address<CaseSimulation>())
       .def("step", &CaseSimulation::step, "one control step; False once ended")
       .def(
-          "run_steps",
-          [](CaseSimulation &sim, unsigned int n) {
-            bool running = true;
-            for (unsigned int i = 0; i < n && running; ++i)
-              running = sim.step();
-            return running;
-          },
-          py::arg("n"), py::call_guard<py::gil_scoped_release>(), "up to n steps (GIL released); False once ended")
+          "run_steps", [](CaseSimulation &sim, unsigned int n) { return sim.runSteps(n) == n; }, py::arg("n"),
+          py::call_guard<py::gil_scoped_release>(),
+          "up to n steps (GIL released; one thread at a time per simulation, sensor and robot); False once ended")
       .def("run", &CaseSimulation::run, py::return_value_policy::reference_internal,
-           py::call_guard<py::gil_scoped_release>(), "run to the end (GIL released)")
+           py::call_guard<py::gil_scoped_release>(),
+           "run to the end (GIL released; one thread at a time per simulation, sensor and robot)")
       .def_property_readonly("log", &CaseSimulation::log, py::return_value_policy::reference_internal)
       .def_property_readonly("scenario", &CaseSimulation::scenario)
       .def_property_readonly("case", &CaseSimulation::caseId)

@@ -11,6 +11,7 @@ using visp_active::ImageSettings;
 void bindFeatureSensor(py::module_ &m)
 {
   py::class_<FeatureSensor, std::shared_ptr<FeatureSensor>>(m, "FeatureSensor", "Source of the point features")
+      .def_property_readonly("_address", visp_active_py::address<FeatureSensor>())
       .def_property_readonly("period", &FeatureSensor::period)
       .def_property_readonly("latency", &FeatureSensor::latency, "s from a frame's exposure to its arrival")
       .def_property_readonly("mode", &FeatureSensor::mode);

@@ -9,6 +9,7 @@ void bindObserver(py::module_ &m)
 {
   py::class_<Observer>(m, "Observer", "Active-SfM observer of the inverse depths, eq. (2)")
       .def(py::init<double, double>(), py::arg("alpha"), py::arg("d"))
+      .def_property_readonly("_address", visp_active_py::address<Observer>())
       .def("initialize", &Observer::initialize, py::arg("s_hat0"), py::arg("chi_hat0"))
       .def("compute_derivatives", &Observer::computeDerivatives, py::arg("s"), py::arg("u"),
            "a measurement s at this step: eq. (2) at (s, u), applied by integrate()")

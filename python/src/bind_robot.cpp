@@ -41,6 +41,7 @@ void bindRobot(py::module_ &m)
   visp_active_py::definePickle<RobotSettings>(robot);
   py::class_<Robot, std::shared_ptr<Robot>>(m, "Robot",
                                             "A robot carrying the camera: a twist in, a camera pose out (vpRobot-like)")
+      .def_property_readonly("_address", visp_active_py::address<Robot>())
       .def_property_readonly("name", &Robot::name)
       .def("cMo", &Robot::cMo, "camera pose with respect to the target")
       .def("set_velocity", &Robot::setVelocity, py::arg("v"),

@@ -2,6 +2,7 @@
 // vpHomogeneousMatrix a 4x4 array. Wrong shapes raise ValueError naming the expected shape.
 #pragma once
 
+#include <cstdint>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -30,16 +31,52 @@ inline std::string shapeOf(const py::array &a)
   return out.str();
 }
 
-/*! Converts src to a C-contiguous float64 array of ndim dimensions or raises ValueError. */
-inline DoubleArray requireArray(py::handle src, py::ssize_t ndim, const char *what)
+/*! numpy, imported once and never released (a static py::object would be destroyed after the
+    interpreter, at exit). */
+inline py::module_ &numpy()
 {
-  DoubleArray arr = DoubleArray::ensure(src);
-  if (!arr)
-    throw py::type_error(std::string(what) + ": expected an array of numbers");
-  if (arr.ndim() != ndim)
+  static py::module_ *np = new py::module_(py::module_::import("numpy"));
+  return *np;
+}
+
+/*! Whether src holds real numbers only: a float or integer array, or a sequence numpy reads as
+    one. Strings, booleans, complex numbers, datetimes, objects and masked arrays are not: they
+    would be coerced (or their mask dropped) where no caller meant it. */
+inline bool realNumbers(py::handle src)
+{
+  static py::object *masked = new py::object(numpy().attr("ma").attr("MaskedArray"));
+  if (py::isinstance(src, *masked))
+    return false;
+  py::array arr;
+  if (py::isinstance<py::array>(src)) {
+    arr = py::reinterpret_borrow<py::array>(src);
+  } else {
+    if (py::isinstance<py::str>(src) || py::isinstance<py::bytes>(src))
+      return false;
+    try {
+      arr = numpy().attr("asarray")(src);
+    } catch (const py::error_already_set &) {
+      return false;
+    }
+  }
+  const char kind = arr.dtype().kind();
+  return kind == 'f' || kind == 'i' || kind == 'u';
+}
+
+/*! Converts src to a C-contiguous float64 array of ndim dimensions: false when src is not real
+    numbers (pybind11 then raises TypeError listing the arguments the function takes and those it
+    was given), ValueError naming the expected shape when the dimensions differ. */
+inline bool requireArray(py::handle src, py::ssize_t ndim, const char *what, DoubleArray &out)
+{
+  if (!realNumbers(src))
+    return false;
+  out = DoubleArray::ensure(src);
+  if (!out)
+    return false;
+  if (out.ndim() != ndim)
     throw py::value_error(std::string(what) + ": expected a " + std::to_string(ndim) + "-D array, got shape " +
-                          shapeOf(arr));
-  return arr;
+                          shapeOf(out));
+  return true;
 }
 
 /*! The settable properties of a bound settings struct, name -> value: its pickled state. */
@@ -70,6 +107,13 @@ template <typename T, typename Class> void definePickle(Class &cls)
                      }));
 }
 
+/*! The getter of the read-only property _address: the C++ object's address, by which the Python
+    package's thread guard (visp_active._threads) asks whether another thread is using it. */
+template <typename T> auto address()
+{
+  return [](const T &self) { return reinterpret_cast<std::uintptr_t>(&self); };
+}
+
 /*! A copy of row-major samples as an array of shape (size / cols, cols), or (size,) when cols == 0. */
 template <typename T> py::array_t<T> samples(const std::vector<T> &v, size_t cols = 0)
 {
@@ -91,7 +135,9 @@ namespace detail
 template <typename Vector> struct vector_caster {
   bool loadVector(Vector &value, handle src, const char *what)
   {
-    auto arr = visp_active_py::requireArray(src, 1, what);
+    visp_active_py::DoubleArray arr;
+    if (!visp_active_py::requireArray(src, 1, what, arr))
+      return false;
     value.resize(static_cast<unsigned int>(arr.shape(0)));
     std::copy(arr.data(), arr.data() + arr.shape(0), value.data);
     return true;
@@ -127,7 +173,9 @@ template <> struct type_caster<vpMatrix> {
   PYBIND11_TYPE_CASTER(vpMatrix, const_name("numpy.ndarray[float64[m, n]]"));
   bool load(handle src, bool)
   {
-    auto arr = visp_active_py::requireArray(src, 2, "vpMatrix");
+    visp_active_py::DoubleArray arr;
+    if (!visp_active_py::requireArray(src, 2, "vpMatrix", arr))
+      return false;
     value.resize(static_cast<unsigned int>(arr.shape(0)), static_cast<unsigned int>(arr.shape(1)));
     std::copy(arr.data(), arr.data() + arr.size(), value.data);
     return true;
@@ -139,7 +187,9 @@ template <> struct type_caster<vpHomogeneousMatrix> {
   PYBIND11_TYPE_CASTER(vpHomogeneousMatrix, const_name("numpy.ndarray[float64[4, 4]]"));
   bool load(handle src, bool)
   {
-    auto arr = visp_active_py::requireArray(src, 2, "vpHomogeneousMatrix");
+    visp_active_py::DoubleArray arr;
+    if (!visp_active_py::requireArray(src, 2, "vpHomogeneousMatrix", arr))
+      return false;
     if (arr.shape(0) != 4 || arr.shape(1) != 4)
       throw value_error("vpHomogeneousMatrix: expected a 4x4 array, got shape " + visp_active_py::shapeOf(arr));
     std::copy(arr.data(), arr.data() + 16, value.data);
@@ -154,6 +204,8 @@ template <> struct type_caster<vpImage<unsigned char>> {
   PYBIND11_TYPE_CASTER(vpImage<unsigned char>, const_name("numpy.ndarray[uint8[h, w]]"));
   bool load(handle src, bool)
   {
+    if (!visp_active_py::realNumbers(src))
+      return false;
     auto arr = array_t<unsigned char, array::c_style | array::forcecast>::ensure(src);
     if (!arr || arr.ndim() != 2)
       throw value_error("vpImage: expected a 2-D uint8 array");

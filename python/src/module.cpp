@@ -1,6 +1,10 @@
 // The compiled core of visp_active: one binding file per C++ class, mirroring it one to one.
 #include <pybind11/pybind11.h>
 
+#include <cstdint>
+
+#include <visp_active/ExclusiveUse.h>
+
 namespace py = pybind11;
 
 void bindSfmModel(py::module_ &m);
@@ -49,4 +53,8 @@ PYBIND11_MODULE(_core, m)
   bindCaseMetrics(m);
   bindCaseSimulation(m);
   bindBenchmarks(m);
+  m.def(
+      "_in_use_elsewhere",
+      [](std::uintptr_t address) { return visp_active::ExclusiveUse::inUseElsewhere(reinterpret_cast<const void *>(address)); },
+      py::arg("address"), "whether another thread is running the object at this address (visp_active._threads)");
 }

@@ -55,6 +55,7 @@ from ._core import (
     case_name,
     phase_name,
 )
+from . import _threads  # noqa: F401  (one thread at a time per simulation: guards the bound classes)
 from .config import Config, ConfigError, load_config, load_scenario, scenario_to_toml
 from .experiment import PaperExperiment
 from .results import CaseResult

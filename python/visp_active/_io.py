@@ -33,7 +33,93 @@ def write_text(path: str | Path, text: str) -> None:
         tmp.write_text(text)
 
 
-MARKER = ".visp-active"  # in every folder an output set was published to: it may be replaced whole
+MARKER = ".visp-active"  # in every folder visp-active owns: {"kind": "paper" | "study", ...}
+
+
+def open_nofollow(path: str | Path, flags: int, mode: int = 0o666) -> int:
+    """os.open without following a symlink at ``path`` itself (O_NOFOLLOW): a link planted where
+    visp-active writes a lock or a journal is refused instead of having its target truncated or
+    appended to. Raises ValueError naming the path for a symlink, OSError otherwise."""
+    try:
+        return os.open(path, flags | os.O_NOFOLLOW | os.O_CLOEXEC, mode)
+    except OSError as err:
+        if err.errno == 40:  # ELOOP: the last component is a symlink
+            raise ValueError(f"{path}: is a symbolic link; visp-active writes only files it creates there") from None
+        raise
+
+
+def lock(path: str | Path, what: str):
+    """An exclusive lock file at ``path`` (created if missing, never through a symlink), held while
+    the returned file object is open; ValueError when another process holds it."""
+    import fcntl
+
+    fd = open_nofollow(path, os.O_RDWR | os.O_CREAT)
+    if not _regular(fd):
+        os.close(fd)
+        raise ValueError(f"{what}: {path} is not a regular file; visp-active keeps its lock there")
+    handle = os.fdopen(fd, "r+")
+    try:
+        fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        handle.close()
+        raise ValueError(f"{what}: another run is writing there") from None
+    return handle
+
+
+def _regular(fd: int) -> bool:
+    import stat
+
+    return stat.S_ISREG(os.fstat(fd).st_mode)
+
+
+def folder_kind(folder: Path) -> str | None:
+    """The kind of output a folder holds ("paper", "study"), None when it has no marker; a study
+    folder written before markers is known by its study.json."""
+    import json
+
+    marker = folder / MARKER
+    if marker.is_file() and not marker.is_symlink():
+        try:
+            kind = json.loads(marker.read_text()).get("kind")
+            return kind if isinstance(kind, str) else "unknown"
+        except (ValueError, OSError, AttributeError):
+            return "unknown"
+    if (folder / "study.json").is_file():
+        return "study"
+    return None
+
+
+def check_output_folder(out: Path, kind: str, what: str) -> None:
+    """A folder may receive output of ``kind`` when it is new, empty, or holds that kind already:
+    ValueError naming it otherwise (a folder of a user's files, or another kind of output)."""
+    if out.is_symlink() and not out.exists():
+        raise ValueError(f"{what} {out}: a dangling symbolic link")
+    if out.exists() and not out.is_dir():
+        raise ValueError(f"{what} {out}: exists and is not a folder")
+    if not out.is_dir() or not any(out.iterdir()):
+        return
+    found = folder_kind(out)
+    if found is None:
+        raise ValueError(f"{what} {out}: a folder with other files in it (no {MARKER}); give a new or empty folder, "
+                         f"or one visp-active wrote")
+    if found != kind:
+        raise ValueError(f"{what} {out}: holds visp-active's {found} output, not a {kind} set; give another folder")
+
+
+def stale_temporaries(parent: Path, prefix: str) -> list[Path]:
+    """The temporary folders ``tempfile.mkdtemp(prefix=prefix)`` made in ``parent`` (and the
+    "old" one of a publish without an atomic swap): the names compared as text, the prefix then
+    exactly 8 of mkdtemp's characters, never a glob pattern built from a user's path (another
+    output named "x.tmp-1" has temporaries ".x.tmp-1.tmp-…", which this never matches for "x")."""
+    import re
+
+    pattern = re.compile(re.escape(prefix) + r"([a-z0-9_]{8}|old)")
+    try:
+        return [Path(e.path) for e in os.scandir(parent) if pattern.fullmatch(e.name)]
+    except OSError:
+        return []
+
+
 _RENAME_EXCHANGE = 2
 _AT_FDCWD = -100
 
@@ -63,33 +149,23 @@ class OutputSet:
     refuses a second writer; temporary folders a killed run left are removed.
     """
 
-    def __init__(self, out: str | Path, what: str = "--out"):
+    def __init__(self, out: str | Path, what: str = "--out", kind: str = "paper"):
         text = os.fspath(out)
         if not text.strip():
             raise ValueError(f"{what}: an empty path; give a folder")
-        self.out, self.what = Path(text).absolute(), what
+        self.out, self.what, self.kind = Path(text).absolute(), what, kind
         out = self.out
-        if out.exists() and not out.is_dir():
-            raise ValueError(f"{what} {out}: exists and is not a folder")
-        if out.is_dir() and any(out.iterdir()) and not (out / MARKER).exists():
-            raise ValueError(f"{what} {out}: a folder with other files in it (no {MARKER}); give a new or empty "
-                             f"folder, or one visp-active wrote")
+        check_output_folder(out, kind, what)
         try:
             out.parent.mkdir(parents=True, exist_ok=True)
-            self._lock = open(out.parent / f".{out.name}.lock", "w")
+            self._lock = lock(out.parent / f".{out.name}.lock", f"{what} {out}")
         except OSError as err:
             raise ValueError(f"{what} {out}: cannot write there: {err.strerror}") from None
-        import fcntl
-
-        try:
-            fcntl.flock(self._lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
-            self._lock.close()
-            raise ValueError(f"{what} {out}: another run is writing there") from None
         import shutil
 
-        for stale in out.parent.glob(f".{out.name}.tmp-*"):  # left by a killed run: we hold the lock
-            shutil.rmtree(stale, ignore_errors=True)
+        for stale in stale_temporaries(out.parent, f".{out.name}.tmp-"):  # left by a killed run: we hold the lock
+            if stale.is_dir() and not stale.is_symlink():
+                shutil.rmtree(stale, ignore_errors=True)
         try:
             self.tmp = Path(tempfile.mkdtemp(dir=out.parent, prefix=f".{out.name}.tmp-"))
             os.chmod(self.tmp, 0o777 & ~_umask())
@@ -97,8 +173,9 @@ class OutputSet:
             self._lock.close()
             raise ValueError(f"{what} {out}: cannot write there: {err.strerror}") from None
 
-    def publish(self, kind: str) -> Path:
+    def publish(self, kind: str | None = None) -> Path:
         """Moves the written set into place and releases the folder; returns it."""
+        kind = kind or self.kind
         import json
         import shutil
 

@@ -1,9 +1,10 @@
 """Command line: ``visp-active paper|batch|summarize|bench``.
 
-Exit status of ``paper``: 0 when every case completed and converged, 1 when a case ended early
-("target_lost", "point_behind_camera", "diverged", "joint_limit", "singularity") or completed
-without converging (nu_final > simulation.converged_tolerance nu0); its files are still written and
-metrics.json says which and why; 2 on bad input (nothing is written).
+Exit statuses (visp_active._errors): 0 done (``paper``: every case completed and converged), 1 a
+named outcome (``paper``: a case ended early, "unreachable", "target_lost", "point_behind_camera",
+"diverged", "joint_limit", "singularity", or completed without converging; its files are still
+written and metrics.json says which and why), 2 bad input (nothing is written), 3 the environment
+failed (a disk, a permission, a scheduler), 4 an internal error, 130 / 143 interrupted.
 """
 from __future__ import annotations
 
@@ -12,7 +13,8 @@ import json
 import sys
 import time
 
-from . import __version__, _io, bench
+from . import __version__, _errors, _io, bench
+from ._errors import say
 from .config import ConfigError
 from .experiment import MODES, PaperExperiment
 
@@ -22,6 +24,7 @@ ROBOTS = ("free_camera", "viper850")
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="visp-active", description="IBVS coupled with active structure from motion")
     parser.add_argument("--version", action="version", version=f"visp-active {__version__}")
+    parser.add_argument("--debug", action="store_true", help="print the traceback of an internal error")
     sub = parser.add_subparsers(dest="command", required=True)
     paper = sub.add_parser("paper", help="the paper's four-case experiment (Fig. 1)")
     paper.add_argument("--mode", choices=MODES, default="geometric", help="feature source (default: geometric)")
@@ -63,15 +66,15 @@ def _row(label: str, summary: dict | None, scale: float = 1.0, fmt: str = ".2f")
 
 def _run_bench(args) -> int:
     if args.repeats < 1:
-        print("visp-active: --repeats must be at least 1", file=sys.stderr)
+        say("visp-active: --repeats must be at least 1")
         return 2
     if args.batch_scenarios < 1:
-        print("visp-active: --batch-scenarios must be at least 1", file=sys.stderr)
+        say("visp-active: --batch-scenarios must be at least 1")
         return 2
     try:
         figures = bench.run_all(args.repeats, args.batch_scenarios, args.mvtb_python)
     except bench.BenchError as err:
-        print(f"visp-active bench: {err}", file=sys.stderr)
+        say(f"visp-active bench: {err}")
         return 2
     d = figures["details"]
     w, h = d["image_loop"]["resolution"]
@@ -102,7 +105,7 @@ def _run_bench(args) -> int:
     print(f"    efficiency (runs/s over cores / single-run time){figures['batch_efficiency']:>12.2f}")
     if args.json:
         _io.write_text(args.json, json.dumps(figures, indent=2) + "\n")
-        print(f"wrote {args.json}")
+        say(f"wrote {args.json}", sys.stdout)
     return 0
 
 
@@ -111,12 +114,12 @@ def _run_paper(args) -> int:
         exp = PaperExperiment.from_config(args.config, initial_pose=args.initial_pose, mode=args.mode,
                                           camera_rate=args.camera_rate, robot=args.robot)
     except ConfigError as err:
-        print(f"visp-active: {err}", file=sys.stderr)
+        say(f"visp-active: {err}")
         return 2
     try:
-        target = _io.OutputSet(args.out)  # checked and locked before anything runs
+        target = _io.OutputSet(args.out, kind="paper")  # checked and locked before anything runs
     except ValueError as err:
-        print(f"visp-active: {err}", file=sys.stderr)
+        say(f"visp-active: {err}")
         return 2
     start = time.perf_counter()
     with target:
@@ -134,16 +137,16 @@ def _run_paper(args) -> int:
         status = m["status"] + ("" if m["converged"] or m["status"] != "completed" else ", not converged")
         print(" ".join([f"{key + ' ' + m['name']:<12}"] + [cell(v, fmt, w) for v, (_, w, fmt) in zip(values, columns[1:])])
               + f"  {status}")
-    print(f"simulated {len(metrics)} cases in {wall:.2f} s; wrote {', '.join(str(p) for p in paths.values())}")
+    say(f"simulated {len(metrics)} cases in {wall:.2f} s; wrote {', '.join(str(p) for p in paths.values())}",
+        sys.stdout)
     failed = [k for k, m in metrics.items() if m["status"] != "completed"]
     for k in failed:
-        print(f"visp-active: case {k} ended early: {metrics[k]['status']}: {metrics[k]['message']}", file=sys.stderr)
+        say(f"visp-active: case {k} ended early: {metrics[k]['status']}: {metrics[k]['message']}")
     unconverged = [k for k, m in metrics.items() if m["status"] == "completed" and not m["converged"]]
     tolerance = exp.scenario.converged_tolerance
     for k in unconverged:
-        print(f"visp-active: case {k} completed but did not converge: nu_final = "
-              f"{metrics[k]['nu_final'] / metrics[k]['nu0']:.2e} nu0 > simulation.converged_tolerance = {tolerance:g}",
-              file=sys.stderr)
+        say(f"visp-active: case {k} completed but did not converge: nu_final = "
+            f"{metrics[k]['nu_final'] / metrics[k]['nu0']:.2e} nu0 > simulation.converged_tolerance = {tolerance:g}")
     failed += unconverged
     return 1 if failed else 0
 
@@ -168,14 +171,14 @@ def _run_batch(args) -> int:
         start = time.perf_counter()
         study.run(out=args.out, workers=args.workers, client=args.scheduler, progress=args.progress)
     except ConfigError as err:
-        print(f"visp-active: {err}", file=sys.stderr)
+        say(f"visp-active: {err}")
         return 2
     wall = time.perf_counter() - start
     doc = study.summary()
     _print_summary(doc)
     runs = doc["done"] * len(study.spec.cases)
-    print(f"{doc['done']} of {doc['scenarios']} scenarios ({runs} case runs, {doc['failed']} with a case ended early) "
-          f"in {wall:.1f} s; wrote {args.out}/runs.jsonl, runs.parquet, summary.json, summary.png")
+    say(f"{doc['done']} of {doc['scenarios']} scenarios ({runs} case runs, {doc['failed']} with a case ended early) "
+        f"in {wall:.1f} s; wrote {args.out}/runs.jsonl, runs.parquet, summary.json, summary.png", sys.stdout)
     return 0
 
 
@@ -187,24 +190,56 @@ def _run_summarize(args) -> int:
     try:
         doc = write_summary(Path(args.out))
     except ConfigError as err:
-        print(f"visp-active: {err}", file=sys.stderr)
+        say(f"visp-active: {err}")
         return 2
     _print_summary(doc)
-    print(f"{doc['done']} of {doc['scenarios']} scenarios; wrote {args.out}/runs.parquet, summary.json, summary.png")
+    say(f"{doc['done']} of {doc['scenarios']} scenarios; wrote {args.out}/runs.parquet, summary.json, summary.png",
+        sys.stdout)
     return 0
 
 
+COMMANDS = {"paper": _run_paper, "batch": _run_batch, "summarize": _run_summarize, "bench": _run_bench}
+
+
 def main(argv: list[str] | None = None) -> int:
-    args = _parser().parse_args(argv)
-    if args.command == "paper":
-        return _run_paper(args)
-    if args.command == "batch":
-        return _run_batch(args)
-    if args.command == "summarize":
-        return _run_summarize(args)
-    if args.command == "bench":
-        return _run_bench(args)
-    return 2
+    """Runs a command and returns its exit status (see the module docstring): whatever goes wrong
+    ends in one line on stderr and a status that says what kind of thing it was."""
+    args = _parser().parse_args(argv)  # a wrong argument: argparse's usage line, status 2
+    previous = None
+    import threading
+
+    if threading.current_thread() is threading.main_thread():
+        import signal
+
+        previous = signal.getsignal(signal.SIGTERM)
+        _errors.install_termination_handler()
+    try:
+        return COMMANDS[args.command](args)
+    except ConfigError as err:
+        say(f"visp-active: {err}")
+        return _errors.BAD_INPUT
+    except KeyboardInterrupt:
+        say("visp-active: interrupted")
+        return _errors.SIGINT
+    except _errors.Interrupted as err:
+        say(f"visp-active: {err}")
+        return err.status
+    except _errors.EnvironmentFailure as err:
+        say(f"visp-active: {err}")
+        return _errors.ENVIRONMENT
+    except OSError as err:
+        message = _errors.environment_message(err)
+        if message is None:
+            return _errors.internal_error(err, "visp-active", args.debug)
+        say(f"visp-active: {message}")
+        return _errors.ENVIRONMENT
+    except Exception as err:  # a bug: one line and the log, the traceback with --debug
+        return _errors.internal_error(err, "visp-active", args.debug)
+    finally:
+        if previous is not None:
+            import signal
+
+            signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":

@@ -2,6 +2,8 @@
 from __future__ import annotations
 
 import math
+import os
+import sys
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
@@ -21,12 +23,32 @@ class ConfigError(ValueError):
     """A configuration file or value is wrong; the message names the file and the key."""
 
 
+MAX_MAGNITUDE = 1e15  # no setting is physical beyond this (s, m, 1/s, pixels): larger is a typo or an attack
+
+
 def _number(value: Any) -> float:
+    """A finite float of a sane size: integers beyond the float range, subnormal numbers (a rate of
+    1e-310) and magnitudes beyond MAX_MAGNITUDE are refused here, naming the value; -0.0 is 0."""
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ValueError(f"expected a number, got {value!r}")
-    if not math.isfinite(value):
+        raise ValueError(f"expected a number, got {_short(value)}")
+    try:
+        x = float(value)
+    except OverflowError:
+        raise ValueError(f"expected a number within the range of a float (about 1.8e308), got an integer of "
+                         f"{len(str(abs(value)))} digits") from None
+    if not math.isfinite(x):
         raise ValueError(f"expected a finite number, got {value!r}")
-    return float(value)
+    if abs(x) > MAX_MAGNITUDE:
+        raise ValueError(f"expected a number of magnitude at most {MAX_MAGNITUDE:g}, got {x:g}")
+    if x != 0 and abs(x) < sys.float_info.min:
+        raise ValueError(f"{x!r} is a subnormal number (below 2.2e-308): no setting takes such a value")
+    return x + 0.0  # -0.0 -> 0.0
+
+
+def _short(value: Any) -> str:
+    """repr of a value, cut to 60 characters: a message stays one short line."""
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
 
 
 def pose_from_list(values: Sequence[float]) -> np.ndarray:
@@ -40,11 +62,18 @@ def _pose_to_list(M: np.ndarray) -> list[float]:
     return [float(x) for x in Scenario.pose_to_degrees(M)]
 
 
+MAX_POINTS = 10_000  # target.points: at most this many (the step is linear in N; validation O(N))
+
+
 def _points(value: Any) -> np.ndarray:
-    pts = np.asarray(value, dtype=float) if isinstance(value, list) else None
-    if pts is None or pts.ndim != 2 or pts.shape[1] != 3:
-        raise ValueError(f"expected a list of [X, Y, Z] points, got {value!r}")
-    return pts
+    if not isinstance(value, list) or not all(isinstance(p, list) and len(p) == 3 for p in value):
+        raise ValueError(f"expected a list of [X, Y, Z] points, got {_short(value)}")
+    if len(value) > MAX_POINTS:
+        raise ValueError(f"at most {MAX_POINTS} points, got {len(value)}")
+    try:
+        return np.array([[_number(c) for c in p] for p in value], dtype=float).reshape(len(value), 3)
+    except ValueError as err:
+        raise ValueError(f"a point's coordinate: {err}") from None
 
 
 def _boolean(value: Any) -> bool:
@@ -189,12 +218,28 @@ def _owner(config: Config, obj: str, path: str):
     return target, name
 
 
+MAX_FILE_BYTES = 16 << 20  # a configuration or spec file larger than this is not one
+
+
 def read_toml(path: str | Path, source: str | None = None) -> dict:
-    """The table of a TOML file; ConfigError naming the file when it cannot be read or parsed."""
+    """The table of a TOML file; ConfigError naming the file when it cannot be read or parsed: not
+    a regular file (a folder, /dev/zero, a pipe), larger than 16 MB, nested too deeply."""
+    import stat
+
     source = source or str(path)
     try:
+        mode = os.stat(path).st_mode  # before opening: a pipe would block open() until a writer comes
+        if stat.S_ISDIR(mode):
+            raise IsADirectoryError(path)
+        if not stat.S_ISREG(mode):
+            raise ConfigError(f"{source}: not a regular file (a device, a pipe or a socket)")
         with open(path, "rb") as f:
-            return tomllib.load(f)
+            data = f.read(MAX_FILE_BYTES + 1)
+        if len(data) > MAX_FILE_BYTES:
+            raise ConfigError(f"{source}: larger than {MAX_FILE_BYTES >> 20} MB: not a configuration file")
+        return tomllib.loads(data.decode("utf-8"))
+    except RecursionError:
+        raise ConfigError(f"{source}: not valid TOML: nested too deeply") from None
     except FileNotFoundError:
         raise ConfigError(f"{source}: no such file") from None
     except IsADirectoryError:

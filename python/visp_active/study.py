@@ -25,7 +25,6 @@ from numpy's generator seeded with (seed, draw), so any scenario can be run agai
 from __future__ import annotations
 
 import ctypes
-import fcntl
 import hashlib
 import itertools
 import json
@@ -50,7 +49,8 @@ from .results import CASE_COLORS, CASE_NAMES
 
 __all__ = ["Study", "StudySpec", "run_scenario", "summarize"]
 
-STUDY_KEYS = {"scenarios", "seed", "mode", "cases", "series", "series_every", "early_stop"}
+STUDY_KEYS = {"scenarios", "seed", "mode", "cases", "series", "series_every", "early_stop", "max_scenarios"}
+MAX_SCENARIOS = 1_000_000  # study.max_scenarios' default: a study's size (draws times the grid) at most this
 TABLES = {"study", "base", "vary"}
 METRICS = ("t_nu_1pct", "t_z_10pct", "nu_final_rel", "z_final")
 
@@ -83,6 +83,7 @@ class StudySpec:
     series_every: int = 10
     early_stop: bool = True        #: runs end once converged (simulation.early_stop)
     source: str = field(default="dict", compare=False)
+    max_scenarios: int = MAX_SCENARIOS  #: study.max_scenarios: the largest size allowed
 
     @classmethod
     def from_file(cls, path: str | Path) -> "StudySpec":
@@ -112,6 +113,9 @@ class StudySpec:
             return value
 
         scenarios, seed, series_every = integer("scenarios", 1, 1), integer("seed", 0, 0), integer("series_every", 10, 1)
+        largest = integer("max_scenarios", MAX_SCENARIOS, 1)
+        if seed >= 2**63:
+            fail("study.seed", f"expected an integer below 2**63, got {seed}")
         mode = study.get("mode", "geometric")
         if mode not in MODES:
             fail("study.mode", f"expected one of {', '.join(MODES)}, got {mode!r}")
@@ -134,16 +138,17 @@ class StudySpec:
         series = study.get("series", [])
         if not isinstance(series, list):
             fail("study.series", f"expected a list of scenario indices, got {series!r}")
-        spec = cls(scenarios, seed, mode, tuple(cases), base, vary, (), series_every, early_stop, source)
+        grid = math.prod(len(d["grid"]) for d in vary.values() if "grid" in d)
+        if scenarios * grid > largest:
+            fail("study.scenarios", f"{scenarios} draws times {grid} grid combinations = {scenarios * grid} scenarios, "
+                                    f"beyond study.max_scenarios = {largest}; raise it if you mean it")
+        spec = cls(scenarios, seed, mode, tuple(cases), base, vary, (), series_every, early_stop, source, largest)
         for i in series:
             if isinstance(i, bool) or not isinstance(i, int) or not 0 <= i < spec.total:
                 fail("study.series", f"{i!r} is not a scenario index (0 to {spec.total - 1})")
         spec = cls(scenarios, seed, mode, tuple(cases), base, vary, tuple(sorted(set(series))), series_every,
-                   early_stop, source)
-        try:
-            load_config({**base, **{k: _sample(d) for k, d in vary.items()}}, source=source)
-        except ConfigError as err:
-            raise ConfigError(str(err)) from None
+                   early_stop, source, largest)
+        _check_every_value(spec, source)
         return spec
 
     @property
@@ -158,9 +163,11 @@ class StudySpec:
 
     def canonical(self) -> dict:
         """The spec as plain data, keys sorted: what the hash and study.json are made of."""
-        return {"study": {"scenarios": self.scenarios, "seed": self.seed, "mode": self.mode, "cases": list(self.cases),
-                          "series": list(self.series), "series_every": self.series_every,
-                          "early_stop": self.early_stop},
+        study = {"scenarios": self.scenarios, "seed": self.seed, "mode": self.mode, "cases": list(self.cases),
+                 "series": list(self.series), "series_every": self.series_every, "early_stop": self.early_stop}
+        if self.max_scenarios != MAX_SCENARIOS:
+            study["max_scenarios"] = self.max_scenarios
+        return {"study": study,
                 "base": dict(sorted(self.base.items())), "vary": dict(sorted(self.vary.items()))}
 
     def hash(self) -> str:
@@ -199,6 +206,38 @@ def _sample(dist: dict):
     if "low" in dist:
         return dist["low"]
     return (dist.get("values") or dist.get("grid"))[0]
+
+
+def _candidates(dist: dict) -> list:
+    """Every value of a list or a grid; both corners and the middle of a box."""
+    if "low" in dist:
+        low, high = dist["low"], dist["high"]
+        middle = [(a + b) / 2 for a, b in zip(low, high)] if isinstance(low, list) else (low + high) / 2
+        return [low, high, middle]
+    return list(dist.get("values") or dist.get("grid"))
+
+
+def _check_every_value(spec: "StudySpec", source: str) -> None:
+    """Every value a spec can produce for a key, the other keys at their first, validated as a
+    scenario (and in image mode as the tag's view) before the study's folder is touched:
+    ConfigError naming the key and the value."""
+    first = {k: _sample(d) for k, d in spec.vary.items()}
+    checked = [{**spec.base, **first}]
+    for key, dist in sorted(spec.vary.items()):
+        checked += [{**spec.base, **first, key: value} for value in _candidates(dist)[1:]]
+    for table in checked:
+        differing = {k: v for k, v in table.items() if k in spec.vary and v != first[k]}
+        label = ", ".join(f"{k} = {v!r}" for k, v in differing.items()) or "the first values"
+        try:
+            config = load_config(table, source=f"{source} ({label})")
+            if spec.mode == "image":
+                from .experiment import _check_image_mode
+
+                _check_image_mode(config.scenario, config.image)
+        except ConfigError:
+            raise
+        except ValueError as err:
+            raise ConfigError(f"{source} ({label}): {err}") from None
 
 
 def _check_distribution(key: str, dist: Any, fail: Callable) -> dict:
@@ -249,11 +288,17 @@ def run_scenario(spec: str | dict, index: int) -> dict:
     Deterministic: the same spec and index give the same record, on any machine running this build.
     """
     spec = _spec_from_canonical(spec if isinstance(spec, str) else json.dumps(spec, sort_keys=True))
-    config = spec.config(index)
+    try:
+        config = spec.config(index)
+    except ConfigError as err:  # a draw inside a box the checks of its corners did not foresee
+        record = {"index": index, "spec": spec.hash()[:16], "parameters": spec.parameters(index),
+                  "cases": {str(c): {**dict.fromkeys(RECORD_FIELDS), "name": CASE_NAMES[c], "status": "invalid",
+                                     "message": str(err), "converged": False} for c in spec.cases}}
+        return _json_safe(record)
     image = config.image if spec.mode == "image" else None
     exp = PaperExperiment(config.scenario, mode=spec.mode, image=config.image)
     exp.run(cases=spec.cases, progress=False, threads=1)
-    record = {"index": index, "parameters": config_items(config.scenario, image),
+    record = {"index": index, "spec": spec.hash()[:16], "parameters": config_items(config.scenario, image),
               "cases": {str(c): r.metrics() for c, r in sorted(exp.results.items())}}
     if index in spec.series:
         record["series"] = {str(c): {"t": r.t, "nu": r.nu, "z_norm": r.z_norm, "phase": r.phase, "u": r.u}
@@ -261,31 +306,89 @@ def run_scenario(spec: str | dict, index: int) -> dict:
     return _json_safe(record)
 
 
+RECORD_FIELDS = ("status", "message", "nu0", "nu_final", "t_nu_1pct", "z0", "z_final", "t_z_10pct", "converged")
+
+
+def _check_record(record: Any, spec: StudySpec, where: str, spec_hash: str) -> int:
+    """The scenario index of a journal line, after checking it is a record of this spec: its
+    fields and their types, the index in range, the spec's hash, the spec's cases. ConfigError
+    naming the file and the line otherwise."""
+    def bad(reason):
+        raise ConfigError(f"{where}: {reason}; not a record of this study (move the folder away to start again)")
+
+    if not isinstance(record, dict):
+        bad("not a JSON object")
+    index = record.get("index")
+    if isinstance(index, bool) or not isinstance(index, int) or not 0 <= index < spec.total:
+        bad(f"index {index!r} is not a scenario of this study (0 to {spec.total - 1})")
+    if record.get("spec") != spec_hash:
+        bad(f"made by another spec (hash {record.get('spec')!r}, this study's {spec_hash})")
+    if not isinstance(record.get("parameters"), dict):
+        bad("no parameters")
+    cases = record.get("cases")
+    if not isinstance(cases, dict) or set(cases) != {str(c) for c in spec.cases}:
+        bad(f"its cases {sorted(cases) if isinstance(cases, dict) else cases!r} are not the study's {list(spec.cases)}")
+    for case, m in cases.items():
+        if not isinstance(m, dict):
+            bad(f"case {case} is not a table of metrics")
+        for key in RECORD_FIELDS:
+            value = m.get(key, ...)
+            kind = (str,) if key in ("status", "message") else (bool,) if key == "converged" else (int, float, type(None))
+            if value is ... or not isinstance(value, kind) or (kind != (bool,) and isinstance(value, bool)):
+                bad(f"case {case}: field '{key}' is missing or not a {kind[0].__name__}")
+    return index
+
+
+def read_journal(path: Path, spec: StudySpec, cut: bool = False) -> dict[int, dict]:
+    """The records of a study's runs.jsonl, each line checked against the spec (_check_record),
+    duplicates allowed only when identical. A last line without its newline is the start of a
+    record a kill cut: ignored, and with ``cut`` removed from the file. Read without following a
+    symbolic link; ConfigError naming the file and the line for anything else."""
+    records: dict[int, dict] = {}
+    try:
+        fd = _io.open_nofollow(path, os.O_RDWR if cut else os.O_RDONLY)
+    except FileNotFoundError:
+        return records
+    except ValueError as err:
+        raise ConfigError(str(err)) from None
+    with os.fdopen(fd, "r+b" if cut else "rb") as f:
+        data = f.read()
+        end = data.rfind(b"\n") + 1
+        if cut and end < len(data):  # a line cut by a kill: the scenario runs again
+            f.truncate(end)
+    lines, spec_hash = {}, spec.hash()[:16]
+    for number, line in enumerate(data[:end].splitlines(), 1):
+        where = f"{path}: line {number}"
+        try:
+            record = json.loads(line)
+        except (ValueError, RecursionError):
+            raise ConfigError(f"{where}: not JSON; not a record of this study (move the folder away to start again)") \
+                from None
+        index = _check_record(record, spec, where, spec_hash)
+        if index in records and records[index] != record:
+            raise ConfigError(f"{where}: scenario {index} recorded differently at line {lines[index]}")
+        records[index], lines[index] = record, lines.get(index, number)
+    return records
+
+
 class _Journal:
     """DIR/runs.jsonl: one record per line, each appended with one write and fsync'd, so a kill
     leaves whole lines and at most the start of one; that start is cut on reopening. Holds the
-    folder's lock while open."""
+    folder's lock while open; never written through a symbolic link."""
 
-    def __init__(self, path: Path, lock):
+    def __init__(self, path: Path, lock, spec: StudySpec):
         self.path, self.lock = path, lock
-        self.records: dict[int, dict] = {}
-        if path.exists():
-            data = path.read_bytes()
-            end = data.rfind(b"\n") + 1
-            if end < len(data):
-                with open(path, "r+b") as f:  # a line cut by a kill: the scenario runs again
-                    f.truncate(end)
-            for number, line in enumerate(data[:end].splitlines(), 1):
-                try:
-                    record = json.loads(line)
-                    self.records[int(record["index"])] = record
-                except (ValueError, KeyError, TypeError):
-                    raise ConfigError(f"{path}: line {number} is not a record of this study") from None
-        self.fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o666)
+        self.records = read_journal(path, spec, cut=True)
+        try:
+            self.fd = _io.open_nofollow(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT)
+        except ValueError as err:
+            raise ConfigError(str(err)) from None
 
     def append(self, record: dict) -> None:
         line = (json.dumps(record, sort_keys=True, separators=(",", ":")) + "\n").encode()
-        os.write(self.fd, line)
+        written = os.write(self.fd, line)
+        if written != len(line):  # a full disk can write part of it: the line is cut on reopening
+            raise OSError(28, os.strerror(28), str(self.path))
         os.fsync(self.fd)
         self.records[record["index"]] = record
 
@@ -324,13 +427,14 @@ class Study:
         journal = _open_study_dir(Path(out), self.spec) if out is not None else None
         try:
             done = dict(journal.records) if journal else dict(self.records)
-            todo = [i for i in range(self.spec.total) if i not in done]
+            todo = (i for i in range(self.spec.total) if i not in done)  # lazily: a study may be large
+            remaining = self.spec.total - len(done)
             failures = sum(_failed(r) for r in done.values())
             bar = ProgressBar(total=self.spec.total, initial=len(done), desc="scenarios", unit="scenario",
                               disable=None if progress is None else not progress)
             bar.set_postfix(failed=failures)
             inherited = (journal.fd, journal.lock.fileno()) if journal else ()
-            for record in _execute(self.spec, todo, workers, client, inherited):
+            for record in _execute(self.spec, todo, remaining, workers, client, inherited):
                 series = record.pop("series", None)
                 if journal:
                     if series is not None:
@@ -364,19 +468,32 @@ class Study:
         return plot_summary(self.results, self.spec, path)
 
 
-def _execute(spec: StudySpec, todo: list[int], workers: int | None, client,
+WORKERS_PER_CORE = 4  # the most local workers: this many per core (and never more than the scenarios left)
+
+
+def workers_for(workers: int | None, remaining: int) -> int:
+    """The local pool's size: ``workers`` (default: the cores), at most the scenarios left and
+    WORKERS_PER_CORE per core; ValueError for anything but a positive integer."""
+    cores = os.cpu_count() or 1
+    if workers is None:
+        workers = cores
+    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+        raise ValueError(f"workers must be a positive integer, got {workers!r}")
+    return max(1, min(workers, remaining, WORKERS_PER_CORE * cores))
+
+
+def _execute(spec: StudySpec, todo: Iterable[int], remaining: int, workers: int | None, client,
              inherited: tuple[int, ...] = ()) -> Iterator[dict]:
-    """Records of the scenarios ``todo``, as they finish; ``inherited``: this process's file
-    descriptors that the workers must not keep open (the study folder's lock and journal)."""
-    if not todo:
+    """Records of the scenarios ``todo`` (``remaining`` of them), as they finish; ``inherited``:
+    this process's file descriptors that the workers must not keep open (the study folder's lock
+    and journal)."""
+    workers = workers_for(workers, max(1, remaining))
+    if remaining == 0:
         return
     text = json.dumps(spec.canonical(), sort_keys=True)
     if client is not None:
         yield from _on_dask(text, todo, client)
         return
-    workers = (os.cpu_count() or 1) if workers is None else workers
-    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
-        raise ValueError(f"workers must be a positive integer, got {workers!r}")
     if workers == 1:
         for i in todo:
             yield run_scenario(text, i)
@@ -418,7 +535,14 @@ def _on_dask(text: str, todo: list[int], client) -> Iterator[dict]:
     from distributed import Client, wait as dask_wait
 
     own = isinstance(client, str)
-    client = Client(client) if own else client
+    if own:
+        address = client
+        try:
+            client = Client(address, timeout=10)
+        except (OSError, TimeoutError) as err:
+            from ._errors import EnvironmentFailure
+
+            raise EnvironmentFailure(f"--scheduler {address}: cannot reach the Dask scheduler ({err})") from None
     try:
         width = max(1, 4 * sum(client.nthreads().values()))
         yield from _bounded(lambda i: client.submit(run_scenario, text, i, pure=False), todo, width,
@@ -441,33 +565,49 @@ def _bounded(submit: Callable, todo: Iterable[int], width: int, first_done: Call
 
 
 def _open_study_dir(out: Path, spec: StudySpec) -> _Journal:
-    """Creates or reopens a study folder: refuses another spec (by hash) and a folder in use."""
-    if out.exists() and not out.is_dir():
-        raise ConfigError(f"--out {out}: exists and is not a folder")
+    """Creates or reopens a study folder: refuses a folder of other files or of another kind of
+    output, another spec (by hash), records without their study.json, and a folder in use."""
     try:
+        _io.check_output_folder(out, "study", "--out")
         out.mkdir(parents=True, exist_ok=True)
-        lock = open(out / ".lock", "w")
+        lock = _io.lock(out / ".lock", f"--out {out}")
+    except ValueError as err:
+        raise ConfigError(str(err)) from None
     except OSError as err:
         raise ConfigError(f"--out {out}: cannot write there: {err.strerror}") from None
     try:
-        fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
-    except BlockingIOError:
-        lock.close()
-        raise ConfigError(f"--out {out}: another batch is running in this folder") from None
-    meta = out / "study.json"
-    if meta.exists():
-        stored = json.loads(meta.read_text())
-        if stored.get("hash") != spec.hash():
-            lock.close()
-            raise ConfigError(f"--out {out}: holds the results of another study spec (hash {stored.get('hash')}); "
-                              f"give another folder, or the same spec to resume")
-    else:
-        _io.write_text(meta, json.dumps({"hash": spec.hash(), "spec": spec.canonical()}, indent=1) + "\n")
-    try:
-        return _Journal(out / "runs.jsonl", lock)
+        meta = out / "study.json"
+        if meta.exists() or meta.is_symlink():
+            stored = _read_study_json(meta)
+            if stored.get("hash") != spec.hash():
+                raise ConfigError(f"--out {out}: holds the results of another study spec (hash {stored.get('hash')}); "
+                                  f"give another folder, or the same spec to resume")
+        elif (out / "runs.jsonl").exists() and (out / "runs.jsonl").stat().st_size > 0:
+            raise ConfigError(f"--out {out}: runs.jsonl without its study.json: the records cannot be checked against "
+                              f"this spec; restore study.json or give another folder")
+        else:
+            _io.write_text(meta, json.dumps({"hash": spec.hash(), "spec": spec.canonical()}, indent=1) + "\n")
+        if not (out / _io.MARKER).exists():
+            _io.write_text(out / _io.MARKER, json.dumps({"kind": "study"}) + "\n")
+        return _Journal(out / "runs.jsonl", lock, spec)
     except BaseException:
         lock.close()
         raise
+
+
+def _read_study_json(meta: Path) -> dict:
+    """study.json, checked: ConfigError naming it when it is damaged."""
+    try:
+        fd = _io.open_nofollow(meta, os.O_RDONLY)
+        with os.fdopen(fd, "rb") as f:
+            stored = json.loads(f.read(16 << 20))
+    except ValueError as err:
+        raise ConfigError(f"{meta}: damaged ({err}); not a study.json visp-active wrote") from None
+    except RecursionError:
+        raise ConfigError(f"{meta}: damaged (nested too deeply); not a study.json visp-active wrote") from None
+    if not isinstance(stored, dict) or not isinstance(stored.get("hash"), str) or not isinstance(stored.get("spec"), dict):
+        raise ConfigError(f"{meta}: damaged (no hash and spec); not a study.json visp-active wrote")
+    return stored
 
 
 def _write_series(out: Path, index: int, series: dict) -> None:
@@ -480,19 +620,15 @@ def _write_series(out: Path, index: int, series: dict) -> None:
 
 def _load_records(out: Path) -> tuple[StudySpec, dict[int, dict]]:
     meta = out / "study.json"
+    if not out.is_dir():
+        raise ConfigError(f"{out}: not a folder")
     if not meta.exists():
         raise ConfigError(f"{out}: no study.json: not a batch folder")
-    spec = StudySpec.from_dict(json.loads(meta.read_text())["spec"], str(meta))
-    records = {}
-    path = out / "runs.jsonl"
-    if path.exists():
-        for line in path.read_bytes().splitlines():
-            try:
-                record = json.loads(line)
-            except ValueError:
-                continue  # the start of a line cut by a kill
-            records[int(record["index"])] = record
-    return spec, records
+    stored = _read_study_json(meta)
+    spec = StudySpec.from_dict(stored["spec"], str(meta))
+    if spec.hash() != stored["hash"]:
+        raise ConfigError(f"{meta}: its spec does not match its hash; damaged")
+    return spec, read_journal(out / "runs.jsonl", spec)
 
 
 def results_frame(spec: StudySpec, records: dict[int, dict]):

@@ -1,5 +1,6 @@
 #include <visp_active/CaseSimulation.h>
 #include <visp_active/Checks.h>
+#include <visp_active/ExclusiveUse.h>
 
 #include <algorithm>
 #include <cmath>
@@ -260,9 +261,23 @@ bool CaseSimulation::step()
 
 const CaseLog &CaseSimulation::run()
 {
+  const ExclusiveUse use({this, &m_log, &m_servo, m_servo.observer(), &m_servo.switching(), &m_servo.criterion(),
+                          m_sensor.get(), m_robot.get()},
+                         "this CaseSimulation");
   while (step()) {
   }
   return m_log;
+}
+
+unsigned int CaseSimulation::runSteps(unsigned int n)
+{
+  const ExclusiveUse use({this, &m_log, &m_servo, m_servo.observer(), &m_servo.switching(), &m_servo.criterion(),
+                          m_sensor.get(), m_robot.get()},
+                         "this CaseSimulation");
+  unsigned int done = 0;
+  while (done < n && step())
+    ++done;
+  return done;
 }
 
 void CaseSimulation::record(double t, double nu, double nuTrue, double z, bool fresh, const vpColVector &u,

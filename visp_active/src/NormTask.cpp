@@ -27,28 +27,31 @@ void NormTask::update(const vpColVector &e, const vpMatrix &L, const vpMatrix &L
   requireUsable(L, "NormTask::update: L");
   requireUsable(Ldot, "NormTask::update: Ldot");
   requireUsable(u, "NormTask::update: u");
+  // everything is computed before anything is stored: a refused update leaves the task as it was
   const unsigned int m = e.size();
-  m_nu = std::sqrt(detail::dot(e.data, e.data, m));
-  if (!(m_nu > 0)) {
+  const double nu = std::sqrt(detail::dot(e.data, e.data, m));
+  if (!(nu > 0)) {
     std::ostringstream msg;
-    msg << "NormTask::update: nu = " << m_nu
+    msg << "NormTask::update: nu = " << nu
         << ": the norm task (4) is singular at e = 0; switch to the classical law (3) before";
     throw std::domain_error(msg.str());
   }
-  // e' = L u, e^T L and e'^T L + e^T L', one row (feature) at a time
-  m_eDot.resize(m, false);
   Vector6 eTL = Vector6::Zero(), dTL = Vector6::Zero();
-  for (unsigned int r = 0; r < m; ++r) {
-    m_eDot[r] = detail::dot(L[r], u.data, 6);
+  for (unsigned int r = 0; r < m; ++r)
     eTL += e[r] * row(L, r).transpose();
-    dTL += m_eDot[r] * row(L, r).transpose() + e[r] * row(Ldot, r).transpose();
-  }
-  const Vector6 J = eTL / m_nu;
-  m_nuDot = J.dot(map6(u));
-  const Vector6 Jdot = (dTL - J * m_nuDot) / m_nu;
+  const Vector6 J = eTL / nu;
   const double J2 = J.squaredNorm();
   if (!(J2 > 0))
     throw std::domain_error("NormTask::update: J_nu = e^T L / nu is zero: e lies in the left null space of L");
+  // e' = L u and e'^T L + e^T L', one row (feature) at a time
+  m_nu = nu;
+  m_eDot.resize(m, false);
+  for (unsigned int r = 0; r < m; ++r) {
+    m_eDot[r] = detail::dot(L[r], u.data, 6);
+    dTL += m_eDot[r] * row(L, r).transpose() + e[r] * row(Ldot, r).transpose();
+  }
+  m_nuDot = J.dot(map6(u));
+  const Vector6 Jdot = (dTL - J * m_nuDot) / m_nu;
   Eigen::Map<Vector6>(m_J.data) = J;
   Eigen::Map<Vector6>(m_Jdot.data) = Jdot;
   map6(m_Jpinv) = J / J2;

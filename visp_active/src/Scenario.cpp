@@ -2,8 +2,11 @@
 #include <visp_active/Checks.h>
 #include <visp_active/SecondOrderIbvs.h>
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -89,6 +92,9 @@ void Scenario::validate() const
   if (pointCount() < 3)
     throw std::invalid_argument("target.points: at least 3 points are needed to constrain the 6 DOF, got " +
                                 std::to_string(pointCount()));
+  if (pointCount() > kMaxPoints)
+    throw std::invalid_argument("target.points: at most " + std::to_string(kMaxPoints) + " points, got " +
+                                std::to_string(pointCount()));
   for (unsigned int i = 0; i < points.getRows(); ++i)
     for (unsigned int j = 0; j < 3; ++j)
       if (!std::isfinite(points[i][j]))
@@ -164,32 +170,65 @@ void Scenario::validate() const
 
 void Scenario::checkTargetGeometry() const
 {
+  // O(N): the extent from the bounding box, coincident points by hashing them into cells of the
+  // tolerance (a point can only coincide with one in its cell or a neighbouring one), collinear
+  // points against the line through point 0 and the farthest from it.
   const unsigned int n = pointCount();
-  double extent = 0;
-  for (unsigned int i = 0; i < n; ++i)
-    for (unsigned int j = 0; j < n; ++j)
-      extent = std::max(extent, std::hypot(points[i][0] - points[j][0], points[i][1] - points[j][1],
-                                           points[i][2] - points[j][2]));
-  for (unsigned int i = 0; i < n; ++i)
-    for (unsigned int j = i + 1; j < n; ++j)
-      if (std::hypot(points[i][0] - points[j][0], points[i][1] - points[j][1], points[i][2] - points[j][2]) <=
-          1e-9 * extent)
-        throw std::invalid_argument("target.points: points " + std::to_string(i) + " and " + std::to_string(j) +
-                                    " coincide");
+  double lo[3], hi[3];
+  for (unsigned int j = 0; j < 3; ++j) {
+    lo[j] = hi[j] = points[0][j];
+    for (unsigned int i = 1; i < n; ++i) {
+      lo[j] = std::min(lo[j], points[i][j]);
+      hi[j] = std::max(hi[j], points[i][j]);
+    }
+  }
+  const double extent = std::hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
+  const double tol = 1e-9 * extent;
+  auto distance = [&](unsigned int a, unsigned int b) {
+    return std::hypot(points[a][0] - points[b][0], points[a][1] - points[b][1], points[a][2] - points[b][2]);
+  };
+  if (!(tol > 0))
+    throw std::invalid_argument("target.points: points 0 and 1 coincide");
+  std::unordered_map<std::uint64_t, std::vector<unsigned int>> cells;
+  auto cellOf = [&](unsigned int i, int dx, int dy, int dz) {
+    // (p - lo) / tol <= extent / tol = 1e9: a cell's coordinates fit int64; hashed into one key
+    const std::int64_t c[3] = {static_cast<std::int64_t>((points[i][0] - lo[0]) / tol) + dx,
+                               static_cast<std::int64_t>((points[i][1] - lo[1]) / tol) + dy,
+                               static_cast<std::int64_t>((points[i][2] - lo[2]) / tol) + dz};
+    return (static_cast<std::uint64_t>(c[0] + 1) * 1000000007ULL) ^ (static_cast<std::uint64_t>(c[1] + 1) * 998244353ULL) ^
+           (static_cast<std::uint64_t>(c[2] + 1) * 1000000009ULL * 31ULL);
+  };
+  for (unsigned int i = 0; i < n; ++i) {
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto found = cells.find(cellOf(i, dx, dy, dz));
+          if (found == cells.end())
+            continue;
+          for (unsigned int j : found->second) // a hash collision only adds a pair to compare
+            if (distance(i, j) <= tol)
+              throw std::invalid_argument("target.points: points " + std::to_string(j) + " and " + std::to_string(i) +
+                                          " coincide");
+        }
+    cells[cellOf(i, 0, 0, 0)].push_back(i);
+  }
   // collinear: every point on the line through points 0 and the farthest from it
   unsigned int far = 0;
   for (unsigned int i = 1; i < n; ++i)
-    if (std::hypot(points[i][0] - points[0][0], points[i][1] - points[0][1], points[i][2] - points[0][2]) >
-        std::hypot(points[far][0] - points[0][0], points[far][1] - points[0][1], points[far][2] - points[0][2]))
+    if (distance(i, 0) > distance(far, 0))
       far = i;
-  const vpColVector a(std::vector<double>{points[0][0], points[0][1], points[0][2]});
-  vpColVector dir(std::vector<double>{points[far][0] - a[0], points[far][1] - a[1], points[far][2] - a[2]});
-  dir.normalize();
+  const double a[3] = {points[0][0], points[0][1], points[0][2]};
+  double dir[3] = {points[far][0] - a[0], points[far][1] - a[1], points[far][2] - a[2]};
+  const double length = std::hypot(dir[0], dir[1], dir[2]);
+  for (double &d : dir)
+    d /= length;
   double offLine = 0;
   for (unsigned int i = 0; i < n; ++i) {
-    vpColVector p(std::vector<double>{points[i][0] - a[0], points[i][1] - a[1], points[i][2] - a[2]});
-    p -= dir * (dir * p);
-    offLine = std::max(offLine, p.frobeniusNorm());
+    double p[3] = {points[i][0] - a[0], points[i][1] - a[1], points[i][2] - a[2]};
+    const double along = p[0] * dir[0] + p[1] * dir[1] + p[2] * dir[2];
+    for (unsigned int j = 0; j < 3; ++j)
+      p[j] -= dir[j] * along;
+    offLine = std::max(offLine, std::hypot(p[0], p[1], p[2]));
   }
   if (offLine <= 1e-6 * extent)
     throw std::invalid_argument("target.points: the points are collinear: they cannot constrain the 6 DOF");

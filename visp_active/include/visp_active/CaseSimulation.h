@@ -122,8 +122,12 @@ public:
 
   /*! Advances one control step; returns false once the run has ended. */
   bool step();
-  /*! Runs to the end and returns the log. */
+  /*! Runs to the end and returns the log. One thread at a time: while it runs, the simulation,
+      its servo, sensor and robot are taken (ExclusiveUse), and another thread's run() of any of
+      them throws std::runtime_error. */
   const CaseLog &run();
+  /*! Up to \p n steps, under the same rule; returns how many ran (fewer once the run ended). */
+  unsigned int runSteps(unsigned int n);
 
   const CaseLog &log() const { return m_log; }
   const Scenario &scenario() const { return m_scenario; }

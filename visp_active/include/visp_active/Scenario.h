@@ -74,6 +74,8 @@ struct Scenario : ServoSettings {
 
   /*! The most control steps a run may take, and the most bytes its kept series may need. */
   static constexpr double kMaxSteps = 1e9, kMaxRecordBytes = 4e9;
+  /*! The most target points (the control step is linear in their number, validation too). */
+  static constexpr unsigned int kMaxPoints = 10000;
 
   /*! Number of points N. */
   unsigned int pointCount() const { return points.getRows(); }

@@ -1,0 +1,100 @@
+"""The command line's exit statuses, one meaning each, and the one way its messages are printed.
+
+==========  =====================================================================================
+status      meaning
+==========  =====================================================================================
+0           done: for ``paper`` every case completed and converged; for ``batch`` and
+            ``summarize`` every scenario is recorded and summarised
+1           a named outcome: a case ended early or did not converge (its files are written)
+2           bad input: a file, a key, a value or an argument is wrong (nothing is written)
+3           the environment failed: a disk full or read-only, a permission refused, a scheduler
+            that cannot be reached (one line names the path or the address)
+4           an internal error: a bug of visp-active (one line says so and where the log is; the
+            traceback only with ``--debug``)
+130, 143    interrupted by SIGINT (Ctrl-C) or SIGTERM
+==========  =====================================================================================
+
+Every line goes through :func:`say`, which escapes control characters: a path with a newline or
+an escape sequence in it cannot forge a line of output.
+"""
+from __future__ import annotations
+
+import errno
+import os
+import signal
+import sys
+import tempfile
+import traceback
+import unicodedata
+
+OK, OUTCOME, BAD_INPUT, ENVIRONMENT, INTERNAL, SIGINT, SIGTERM = 0, 1, 2, 3, 4, 130, 143
+
+# errno values that say the machine, not the input or visp-active, failed
+_ENVIRONMENT_ERRNOS = {errno.ENOSPC, errno.EDQUOT, errno.EROFS, errno.EACCES, errno.EPERM, errno.EIO, errno.EMFILE,
+                       errno.ENFILE, errno.ENOMEM, errno.ETXTBSY, errno.EBUSY, errno.ECONNREFUSED, errno.EHOSTUNREACH,
+                       errno.ENETUNREACH, errno.ETIMEDOUT, errno.ECONNRESET}
+
+
+class EnvironmentFailure(Exception):
+    """The machine failed (a disk, a permission, the network): exit status 3; the message names the
+    path or the address."""
+
+
+class Interrupted(BaseException):
+    """SIGINT or SIGTERM arrived; ``status`` is 130 or 143. A BaseException, like KeyboardInterrupt,
+    so that no ``except Exception`` swallows it."""
+
+    def __init__(self, status: int, message: str = "interrupted"):
+        super().__init__(message)
+        self.status = status
+
+
+def escape(text: str) -> str:
+    """``text`` with every control character (C0, C1, DEL, and the other Unicode controls, format
+    and separator characters) written as a Python escape: one printed line stays one line."""
+    out = []
+    for ch in text:
+        if ch == " " or unicodedata.category(ch)[0] not in "CZ":
+            out.append(ch)
+        else:
+            out.append(ch.encode("unicode_escape").decode("ascii") if ord(ch) < 0x10000 else f"\\U{ord(ch):08x}")
+    return "".join(out)
+
+
+def say(message: str, stream=None) -> None:
+    """Prints one line of the command line's output, control characters escaped (stderr by default)."""
+    print(escape(str(message)), file=sys.stderr if stream is None else stream)
+
+
+def environment_message(err: OSError) -> str | None:
+    """The one line for an OSError the machine caused, naming the path; None for another OSError."""
+    if err.errno not in _ENVIRONMENT_ERRNOS:
+        return None
+    where = f" {err.filename}" if err.filename else ""
+    return f"cannot use{where}: {err.strerror or os.strerror(err.errno)}"
+
+
+def internal_error(err: BaseException, program: str, debug: bool) -> int:
+    """Writes the traceback to a log file, prints one line saying where (and the traceback with
+    --debug); returns the internal-error status."""
+    text = "".join(traceback.format_exception(type(err), err, err.__traceback__))
+    try:
+        fd, log = tempfile.mkstemp(prefix=f"{program}-", suffix=".log")
+        with os.fdopen(fd, "w") as f:
+            f.write(text)
+        where = f"the traceback is in {log}"
+    except OSError:
+        where = "the traceback could not be written to a log file"
+    if debug:
+        print(text, file=sys.stderr, end="")
+    say(f"{program}: internal error ({type(err).__name__}: {err}); {where}; please report it "
+        f"(rerun with --debug to print it)")
+    return INTERNAL
+
+
+def install_termination_handler() -> None:
+    """SIGTERM raises Interrupted(143) in the main thread, as SIGINT raises KeyboardInterrupt."""
+    def handler(signum, frame):
+        raise Interrupted(SIGTERM, "terminated")
+
+    signal.signal(signal.SIGTERM, handler)
