@@ -173,6 +173,11 @@ def _run_batch(args) -> int:
     except ConfigError as err:
         say(f"visp-active: {err}")
         return 2
+    except (KeyboardInterrupt, _errors.Interrupted) as err:
+        status = err.status if isinstance(err, _errors.Interrupted) else _errors.SIGINT
+        done = len(study.records) if study.records else _done_in(args.out)
+        say(f"visp-active: interrupted: {done} of {study.spec.total} scenarios done; run the same command to resume")
+        return status
     wall = time.perf_counter() - start
     doc = study.summary()
     _print_summary(doc)
@@ -180,6 +185,18 @@ def _run_batch(args) -> int:
     say(f"{doc['done']} of {doc['scenarios']} scenarios ({runs} case runs, {doc['failed']} with a case ended early) "
         f"in {wall:.1f} s; wrote {args.out}/runs.jsonl, runs.parquet, summary.json, summary.png", sys.stdout)
     return 0
+
+
+def _done_in(out) -> int:
+    """How many scenarios a study folder's journal holds (0 when it cannot be read)."""
+    from pathlib import Path
+
+    from .study import _load_records
+
+    try:
+        return len(_load_records(Path(out))[1])
+    except (ConfigError, OSError):
+        return 0
 
 
 def _run_summarize(args) -> int:

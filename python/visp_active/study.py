@@ -184,7 +184,7 @@ class StudySpec:
         for key, dist in sorted(self.vary.items()):
             if "low" in dist:
                 low, high = np.asarray(dist["low"], float), np.asarray(dist["high"], float)
-                value = rng.uniform(low, high)
+                value = np.asarray(rng.uniform(low, high))  # a float for a scalar box
                 params[key] = value.tolist() if value.ndim else float(value)
             elif "values" in dist:
                 params[key] = dist["values"][int(rng.integers(len(dist["values"])))]
@@ -498,9 +498,16 @@ def _execute(spec: StudySpec, todo: Iterable[int], remaining: int, workers: int 
         for i in todo:
             yield run_scenario(text, i)
         return
-    with _pool(workers, inherited) as pool:
+    pool = _pool(workers, inherited)
+    try:
         yield from _bounded(lambda i: pool.submit(run_scenario, text, i), todo, 4 * workers,
                             lambda pending: wait(pending, return_when=FIRST_COMPLETED).done)
+    except BaseException:  # interrupted or failed: the workers are stopped, not waited for
+        for process in list(getattr(pool, "_processes", {}).values()):
+            process.kill()
+        pool.shutdown(wait=False, cancel_futures=True)
+        raise
+    pool.shutdown(wait=True)
 
 
 def _pool(workers: int, inherited: tuple[int, ...]) -> ProcessPoolExecutor:
@@ -522,7 +529,9 @@ def _worker_init(method: str, batch: int, inherited: tuple[int, ...]) -> None:
     batch): killed alone, a batch leaves no orphan blocked forever on its task queue. A forked
     worker also closes its copies of the folder's lock and journal, which would keep the folder
     locked while it lives."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the batch's to handle: it stops the workers
     if method == "fork":
+        signal.signal(signal.SIGTERM, signal.SIG_DFL)  # not the batch's handler, which would raise here
         for fd in inherited:
             os.close(fd)
     if ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGKILL) != 0:
@@ -612,6 +621,8 @@ def _read_study_json(meta: Path) -> dict:
 
 def _write_series(out: Path, index: int, series: dict) -> None:
     folder = out / "series"
+    if folder.is_symlink() or (folder.exists() and not folder.is_dir()):
+        raise ConfigError(f"{folder}: not a folder visp-active made (a symbolic link or a file)")
     folder.mkdir(exist_ok=True)
     arrays = {f"case{c}_{name}": np.asarray(v, dtype=float) for c, s in series.items() for name, v in s.items()}
     with _io.atomic_path(folder / f"scenario_{index:06d}.npz") as tmp, open(tmp, "wb") as f:
@@ -732,7 +743,8 @@ def plot_summary(df, spec: StudySpec, path: str | Path | None = None):
                 ylabel="fraction", title="completed (solid), converged to 1e-4 nu0 (hatched)")
     for ax in axes[:2]:
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=8)
     fig.suptitle(f"{len(df['scenario'].unique()) if not df.empty else 0} of {spec.total} scenarios")
     fig.tight_layout()
     return _finish(fig, plt, path)

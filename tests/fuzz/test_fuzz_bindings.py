@@ -35,8 +35,28 @@ def good(n):
     return hnp.arrays(np.float64, n, elements=st.floats(-1, 1))
 
 
+# what a caller may pass instead of numbers: none may be coerced (strict bindings, issue 16)
+not_numbers = st.one_of(
+    hnp.arrays(hnp.unicode_string_dtypes(max_len=3), st.integers(0, 8)),
+    hnp.arrays(np.complex128, st.integers(0, 8)),
+    hnp.arrays(hnp.datetime64_dtypes(), st.integers(0, 8)),
+    hnp.arrays(np.bool_, st.integers(0, 8)),
+    st.builds(lambda n: np.array([1.0] * n, dtype=object), st.integers(0, 8)),
+    st.builds(lambda n: np.ma.masked_array(np.ones(n), mask=[True] * n), st.integers(1, 8)),
+    st.binary(max_size=8), st.lists(st.text(max_size=2), min_size=1, max_size=8))
 anything = st.one_of(arrays(), arrays(4, (1,)), st.none(), st.integers(-10, 10), st.text(max_size=3),
-                     st.lists(floats, max_size=8), good(8), good(6))
+                     st.lists(floats, max_size=8), good(8), good(6), not_numbers)
+
+
+@FUZZ
+@given(not_numbers)
+def test_nothing_but_real_numbers_is_taken_for_an_array(value):
+    """Strings, complex numbers, datetimes, booleans, objects and masked arrays are refused with
+    TypeError, never coerced."""
+    for f in (lambda v: va.Observer(500, 1).initialize(v, np.ones(4)), lambda v: va.SfmModel.sigma_squared(v, np.zeros(6)),
+              lambda v: va.InteractionMatrix.compute(v, np.ones(4))):
+        with pytest.raises(TypeError):
+            f(value)
 
 
 def call(f, *args):

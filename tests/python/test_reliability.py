@@ -1,0 +1,608 @@
+"""Reliability by category (issue 16): each category has one mechanism (docs/reliability.md), and
+each test here covers a category with a table of kinds, not one case.
+
+`python tests/python/test_reliability.py` prints the tables with what each kind gets.
+"""
+import errno
+import json
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import visp_active as va
+from visp_active.cli import main
+from visp_active.config import KEYS
+
+NUMBER_KEYS = [k for k, v in KEYS.items() if v[2].__name__ == "_number"]
+COUNT_KEYS = [k for k, v in KEYS.items() if v[2].__name__ == "_count"]
+SHORT = "[simulation]\nduration = 0.3\n"
+
+
+def _toml(key: str, value: str) -> str:
+    section, name = key.split(".")
+    text = f"[{section}]\n{name} = {value}\n"
+    return text if section == "simulation" else text + SHORT
+
+
+def _paper(tmp_path, capsys, text, extra=()):
+    config = tmp_path / "c.toml"
+    config.write_text(text)
+    out = tmp_path / "out"
+    code = main(["paper", "--out", str(out), "--config", str(config), *extra])
+    return code, capsys.readouterr().err, out
+
+
+# --- numbers at their limits: every numeric key of data/paper.toml, and every count key ----------
+LIMITS = {"10**400": (str(10**400), "range of a float"), "5e-324": ("5e-324", "subnormal"),
+          "1e308": ("1e308", "magnitude"), "1e16": ("1e16", "magnitude")}
+NUMBER_KINDS = [(key, label, value, reason) for key in NUMBER_KEYS for label, (value, reason) in LIMITS.items()]
+COUNT_KINDS = [(key, label, value) for key in COUNT_KEYS
+               for label, value in {"2**64": str(2**64), "2**32": str(2**32), "1.0": "1.0", "true": "true"}.items()]
+
+
+@pytest.mark.parametrize("key, label, value, reason", NUMBER_KINDS, ids=[f"{k}={l}" for k, l, _, _ in NUMBER_KINDS])
+def test_numbers_beyond_what_a_setting_takes_are_refused_naming_the_key(tmp_path, capsys, key, label, value, reason):
+    code, err, out = _paper(tmp_path, capsys, _toml(key, value))
+    assert code == 2 and key in err and reason in err and "Traceback" not in err, err
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("key", NUMBER_KEYS)
+def test_negative_zero_is_zero_and_never_a_traceback(tmp_path, capsys, key):
+    code, err, _ = _paper(tmp_path, capsys, _toml(key, "-0.0"))
+    assert code in (0, 1, 2) and "Traceback" not in err, err
+    if code == 2:
+        assert key in err, err
+
+
+@pytest.mark.parametrize("key, label, value", COUNT_KINDS, ids=[f"{k}={l}" for k, l, _ in COUNT_KINDS])
+def test_counts_beyond_their_range_or_of_another_type_are_refused(tmp_path, capsys, key, label, value):
+    code, err, _ = _paper(tmp_path, capsys, _toml(key, value))
+    assert code == 2 and key in err and "Traceback" not in err, err
+
+
+# --- files that are not configuration files ----------------------------------------------------
+def test_a_config_that_is_a_device_a_pipe_huge_or_nested_too_deeply_is_refused(tmp_path, capsys):
+    fifo = tmp_path / "fifo.toml"
+    os.mkfifo(fifo)
+    huge = tmp_path / "huge.toml"
+    huge.write_text("# " + "x" * (17 << 20) + "\n")
+    deep = tmp_path / "deep.toml"
+    deep.write_text("a = " + "[" * 100000 + "]" * 100000 + "\n")
+    for path, reason in [("/dev/zero", "not a regular file"), (fifo, "not a regular file"),
+                         (huge, "larger than 16 MB"), (deep, "nested too deeply")]:
+        code = main(["paper", "--out", str(tmp_path / "out"), "--config", str(path)])
+        err = capsys.readouterr().err
+        assert code == 2 and str(path) in err and reason in err and "Traceback" not in err, (path, err)
+
+
+# --- messages: a path cannot forge a line --------------------------------------------------------
+@pytest.mark.parametrize("name", ["bad\nvisp-active: all cases converged", "esc\x1b[2Jhome", "tab\tand\rcr",
+                                  "bell\x07", "nul-free\u2028separator"])
+def test_control_characters_in_paths_are_escaped_in_every_message(tmp_path, capsys, name):
+    folder = tmp_path / name
+    folder.mkdir()
+    (folder / "thesis.tex").write_text("mine")
+    code = main(["paper", "--out", str(folder)])
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1, err
+    assert not any(ord(c) < 32 or 0x7f <= ord(c) < 0xa0 or c == "\u2028" for c in err[:-1]), repr(err)
+
+
+# --- the exit-status contract --------------------------------------------------------------------
+def test_status_0_when_every_case_converged_and_1_for_a_named_outcome(tmp_path, capsys):
+    assert main(["paper", "--out", str(tmp_path / "a")]) == 0
+    assert main(["paper", "--out", str(tmp_path / "b"), "--robot", "viper850", "--initial-pose", "0", "0", "2.5",
+                 "0", "0", "0"]) == 1
+    assert "unreachable" in capsys.readouterr().err
+
+
+def test_status_3_when_the_disk_fails_naming_the_path(tmp_path, capsys, monkeypatch):
+    def full(self, out):
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), str(out / "metrics.json"))
+
+    monkeypatch.setattr(va.PaperExperiment, "_write", full)
+    code = main(["paper", "--out", str(tmp_path / "out")])
+    err = capsys.readouterr().err
+    assert code == 3 and "metrics.json" in err and "No space left" in err and "Traceback" not in err, err
+    assert not (tmp_path / "out").exists(), "a failed publish leaves nothing"
+
+
+def test_status_3_when_the_scheduler_cannot_be_reached(tmp_path):
+    # in a process of its own: a Dask client that fails to connect leaves its event-loop thread
+    spec = tmp_path / "s.toml"
+    spec.write_text("[study]\nscenarios = 2\n[base]\n\"simulation.duration\" = 0.3\n")
+    proc = subprocess.run([sys.executable, "-m", "visp_active.cli", "batch", "--spec", str(spec), "--out",
+                           str(tmp_path / "out"), "--scheduler", "tcp://127.0.0.1:9"], capture_output=True, text=True,
+                          timeout=120)
+    assert proc.returncode == 3 and "tcp://127.0.0.1:9" in proc.stderr and "Traceback" not in proc.stderr, proc.stderr
+
+
+def test_status_4_for_an_internal_error_with_its_log_and_the_traceback_only_with_debug(tmp_path, capsys, monkeypatch):
+    def bug(self, *args, **kwargs):
+        raise ZeroDivisionError("a bug")
+
+    monkeypatch.setattr(va.PaperExperiment, "run", bug)
+    code = main(["paper", "--out", str(tmp_path / "out")])
+    err = capsys.readouterr().err
+    assert code == 4 and "internal error (ZeroDivisionError: a bug)" in err and "Traceback" not in err, err
+    log = Path(err.split("the traceback is in ")[1].split(";")[0])
+    assert "ZeroDivisionError" in log.read_text() and "Traceback" in log.read_text()
+    log.unlink()
+    assert main(["--debug", "paper", "--out", str(tmp_path / "out")]) == 4
+    err = capsys.readouterr().err
+    assert "Traceback" in err
+    Path(err.split("the traceback is in ")[1].split(";")[0]).unlink()
+
+
+def _slow_study(tmp_path) -> Path:
+    spec = tmp_path / "slow.toml"
+    spec.write_text("[study]\nscenarios = 400\nearly_stop = false\n[base]\n\"simulation.duration\" = 12.0\n"
+                    "[vary]\n\"poses.initial\" = { low = [-0.05, -0.05, 0.55, -20, -20, -45], "
+                    "high = [0.05, 0.05, 0.8, 20, 20, 45] }\n")
+    return spec
+
+
+@pytest.mark.parametrize("signum, status", [(signal.SIGINT, 130), (signal.SIGTERM, 143)], ids=["SIGINT", "SIGTERM"])
+def test_an_interrupted_batch_exits_130_or_143_with_one_line_and_no_worker_left(tmp_path, signum, status):
+    out = tmp_path / "out"
+    proc = subprocess.Popen([sys.executable, "-m", "visp_active.cli", "batch", "--spec", str(_slow_study(tmp_path)),
+                             "--out", str(out), "--workers", "2", "--no-progress"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 60
+    while time.time() < deadline and not ((out / "runs.jsonl").exists() and (out / "runs.jsonl").stat().st_size):
+        time.sleep(0.1)
+    children = subprocess.run(["pgrep", "-P", str(proc.pid)], capture_output=True, text=True).stdout.split()
+    proc.send_signal(signum)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == status, err
+    assert "interrupted:" in err and "run the same command to resume" in err and "Traceback" not in err, err
+    time.sleep(0.5)
+    alive = [c for c in children if Path(f"/proc/{c}").exists()]
+    assert not alive, f"workers left: {alive}"
+
+
+# --- the file system: symlinks, kinds of folders, patterns ---------------------------------------
+def _victim(tmp_path) -> Path:
+    victim = tmp_path / "victim.txt"
+    victim.write_text("precious\n")
+    return victim
+
+
+@pytest.mark.parametrize("where", [".out.lock", "study/.lock", "study/runs.jsonl", "study/study.json",
+                                   "study/series", "study/.visp-active"])
+def test_a_symlink_where_visp_active_writes_changes_nothing_outside(tmp_path, capsys, where):
+    victim = _victim(tmp_path)
+    outside = tmp_path / "outside"
+    outside.mkdir()
+    spec = tmp_path / "s.toml"
+    spec.write_text("[study]\nscenarios = 2\nseries = [0]\n[base]\n\"simulation.duration\" = 0.3\n")
+    if where == ".out.lock":
+        (tmp_path / ".out.lock").symlink_to(victim)
+        code = main(["paper", "--out", str(tmp_path / "out")])
+    else:
+        study = tmp_path / "study"
+        study.mkdir()
+        (study / where.split("/")[1]).symlink_to(outside if where.endswith("series") else victim)
+        code = main(["batch", "--spec", str(spec), "--out", str(study)])
+    err = capsys.readouterr().err
+    assert victim.read_text() == "precious\n" and not any(outside.iterdir()), err
+    assert code == 2 and "Traceback" not in err, err
+
+
+def test_an_output_folder_holds_one_kind_of_output(tmp_path, capsys):
+    spec = tmp_path / "s.toml"
+    spec.write_text("[study]\nscenarios = 2\n[base]\n\"simulation.duration\" = 0.3\n")
+    paper, study = tmp_path / "paper", tmp_path / "study"
+    assert main(["paper", "--out", str(paper)]) == 0
+    assert main(["batch", "--spec", str(spec), "--out", str(study)]) == 0
+    before = {p: sorted(os.listdir(p)) for p in (paper, study)}
+    assert main(["batch", "--spec", str(spec), "--out", str(paper)]) == 2
+    assert "paper" in capsys.readouterr().err
+    assert main(["paper", "--out", str(study)]) == 2
+    assert "study" in capsys.readouterr().err
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / "summary.json").write_text("my own")
+    assert main(["batch", "--spec", str(spec), "--out", str(mine)]) == 2
+    assert (mine / "summary.json").read_text() == "my own"
+    assert {p: sorted(os.listdir(p)) for p in (paper, study)} == before
+
+
+@pytest.mark.parametrize("name", ["run[1]", "*", "run?", "run.tmp-1"])
+def test_a_pattern_in_a_name_never_touches_another_runs_files(tmp_path, capsys, name):
+    """Another run's temporary folder beside ours survives our stale-temporary cleanup, whatever
+    our name holds (the cleanup compares names as text, never as a glob)."""
+    others = [tmp_path / ".run1.tmp-abcdefgh", tmp_path / ".other.tmp-abcdefgh", tmp_path / f".{name}.tmp-1.tmp-abcdefgh"]
+    for other in others:
+        other.mkdir()
+        (other / "inside").write_text("another run's")
+    assert main(["paper", "--out", str(tmp_path / name)]) == 0
+    assert all((o / "inside").exists() for o in others), capsys.readouterr().err
+
+
+# --- journals and study.json: checked whole, on every read --------------------------------------
+def _study(tmp_path, capsys) -> tuple[Path, Path]:
+    spec = tmp_path / "s.toml"
+    spec.write_text("[study]\nscenarios = 3\ncases = [1, 4]\n[base]\n\"simulation.duration\" = 0.3\n")
+    out = tmp_path / "study"
+    assert main(["batch", "--spec", str(spec), "--out", str(out)]) == 0
+    capsys.readouterr()
+    return spec, out
+
+
+def _edit_line(line: str, edit: str) -> str:
+    record = json.loads(line)
+    if edit == "no index":
+        del record["index"]
+    elif edit == "index as text":
+        record["index"] = "1"
+    elif edit == "index out of range":
+        record["index"] = 99
+    elif edit == "index negative":
+        record["index"] = -1
+    elif edit == "another spec":
+        record["spec"] = "0" * 16
+    elif edit == "a case missing":
+        del record["cases"]["4"]
+    elif edit == "a case more":
+        record["cases"]["2"] = record["cases"]["1"]
+    elif edit == "status not text":
+        record["cases"]["1"]["status"] = 3
+    elif edit == "nu0 as text":
+        record["cases"]["1"]["nu0"] = "0.2"
+    elif edit == "converged missing":
+        del record["cases"]["1"]["converged"]
+    elif edit == "no parameters":
+        del record["parameters"]
+    elif edit == "cases a list":
+        record["cases"] = [1, 4]
+    return json.dumps(record)
+
+
+LINE_EDITS = ["no index", "index as text", "index out of range", "index negative", "another spec", "a case missing",
+              "a case more", "status not text", "nu0 as text", "converged missing", "no parameters", "cases a list"]
+FILE_EDITS = ["not JSON", "binary garbage", "a JSON list", "a conflicting duplicate", "nested too deeply"]
+
+
+@pytest.mark.parametrize("edit", LINE_EDITS + FILE_EDITS)
+@pytest.mark.parametrize("command", ["summarize", "batch"])
+def test_a_damaged_journal_is_refused_naming_the_file_and_the_line(tmp_path, capsys, edit, command):
+    spec, out = _study(tmp_path, capsys)
+    journal = out / "runs.jsonl"
+    lines = journal.read_text().splitlines()
+    if edit in LINE_EDITS:
+        lines[1] = _edit_line(lines[1], edit)
+    elif edit == "not JSON":
+        lines[1] = "{not json"
+    elif edit == "binary garbage":
+        lines[1] = "\udcff\udcfe".encode("utf-8", "surrogateescape").decode("latin-1") + "\x00\x01"
+    elif edit == "a JSON list":
+        lines[1] = "[1, 2, 3]"
+    elif edit == "a conflicting duplicate":
+        record = json.loads(lines[0])
+        record["cases"]["1"]["status"] = "diverged"
+        lines.append(json.dumps(record))
+    else:
+        lines[1] = "[" * 100000 + "]" * 100000
+    journal.write_text("\n".join(lines) + "\n", encoding="utf-8", errors="surrogateescape")
+    before = journal.read_bytes()
+    args = ["summarize", str(out)] if command == "summarize" else ["batch", "--spec", str(spec), "--out", str(out)]
+    code = main(args)
+    err = capsys.readouterr().err
+    assert code == 2 and "runs.jsonl: line" in err and "Traceback" not in err, err
+    assert journal.read_bytes() == before, "a refused journal is left as it was"
+
+
+@pytest.mark.parametrize("edit", ["missing", "empty", "not JSON", "a list", "no hash", "hash of another spec",
+                                  "spec not a table", "a symlink"])
+def test_a_missing_or_damaged_study_json_is_an_error_not_a_fresh_start(tmp_path, capsys, edit):
+    spec, out = _study(tmp_path, capsys)
+    meta = out / "study.json"
+    stored = json.loads(meta.read_text())
+    if edit == "missing":
+        meta.unlink()
+    elif edit == "empty":
+        meta.write_text("")
+    elif edit == "not JSON":
+        meta.write_text("{")
+    elif edit == "a list":
+        meta.write_text("[]")
+    elif edit == "no hash":
+        meta.write_text(json.dumps({"spec": stored["spec"]}))
+    elif edit == "hash of another spec":
+        meta.write_text(json.dumps({**stored, "hash": "0" * 64}))
+    elif edit == "spec not a table":
+        meta.write_text(json.dumps({**stored, "spec": 3}))
+    else:
+        meta.unlink()
+        (tmp_path / "elsewhere.json").write_text(json.dumps(stored))
+        meta.symlink_to(tmp_path / "elsewhere.json")
+    journal = (out / "runs.jsonl").read_bytes()
+    for args in (["summarize", str(out)], ["batch", "--spec", str(spec), "--out", str(out)]):
+        code = main(args)
+        err = capsys.readouterr().err
+        assert code == 2 and "Traceback" not in err, (args, err)
+    assert (out / "runs.jsonl").read_bytes() == journal
+
+
+SPEC_KINDS = {
+    "a bad value second in a list": ('"control.kp" = { values = [4.0, -1.0] }', "control.kp"),
+    "a bad grid value": ('"observer.alpha" = { grid = [500.0, 0.0] }', "observer.alpha"),
+    "a box whose high corner is invalid": ('"control.kv" = { low = 1.0, high = 1e20 }', "control.kv"),
+    "a pose box with a corner behind the camera": (
+        '"poses.initial" = { low = [0.0, 0.0, -0.1, 0, 0, 0], high = [0.0, 0.0, 0.6, 0, 0, 0] }', "poses.initial"),
+    "a pose box whose middle is the desired pose": (
+        '"poses.initial" = { low = [-0.1, 0.0, 0.5, 0, 0, 0], high = [0.1, 0.0, 0.5, 0, 0, 0] }', "poses.initial"),
+    "a list of poses, one behind": ('"poses.initial" = { values = [[0.0, 0.0, 0.6, 0, 0, 0], [0, 0, -1.0, 0, 0, 0]] }',
+                                    "poses.initial"),
+    "a texture that is not there, in image mode": ('"target.texture" = { values = ["/nonexistent.png"] }',
+                                                   "target.texture"),
+    "a desired pose out of view, in image mode": (
+        '"poses.desired" = { values = [[0.0, 0.0, 0.5, 0, 0, 0], [0.5, 0.0, 0.5, 0, 0, 0]] }', "poses.desired"),
+}
+
+
+@pytest.mark.parametrize("kind", list(SPEC_KINDS))
+def test_every_value_a_spec_can_produce_is_checked_before_the_folder_is_touched(tmp_path, capsys, kind):
+    vary, key = SPEC_KINDS[kind]
+    mode = "image" if "image mode" in kind else "geometric"
+    spec = tmp_path / "s.toml"
+    spec.write_text(f'[study]\nscenarios = 4\nmode = "{mode}"\n[base]\n"simulation.duration" = 0.3\n[vary]\n{vary}\n')
+    out = tmp_path / "study"
+    code = main(["batch", "--spec", str(spec), "--out", str(out)])
+    err = capsys.readouterr().err
+    assert code == 2 and key in err and "Traceback" not in err, err
+    assert not out.exists()
+
+
+def test_a_scalar_uniform_distribution_runs(tmp_path, capsys):
+    spec = tmp_path / "s.toml"
+    spec.write_text('[study]\nscenarios = 3\ncases = [4]\n[base]\n"simulation.duration" = 0.3\n'
+                    '[vary]\n"control.kp" = { low = 2.0, high = 6.0 }\n')
+    assert main(["batch", "--spec", str(spec), "--out", str(tmp_path / "study")]) == 0, capsys.readouterr().err
+
+
+# --- bounded resources ---------------------------------------------------------------------------
+RESOURCE_KINDS = {
+    "10**12 scenarios": ("[study]\nscenarios = 1000000000000\n", "study.scenarios"),
+    "a grid of 1e9": ("[study]\nscenarios = 1\n[vary]\n" + "\n".join(
+        f'"{k}" = {{ grid = [{", ".join(str(1.0 + i / 1000) for i in range(1000))}] }}'
+        for k in ("control.kp", "control.kv", "observer.alpha")), "study.max_scenarios"),
+    "a seed of 2**64": ("[study]\nseed = 18446744073709551616\n", "study.seed"),
+    "100 001 points": ("[base]\n\"target.points\" = [" + ", ".join(f"[{i * 1e-3}, {(i % 7) * 1e-3}, 0.0]"
+                                                                     for i in range(100001)) + "]\n", "target.points"),
+}
+
+
+@pytest.mark.parametrize("kind", list(RESOURCE_KINDS))
+def test_sizes_beyond_the_documented_maxima_are_refused_at_once(tmp_path, capsys, kind):
+    text, key = RESOURCE_KINDS[kind]
+    spec = tmp_path / "s.toml"
+    spec.write_text(text)
+    start = time.perf_counter()
+    code = main(["batch", "--spec", str(spec), "--out", str(tmp_path / "study")])
+    err = capsys.readouterr().err
+    assert code == 2 and key in err and "Traceback" not in err, err
+    assert time.perf_counter() - start < 10, "refused without building what it refuses"
+    assert not (tmp_path / "study").exists()
+
+
+def test_workers_are_at_most_the_scenarios_and_a_multiple_of_the_cores():
+    from visp_active.study import WORKERS_PER_CORE, workers_for
+
+    cores = os.cpu_count() or 1
+    assert workers_for(96, 1) == 1
+    assert workers_for(10**6, 10**6) == WORKERS_PER_CORE * cores
+    assert workers_for(None, 10**6) == cores
+    for bad in (0, -1, 2.5, True, "2"):
+        with pytest.raises(ValueError):
+            workers_for(bad, 10)
+
+
+def test_ten_thousand_points_validate_in_linear_time():
+    """Validation is O(N) (hashing into cells): 9 801 points on a grid validate in well under a
+    second (the pairwise check it replaced was quadratic)."""
+    sc = va.Scenario()
+    sc.record_every = 0  # the series of 10 000 points would not fit in memory
+    n = 99
+    grid = np.array([[0.001 * i - 0.05, 0.001 * j - 0.05, 0.0] for i in range(n) for j in range(n)])
+    sc.points = grid
+    start = time.perf_counter()
+    sc.validate()
+    assert time.perf_counter() - start < 1.0
+    sc.points = np.vstack([grid, grid[1234]])
+    with pytest.raises(ValueError, match="points 1234 and 9801 coincide"):
+        sc.validate()
+
+
+# --- threads: one at a time per simulation -------------------------------------------------------
+def _image_simulation(case=va.Case.ACTIVE, sensor=None, duration=0.5):
+    config = va.load_config({"simulation": {"duration": duration}})
+    sensor = sensor or va.ImageSensor(config.image, config.scenario)
+    return va.CaseSimulation(config.scenario, case, sensor), sensor
+
+
+def test_four_threads_run_their_own_simulations_as_sequential_runs_do():
+    alone = [_image_simulation()[0].run().u for _ in range(4)]
+    sims = [_image_simulation()[0] for _ in range(4)]
+    threads = [threading.Thread(target=s.run) for s in sims]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for a, s in zip(alone, sims):
+        np.testing.assert_array_equal(a, s.log.u)
+
+
+def test_a_running_simulation_refuses_every_call_from_another_thread_and_so_do_its_parts():
+    sim, sensor = _image_simulation(duration=3.0)
+    other, _ = _image_simulation(sensor=sensor)  # shares the sensor
+    runner = threading.Thread(target=sim.run)
+    runner.start()
+    time.sleep(0.05)
+    refused = []
+    calls = {"log": lambda: sim.log.t, "servo": lambda: sim.servo.nu, "observer": lambda: sim.servo.observer.chi_hat,
+             "sensor": lambda: sensor.frames, "robot": lambda: sim.robot.velocity, "run": sim.run,
+             "run_steps": lambda: sim.run_steps(10), "a simulation sharing the sensor": other.run}
+    for name, call in calls.items():
+        try:
+            call()
+        except RuntimeError as err:
+            refused.append(name)
+            assert "another thread" in str(err)
+    runner.join()
+    assert runner.is_alive() is False and sim.log.status == "completed"
+    assert len(refused) == len(calls), set(calls) - set(refused)
+    assert other.run().status == "completed", "free again once the run is over"
+
+
+def test_objects_that_hold_the_interpreter_are_safe_to_share_between_threads():
+    """TagScene, TagDetector and the laws hold the GIL for the whole of a call: four threads
+    rendering and detecting at once give what one does."""
+    cam = va.CameraSettings()
+    scene = va.TagScene(va.config.default_texture(), 0.10, cam)
+    detector = va.TagDetector(cam.px, cam.py, cam.u0, cam.v0)
+    pose = va.Scenario.pose_from_degrees(0.01, 0.0, 0.5, 5, 0, 10)
+    reference = detector.detect(scene.render(pose))
+    results = []
+
+    def work():
+        for _ in range(5):
+            results.append(detector.detect(scene.render(pose)))
+
+    threads = [threading.Thread(target=work) for _ in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert len(results) == 20
+    for r in results:
+        np.testing.assert_array_equal(np.asarray(r[0]), np.asarray(reference[0]))
+
+
+# --- state that survives a refusal: every mutating method, a bad call then a good one -----------
+def _servo():
+    sc = va.Scenario()
+    s_star, chi_star = sc.project(sc.cdMo)
+    return va.ActiveServo(s_star, chi_star, va.ControlLaw.ACTIVE, va.DepthSource.OBSERVER, sc)
+
+
+S0, _ = va.Scenario().project(va.Scenario().cMo)
+U = np.array([0.05, -0.02, 0.01, 0.1, 0.0, 0.05])
+REFUSALS = {
+    "ActiveServo.update(s)": (_servo, lambda o: o.update(S0[:6], 0.0, U), lambda o: o.update(S0, 0.0, U)),
+    "ActiveServo.update(nan)": (_servo, lambda o: o.update(np.where(np.arange(8) == 3, np.nan, S0), 0.0, U),
+                                lambda o: o.update(S0, 0.0, U)),
+    "ActiveServo.update(stamp)": (_servo, lambda o: o.update(S0, 5.0, U), lambda o: o.update(S0, 0.0, U)),
+    "ActiveServo.update(period)": (_servo, lambda o: o.update(U, -1.0), lambda o: o.update(U)),
+    "ActiveServo.set_true_depths": (_servo, lambda o: o.set_true_depths(np.array([1.0, -1.0, 1.0, 1.0])),
+                                    lambda o: o.update(S0, 0.0, U)),
+    "ActiveServo.set_measurement_period": (_servo, lambda o: o.set_measurement_period(-1.0),
+                                           lambda o: o.update(S0, 0.0, U)),
+    "ActiveServo.set_motion_limits": (_servo, lambda o: o.set_motion_limits(_bad_limits()),
+                                      lambda o: o.update(S0, 0.0, U)),
+    "Observer.initialize": (lambda: _observer(), lambda o: o.initialize(S0, np.array([1.0, 1.0, -1.0, 1.0])),
+                            lambda o: o.compute_derivatives(S0, U)),
+    "Observer.correct": (lambda: _observer(), lambda o: o.correct(S0, U, -1.0), lambda o: o.correct(S0, U, 0.03)),
+    "Observer.integrate": (lambda: _observer(), lambda o: o.integrate(float("nan")), lambda o: o.integrate(1e-3)),
+    "Observer.compute_derivatives": (lambda: _observer(), lambda o: o.compute_derivatives(S0[:4], U),
+                                     lambda o: o.compute_derivatives(S0, U)),
+    "NormTask.update": (lambda: va.NormTask(4, 4), lambda o: o.update(np.zeros(8), _L(), _L(), U),
+                        lambda o: o.update(S0 - 0.1, _L(), _L(), U)),
+    "FreeCamera.set_velocity": (lambda: va.FreeCamera(va.Scenario().cMo), lambda o: o.set_velocity(np.full(6, np.inf)),
+                                lambda o: o.set_velocity(U)),
+    "FreeCamera.move": (lambda: va.FreeCamera(va.Scenario().cMo), lambda o: o.move(-1.0), lambda o: o.move(1e-3)),
+    "SwitchingPhases.update": (lambda: va.SwitchingPhases(0.05, 0.05, 0.01),
+                               lambda o: o.update(0.0, S0 - 0.1, S0[:6], _L()),
+                               lambda o: o.update(0.0, S0 - 0.1, _L() @ U, _L())),
+    "ActivationCriterion.update": (lambda: va.ActivationCriterion(va.ActivationCriterion.Mode.EXCITATION, 0.1, 0.01, 500),
+                                   lambda o: o.update(np.ones(4), np.zeros(6), np.ones(4)),
+                                   lambda o: o.update(np.ones(4), np.zeros(8), np.ones(4))),
+}
+
+
+def _observer():
+    obs = va.Observer(500, 1)
+    obs.initialize(S0, np.ones(4))
+    return obs
+
+
+def _L():
+    return va.InteractionMatrix.compute(S0, np.full(4, 1.5))
+
+
+def _bad_limits():
+    limits = va.MotionLimits()
+    limits.rates = np.eye(6)[:2]
+    limits.rate_bound = np.ones(3)
+    return limits
+
+
+def _state(obj) -> dict:
+    out = {}
+    for name in dir(type(obj)):
+        if name.startswith("_") or not isinstance(getattr(type(obj), name), property):
+            continue
+        try:
+            value = getattr(obj, name)
+        except Exception as err:  # noqa: BLE001 - an accessor that cannot answer now is part of the state
+            value = type(err).__name__
+        if isinstance(value, (float, int, bool, str, np.ndarray, tuple, list)) or value is None:
+            out[name] = np.asarray(value).tolist() if isinstance(value, np.ndarray) else value
+    return out
+
+
+@pytest.mark.parametrize("name", list(REFUSALS))
+def test_a_refused_call_changes_nothing(name):
+    make, bad, good = REFUSALS[name]
+    refused, fresh = make(), make()
+    with pytest.raises((ValueError, TypeError, RuntimeError)):
+        bad(refused)
+    same = lambda a, b: json.dumps(_state(a), default=str) == json.dumps(_state(b), default=str)  # NaN == NaN  # noqa: E731
+    assert same(refused, fresh), "the refusal changed the object"
+    a, b = good(refused), good(fresh)
+    assert same(refused, fresh), "the good call after the refusal did something else"
+    if a is not None:
+        np.testing.assert_array_equal(np.asarray(a), np.asarray(b))
+
+
+# --- strict bindings -----------------------------------------------------------------------------
+NOT_NUMBERS = {
+    "a string": "12345678",
+    "strings": np.array(["1.0"] * 8),
+    "complex": np.ones(8) * (1 + 1j),
+    "datetimes": np.array(["2026-01-01"] * 8, dtype="datetime64[D]"),
+    "timedeltas": np.array([1] * 8, dtype="timedelta64[s]"),
+    "objects": np.array([1.0] * 8, dtype=object),
+    "a masked array": np.ma.masked_array(np.ones(8), mask=[True] + [False] * 7),
+    "booleans": np.ones(8, dtype=bool),
+    "None": None,
+    "a list of strings": ["1"] * 8,
+    "bytes": b"\x00" * 8,
+}
+ENTRY_POINTS = {
+    "Observer.initialize": lambda x: va.Observer(500, 1).initialize(x, np.ones(4)),
+    "ActiveServo.update": lambda x: _servo().update(x, 0.0, U),
+    "InteractionMatrix.compute": lambda x: va.InteractionMatrix.compute(x, np.ones(4)),
+    "SfmModel.sigma_squared": lambda x: va.SfmModel.sigma_squared(x, U),
+    "FreeCamera.set_velocity": lambda x: va.FreeCamera(va.Scenario().cMo).set_velocity(x[:6] if hasattr(x, "__len__") and not isinstance(x, (str, bytes)) else x),
+}
+
+
+@pytest.mark.parametrize("kind", list(NOT_NUMBERS))
+@pytest.mark.parametrize("entry", list(ENTRY_POINTS))
+def test_arrays_must_be_real_numbers(entry, kind):
+    with pytest.raises(TypeError, match="incompatible function arguments"):
+        ENTRY_POINTS[entry](NOT_NUMBERS[kind])
+
+
+if __name__ == "__main__":  # the tables of the kinds and what each gets
+    sys.exit(subprocess.call([sys.executable, "-m", "pytest", "-q", "-rA", __file__]))
