@@ -198,7 +198,8 @@ class PaperExperiment:
 
     def save(self, out_dir: str | Path | _io.OutputSet) -> dict[str, Path]:
         """Writes metrics.json, cases.csv, fig1.png and scenario.toml (the effective settings) to out_dir;
-        in image mode also trajectories.png and frames/ (first, switch and last view of case 1).
+        in image mode also trajectories.png and frames/ (first, switch and last view of case 1), which
+        need the time series (not with simulation.record_every = 0).
 
         The set is published whole (_io.OutputSet): out_dir holds the previous set or this one,
         never a mix; it must be new, empty or an earlier output folder (ValueError otherwise)."""
@@ -216,7 +217,8 @@ class PaperExperiment:
         _io.write_text(paths["metrics.json"], json.dumps(_json_safe(self.metrics()), indent=2) + "\n")
         self.write_csv(paths["cases.csv"])
         self.plot_fig1(paths["fig1.png"])
-        if self.mode == "image":
+        recorded = all(len(r.t) for r in self.results.values())  # simulation.record_every = 0: metrics only
+        if self.mode == "image" and recorded:
             paths["trajectories.png"] = out / "trajectories.png"
             self.plot_trajectories(paths["trajectories.png"])
             if 1 in self.results:

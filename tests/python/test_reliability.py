@@ -606,3 +606,12 @@ def test_arrays_must_be_real_numbers(entry, kind):
 
 if __name__ == "__main__":  # the tables of the kinds and what each gets
     sys.exit(subprocess.call([sys.executable, "-m", "pytest", "-q", "-rA", __file__]))
+
+
+def test_documented_values_at_their_edges_run_or_are_refused_cleanly(tmp_path, capsys):
+    """simulation.record_every = 0 (metrics only) in image mode writes the files that need no time
+    series; a blur too small to change a pixel (which rendered black frames) is refused."""
+    code, err, out = _paper(tmp_path, capsys, "[simulation]\nrecord_every = 0\nduration = 0.5\n", ["--mode", "image"])
+    assert code in (0, 1) and "Traceback" not in err and (out / "metrics.json").exists(), err
+    code, err, _ = _paper(tmp_path, capsys, "[faults]\nblur_sigma = 1e-154\n" + SHORT, ["--mode", "image"])
+    assert code == 2 and "faults.blur_sigma" in err, err

@@ -57,6 +57,10 @@ void ImageFaults::validate() const
     throw std::invalid_argument("faults.noise_sigma must be >= 0, got " + formatNumber(noiseSigma));
   if (!(blurSigma >= 0) || !std::isfinite(blurSigma))
     throw std::invalid_argument("faults.blur_sigma must be >= 0, got " + formatNumber(blurSigma));
+  // below this a kernel's side taps weigh under e^-200 and the Gaussian of ViSP underflows to 0/0
+  if (blurSigma > 0 && blurSigma < kMinBlurSigma)
+    throw std::invalid_argument("faults.blur_sigma must be 0 (none) or at least " + formatNumber(kMinBlurSigma) +
+                                " pixels (a smaller blur changes no pixel), got " + formatNumber(blurSigma));
 }
 
 void ImageFaults::validate(const CameraSettings &camera) const

@@ -31,6 +31,8 @@ struct CameraSettings {
 
 /*! Image faults applied to each rendered frame; all off by default. */
 struct ImageFaults {
+  /*! The smallest blur taken (pixels): below it the kernel's side taps weigh under e^-200. */
+  static constexpr double kMinBlurSigma = 0.05;
   double noiseSigma = 0;   //!< faults.noise_sigma: std of additive Gaussian noise (grey levels)
   double blurSigma = 0;    //!< faults.blur_sigma: std of a Gaussian blur (pixels)
   unsigned int seed = 1;   //!< faults.seed: seed of the noise and of the dropped frames
