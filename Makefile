@@ -47,7 +47,7 @@ cpp-test: system
 	ctest --test-dir $(CPP_BUILD) --output-on-failure
 
 # The library installed as a C++ user installs it (shared), then each example built outside the tree
-# with find_package(visp_active 0.1 REQUIRED) and run: it exits 0 only when it converged.
+# with find_package(visp_active 0.2 REQUIRED COMPONENTS ...) and run: it exits 0 only when it converged.
 examples: system
 	cmake -S . -B $(LIB_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DBUILD_SHARED_LIBS=ON -DVISP_ACTIVE_BUILD_TESTS=OFF > /dev/null
 	cmake --build $(LIB_BUILD)

@@ -9,7 +9,7 @@
 #include <visp3/visual_features/vpFeaturePoint.h>
 #include <visp3/vs/vpServo.h>
 
-#include <visp_active/CaseSimulation.h>
+#include <visp_active/simulation/CaseSimulation.h>
 
 namespace visp_active
 {

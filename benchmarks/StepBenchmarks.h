@@ -3,7 +3,7 @@
 
 #include <vector>
 
-#include <visp_active/Scenario.h>
+#include <visp_active/simulation/Scenario.h>
 
 namespace visp_active
 {

@@ -63,7 +63,7 @@ def _experiment(job: dict):
     cases = job.get("cases", (1, 2, 3, 4))
     if job["loop"] == "exact":  # exact features at the camera rate
         for c in cases:
-            log = CaseSimulation(sc, Case(c), GeometricSensor(sc, job["rate"], config.image.latency)).run()
+            log = CaseSimulation(sc, Case(c), GeometricSensor(sc, job["rate"])).run()
             exp.results[c] = CaseResult.from_log(c, log)
     else:
         exp.run(cases=cases, progress=False, threads=1)

@@ -1,51 +1,67 @@
-# The library: static by default, shared with -DBUILD_SHARED_LIBS=ON.
-add_library(visp_active
-  src/ActivationCriterion.cpp
-  src/ActiveCost.cpp
-  src/ActiveServo.cpp
-  src/AlignmentTask.cpp
-  src/CaseMetrics.cpp
-  src/CaseSimulation.cpp
-  src/ExclusiveUse.cpp
-  src/Checks.cpp
-  src/FeatureSensor.cpp
-  src/FreeCamera.cpp
-  src/InteractionMatrix.cpp
-  src/MotionLimits.cpp
-  src/NormTask.cpp
-  src/Observer.cpp
-  src/Robot.cpp
-  src/Scenario.cpp
-  src/SecondOrderIbvs.cpp
-  src/ServoSettings.cpp
-  src/SfmModel.cpp
-  src/SwitchingPhases.cpp
-  src/TagDetector.cpp
-  src/TagScene.cpp
-  src/Viper850Robot.cpp
-)
-add_library(visp_active::visp_active ALIAS visp_active)
-set_target_properties(visp_active PROPERTIES POSITION_INDEPENDENT_CODE ON VERSION ${PROJECT_VERSION}
-                                             SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
-target_include_directories(visp_active PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_include_directories(visp_active SYSTEM PUBLIC ${VISP_INCLUDE_DIRS})
-# Eigen is used in the .cpp files only, header-only: nothing of it reaches the installed interface.
-target_link_libraries(visp_active PUBLIC ${VISP_LIBRARIES} PRIVATE GSL::gsl $<BUILD_INTERFACE:Eigen3::Eigen>)
-target_compile_options(visp_active PRIVATE -Wall -Wextra)
+# The library, in four modules as ViSP has them: each a folder, a target visp_active::<module> and a
+# component of the installed package. Dependencies go downwards only:
+#   core        the method (observer, laws (3) and (4), active term, switching, ActiveServo): visp_core, visp_visual_features
+#   robots      the Robot interface, FreeCamera, Viper850Robot: core, visp_robot
+#   vision      TagScene, TagDetector, ImageSensor: core, visp_detection, visp_io
+#   simulation  Scenario, GeometricSensor, CaseSimulation, CaseMetrics: core, robots
+# Static by default, shared with -DBUILD_SHARED_LIBS=ON (the Python wheel ships them shared).
+function(visp_active_add_module name)
+  cmake_parse_arguments(M "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  set(target visp_active_${name})
+  add_library(${target} ${M_SOURCES})
+  add_library(visp_active::${name} ALIAS ${target})
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${name} POSITION_INDEPENDENT_CODE ON)
+  if(NOT SKBUILD) # a wheel holds no symbolic links: one file per library there, versioned elsewhere
+    set_target_properties(${target} PROPERTIES VERSION ${PROJECT_VERSION}
+                          SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+  endif()
+  target_include_directories(${target} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/${name}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(${target} PUBLIC ${M_PUBLIC} PRIVATE ${M_PRIVATE})
+  target_link_options(${target} PRIVATE ${as_needed})
+  target_compile_options(${target} PRIVATE -Wall -Wextra)
+  install(TARGETS ${target} EXPORT visp_active_${name}Targets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev
+          RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT dev)
+  install(DIRECTORY ${name}/include/visp_active/${name} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/visp_active
+          COMPONENT dev)
+  install(EXPORT visp_active_${name}Targets NAMESPACE visp_active:: DESTINATION ${config_dir} COMPONENT dev)
+endfunction()
 
-# For C++ users: cmake --install <build> --prefix <prefix>; then find_package(visp_active 0.1).
-include(CMakePackageConfigHelpers)
 set(config_dir ${CMAKE_INSTALL_LIBDIR}/cmake/visp_active)
-install(TARGETS visp_active EXPORT visp_activeTargets
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev
-        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev
-        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT dev)
-install(DIRECTORY include/visp_active DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT dev)
-install(EXPORT visp_activeTargets NAMESPACE visp_active:: DESTINATION ${config_dir} COMPONENT dev)
-file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/visp_activeConfig.cmake
-     "include(CMakeFindDependencyMacro)\nfind_dependency(VISP)\nfind_dependency(GSL)\ninclude(\${CMAKE_CURRENT_LIST_DIR}/visp_activeTargets.cmake)\n")
+
+visp_active_add_module(core
+  SOURCES
+    core/src/ActivationCriterion.cpp core/src/ActiveCost.cpp core/src/ActiveServo.cpp core/src/AlignmentTask.cpp
+    core/src/Checks.cpp core/src/ExclusiveUse.cpp core/src/FeatureSensor.cpp core/src/InteractionMatrix.cpp
+    core/src/MotionLimits.cpp core/src/NormTask.cpp core/src/Observer.cpp core/src/SecondOrderIbvs.cpp
+    core/src/ServoSettings.cpp core/src/SfmModel.cpp core/src/SwitchingPhases.cpp core/src/TargetPoints.cpp
+  PUBLIC visp_core visp_visual_features
+  # GSL: its error handler (ViSP's SVD may run on GSL, which aborts by default). Eigen is header-only
+  # and used in the .cpp files only: nothing of it reaches the installed interface.
+  PRIVATE GSL::gsl $<BUILD_INTERFACE:Eigen3::Eigen>)
+
+visp_active_add_module(robots
+  SOURCES robots/src/Robot.cpp robots/src/FreeCamera.cpp robots/src/Viper850Robot.cpp
+  PUBLIC visp_active_core visp_robot)
+
+visp_active_add_module(vision
+  SOURCES vision/src/TagScene.cpp vision/src/TagDetector.cpp vision/src/ImageSensor.cpp
+  PUBLIC visp_active_core visp_detection PRIVATE visp_io)
+
+visp_active_add_module(simulation
+  SOURCES simulation/src/Scenario.cpp simulation/src/GeometricSensor.cpp simulation/src/CaseSimulation.cpp
+          simulation/src/CaseMetrics.cpp
+  PUBLIC visp_active_core visp_active_robots)
+
+# For C++ users: cmake --install <build> --prefix <prefix>; then
+#   find_package(visp_active 0.2 REQUIRED COMPONENTS core)   # visp_active::core alone
+#   find_package(visp_active 0.2 REQUIRED)                   # every module
+include(CMakePackageConfigHelpers)
+configure_package_config_file(${CMAKE_CURRENT_SOURCE_DIR}/visp_activeConfig.cmake.in
+                              ${CMAKE_CURRENT_BINARY_DIR}/visp_activeConfig.cmake INSTALL_DESTINATION ${config_dir})
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/visp_activeConfigVersion.cmake
                                  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/visp_activeConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/visp_activeConfigVersion.cmake

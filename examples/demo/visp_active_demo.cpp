@@ -28,7 +28,8 @@
 #include <visp3/gui/vpPlot.h>
 #include <visp3/io/vpImageIo.h>
 
-#include <visp_active/CaseSimulation.h>
+#include <visp_active/simulation/CaseSimulation.h>
+#include <visp_active/vision/ImageSensor.h>
 
 namespace fs = std::filesystem;
 using namespace visp_active;
@@ -276,7 +277,7 @@ int main(int argc, char **argv)
     std::shared_ptr<ImageSensor> sensor;
     std::unique_ptr<CaseSimulation> sim;
     try {
-      sensor = std::make_shared<ImageSensor>(settings, sc);
+      sensor = std::make_shared<ImageSensor>(settings, sc.points);
       sim = std::make_unique<CaseSimulation>(sc, c, sensor);
     } catch (const std::exception &e) {
       usage(e.what());

@@ -1,10 +1,11 @@
-# A standalone ViSP application using visp-active, built against an installed visp-active:
+# A standalone ViSP application using visp-active's controller alone, built against an installed visp-active:
 #   cmake -S examples/servo-camera -B build/servo-camera -DCMAKE_PREFIX_PATH=<visp-active prefix>
 cmake_minimum_required(VERSION 3.16)
 project(servo_camera LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 17)
 
-find_package(visp_active 0.1 REQUIRED)
+find_package(visp_active 0.2 REQUIRED COMPONENTS core) # ActiveServo: visp_core and visp_visual_features only
+find_package(VISP REQUIRED COMPONENTS visp_robot)      # the application's own robot: vpSimulatorCamera
 
 add_executable(servo-camera main.cpp)
-target_link_libraries(servo-camera PRIVATE visp_active::visp_active)
+target_link_libraries(servo-camera PRIVATE visp_active::core visp_robot)

@@ -17,7 +17,7 @@
 #include <visp3/robot/vpSimulatorCamera.h>
 #include <visp3/visual_features/vpFeatureBuilder.h>
 
-#include <visp_active/ActiveServo.h>
+#include <visp_active/core/ActiveServo.h>
 
 int main(int argc, char **argv)
 {

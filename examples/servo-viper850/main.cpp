@@ -12,9 +12,9 @@
 #include <visp3/core/vpPoint.h>
 #include <visp3/visual_features/vpFeatureBuilder.h>
 
-#include <visp_active/ActiveServo.h>
-#include <visp_active/Robot.h>
-#include <visp_active/Viper850Robot.h>
+#include <visp_active/core/ActiveServo.h>
+#include <visp_active/robots/Robot.h>
+#include <visp_active/robots/Viper850Robot.h>
 
 namespace
 {
@@ -46,7 +46,7 @@ int main()
   const visp_active::RobotSettings arm;
   visp_active::Viper850Robot robot(
       visp_active::Viper850Robot::solveJoints(arm.fMo, cMo0, visp_active::Viper850Robot::homeJoints()), arm.fMo,
-      vpMath::rad(arm.maxJointSpeed));
+      arm.maxJointSpeed);
 
   const visp_active::ServoSettings settings;
   visp_active::ActiveServo servo(desired, visp_active::ControlLaw::Active, visp_active::DepthSource::Observer,

@@ -1,73 +1,74 @@
 """visp-active: IBVS coupled online with active structure from motion, on ViSP.
 
-The C++ classes (``visp_active._core``) mirror the paper's equations one to one:
-SfmModel (1), Observer (2), SecondOrderIbvs (3), NormTask (4), ActiveCost, ActivationCriterion,
-AlignmentTask, SwitchingPhases; ActiveServo, the whole controller; the robots FreeCamera and
-Viper850Robot; Scenario and CaseSimulation (sensor -> ActiveServo -> robot); TagScene, TagDetector
-and the sensors of image mode. PaperExperiment runs the paper's four cases.
+The compiled modules mirror the C++ library's, one class for one class:
+
+- ``visp_active._core`` (visp_active::core, the method): SfmModel (1), Observer (2),
+  SecondOrderIbvs (3), NormTask (4), ActiveCost, ActivationCriterion, AlignmentTask,
+  SwitchingPhases, ActiveServo (the whole controller), ServoSettings, MotionLimits, FeatureSensor;
+- ``visp_active._robots`` (visp_active::robots): Robot, FreeCamera, Viper850Robot, RobotSettings;
+- ``visp_active._vision`` (visp_active::vision): TagScene, TagDetector, ImageSensor, ImageSettings;
+- ``visp_active._simulation`` (visp_active::simulation): Scenario, GeometricSensor,
+  CaseSimulation (sensor -> ActiveServo -> robot), CaseMetrics.
+
+Every name is importable from ``visp_active`` itself, and each module is loaded when one of its
+names is first used: ``import visp_active`` loads none of ViSP, a geometric run never loads its
+detection library.
+
+The naming rule of the bindings, one for all: C++ ``camelCase`` members and functions are Python
+``snake_case`` (``predictedFeatures()`` -> ``predicted_features``); a const member function
+without arguments that returns a value (a getter) is a read-only property, one with arguments or
+that acts is a method; public data members are read-write attributes; static member functions are
+static methods; enum values are the C++ names in upper case (``ControlLaw::Active`` ->
+``ControlLaw.ACTIVE``); ViSP's vpColVector and vpMatrix are numpy arrays, vpHomogeneousMatrix a
+4x4 array. Members deliberately left out are listed in ``tests/python/test_bindings_mirror.py``.
+Above the bindings, PaperExperiment runs the paper's four cases and Study a population of them.
 """
-from importlib.metadata import version as _version
+from __future__ import annotations
 
-__version__ = _version("visp-active")
+import importlib
 
-from ._core import (
-    ActiveServo,
-    ControlLaw,
-    MotionLimits,
-    ServoStatus,
-    UnreachablePose,
-    servo_status_name,
-    DepthSource,
-    FreeCamera,
-    Robot,
-    RobotKind,
-    RobotSettings,
-    ServoSettings,
-    Viper850Robot,
-    case_depth_source,
-    case_law,
-    make_robot,
-    robot_kind_from_name,
-    robot_kind_name,
-    ActivationCriterion,
-    ActiveCost,
-    CameraSettings,
-    DetectorSettings,
-    FeatureSensor,
-    GeometricSensor,
-    ImageFaults,
-    ImageSensor,
-    ImageSettings,
-    TagDetector,
-    TagScene,
-    AlignmentTask,
-    Case,
-    CaseLog,
-    CaseSimulation,
-    InteractionMatrix,
-    NormTask,
-    Observer,
-    Phase,
-    Scenario,
-    SecondOrderIbvs,
-    SfmModel,
-    SwitchingPhases,
-    case_name,
-    phase_name,
-)
-from . import _threads  # noqa: F401  (one thread at a time per simulation: guards the bound classes)
-from .config import Config, ConfigError, load_config, load_scenario, scenario_to_toml
-from .experiment import PaperExperiment
-from .results import CaseResult
-from .study import Study, StudySpec
+# name -> the module that defines it, loaded on first use
+_HOME = {
+    "_core": (
+        "ActivationCriterion", "ActiveCost", "ActiveServo", "AlignmentTask", "ControlLaw", "DepthSource",
+        "FeatureSensor", "InteractionMatrix", "MotionLimits", "NormTask", "Observer", "Phase", "SecondOrderIbvs",
+        "ServoSettings", "ServoStatus", "SfmModel", "SwitchingPhases", "phase_name", "servo_status_name",
+        "square_corners", "square_side",
+    ),
+    "_robots": (
+        "FreeCamera", "Robot", "RobotKind", "RobotSettings", "UnreachablePose", "Viper850Robot", "make_robot",
+        "robot_kind_from_name", "robot_kind_name",
+    ),
+    "_vision": ("CameraSettings", "DetectorSettings", "ImageFaults", "ImageSensor", "ImageSettings", "TagDetector",
+                "TagScene"),
+    "_simulation": ("Case", "CaseLog", "CaseMetrics", "CaseSimulation", "GeometricSensor", "Scenario",
+                    "case_depth_source", "case_law", "case_name"),
+    "config": ("Config", "ConfigError", "load_config", "load_scenario", "scenario_to_toml"),
+    "experiment": ("PaperExperiment",),
+    "results": ("CaseResult",),
+    "study": ("Study", "StudySpec"),
+}
+_MODULE_OF = {name: module for module, names in _HOME.items() for name in names}
+_SUBMODULES = ("_core", "_robots", "_vision", "_simulation", "_bench", "bench", "cli", "config", "experiment", "plots",
+               "results", "study", "sweep")
 
-__all__ = [
-    "ActiveServo", "ControlLaw", "MotionLimits", "ServoStatus", "UnreachablePose", "servo_status_name", "DepthSource", "FreeCamera", "Robot", "RobotKind", "RobotSettings", "ServoSettings",
-    "Viper850Robot", "case_depth_source", "case_law", "make_robot", "robot_kind_from_name", "robot_kind_name",
-    "ActivationCriterion", "ActiveCost", "AlignmentTask", "CameraSettings", "Config", "DetectorSettings",
-    "FeatureSensor", "GeometricSensor", "ImageFaults", "ImageSensor", "ImageSettings", "TagDetector", "TagScene",
-    "load_config", "Case", "CaseLog", "CaseResult", "CaseSimulation",
-    "ConfigError", "InteractionMatrix", "NormTask", "Observer", "PaperExperiment", "Phase", "Scenario",
-    "SecondOrderIbvs", "SfmModel", "SwitchingPhases", "case_name", "load_scenario", "phase_name",
-    "scenario_to_toml", "Study", "StudySpec",
-]
+__all__ = sorted(_MODULE_OF) + ["__version__"]
+
+
+def __getattr__(name: str):
+    if name == "__version__":
+        from importlib.metadata import version
+
+        value = version("visp-active")
+    elif name in _MODULE_OF:
+        value = getattr(importlib.import_module(f".{_MODULE_OF[name]}", __name__), name)
+    elif name in _SUBMODULES:
+        value = importlib.import_module(f".{name}", __name__)
+    else:
+        raise AttributeError(f"module 'visp_active' has no attribute '{name}'")
+    globals()[name] = value  # the next access is a plain lookup
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))

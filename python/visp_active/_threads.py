@@ -11,16 +11,15 @@ them, and they are safe to share between threads.
 from __future__ import annotations
 
 import functools
-
-from . import _core
+import sys
 
 GUARDED = ("CaseSimulation", "CaseLog", "ActiveServo", "Observer", "SwitchingPhases", "ActivationCriterion",
            "FeatureSensor", "GeometricSensor", "ImageSensor", "Robot", "FreeCamera", "Viper850Robot")
-_in_use = _core._in_use_elsewhere
 
 
 def _refuse(obj) -> None:
-    if _in_use(obj._address):
+    # visp_active._core is loaded: every guarded class's module imports it first
+    if sys.modules["visp_active._core"]._in_use_elsewhere(obj._address):
         raise RuntimeError(f"this {type(obj).__name__} is being run by another thread (CaseSimulation.run): one "
                            f"thread at a time per simulation, its servo, sensor and robot")
 
@@ -48,5 +47,9 @@ def guard(cls) -> None:
             setattr(cls, name, _wrap(attr))
 
 
-for _name in GUARDED:
-    guard(getattr(_core, _name))
+def guard_module(module) -> None:
+    """Guards the GUARDED classes ``module`` defines: called by each compiled module as it loads."""
+    for name in GUARDED:
+        cls = getattr(module, name, None)
+        if isinstance(cls, type) and cls.__module__ == module.__name__:
+            guard(cls)

@@ -13,8 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ._core import Case, CaseSimulation, ImageSensor, Scenario
-from ._core import bench as kernels
+from ._simulation import Case, CaseSimulation, Scenario
 from .config import load_config
 from .experiment import PaperExperiment
 
@@ -32,12 +31,14 @@ def image_loop(repeats: int = 5, duration: float = 3.0, rate: float = 60.0, sear
     ``search_window``: search each frame first in the window around the corners the controller
     predicts (at the decimation the predicted tag's size allows), the whole image when the tag is not
     there; False (the comparison): always the whole image at detector.decimation."""
-    config = load_config(camera_rate=rate)
+    from ._vision import ImageSensor
+
+    config = load_config(camera_rate=rate, mode="image")
     config.scenario.duration = duration
     config.image.search_window = search_window
     fps, in_window, shares = [], [], {"render": [], "detect": [], "control": []}
     for _ in range(repeats):
-        sensor = ImageSensor(config.image, config.scenario)
+        sensor = ImageSensor(config.image, config.scenario.points)
         sim = CaseSimulation(config.scenario, Case.ACTIVE, sensor)
         start = time.perf_counter()
         sim.run()
@@ -60,6 +61,8 @@ def image_loop(repeats: int = 5, duration: float = 3.0, rate: float = 60.0, sear
 def step_vs_visp(repeats: int = 5) -> dict:
     """Our case-1 step against ViSP's first-order 4-point IBVS step (vpServo, vpFeaturePoint,
     vpSimulatorCamera), same scenario, same process, interleaved repeats."""
+    from . import _bench as kernels
+
     sc = Scenario()
     ours, visp = [], []
     for _ in range(repeats):
@@ -116,6 +119,8 @@ def paper_wall(repeats: int = 5) -> dict:
 
 def scaling(points=(4, 16, 64, 256), repeats: int = 3, steps: int = 1000) -> dict[int, dict]:
     """Seconds per case-1 step with N points on a grid filling the tag's square."""
+    from . import _bench as kernels
+
     return {n: _summary(kernels.active_step_seconds(kernels.grid_scenario(n), steps, repeats)) for n in points}
 
 

@@ -13,7 +13,7 @@ import json
 import sys
 import time
 
-from . import __version__, _errors, _io, bench
+from . import __version__, _errors, _io
 from ._errors import say
 from .config import ConfigError
 from .experiment import MODES, PaperExperiment
@@ -65,6 +65,8 @@ def _row(label: str, summary: dict | None, scale: float = 1.0, fmt: str = ".2f")
 
 
 def _run_bench(args) -> int:
+    from . import bench
+
     if args.repeats < 1:
         say("visp-active: --repeats must be at least 1")
         return 2

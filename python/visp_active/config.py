@@ -1,11 +1,16 @@
-"""Scenario configuration from TOML files (see data/paper.toml for every key)."""
+"""Scenario configuration from TOML files (see data/paper.toml for every key).
+
+Units: SI everywhere (metres, radians, seconds) but where a key says otherwise: the rotations of
+poses (theta-u in degrees), robot.joints_deg and robot.max_joint_speed_deg, converted here. The
+image-mode settings (visp_active._vision) are made only when a run asks for them: a geometric
+run never loads ViSP's detection library.
+"""
 from __future__ import annotations
 
 import math
 import os
 import sys
 import tomllib
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable, Sequence
 
@@ -13,7 +18,9 @@ import numpy as np
 
 from importlib import resources
 
-from ._core import ActivationCriterion, ImageSettings, Scenario, robot_kind_from_name, robot_kind_name
+from ._core import ActivationCriterion
+from ._robots import robot_kind_from_name, robot_kind_name
+from ._simulation import Scenario
 
 __all__ = ["ConfigError", "Config", "config_items", "read_toml", "load_config", "load_scenario", "scenario_to_toml",
            "pose_from_list", "KEYS", "default_texture"]
@@ -95,10 +102,15 @@ def _text(value: Any) -> str:
 
 
 def _joints(value: Any) -> np.ndarray:
+    """Degrees in the file, radians in RobotSettings."""
     if not isinstance(value, list) or len(value) not in (0, 6):
         raise ValueError(f"expected the 6 joint positions in degrees, or [] to solve them from poses.initial, "
                          f"got {value!r}")
-    return np.array([_number(v) for v in value], dtype=float)
+    return np.radians(np.array([_number(v) for v in value], dtype=float))
+
+
+def _degrees_per_second(value: Any) -> float:
+    return math.radians(_number(value))
 
 
 def _displacement(value: Any) -> np.ndarray:
@@ -161,8 +173,8 @@ KEYS: dict[str, tuple[str, str, Callable[[Any], Any], Callable[[Any], Any]]] = {
     "robot.max_translation_speed": ("scenario", "robot.max_translation_speed", _number, float),
     "robot.max_rotation_speed": ("scenario", "robot.max_rotation_speed", _number, float),
     "robot.target": ("scenario", "robot.fMo", pose_from_list, _pose_to_list),
-    "robot.joints": ("scenario", "robot.joints", _joints, lambda v: [float(x) for x in v]),
-    "robot.max_joint_speed": ("scenario", "robot.max_joint_speed", _number, float),
+    "robot.joints_deg": ("scenario", "robot.joints", _joints, lambda v: [float(x) for x in np.degrees(v)]),
+    "robot.max_joint_speed_deg": ("scenario", "robot.max_joint_speed", _degrees_per_second, math.degrees),
     "tracking.lost_timeout": ("scenario", "lost_timeout", _number, float),
     "tracking.brake_rate": ("scenario", "brake_rate", _number, float),
     "tracking.max_latency": ("scenario", "max_latency", _number, float),
@@ -186,7 +198,7 @@ KEYS: dict[str, tuple[str, str, Callable[[Any], Any], Callable[[Any], Any]]] = {
     "camera.u0": ("image", "camera.u0", _number, float),
     "camera.v0": ("image", "camera.v0", _number, float),
     "camera.rate": ("image", "rate", _number, float),
-    "camera.latency": ("image", "latency", _number, float),
+    "camera.latency": ("scenario", "camera_latency", _number, float),
     "faults.noise_sigma": ("image", "faults.noise_sigma", _number, float),
     "faults.blur_sigma": ("image", "faults.blur_sigma", _number, float),
     "faults.drop_rate": ("image", "drop_rate", _number, float),
@@ -202,20 +214,64 @@ def default_texture() -> str:
     return str(resources.files("visp_active") / "data" / "tag36h11_0.png")
 
 
-@dataclass
+# Keys of visp-active 0.1 whose unit is now in their name: a file that still has them is refused.
+RENAMED = {"robot.joints": "robot.joints_deg", "robot.max_joint_speed": "robot.max_joint_speed_deg"}
+
+
+def _image_settings():
+    """Default ImageSettings (visp_active._vision, loaded here: image mode only)."""
+    from ._vision import ImageSettings
+
+    image = ImageSettings()
+    image.texture = default_texture()
+    return image
+
+
 class Config:
-    """A scenario and the image-mode settings, as read from one TOML file."""
+    """A scenario and the image-mode settings, as read from one TOML file.
 
-    scenario: Scenario
-    image: ImageSettings
+    ``image`` (ImageSettings) is made and checked when first asked for: the image-mode keys of a
+    file are kept until then, so that a geometric run never loads the vision module.
+    """
+
+    def __init__(self, scenario: Scenario, image=None, source: str = "defaults"):
+        self.scenario = scenario
+        self.source = source
+        self._image = image
+        self._image_keys: dict[str, Any] = {}  # image-mode key -> its parsed value, set when image is made
+
+    @property
+    def image(self):
+        if self._image is None:
+            image = _image_settings()
+            for key, value in self._image_keys.items():
+                target, name = _path(image, KEYS[key][1])
+                setattr(target, name, value)
+            try:
+                image.validate()
+            except ValueError as err:
+                raise ConfigError(f"{self.source}: {err}") from None
+            if image.rate * self.scenario.dt > 1 + 1e-9:
+                raise ConfigError(f"{self.source}: camera.rate = {image.rate:g} /s is faster than the control loop "
+                                  f"(1 / simulation.dt = {1 / self.scenario.dt:g} /s): a frame is read at a control "
+                                  f"step")
+            self._image = image
+        return self._image
+
+    @image.setter
+    def image(self, image) -> None:
+        self._image = image
 
 
-def _owner(config: Config, obj: str, path: str):
-    target = config.scenario if obj == "scenario" else config.image
+def _path(target: Any, path: str):
     *parents, name = path.split(".")
     for parent in parents:
         target = getattr(target, parent)
     return target, name
+
+
+def _owner(config: Config, obj: str, path: str):
+    return _path(config.scenario if obj == "scenario" else config.image, path)
 
 
 MAX_FILE_BYTES = 16 << 20  # a configuration or spec file larger than this is not one
@@ -271,16 +327,18 @@ def _flatten(table: dict, source: str) -> dict[str, Any]:
 
 
 def load_config(path: str | Path | dict | None = None, *, initial_pose: Sequence[float] | None = None,
-                camera_rate: float | None = None, robot: str | None = None, source: str | None = None) -> Config:
+                camera_rate: float | None = None, robot: str | None = None, source: str | None = None,
+                mode: str | None = None) -> Config:
     """The default scenario and image settings, overridden by the keys of ``path``, then by
     ``initial_pose``, ``camera_rate`` and ``robot`` (robot.kind).
+
+    ``mode``: "image" checks the image-mode settings now, "geometric" leaves them unmade (a
+    geometric run does not need them), None checks them now when ``path`` or ``camera_rate`` sets one.
 
     ``path`` is a TOML file, or a dict of the same keys: as a TOML table ({"control": {"kp": 2}})
     or dotted ({"control.kp": 2}); ``source`` names it in messages (default "dict").
     Raises ConfigError naming the file and key for unknown keys, wrong types or out-of-range values.
     """
-    config = Config(Scenario(), ImageSettings())
-    config.image.texture = default_texture()
     table = None
     if isinstance(path, dict):
         source, table = source or "dict", path
@@ -288,14 +346,20 @@ def load_config(path: str | Path | dict | None = None, *, initial_pose: Sequence
         source = source or str(path)
         table = read_toml(path, source)
     source = source or "defaults"
+    config = Config(Scenario(), source=source)
     if table is not None:
         for key, value in _flatten(table, source).items():
+            if key in RENAMED:
+                raise ConfigError(f"{source}: key '{key}' is now '{RENAMED[key]}' (visp-active 0.2 names the unit)")
             if key not in KEYS:
                 raise ConfigError(f"{source}: unknown key '{key}' (known: {', '.join(KEYS)})")
             obj, attribute, parse, _ = KEYS[key]
             try:
-                target, name = _owner(config, obj, attribute)
-                setattr(target, name, parse(value))
+                if obj == "image":
+                    config._image_keys[key] = parse(value)
+                else:
+                    target, name = _owner(config, obj, attribute)
+                    setattr(target, name, parse(value))
             except (ValueError, TypeError) as err:
                 raise ConfigError(f"{source}: key '{key}': {err}") from None
     if initial_pose is not None:
@@ -306,7 +370,7 @@ def load_config(path: str | Path | dict | None = None, *, initial_pose: Sequence
     if camera_rate is not None:
         if isinstance(camera_rate, bool) or not isinstance(camera_rate, (int, float)) or not math.isfinite(camera_rate):
             raise ConfigError(f"--camera-rate: expected a number of frames per second, got {camera_rate!r}")
-        config.image.rate = float(camera_rate)
+        config._image_keys["camera.rate"] = float(camera_rate)
     if robot is not None:
         try:
             config.scenario.robot.kind = _robot_kind(robot)
@@ -314,15 +378,10 @@ def load_config(path: str | Path | dict | None = None, *, initial_pose: Sequence
             raise ConfigError(f"--robot: {err}") from None
     try:
         config.scenario.validate()
-        config.image.validate()
     except ValueError as err:
         raise ConfigError(f"{source}: {err}") from None
-    if config.image.latency > config.scenario.max_latency:
-        raise ConfigError(f"{source}: camera.latency = {config.image.latency:g} s is beyond tracking.max_latency = "
-                          f"{config.scenario.max_latency:g} s, the history the servo keeps to use a late frame")
-    if config.image.rate * config.scenario.dt > 1 + 1e-9:
-        raise ConfigError(f"{source}: camera.rate = {config.image.rate:g} /s is faster than the control loop "
-                          f"(1 / simulation.dt = {1 / config.scenario.dt:g} /s): a frame is read at a control step")
+    if mode == "image" or (mode is None and config._image_keys):
+        config.image  # noqa: B018  (made and checked: ConfigError naming the key)
     return config
 
 
@@ -343,10 +402,10 @@ def _toml_value(value: Any) -> str:
     return repr(float(value))
 
 
-def config_items(scenario: Scenario, image: ImageSettings | None = None) -> dict[str, Any]:
+def config_items(scenario: Scenario, image=None) -> dict[str, Any]:
     """Every setting as {dotted key: value} in TOML types, the form load_config reads back (image-mode
-    keys only when ``image`` is given; an optional time that is unset is left out)."""
-    config = Config(scenario, image if image is not None else ImageSettings())
+    keys only when ``image``, an ImageSettings, is given; an optional time that is unset is left out)."""
+    config = Config(scenario, image)
     items = {}
     for key, (obj, attribute, _, write) in KEYS.items():
         if obj == "image" and image is None:
@@ -358,7 +417,7 @@ def config_items(scenario: Scenario, image: ImageSettings | None = None) -> dict
     return items
 
 
-def scenario_to_toml(scenario: Scenario, image: ImageSettings | None = None) -> str:
+def scenario_to_toml(scenario: Scenario, image=None) -> str:
     """The settings as a TOML document that load_config reads back to the same values
     (image-mode keys only when ``image`` is given)."""
     lines, section = [], None

@@ -12,8 +12,9 @@ import numpy as np
 from . import _io
 from . import plots
 from ._progress import ProgressBar
-from ._core import Case, CaseSimulation, GeometricSensor, ImageSensor, ImageSettings, Scenario, TagScene, robot_kind_name
-from .config import ConfigError, default_texture, load_config, scenario_to_toml
+from ._robots import robot_kind_name
+from ._simulation import Case, CaseSimulation, Scenario
+from .config import ConfigError, _image_settings, load_config, scenario_to_toml
 from .results import CASE_NAMES, CaseResult
 
 __all__ = ["PaperExperiment"]
@@ -35,20 +36,26 @@ class PaperExperiment:
     CASES = (1, 2, 3, 4)
 
     def __init__(self, scenario: Scenario | None = None, mode: str = "geometric",
-                 image: ImageSettings | None = None):
+                 image=None):
         if mode not in MODES:
             raise ValueError(f"mode must be one of {', '.join(MODES)}, got {mode!r}")
         self.scenario = scenario if scenario is not None else Scenario()
         self.scenario.validate()
         self.mode = mode
-        if image is None:
-            image = ImageSettings()
-            image.texture = default_texture()
-        image.validate()
-        self.image = image
+        if image is not None:
+            image.validate()
+        self._image = image
         if mode == "image":
-            _check_image_mode(self.scenario, image)
+            _check_image_mode(self.scenario, self.image)
         self.results: dict[int, CaseResult] = {}
+
+    @property
+    def image(self):
+        """The ImageSettings of image mode (visp_active._vision): the defaults, made when first
+        asked for, unless the constructor was given some."""
+        if self._image is None:
+            self._image = _image_settings()
+        return self._image
 
     @classmethod
     def from_config(cls, path: str | Path | None = None, *, initial_pose: Sequence[float] | None = None,
@@ -56,17 +63,18 @@ class PaperExperiment:
                     robot: str | None = None) -> "PaperExperiment":
         """From a TOML file (keys as in data/paper.toml; missing keys keep the defaults); ``robot``:
         "free_camera" or "viper850" (robot.kind)."""
-        config = load_config(path, initial_pose=initial_pose, camera_rate=camera_rate, robot=robot)
+        config = load_config(path, initial_pose=initial_pose, camera_rate=camera_rate, robot=robot, mode=mode)
         try:
-            return cls(config.scenario, mode=mode, image=config.image)
+            return cls(config.scenario, mode=mode, image=config.image if mode == "image" else None)
         except ValueError as err:
             raise ConfigError(f"{path if path is not None else 'defaults'}: {err}") from None
 
     def _sensor(self):
         if self.mode == "image":
-            return ImageSensor(self.image, self.scenario)
-        # geometric: exact features at every step, late by camera.latency if it is set
-        return GeometricSensor(self.scenario, 0.0, self.image.latency) if self.image.latency > 0 else None
+            from ._vision import ImageSensor
+
+            return ImageSensor(self.image, self.scenario.points)
+        return None  # geometric: exact features at every step (late by camera.latency, CaseSimulation)
 
     def run(self, cases: Iterable[int] = CASES, progress: bool | None = None,
             threads: int | None = None) -> "PaperExperiment":
@@ -154,6 +162,8 @@ class PaperExperiment:
         name -> (t, image, detected corners in pixels or None), re-rendered from the logged poses."""
         self._require()
         r = self.results[case]
+        from ._vision import TagScene
+
         scene = TagScene(self.image.texture, float(2 * self.scenario.points[1][0]), self.image.camera)
         cam = self.image.camera
         picks = {"first": 0, "last": len(r.t) - 1}
@@ -227,7 +237,7 @@ class PaperExperiment:
         return paths
 
 
-def _check_image_mode(scenario: Scenario, image: ImageSettings) -> None:
+def _check_image_mode(scenario: Scenario, image) -> None:
     """The tag can be rendered (its texture reads, the points are its corners) and is in the image at
     the desired pose: ValueError naming the key otherwise, before anything runs."""
     texture = Path(image.texture)
@@ -235,8 +245,10 @@ def _check_image_mode(scenario: Scenario, image: ImageSettings) -> None:
         raise ValueError(f"target.texture: {texture} is not a non-empty file")
     if texture.suffix.lower() not in (".png", ".pgm", ".ppm", ".jpg", ".jpeg", ".bmp"):
         raise ValueError(f"target.texture: {texture} is not an image file (.png, .pgm, .ppm, .jpg, .jpeg or .bmp)")
+    from ._vision import ImageSensor
+
     try:
-        ImageSensor(image, scenario)
+        ImageSensor(image, scenario.points)
     except (RuntimeError, ValueError) as err:
         text = str(err)
         key = "target.points" if "target.points" in text else "target.texture"

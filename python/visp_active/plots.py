@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 
 from . import _io
-from ._core import Scenario
+from ._simulation import Scenario
 from .results import CASE_COLORS, CaseResult
 
 

@@ -6,7 +6,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._core import CaseLog, CaseMetrics, Phase
+from ._core import Phase
+from ._simulation import CaseLog, CaseMetrics
 
 __all__ = ["CaseResult", "CASE_NAMES", "CASE_COLORS"]
 

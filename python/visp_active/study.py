@@ -195,7 +195,7 @@ class StudySpec:
 
     def config(self, index: int):
         """Scenario ``index`` as a Config, with the study's recording and early-stop settings."""
-        config = load_config(self.parameters(index), source=f"{self.source}: scenario {index}")
+        config = load_config(self.parameters(index), source=f"{self.source}: scenario {index}", mode=self.mode)
         config.scenario.record_every = self.series_every if index in self.series else 0
         config.scenario.early_stop = self.early_stop
         return config
@@ -229,7 +229,7 @@ def _check_every_value(spec: "StudySpec", source: str) -> None:
         differing = {k: v for k, v in table.items() if k in spec.vary and v != first[k]}
         label = ", ".join(f"{k} = {v!r}" for k, v in differing.items()) or "the first values"
         try:
-            config = load_config(table, source=f"{source} ({label})")
+            config = load_config(table, source=f"{source} ({label})", mode=spec.mode)
             if spec.mode == "image":
                 from .experiment import _check_image_mode
 
@@ -296,7 +296,7 @@ def run_scenario(spec: str | dict, index: int) -> dict:
                                      "message": str(err), "converged": False} for c in spec.cases}}
         return _json_safe(record)
     image = config.image if spec.mode == "image" else None
-    exp = PaperExperiment(config.scenario, mode=spec.mode, image=config.image)
+    exp = PaperExperiment(config.scenario, mode=spec.mode, image=image)
     exp.run(cases=spec.cases, progress=False, threads=1)
     record = {"index": index, "spec": spec.hash()[:16], "parameters": config_items(config.scenario, image),
               "cases": {str(c): r.metrics() for c, r in sorted(exp.results.items())}}

@@ -1,12 +1,23 @@
 find_package(GTest REQUIRED)
 
-set(VISP_ACTIVE_TESTS
+# One test per class, linked with the modules it uses (TrueMotion.h, the exact camera motion of
+# the tests of the method, is a Scenario's).
+set(core_tests switching_phases)
+set(simulation_tests
   sfm_model interaction_matrix observer second_order_ibvs norm_task alignment_task active_cost
-  activation_criterion switching_phases scenario case_simulation tag_scene tag_detector feature_sensor active_servo
-  free_camera viper850_robot case_metrics allocation_free exclusive_use)
-foreach(name ${VISP_ACTIVE_TESTS})
-  add_executable(test_${name} test_${name}.cpp)
-  target_link_libraries(test_${name} PRIVATE visp_active GTest::gtest_main)
-  target_compile_definitions(test_${name} PRIVATE VISP_ACTIVE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
-  add_test(NAME ${name} COMMAND test_${name})
-endforeach()
+  activation_criterion active_servo scenario case_simulation case_metrics allocation_free free_camera
+  viper850_robot)
+set(vision_tests tag_scene tag_detector feature_sensor exclusive_use) # with simulation: the sensors compared
+
+function(visp_active_add_tests)
+  cmake_parse_arguments(T "" "" "NAMES;MODULES" ${ARGN})
+  foreach(name ${T_NAMES})
+    add_executable(test_${name} test_${name}.cpp)
+    target_link_libraries(test_${name} PRIVATE ${T_MODULES} GTest::gtest_main)
+    target_compile_definitions(test_${name} PRIVATE VISP_ACTIVE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+    add_test(NAME ${name} COMMAND test_${name})
+  endforeach()
+endfunction()
+visp_active_add_tests(NAMES ${core_tests} MODULES visp_active::core)
+visp_active_add_tests(NAMES ${simulation_tests} MODULES visp_active::simulation)
+visp_active_add_tests(NAMES ${vision_tests} MODULES visp_active::simulation visp_active::vision)

@@ -10,7 +10,7 @@
 #include <visp3/core/vpHomogeneousMatrix.h>
 #include <visp3/core/vpMatrix.h>
 
-#include <visp_active/Scenario.h>
+#include <visp_active/simulation/Scenario.h>
 
 namespace visp_active_test
 {

@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include <visp_active/ActivationCriterion.h>
-#include <visp_active/Observer.h>
+#include <visp_active/core/ActivationCriterion.h>
+#include <visp_active/core/Observer.h>
 
 #include "TrueMotion.h"
 

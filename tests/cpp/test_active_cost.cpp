@@ -3,9 +3,9 @@
 #include <cmath>
 #include <random>
 
-#include <visp_active/ActiveCost.h>
-#include <visp_active/InteractionMatrix.h>
-#include <visp_active/SfmModel.h>
+#include <visp_active/core/ActiveCost.h>
+#include <visp_active/core/InteractionMatrix.h>
+#include <visp_active/core/SfmModel.h>
 
 #include "TrueMotion.h"
 

@@ -5,10 +5,10 @@
 #include <visp3/core/vpPoint.h>
 #include <visp3/visual_features/vpFeatureBuilder.h>
 
-#include <visp_active/ActiveServo.h>
-#include <visp_active/CaseSimulation.h>
-#include <visp_active/FreeCamera.h>
-#include <visp_active/InteractionMatrix.h>
+#include <visp_active/core/ActiveServo.h>
+#include <visp_active/simulation/CaseSimulation.h>
+#include <visp_active/robots/FreeCamera.h>
+#include <visp_active/core/InteractionMatrix.h>
 
 using namespace visp_active;
 

@@ -2,9 +2,9 @@
 
 #include <visp3/core/vpExponentialMap.h>
 
-#include <visp_active/AlignmentTask.h>
-#include <visp_active/InteractionMatrix.h>
-#include <visp_active/SfmModel.h>
+#include <visp_active/core/AlignmentTask.h>
+#include <visp_active/core/InteractionMatrix.h>
+#include <visp_active/core/SfmModel.h>
 
 #include "TrueMotion.h"
 

@@ -5,7 +5,7 @@
 
 #include <cstddef>
 
-#include <visp_active/CaseSimulation.h>
+#include <visp_active/simulation/CaseSimulation.h>
 
 #if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
 #define VISP_ACTIVE_COUNT_ALLOCATIONS 1

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <limits>
 
-#include <visp_active/CaseMetrics.h>
-#include <visp_active/CaseSimulation.h>
+#include <visp_active/simulation/CaseMetrics.h>
+#include <visp_active/simulation/CaseSimulation.h>
 
 using namespace visp_active;
 

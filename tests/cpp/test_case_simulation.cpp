@@ -2,9 +2,10 @@
 
 #include <cmath>
 
-#include <visp_active/AlignmentTask.h>
-#include <visp_active/CaseSimulation.h>
-#include <visp_active/InteractionMatrix.h>
+#include <visp_active/core/AlignmentTask.h>
+#include <visp_active/simulation/CaseSimulation.h>
+#include <visp_active/simulation/GeometricSensor.h>
+#include <visp_active/core/InteractionMatrix.h>
 
 using namespace visp_active;
 
@@ -167,7 +168,8 @@ TEST(CaseSimulation, ALateCameraDeliversEachFrameAfterItsLatencyStampedAtItsExpo
   // carries its exposure time; before the first, the servo brakes.
   Scenario sc;
   sc.duration = 0.3;
-  auto sensor = std::make_shared<GeometricSensor>(sc, 30, 0.02);
+  sc.cameraLatency = 0.02;
+  auto sensor = std::make_shared<GeometricSensor>(sc, 30);
   CaseSimulation sim(sc, Case::Observer, sensor);
   const CaseLog &log = sim.run();
   ASSERT_EQ(log.status, "completed") << log.message;

@@ -10,9 +10,10 @@
 #include <thread>
 #include <vector>
 
-#include <visp_active/CaseSimulation.h>
-#include <visp_active/ExclusiveUse.h>
-#include <visp_active/FeatureSensor.h>
+#include <visp_active/simulation/CaseSimulation.h>
+#include <visp_active/core/ExclusiveUse.h>
+#include <visp_active/simulation/GeometricSensor.h>
+#include <visp_active/vision/ImageSensor.h>
 
 using namespace visp_active;
 
@@ -40,14 +41,14 @@ TEST(ExclusiveUse, FourThreadsRunTheirOwnSimulationsAsSequentialRunsWould)
   std::vector<std::vector<double>> alone(4), together(4);
   for (unsigned int i = 0; i < 4; ++i) {
     const Scenario sc = shortScenario(i);
-    CaseSimulation sim(sc, Case::Active, std::make_shared<ImageSensor>(imageSettings(), sc));
+    CaseSimulation sim(sc, Case::Active, std::make_shared<ImageSensor>(imageSettings(), sc.points));
     alone[i] = sim.run().u;
   }
   std::vector<std::thread> threads;
   for (unsigned int i = 0; i < 4; ++i)
     threads.emplace_back([i, &together] {
       const Scenario sc = shortScenario(i);
-      CaseSimulation sim(sc, Case::Active, std::make_shared<ImageSensor>(imageSettings(), sc));
+      CaseSimulation sim(sc, Case::Active, std::make_shared<ImageSensor>(imageSettings(), sc.points));
       together[i] = sim.run().u;
     });
   for (std::thread &t : threads)
@@ -59,7 +60,7 @@ TEST(ExclusiveUse, FourThreadsRunTheirOwnSimulationsAsSequentialRunsWould)
 TEST(ExclusiveUse, TwoSimulationsSharingASensorRefuseEachOther)
 {
   const Scenario sc = shortScenario(0);
-  auto sensor = std::make_shared<ImageSensor>(imageSettings(), sc);
+  auto sensor = std::make_shared<ImageSensor>(imageSettings(), sc.points);
   std::atomic<int> refused{0}, completed{0};
   std::vector<std::thread> threads;
   for (unsigned int i = 0; i < 4; ++i)

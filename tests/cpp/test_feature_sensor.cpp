@@ -2,9 +2,10 @@
 
 #include <cmath>
 
-#include <visp_active/CaseSimulation.h>
-#include <visp_active/FeatureSensor.h>
-#include <visp_active/SfmModel.h>
+#include <visp_active/simulation/CaseSimulation.h>
+#include <visp_active/simulation/GeometricSensor.h>
+#include <visp_active/vision/ImageSensor.h>
+#include <visp_active/core/SfmModel.h>
 
 using namespace visp_active;
 
@@ -111,7 +112,7 @@ TEST(ImageSensor, SearchesThePredictedWindowFirst)
 {
   Scenario sc;
   sc.duration = 0.5;
-  auto windowed = std::make_shared<ImageSensor>(imageSettings(), sc);
+  auto windowed = std::make_shared<ImageSensor>(imageSettings(), sc.points);
   CaseSimulation(sc, Case::Active, windowed).run();
   // every frame but the first, which has no prediction, is found in its window
   EXPECT_EQ(windowed->detections(), windowed->frames());
@@ -119,7 +120,7 @@ TEST(ImageSensor, SearchesThePredictedWindowFirst)
 
   ImageSettings settings = imageSettings();
   settings.searchWindow = false;
-  auto whole = std::make_shared<ImageSensor>(settings, sc);
+  auto whole = std::make_shared<ImageSensor>(settings, sc.points);
   CaseSimulation(sc, Case::Active, whole).run();
   EXPECT_EQ(whole->detections(), whole->frames());
   EXPECT_EQ(whole->windowDetections(), 0u);
@@ -128,7 +129,7 @@ TEST(ImageSensor, SearchesThePredictedWindowFirst)
 TEST(ImageSensor, WrongPredictionFallsBackToTheWholeImage)
 {
   const Scenario sc;
-  ImageSensor sensor(imageSettings(), sc);
+  ImageSensor sensor(imageSettings(), sc.points);
   vpColVector s, chi;
   sc.project(sc.cMo, s, chi);
   vpColVector elsewhere = s;
@@ -152,7 +153,7 @@ TEST(ImageSensor, WindowDecimationFollowsThePredictedCells)
 {
   const Scenario sc;
   ImageSettings settings = imageSettings();
-  ImageSensor sensor(settings, sc);
+  ImageSensor sensor(settings, sc.points);
   vpColVector s, chi;
   sc.project(Scenario::poseFromDegrees(0, 0, 0.3, 0, 0, 0), s, chi); // 267-px square, 33-px cells
   sensor.predict(s);
@@ -163,7 +164,7 @@ TEST(ImageSensor, WindowDecimationFollowsThePredictedCells)
   sensor.predict(s);
   EXPECT_EQ(sensor.windowDecimation(), 1.0);
   settings.detector.decimation = 2;
-  ImageSensor coarse(settings, sc);
+  ImageSensor coarse(settings, sc.points);
   coarse.predict(s);
   EXPECT_EQ(coarse.windowDecimation(), 2.0) << "never finer than detector.decimation";
 }

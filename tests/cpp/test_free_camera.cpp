@@ -2,8 +2,8 @@
 
 #include <visp3/core/vpExponentialMap.h>
 
-#include <visp_active/FreeCamera.h>
-#include <visp_active/Scenario.h>
+#include <visp_active/robots/FreeCamera.h>
+#include <visp_active/simulation/Scenario.h>
 
 using namespace visp_active;
 

@@ -2,8 +2,8 @@
 
 #include <visp3/visual_features/vpFeaturePoint.h>
 
-#include <visp_active/InteractionMatrix.h>
-#include <visp_active/SfmModel.h>
+#include <visp_active/core/InteractionMatrix.h>
+#include <visp_active/core/SfmModel.h>
 
 #include "TrueMotion.h"
 

@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
 
-#include <visp_active/InteractionMatrix.h>
-#include <visp_active/NormTask.h>
-#include <visp_active/SfmModel.h>
+#include <visp_active/core/InteractionMatrix.h>
+#include <visp_active/core/NormTask.h>
+#include <visp_active/core/SfmModel.h>
 
 #include "TrueMotion.h"
 

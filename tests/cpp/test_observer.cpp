@@ -4,8 +4,8 @@
 #include <cmath>
 #include <vector>
 
-#include <visp_active/Observer.h>
-#include <visp_active/SfmModel.h>
+#include <visp_active/core/Observer.h>
+#include <visp_active/core/SfmModel.h>
 
 #include "TrueMotion.h"
 

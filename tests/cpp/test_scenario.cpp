@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include <visp_active/Scenario.h>
+#include <visp_active/simulation/Scenario.h>
 
 using namespace visp_active;
 

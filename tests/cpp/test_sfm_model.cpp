@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include <visp_active/SfmModel.h>
+#include <visp_active/core/SfmModel.h>
 
 #include "TrueMotion.h"
 

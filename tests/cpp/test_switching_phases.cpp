@@ -3,7 +3,7 @@
 #include <cmath>
 #include <random>
 
-#include <visp_active/SwitchingPhases.h>
+#include <visp_active/core/SwitchingPhases.h>
 
 using namespace visp_active;
 

@@ -9,10 +9,11 @@
 
 #include <visp3/core/vpMeterPixelConversion.h>
 
-#include <visp_active/FeatureSensor.h>
-#include <visp_active/Scenario.h>
-#include <visp_active/TagDetector.h>
-#include <visp_active/TagScene.h>
+#include <visp_active/simulation/GeometricSensor.h>
+#include <visp_active/vision/ImageSensor.h>
+#include <visp_active/simulation/Scenario.h>
+#include <visp_active/vision/TagDetector.h>
+#include <visp_active/vision/TagScene.h>
 
 using namespace visp_active;
 

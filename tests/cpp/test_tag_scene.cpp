@@ -8,9 +8,9 @@
 #include <visp3/io/vpImageIo.h>
 #include <visp3/robot/vpImageSimulator.h>
 
-#include <visp_active/Scenario.h>
-#include <visp_active/TagDetector.h>
-#include <visp_active/TagScene.h>
+#include <visp_active/simulation/Scenario.h>
+#include <visp_active/vision/TagDetector.h>
+#include <visp_active/vision/TagScene.h>
 
 using namespace visp_active;
 

@@ -5,8 +5,8 @@
 #include <visp3/core/vpExponentialMap.h>
 #include <visp3/core/vpMath.h>
 
-#include <visp_active/Scenario.h>
-#include <visp_active/Viper850Robot.h>
+#include <visp_active/simulation/Scenario.h>
+#include <visp_active/robots/Viper850Robot.h>
 
 using namespace visp_active;
 

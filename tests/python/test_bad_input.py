@@ -17,6 +17,7 @@ COUNT_KEYS = [k for k, v in KEYS.items() if v[2].__name__ == "_count"]
 BAD_NUMBERS = {"nan": "nan", "inf": "inf", "text": '"fast"', "bool": "true"}
 
 # (kind, TOML text or None, extra CLI arguments, text the message must hold)
+IMAGE = ["--mode", "image"]  # image-mode keys are checked by the runs that use them
 CASES = []
 for key in NUMBER_KEYS:
     section, name = key.split(".")
@@ -53,22 +54,22 @@ CASES += [
      "simulation.converged_tolerance"),
     ("tracking.lost_timeout = 0", "[tracking]\nlost_timeout = 0.0\n", [], "tracking.lost_timeout"),
     ("limits.max_speed = 0", "[limits]\nmax_speed = 0.0\n", [], "limits.max_speed"),
-    ("camera.rate above the control rate", "[camera]\nrate = 2000.0\n", [], "camera.rate"),
-    ("camera.rate = 0", "[camera]\nrate = 0.0\n", [], "camera.rate"),
-    ("camera.px = -800", "[camera]\npx = -800.0\n", [], "camera.px"),
-    ("camera.width = 8", "[camera]\nwidth = 8\n", [], "camera.width"),
-    ("camera.width = 32768", "[camera]\nwidth = 32768\n", [], "camera.width"),
-    ("faults.blur_sigma = 85 (kernel wider than the image)", "[faults]\nblur_sigma = 85.0\n", [], "faults.blur_sigma"),
-    ("detector.search_window not a boolean", '[detector]\nsearch_window = "yes"\n', [], "detector.search_window"),
-    ("faults.drop_rate = 1.5", "[faults]\ndrop_rate = 1.5\n", [], "faults.drop_rate"),
-    ("faults.noise_sigma = -1", "[faults]\nnoise_sigma = -1.0\n", [], "faults.noise_sigma"),
-    ("detector.decimation = 0.5", "[detector]\ndecimation = 0.5\n", [], "detector.decimation"),
-    ("detector.threads = 0", "[detector]\nthreads = 0\n", [], "detector.threads"),
+    ("camera.rate above the control rate", "[camera]\nrate = 2000.0\n", IMAGE, "camera.rate"),
+    ("camera.rate = 0", "[camera]\nrate = 0.0\n", IMAGE, "camera.rate"),
+    ("camera.px = -800", "[camera]\npx = -800.0\n", IMAGE, "camera.px"),
+    ("camera.width = 8", "[camera]\nwidth = 8\n", IMAGE, "camera.width"),
+    ("camera.width = 32768", "[camera]\nwidth = 32768\n", IMAGE, "camera.width"),
+    ("faults.blur_sigma = 85 (kernel wider than the image)", "[faults]\nblur_sigma = 85.0\n", IMAGE, "faults.blur_sigma"),
+    ("detector.search_window not a boolean", '[detector]\nsearch_window = "yes"\n', IMAGE, "detector.search_window"),
+    ("faults.drop_rate = 1.5", "[faults]\ndrop_rate = 1.5\n", IMAGE, "faults.drop_rate"),
+    ("faults.noise_sigma = -1", "[faults]\nnoise_sigma = -1.0\n", IMAGE, "faults.noise_sigma"),
+    ("detector.decimation = 0.5", "[detector]\ndecimation = 0.5\n", IMAGE, "detector.decimation"),
+    ("detector.threads = 0", "[detector]\nthreads = 0\n", IMAGE, "detector.threads"),
     ("robot.kind unknown", '[robot]\nkind = "hexapod"\n', [], "robot.kind"),
-    ("robot.joints of 2", "[robot]\njoints = [1.0, 2.0]\n", [], "robot.joints"),
-    ("robot.max_joint_speed = -1", "[robot]\nmax_joint_speed = -1.0\n", [], "robot.max_joint_speed"),
-    ("robot.joints beyond a limit", '[robot]\nkind = "viper850"\njoints = [0.0, -105.0, 220.0, 0.0, 130.0, 0.0]\n',
-     [], "robot.joints"),
+    ("robot.joints_deg of 2", "[robot]\njoints_deg = [1.0, 2.0]\n", [], "robot.joints_deg"),
+    ("robot.max_joint_speed_deg = -1", "[robot]\nmax_joint_speed_deg = -1.0\n", [], "robot.max_joint_speed_deg"),
+    ("robot.joints_deg beyond a limit", '[robot]\nkind = "viper850"\njoints_deg = [0.0, -105.0, 220.0, 0.0, 130.0, 0.0]\n',
+     [], "robot.joints_deg"),
     ("robot.target not a pose", "[robot]\ntarget = [0.8, 0.0]\n", [], "robot.target"),
     # geometry
     ("two points", "[target]\npoints = [[0.0, 0.0, 0.0], [0.1, 0.0, 0.0]]\n", [], "target.points"),
@@ -134,7 +135,7 @@ def test_bad_input_is_refused_with_a_message_and_nothing_written(tmp_path, capsy
                                          ("[faults]\ndrop_rate = 1.5\n", "got 1.5\n")])
 def test_a_refused_value_is_shown_as_given(tmp_path, capsys, text, shown):
     # not as std::to_string's six fixed decimals, which print 1e-9 as 0.000000
-    code, err = _run(tmp_path, capsys, text, [])
+    code, err = _run(tmp_path, capsys, text, IMAGE if text.startswith("[faults]") else [])
     assert code == 2 and shown in err, err
 
 

@@ -7,6 +7,7 @@ import pytest
 from visp_active import (Case, CaseSimulation, FreeCamera, RobotKind, Scenario, Viper850Robot, load_config,
                          make_robot)
 from visp_active.cli import main
+from visp_active.config import config_items
 
 FILES = ("scenario.toml", "metrics.json", "cases.csv", "fig1.png")
 
@@ -85,9 +86,21 @@ def test_viper850_from_python():
 
 
 def test_robot_keys_are_checked(tmp_path):
-    for text, key in [('[robot]\nkind = "hexapod"\n', "robot.kind"), ("[robot]\njoints = [1, 2]\n", "robot.joints"),
-                      ("[robot]\nmax_joint_speed = -1\n", "robot.max_joint_speed")]:
+    for text, key in [('[robot]\nkind = "hexapod"\n', "robot.kind"), ("[robot]\njoints_deg = [1, 2]\n", "robot.joints_deg"),
+                      ("[robot]\nmax_joint_speed_deg = -1\n", "robot.max_joint_speed_deg")]:
         path = tmp_path / "bad.toml"
         path.write_text(text)
         with pytest.raises(ValueError, match=key.replace(".", r"\.")):
             load_config(path)
+
+
+def test_degrees_in_the_file_are_radians_in_robot_settings():
+    config = load_config({"robot": {"joints_deg": [0.0, -105.0, 220.0, 0.0, 30.0, 0.0], "max_joint_speed_deg": 30.0}})
+    robot = config.scenario.robot
+    np.testing.assert_array_equal(robot.joints, np.radians([0.0, -105.0, 220.0, 0.0, 30.0, 0.0]))
+    assert robot.max_joint_speed == np.radians(30.0)
+    items = config_items(config.scenario)  # written back in degrees, read back to the same radians
+    assert load_config(items).scenario.robot.max_joint_speed == robot.max_joint_speed
+    for old, new in (("joints", "joints_deg"), ("max_joint_speed", "max_joint_speed_deg")):
+        with pytest.raises(ValueError, match=f"'robot.{old}' is now 'robot.{new}'"):
+            load_config({"robot": {old: 1.0}})

@@ -1,0 +1,18 @@
+// visp_active._robots (visp_active::robots): the Robot interface, FreeCamera, Viper850Robot.
+#include "module.h"
+
+namespace py = pybind11;
+
+void bindRobot(py::module_ &m);
+void bindFreeCamera(py::module_ &m);
+void bindViper850Robot(py::module_ &m);
+
+PYBIND11_MODULE(_robots, m)
+{
+  m.doc() = "visp_active::robots: the robots that carry the camera";
+  visp_active_py::importModules({"visp_active._core"});
+  bindRobot(m);
+  bindFreeCamera(m);
+  bindViper850Robot(m);
+  visp_active_py::guardThreads(m);
+}

@@ -1,0 +1,29 @@
+#include "casters.h"
+
+#include <visp_active/simulation/CaseMetrics.h>
+
+namespace py = pybind11;
+using visp_active::CaseMetrics;
+
+void bindCaseMetrics(py::module_ &m)
+{
+  py::class_<CaseMetrics>(m, "CaseMetrics",
+                          "The figures of one case (metrics.json), accumulated at each step; NaN: never / not available")
+      .def_readonly("nu0", &CaseMetrics::nu0)
+      .def_readonly("nu_final", &CaseMetrics::nuFinal)
+      .def_readonly("nu_true_final", &CaseMetrics::nuTrueFinal)
+      .def_readonly("t_nu_1pct", &CaseMetrics::tNu1pct)
+      .def_readonly("z0", &CaseMetrics::z0)
+      .def_readonly("z_final", &CaseMetrics::zFinal)
+      .def_readonly("t_z_10pct", &CaseMetrics::tZ10pct)
+      .def_readonly("t_z_20pct", &CaseMetrics::tZ20pct)
+      .def_readonly("z_3s", &CaseMetrics::z3s)
+      .def_readonly("t_active_end", &CaseMetrics::tActiveEnd)
+      .def_readonly("v_max", &CaseMetrics::vMax)
+      .def_readonly("w_max", &CaseMetrics::wMax)
+      .def_readonly("t_end", &CaseMetrics::tEnd)
+      .def_readonly("nu_decay_rate", &CaseMetrics::nuDecayRate)
+      .def_readonly("early_stop", &CaseMetrics::earlyStop)
+      .def_readonly("converged", &CaseMetrics::converged)
+      .def_readonly("samples", &CaseMetrics::samples);
+}

@@ -1,0 +1,34 @@
+#include "casters.h"
+
+#include <visp_active/vision/ImageSensor.h>
+
+namespace py = pybind11;
+using visp_active::FeatureSensor;
+using visp_active::ImageSensor;
+using visp_active::ImageSettings;
+
+void bindImageSensor(py::module_ &m)
+{
+  auto image = py::class_<ImageSettings>(m, "ImageSettings", "Camera, faults and detector of image mode")
+      .def(py::init<>())
+      .def_readwrite("texture", &ImageSettings::texture)
+      .def_readwrite("camera", &ImageSettings::camera)
+      .def_readwrite("rate", &ImageSettings::rate)
+      .def_readwrite("faults", &ImageSettings::faults)
+      .def_readwrite("drop_rate", &ImageSettings::dropRate)
+      .def_readwrite("detector", &ImageSettings::detector)
+      .def_readwrite("search_window", &ImageSettings::searchWindow,
+                     "search first around the corners the controller predicts; False: always the whole image")
+      .def("validate", &ImageSettings::validate);
+  visp_active_py::definePickle<ImageSettings>(image);
+  py::class_<ImageSensor, FeatureSensor, std::shared_ptr<ImageSensor>>(m, "ImageSensor",
+                                                                       "Rendered AprilTag detected by ViSP")
+      .def(py::init<const ImageSettings &, const vpMatrix &>(), py::arg("settings"), py::arg("points"))
+      .def_property_readonly("image", &ImageSensor::image, "last rendered frame")
+      .def_property_readonly("frames", &ImageSensor::frames)
+      .def_property_readonly("detections", &ImageSensor::detections)
+      .def_property_readonly("window_detections", &ImageSensor::windowDetections,
+                             "frames in which the tag was found in the predicted window")
+      .def_property_readonly("render_seconds", &ImageSensor::renderSeconds)
+      .def_property_readonly("detect_seconds", &ImageSensor::detectSeconds);
+}

@@ -1,0 +1,18 @@
+// visp_active._vision (visp_active::vision): the rendered AprilTag, ViSP's detector, the image sensor.
+#include "module.h"
+
+namespace py = pybind11;
+
+void bindTagScene(py::module_ &m);
+void bindTagDetector(py::module_ &m);
+void bindImageSensor(py::module_ &m);
+
+PYBIND11_MODULE(_vision, m)
+{
+  m.doc() = "visp_active::vision: image mode's camera (TagScene, TagDetector, ImageSensor)";
+  visp_active_py::importModules({"visp_active._core"});
+  bindTagScene(m);
+  bindTagDetector(m);
+  bindImageSensor(m);
+  visp_active_py::guardThreads(m);
+}

@@ -1,0 +1,51 @@
+/*!
+  \file AlignmentTask.h
+  \brief Intermediate phase between the norm law (4) and the classical law (3): align e' with e.
+*/
+#pragma once
+
+#include <visp_active/core/NormTask.h>
+
+namespace visp_active
+{
+/*!
+  \class AlignmentTask
+  \brief Drives \f$ \mathbf{e}_\perp = \dot{\mathbf{e}} - \frac{\mathbf{e}^T\dot{\mathbf{e}}}{\nu^2}\mathbf{e} \f$ to zero
+  inside the null space of \f$ \mathbf{J}_\nu \f$ while \f$ \nu \f$ keeps the second-order dynamics of (4).
+
+  With \f$ \boldsymbol\Pi = \mathbf{I} - \mathbf{e}\mathbf{e}^T/\nu^2 \f$, \f$ \mathbf{e}_\perp = \boldsymbol\Pi\dot{\mathbf{e}} \f$ and
+  \f$ \ddot{\mathbf{e}} = \mathbf{L}\dot{\mathbf{u}} + \dot{\mathbf{L}}\mathbf{u} \f$, the law
+  \f[ \dot{\mathbf{u}} = \mathbf{a} + (\mathbf{L}\mathbf{P})^\dagger\big(-k_a\mathbf{e}_\perp - \dot{\boldsymbol\Pi}\dot{\mathbf{e}}
+      - \boldsymbol\Pi(\mathbf{L}\mathbf{a} + \dot{\mathbf{L}}\mathbf{u})\big) \f]
+  (a the main part of (4), P its projector) gives \f$ \dot{\mathbf{e}}_\perp = -k_a\mathbf{e}_\perp \f$ in the
+  least-squares sense; since \f$ (\mathbf{L}\mathbf{P})^\dagger \f$ maps into the range of P,
+  \f$ \mathbf{J}_\nu\dot{\mathbf{u}} = \mathbf{J}_\nu\mathbf{a} \f$ and nu's dynamics are untouched. Once e and e'
+  are parallel, the classical law (3) continues the same straight-line decrease of e, so nu
+  decreases monotonically across the switch (Spica et al., ICRA 2014).
+*/
+class AlignmentTask
+{
+public:
+  /*! \param kAlign rate k_a (> 0, 1/s) at which e_perp decays. */
+  explicit AlignmentTask(double kAlign);
+
+  /*! \f$ \mathbf{e}_\perp = \dot{\mathbf{e}} - (\mathbf{e}^T\dot{\mathbf{e}}/\nu^2)\,\mathbf{e} \f$ (2N). */
+  static vpColVector perpendicularError(const vpColVector &e, const vpColVector &eDot);
+  /*! \f$ \|\mathbf{e}_\perp\| \f$, without forming e_perp. */
+  static double perpendicularErrorNorm(const vpColVector &e, const vpColVector &eDot);
+
+  /*! Camera acceleration of the alignment phase; \p task must have been updated at (e, L, Ldot, u). */
+  vpColVector acceleration(const NormTask &task, const vpColVector &e, const vpMatrix &L, const vpMatrix &Ldot,
+                           const vpColVector &u) const;
+  /*! The same into \p out (6), without allocating: \f$ (\mathbf{L}\mathbf{P})^\dagger \f$ comes from a 5x5
+      Cholesky on an orthonormal basis of P's range while L P is well conditioned there, from
+      ViSP's SVD (vpMatrix::pseudoInverse) when it is not. */
+  void acceleration(const NormTask &task, const vpColVector &e, const vpMatrix &L, const vpMatrix &Ldot,
+                    const vpColVector &u, vpColVector &out) const;
+
+  double kAlign() const { return m_kAlign; }
+
+private:
+  double m_kAlign;
+};
+} // namespace visp_active

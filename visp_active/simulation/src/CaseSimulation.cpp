@@ -1,0 +1,339 @@
+#include <visp_active/simulation/CaseSimulation.h>
+#include <visp_active/simulation/GeometricSensor.h>
+#include <visp_active/core/Checks.h>
+#include <visp_active/core/ExclusiveUse.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+
+namespace visp_active
+{
+namespace
+{
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+const Scenario &validated(const Scenario &scenario)
+{
+  scenario.validate();
+  return scenario;
+}
+
+void append(std::vector<double> &dst, const vpColVector &v) { dst.insert(dst.end(), v.data, v.data + v.size()); }
+
+double distance(const vpColVector &a, const vpColVector &b)
+{
+  double sum = 0;
+  for (unsigned int i = 0; i < a.size(); ++i)
+    sum += (a[i] - b[i]) * (a[i] - b[i]);
+  return std::sqrt(sum);
+}
+
+Case checkedCase(Case c)
+{
+  if (static_cast<int>(c) < 1 || static_cast<int>(c) > 4)
+    throw std::invalid_argument("CaseSimulation: case must be 1 (active), 2 (observer), 3 (constant) or 4 (truth)");
+  return c;
+}
+
+vpColVector desired(const Scenario &scenario, bool depths)
+{
+  vpColVector s, chi;
+  scenario.project(scenario.cdMo, s, chi); // validated: every point in front
+  return depths ? chi : s;
+}
+} // namespace
+
+std::string caseName(Case c)
+{
+  switch (c) {
+  case Case::Active:
+    return "active";
+  case Case::Observer:
+    return "observer";
+  case Case::Constant:
+    return "constant";
+  case Case::Truth:
+    return "truth";
+  }
+  return "";
+}
+
+ControlLaw caseLaw(Case c) { return c == Case::Active ? ControlLaw::Active : ControlLaw::Classical; }
+
+DepthSource caseDepthSource(Case c)
+{
+  switch (c) {
+  case Case::Constant:
+    return DepthSource::Constant;
+  case Case::Truth:
+    return DepthSource::External;
+  default:
+    return DepthSource::Observer;
+  }
+}
+
+CaseSimulation::CaseSimulation(const Scenario &scenario, Case c, std::shared_ptr<FeatureSensor> sensor,
+                               std::shared_ptr<Robot> robot)
+  : m_scenario(validated(scenario)), m_case(checkedCase(c)),
+    m_sensor(sensor ? std::move(sensor) : std::make_shared<GeometricSensor>(scenario)),
+    m_robot(robotOrUnreachable(std::move(robot))),
+    m_servo(desired(scenario, false), desired(scenario, true), caseLaw(c), caseDepthSource(c), scenario),
+    m_zeroTwist(6, 0.0), m_jitterRng(scenario.simulationSeed),
+    m_steps(static_cast<unsigned int>(std::lround(scenario.duration / scenario.dt))), m_period(scenario.dt),
+    m_settledSince(kNaN)
+{
+  const double latency = scenario.cameraLatency;
+  m_servo.setMeasurementPeriod(m_sensor->period());
+  if (latency > 0) { // the frames exposed within one latency, and two more
+    const double interval = std::max(m_sensor->period(), (1 - scenario.periodJitter) * scenario.dt);
+    m_pendingSlots = static_cast<unsigned int>(std::ceil(latency / interval)) + 2;
+    m_pending.assign(static_cast<size_t>(m_pendingSlots) * (1 + 2 * scenario.pointCount()), 0.0);
+  }
+  m_metrics.reserve(scenario.dt * (1 - scenario.periodJitter));
+  const size_t samples = scenario.recordEvery ? m_steps / scenario.recordEvery + 1 : 0, n = scenario.pointCount();
+  m_log.pointCount = static_cast<unsigned int>(n);
+  m_log.robot = robotKindName(scenario.robot.kind);
+  if (m_robot)
+    m_log.robot = m_robot->name();
+  for (auto *v : {&m_log.t, &m_log.nu, &m_log.nuTrue, &m_log.zNorm, &m_log.indicator})
+    v->reserve(samples);
+  for (auto *v : {&m_log.phase, &m_log.active, &m_log.frame})
+    v->reserve(samples);
+  m_log.u.reserve(6 * samples);
+  m_log.pose.reserve(6 * samples);
+  m_log.s.reserve(2 * n * samples);
+  m_log.sTrue.reserve(2 * n * samples);
+  m_log.chi.reserve(n * samples);
+  m_log.chiHat.reserve(n * samples);
+  if (samples > 0 && m_robot && m_robot->jointPositions().size() > 0) {
+    m_log.joints.reserve(6 * samples);
+    m_log.jointMargins.reserve(6 * samples);
+  }
+  m_log.status = "running";
+  m_log.tSwitch = m_log.tClassical = m_log.tLost = m_log.minJointMargin = kNaN;
+  if (!m_robot) {
+    finish("unreachable", m_unreachable);
+    return;
+  }
+  recordJointMargins();
+}
+
+std::shared_ptr<Robot> CaseSimulation::robotOrUnreachable(std::shared_ptr<Robot> robot)
+{
+  if (robot)
+    return robot;
+  try {
+    return makeRobot(m_scenario.robot, m_scenario.cMo);
+  } catch (const UnreachablePose &err) {
+    m_unreachable = err.what();
+    return nullptr;
+  }
+}
+
+void CaseSimulation::recordJointMargins()
+{
+  const vpColVector margins = m_robot->jointMargins();
+  for (unsigned int j = 0; j < margins.size(); ++j)
+    if (!(margins[j] >= m_log.minJointMargin)) { // NaN at first
+      m_log.minJointMargin = margins[j];
+      m_log.minMarginJoint = static_cast<int>(j);
+    }
+}
+
+double CaseSimulation::nextPeriod()
+{
+  const double dt = m_scenario.dt, j = m_scenario.periodJitter;
+  if (j == 0)
+    return dt;
+  return dt * std::uniform_real_distribution<double>(1 - j, 1 + j)(m_jitterRng);
+}
+
+void CaseSimulation::deliver(double t, vpColVector &s, double &stamp, bool &fresh)
+{
+  // the oldest frame on its way whose latency has passed
+  if (m_pendingCount == 0)
+    return;
+  const unsigned int stride = 1 + m_sTrue.size();
+  const double *slot = &m_pending[static_cast<size_t>((m_pendingHead + m_pendingSlots - m_pendingCount) % m_pendingSlots) * stride];
+  if (slot[0] + m_scenario.cameraLatency > t + 1e-9 * std::max(1.0, t))
+    return;
+  stamp = slot[0];
+  s.resize(m_sTrue.size(), false);
+  std::copy(slot + 1, slot + stride, s.data);
+  --m_pendingCount;
+  fresh = true;
+}
+
+bool CaseSimulation::step()
+{
+  if (m_log.status != "running")
+    return false;
+  const double dt = m_scenario.dt;
+  // t = k dt + the sum of the periods' departures from dt, the servo's own clock
+  const double t = m_time;
+  if (m_robot->stopped()) {
+    std::ostringstream msg;
+    msg << m_robot->message() << " at t = " << t << " s";
+    finish(m_robot->status(), msg.str());
+    return false;
+  }
+  m_scenario.seenFrom(m_robot->cMo(), t, m_cMoSeen); // from the target, moved or not
+  const vpHomogeneousMatrix &cMo = m_cMoSeen;
+  const int behind = m_scenario.project(cMo, m_sTrue, m_chi); // ground truth
+  if (behind >= 0) {
+    std::ostringstream msg;
+    msg << "point " << behind << " went behind the camera at t = " << t << " s";
+    finish("point_behind_camera", msg.str());
+    return false;
+  }
+  const bool due = !m_servo.targetLost() &&
+                   (m_k == 0 || m_sensor->frameDueAt(t - m_period, t)); // exposed at this step
+  if (due && m_servo.measured())
+    m_sensor->predict(m_servo.predictedFeatures()); // s + L u dt from the last period
+  bool fresh = false;
+  double stamp = t;
+  if (due && m_pendingSlots == 0)
+    fresh = m_sensor->measure(cMo, m_measured);
+  else if (due) {
+    const unsigned int stride = 1 + m_sTrue.size();
+    if (m_sensor->measure(cMo, m_measured)) { // on its way: a full ring drops its oldest frame
+      double *slot = &m_pending[static_cast<size_t>(m_pendingHead) * stride];
+      slot[0] = t;
+      std::copy(m_measured.data, m_measured.data + m_measured.size(), slot + 1);
+      m_pendingHead = (m_pendingHead + 1) % m_pendingSlots;
+      m_pendingCount = std::min(m_pendingCount + 1, m_pendingSlots);
+    }
+  }
+  if (m_pendingSlots > 0)
+    deliver(t, m_measured, stamp, fresh);
+  const vpColVector &u = m_robot->velocity(); // the twist executed over this period (changes in move())
+  m_servo.setTrueDepths(m_chi);
+  if (m_robot->motionLimits(m_limits))
+    m_servo.setMotionLimits(m_limits);
+  if (fresh)
+    m_servo.update(m_measured, stamp, u, m_period);
+  else
+    m_servo.update(u, m_period);
+
+  const bool seen = m_servo.measured();
+  const double nu = seen ? distance(m_servo.lastMeasurement(), m_servo.desiredFeatures()) : kNaN;
+  const double nuTrue = distance(m_sTrue, m_servo.desiredFeatures());
+  const double z = distance(m_chi, m_servo.chiHat());
+  m_metrics.add(t, nu, nuTrue, z, m_servo.active(), u);
+  if (m_scenario.recordEvery && m_k % m_scenario.recordEvery == 0)
+    record(t, nu, nuTrue, z, fresh, u, cMo);
+  if (m_servo.status() == ServoStatus::Diverged) {
+    finish("diverged", m_servo.message());
+    return false;
+  }
+  const bool lost = m_servo.targetLost(), atRest = lost && u.frobeniusNorm() < 1e-4;
+  if (converged(t, nu, u)) {
+    m_metrics.earlyStop = true;
+    finish("completed", "converged: stopped early at t = " + formatNumber(t) + " s");
+    return false;
+  }
+  if (atRest || m_k == m_steps) {
+    std::ostringstream msg;
+    if (lost) {
+      msg << (seen ? "no measurement since t = " + formatNumber(m_servo.lastMeasurementTime()) + " s"
+                   : std::string("the target was never detected"))
+          << "; declared lost at t = " << m_servo.lostTime() << " s" << (atRest ? ", camera at rest at t = " : ", t = ")
+          << t << " s";
+    }
+    finish(lost ? "target_lost" : "completed", msg.str());
+    return false;
+  }
+  m_period = nextPeriod();
+  m_robot->move(m_period);
+  m_robot->setVelocity(m_servo.command());
+  recordJointMargins();
+  ++m_k;
+  m_timeOffset += m_period - dt;
+  m_time = m_k * dt + m_timeOffset;
+  return true;
+}
+
+const CaseLog &CaseSimulation::run()
+{
+  const ExclusiveUse use({this, &m_log, &m_servo, m_servo.observer(), &m_servo.switching(), &m_servo.criterion(),
+                          m_sensor.get(), m_robot.get()},
+                         "this CaseSimulation");
+  while (step()) {
+  }
+  return m_log;
+}
+
+unsigned int CaseSimulation::runSteps(unsigned int n)
+{
+  const ExclusiveUse use({this, &m_log, &m_servo, m_servo.observer(), &m_servo.switching(), &m_servo.criterion(),
+                          m_sensor.get(), m_robot.get()},
+                         "this CaseSimulation");
+  unsigned int done = 0;
+  while (done < n && step())
+    ++done;
+  return done;
+}
+
+void CaseSimulation::record(double t, double nu, double nuTrue, double z, bool fresh, const vpColVector &u,
+                            const vpHomogeneousMatrix &cMo)
+{
+  const bool seen = m_servo.measured();
+  m_log.t.push_back(t);
+  m_log.nu.push_back(nu);
+  m_log.nuTrue.push_back(nuTrue);
+  m_log.zNorm.push_back(z);
+  m_log.phase.push_back(static_cast<int>(m_servo.phase()));
+  m_log.active.push_back(m_servo.active() ? 1 : 0);
+  m_log.frame.push_back(fresh ? 1 : 0);
+  m_log.indicator.push_back(m_case == Case::Active ? m_servo.activationIndicator() : kNaN);
+  append(m_log.u, u);
+  if (seen)
+    append(m_log.s, m_servo.features());
+  else
+    m_log.s.insert(m_log.s.end(), m_sTrue.size(), kNaN);
+  append(m_log.sTrue, m_sTrue);
+  append(m_log.chi, m_chi);
+  append(m_log.chiHat, m_servo.chiHat());
+  cMo.extract(m_R); // the pose as vpPoseVector has it: translation, then theta u
+  m_tu.buildFrom(m_R);
+  for (unsigned int i = 0; i < 3; ++i)
+    m_log.pose.push_back(cMo[i][3]);
+  for (unsigned int i = 0; i < 3; ++i)
+    m_log.pose.push_back(m_tu[i]);
+  if (m_log.joints.capacity() > 0) {
+    append(m_log.joints, m_robot->jointPositions());
+    append(m_log.jointMargins, m_robot->jointMargins());
+  }
+}
+
+bool CaseSimulation::converged(double t, double nu, const vpColVector &u)
+{
+  const bool settled = m_scenario.earlyStop && t >= 3 && !(t < m_scenario.displacementTime) &&
+                       nu <= m_scenario.stopTolerance * m_metrics.nu0 && u.frobeniusNorm() <= m_scenario.stopSpeed &&
+                       m_servo.phase() == Phase::Classical && !m_servo.active() && !m_servo.braking();
+  if (!settled) {
+    m_settledSince = kNaN;
+    return false;
+  }
+  if (std::isnan(m_settledSince))
+    m_settledSince = t;
+  return t - m_settledSince >= m_scenario.stopHold - 0.5 * m_scenario.dt;
+}
+
+void CaseSimulation::finish(const std::string &status, const std::string &message)
+{
+  m_log.status = status;
+  m_log.message = message;
+  m_log.tSwitch = m_servo.switching().switchTime();
+  m_log.tClassical = m_servo.switching().classicalTime();
+  m_log.alignmentForced = m_servo.switching().alignmentForced();
+  m_log.tLost = m_servo.lostTime();
+  m_metrics.finish();
+  m_metrics.converged = status == "completed" && m_metrics.nuFinal <= m_scenario.convergedTolerance * m_metrics.nu0;
+  m_log.metrics = m_metrics;
+}
+} // namespace visp_active

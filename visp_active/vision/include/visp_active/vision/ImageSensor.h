@@ -1,0 +1,104 @@
+/*!
+  \file ImageSensor.h
+  \brief The camera of image mode: the tag rendered (TagScene), then detected (TagDetector).
+*/
+#pragma once
+
+#include <random>
+#include <string>
+#include <vector>
+
+#include <visp3/core/vpColVector.h>
+#include <visp3/core/vpHomogeneousMatrix.h>
+#include <visp3/core/vpImage.h>
+#include <visp3/core/vpImagePoint.h>
+#include <visp3/core/vpMatrix.h>
+#include <visp3/core/vpRect.h>
+
+#include <visp_active/core/FeatureSensor.h>
+#include <visp_active/vision/TagDetector.h>
+#include <visp_active/vision/TagScene.h>
+
+namespace visp_active
+{
+/*! Settings of image mode (TOML sections camera, faults, detector; target.texture). */
+struct ImageSettings {
+  std::string texture;          //!< target.texture: the tag PNG (data/tag36h11_0.png)
+  CameraSettings camera;        //!< camera.*
+  double rate = 60;             //!< camera.rate: frames per second
+  ImageFaults faults;           //!< faults.noise_sigma, faults.blur_sigma, faults.seed
+  double dropRate = 0;          //!< faults.drop_rate: probability that a frame is lost
+  DetectorSettings detector;    //!< detector.*
+  /*! Search each frame first in the window around the corners the controller predicts
+      (ImageSensor::predict), in the whole image when the tag is not there; false: always the whole
+      image, as the benchmarks' comparison figure does (detector.search_window). */
+  bool searchWindow = true;
+  /*! Throws std::invalid_argument naming the key. */
+  void validate() const;
+};
+
+/*!
+  \class ImageSensor
+  \brief The camera of image mode: renders the tag (TagScene) and detects it (TagDetector).
+
+  Frames come at settings.rate (see FeatureSensor::frameDue). They are dropped at random with
+  probability dropRate (seeded by faults.seed). The last frame and its corners are kept for display.
+
+  With settings.searchWindow, a frame that follows predict() is searched first in the predicted
+  corners' bounding box widened by kWindowMargin times its larger side on each side, at the
+  decimation TagDetector::decimationFor() allows for the predicted cells (at least
+  detector.decimation); then, if the tag is not found there, in the whole image at
+  detector.decimation. A prediction serves the next frame only.
+*/
+class ImageSensor : public FeatureSensor
+{
+public:
+  /*! \param points the target's points (Scenario::points, one a row). Throws
+      std::invalid_argument unless they are the squareCorners() of a square, the tag's black square. */
+  ImageSensor(const ImageSettings &settings, const vpMatrix &points);
+  /*! Renders the view from cMo, then detects the tag (in the predicted window first). */
+  bool measure(const vpHomogeneousMatrix &cMo, vpColVector &s) override;
+  /*! Sets the window searched first at the next frame from the predicted features s (8,
+      normalized, scenario order); throws std::invalid_argument for another size. */
+  void predict(const vpColVector &s) override;
+  std::string mode() const override { return "image"; }
+
+  const ImageSettings &settings() const { return m_settings; }
+  /*! The last rendered frame. */
+  const vpImage<unsigned char> &image() const { return m_image; }
+  /*! Detected corners of the last frame in pixels (empty when not detected or dropped). */
+  const std::vector<vpImagePoint> &corners() const { return m_corners; }
+  /*! Frames taken, and those in which the tag was found. */
+  unsigned int frames() const { return m_frames; }
+  unsigned int detections() const { return m_detections; }
+  /*! Frames in which the tag was found in the predicted window, without searching the whole image. */
+  unsigned int windowDetections() const { return m_windowDetections; }
+  /*! The window the next frame searches first (pixels); empty when there is none. */
+  const vpRect &window() const { return m_window; }
+  /*! The decimation of the next frame's window search. */
+  double windowDecimation() const { return m_windowDecimation; }
+  /*! Seconds spent rendering and detecting, summed over frames. */
+  double renderSeconds() const { return m_renderSeconds; }
+  double detectSeconds() const { return m_detectSeconds; }
+  /*! The rendered scene. */
+  TagScene &scene() { return m_scene; }
+
+  /*! Margin of the search window on each side, as a fraction of the predicted corners' bounding
+      box's larger side: the tag's white border (2 cells of 8, 0.25) holds all of it when the
+      prediction is right, and the prediction errs by less than 0.1 of the tag's side over the
+      paper's cases at 30 and 60 Hz, 30 % of the frames dropped included. */
+  static constexpr double kWindowMargin = 0.25;
+
+private:
+  ImageSettings m_settings;
+  TagScene m_scene;
+  TagDetector m_detector;
+  vpImage<unsigned char> m_image;
+  std::vector<vpImagePoint> m_corners;
+  std::mt19937 m_dropRng;
+  vpRect m_window;
+  double m_windowDecimation = 1;
+  unsigned int m_frames = 0, m_detections = 0, m_windowDetections = 0;
+  double m_renderSeconds = 0, m_detectSeconds = 0;
+};
+} // namespace visp_active
