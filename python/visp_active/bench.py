@@ -8,6 +8,8 @@ from __future__ import annotations
 import json
 import statistics
 import subprocess
+import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -117,6 +119,36 @@ def paper_wall(repeats: int = 5) -> dict:
     return _summary(times)
 
 
+def _wall(command: list[str]) -> float:
+    start = time.perf_counter()
+    subprocess.run(command, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    return time.perf_counter() - start
+
+
+def import_time(repeats: int = 5) -> dict:
+    """Wall time of ``import visp_active`` in a fresh interpreter, beside ``import numpy`` measured
+    the same way and alternately (a load on the machine falls on both): the interpreter's own start
+    is in both, so their difference is what visp_active adds. ``core_s``: up to the first use of
+    ActiveServo, which loads the core extension and its ViSP libraries."""
+    ours, numpy_s, core = [], [], []
+    for _ in range(repeats):
+        numpy_s.append(_wall([sys.executable, "-c", "import numpy"]))
+        ours.append(_wall([sys.executable, "-c", "import visp_active"]))
+        core.append(_wall([sys.executable, "-c", "import visp_active; visp_active.ActiveServo"]))
+    return {"visp_active_s": _summary(ours), "numpy_s": _summary(numpy_s), "core_s": _summary(core),
+            "extra_s": statistics.median(ours) - statistics.median(numpy_s)}
+
+
+def paper_cli_wall(repeats: int = 5) -> dict:
+    """Wall time of ``visp-active paper --out DIR`` (geometric: the four cases, every file and
+    fig1.png), a fresh process each time, as a user waits for it."""
+    times = []
+    with tempfile.TemporaryDirectory(prefix="visp-active-bench-") as tmp:
+        for k in range(repeats):
+            times.append(_wall([sys.executable, "-m", "visp_active.cli", "paper", "--out", f"{tmp}/paper{k}"]))
+    return _summary(times)
+
+
 def scaling(points=(4, 16, 64, 256), repeats: int = 3, steps: int = 1000) -> dict[int, dict]:
     """Seconds per case-1 step with N points on a grid filling the tag's square."""
     from . import _bench as kernels
@@ -157,13 +189,16 @@ def batch(repeats: int = 5, scenarios: int = 100, workers: int | None = None) ->
 
 def run_all(repeats: int = 5, batch_scenarios: int = 100, mvtb_python: str | None = None) -> dict:
     """Every figure, with the summary keys of the issue: step_ratio_vs_visp, step_speedup_vs_mvtb,
-    image_fps (whole-image search), image_fps_roi (predicted-window search), paper_wall_s, scaling
-    (N -> seconds per step); the toolbox's step only with ``mvtb_python``, its interpreter."""
+    image_fps (whole-image search), image_fps_roi (predicted-window search), paper_wall_s (the
+    simulation from Python), paper_cli_wall_s (the command, files and figure included), import_s
+    (import visp_active, beside import_numpy_s), scaling (N -> seconds per step); the toolbox's step only with ``mvtb_python``, its interpreter."""
     mvtb = mvtb_step_seconds(mvtb_python, repeats)  # first: a wrong interpreter fails before the long figures
     step = step_vs_visp(repeats)
     loop = image_loop(repeats)
     loop_roi = image_loop(repeats, search_window=True)
     wall = paper_wall(repeats)
+    cli_wall = paper_cli_wall(repeats)
+    imports = import_time(repeats)
     scale = scaling(repeats=max(3, repeats // 2))
     study = batch(repeats, batch_scenarios)
     return {
@@ -172,10 +207,13 @@ def run_all(repeats: int = 5, batch_scenarios: int = 100, mvtb_python: str | Non
         "image_fps": loop["fps"]["median"],
         "image_fps_roi": loop_roi["fps"]["median"],
         "paper_wall_s": wall["median"],
+        "paper_cli_wall_s": cli_wall["median"],
+        "import_s": imports["visp_active_s"]["median"],
+        "import_numpy_s": imports["numpy_s"]["median"],
         "scaling": {str(n): v["median"] for n, v in scale.items()},
         "batch_runs_per_s": study["runs_per_s"]["median"],
         "batch_efficiency": study["efficiency"],
         "details": {"step": step, "mvtb_step_s": mvtb, "image_loop": loop, "image_loop_roi": loop_roi,
-                    "paper_wall_s": wall,
+                    "paper_wall_s": wall, "paper_cli_wall_s": cli_wall, "import": imports,
                     "scaling_s": {str(n): v for n, v in scale.items()}, "batch": study},
     }

@@ -97,6 +97,11 @@ def _run_bench(args) -> int:
     print(_row("    searching the predicted window first (ROI)", d["image_loop_roi"]["fps"], 1, ".1f"))
     print(shares(d["image_loop_roi"]) + f", {d['image_loop_roi']['found_in_window']:.1%} found in the window")
     print(_row("(d) paper experiment, 4 cases, geometric (s)", d["paper_wall_s"], 1, ".3f"))
+    print(_row("    visp-active paper --out DIR, files and fig1.png (s)", d["paper_cli_wall_s"], 1, ".3f"))
+    print(_row("(g) import visp_active, fresh interpreter (s)", d["import"]["visp_active_s"], 1, ".3f"))
+    print(_row("    import numpy, the same way (s)", d["import"]["numpy_s"], 1, ".3f"))
+    print(f"    visp_active over numpy (s){d['import']['extra_s']:>34.3f}")
+    print(_row("    import visp_active and use ActiveServo (loads core) (s)", d["import"]["core_s"], 1, ".3f"))
     base = d["scaling_s"]["4"]["median"]
     for n, v in d["scaling_s"].items():
         print(_row(f"(e) step with N = {n} points (us), x{v['median'] / base:.1f} of N = 4", v, 1e6))

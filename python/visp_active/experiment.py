@@ -20,6 +20,7 @@ from .results import CASE_NAMES, CaseResult
 __all__ = ["PaperExperiment"]
 
 MODES = ("geometric", "image")
+CSV_COLUMNS = "case,t,nu,z_norm,phase,active,nu_true,frame,vx,vy,vz,wx,wy,wz"  # cases.csv
 _CHUNK = 500  # control steps between progress updates
 
 
@@ -195,16 +196,24 @@ class PaperExperiment:
         return paths
 
     def write_csv(self, path: str | Path) -> None:
-        """One row per case and step: case,t,nu,z_norm,phase,active,nu_true,frame,vx,vy,vz,wx,wy,wz."""
+        """One row per case and step: case,t,nu,z_norm,phase,active,nu_true,frame,vx,vy,vz,wx,wy,wz; every
+        value written as the shortest text that reads back as the same double (pyarrow's CSV writer)."""
         self._require()
-        header = "case,t,nu,z_norm,phase,active,nu_true,frame,vx,vy,vz,wx,wy,wz"
-        with _io.atomic_path(path) as tmp, open(tmp, "w") as f:
-            f.write(header + "\n")
-            for c, r in sorted(self.results.items()):
-                block = np.column_stack([np.full(len(r.t), c), r.t, r.nu, r.z_norm, r.phase, r.active, r.nu_true,
-                                         r.frame, r.u])
-                np.savetxt(f, block, delimiter=",",
-                           fmt=["%d", "%.6f", "%.9e", "%.9e", "%d", "%d", "%.9e", "%d"] + ["%.9e"] * 6)
+        import pyarrow as pa
+        import pyarrow.csv as pacsv
+
+        names = CSV_COLUMNS.split(",")
+        results = sorted(self.results.items())
+        columns = {
+            "case": [np.full(len(r.t), c, np.int8) for c, r in results],
+            **{name: [getattr(r, name) for _, r in results] for name in ("t", "nu", "z_norm", "nu_true")},
+            **{name: [getattr(r, name).astype(np.int8) for _, r in results] for name in ("phase", "active", "frame")},
+            **{name: [r.u[:, i] for _, r in results] for i, name in enumerate(names[-6:])},
+        }
+        table = pa.Table.from_arrays([_arrow_array(np.concatenate(columns[name])) for name in names], names=names)
+        with _io.atomic_path(path) as tmp, pa.OSFile(str(tmp), "wb") as f:
+            f.write((CSV_COLUMNS + "\n").encode())
+            pacsv.write_csv(table, f, pacsv.WriteOptions(include_header=False))
 
     def save(self, out_dir: str | Path | _io.OutputSet) -> dict[str, Path]:
         """Writes metrics.json, cases.csv, fig1.png and scenario.toml (the effective settings) to out_dir;
@@ -235,6 +244,15 @@ class PaperExperiment:
                 for path in self.save_frames(out):
                     paths[f"frames/{path.name}"] = path
         return paths
+
+
+def _arrow_array(values: np.ndarray):
+    """A pyarrow array over a numpy array's memory: pa.array(ndarray) would import pandas (0.25 s)."""
+    import pyarrow as pa
+
+    values = np.ascontiguousarray(values)
+    kind = {np.dtype(np.float64): pa.float64(), np.dtype(np.int8): pa.int8()}[values.dtype]
+    return pa.Array.from_buffers(kind, len(values), [None, pa.py_buffer(values)])
 
 
 def _check_image_mode(scenario: Scenario, image) -> None:

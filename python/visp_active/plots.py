@@ -10,32 +10,56 @@ from ._simulation import Scenario
 from .results import CASE_COLORS, CaseResult
 
 
-def _pyplot(path):
-    import matplotlib
+def _new_figure(path, **kwargs):
+    """A figure for ``path`` drawn by Agg alone (no pyplot: nothing global, nothing to close), or an
+    interactive pyplot figure when there is no path."""
+    if path is None:
+        import matplotlib.pyplot as plt
 
-    if path is not None:
-        matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
+        return plt.figure(**kwargs)
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
 
-    return plt
-
-
-def _finish(fig, plt, path):
-    if path is not None:
-        with _io.atomic_path(path) as tmp:
-            fig.savefig(tmp, dpi=120, format=Path(path).suffix.lstrip(".") or "png")
-        plt.close(fig)
+    fig = Figure(**kwargs)
+    FigureCanvasAgg(fig)
     return fig
 
 
+def _finish(fig, path, dpi=120):
+    if path is not None:
+        with _io.atomic_path(path) as tmp:
+            fig.savefig(tmp, dpi=dpi, format=Path(path).suffix.lstrip(".") or "png")
+    return fig
+
+
+def decimated(t: np.ndarray, y: np.ndarray, columns: int = 1000) -> tuple[np.ndarray, np.ndarray]:
+    """The samples a line ``columns`` pixels wide can show: in each of ``columns`` equal runs of
+    samples the smallest and the largest, in time order, and the first and last samples exactly, so
+    that the drawn envelope, every peak and the final value are those of the full series."""
+    n = len(t)
+    run = n // columns
+    if run < 4:
+        return t, y
+    body = (n - 2) // run * run
+    blocks = y[1:1 + body].reshape(-1, run)
+    start = 1 + np.arange(blocks.shape[0]) * run
+    low, high = start + blocks.argmin(axis=1), start + blocks.argmax(axis=1)
+    keep = np.unique(np.concatenate([[0], low, high, np.arange(1 + body, n)]))
+    return t[keep], y[keep]
+
+
 def fig1(results: dict[int, CaseResult], path=None):
-    """(a) nu(t), (b) |z(t)|; cases in blue, red, green, black; the switch (4)->(3) dashed blue."""
-    plt = _pyplot(path)
-    fig, axes = plt.subplots(2, 1, figsize=(7, 6), sharex=True, constrained_layout=True)
+    """(a) nu(t), (b) |z(t)|; cases in blue, red, green, black; the switch (4)->(3) dashed blue. A
+    saved figure draws each line decimated (see decimated) to what its 840 pixels can show."""
+    # Fixed margins: a layout engine measures every tick label of both panels (0.4 s) to find the same.
+    fig = _new_figure(path, figsize=(7, 6))
+    fig.subplots_adjust(left=0.12, right=0.97, bottom=0.08, top=0.95, hspace=0.22)
+    axes = fig.subplots(2, 1, sharex=True)
+    shown = (lambda t, y: decimated(t, y)) if path is not None else (lambda t, y: (t, y))
     for c, r in sorted(results.items()):
         label = f"{c}: {r.name}"
-        axes[0].plot(r.t, r.nu, color=CASE_COLORS[c], label=label, lw=1.4)
-        axes[1].plot(r.t, r.z_norm, color=CASE_COLORS[c], label=label, lw=1.4)
+        axes[0].plot(*shown(r.t, r.nu), color=CASE_COLORS[c], label=label, lw=1.4)
+        axes[1].plot(*shown(r.t, r.z_norm), color=CASE_COLORS[c], label=label, lw=1.4)
     switch = results.get(1)
     for ax in axes:
         if switch is not None and switch.t_switch is not None:
@@ -47,13 +71,13 @@ def fig1(results: dict[int, CaseResult], path=None):
     axes[1].set_title(r"(b) structure estimation error $\|z(t)\|$")
     axes[1].set_xlabel("t (s)")
     axes[0].legend(loc="upper right", fontsize=8)
-    return _finish(fig, plt, path)
+    return _finish(fig, path)
 
 
 def twist(results: dict[int, CaseResult], path=None):
     """Linear and angular speed of the camera per case."""
-    plt = _pyplot(path)
-    fig, axes = plt.subplots(2, 1, figsize=(7, 5), sharex=True, constrained_layout=True)
+    fig = _new_figure(path, figsize=(7, 5), constrained_layout=True)
+    axes = fig.subplots(2, 1, sharex=True)
     for c, r in sorted(results.items()):
         axes[0].plot(r.t, np.linalg.norm(r.u[:, :3], axis=1), color=CASE_COLORS[c], label=f"{c}: {r.name}")
         axes[1].plot(r.t, np.linalg.norm(r.u[:, 3:], axis=1), color=CASE_COLORS[c])
@@ -61,7 +85,7 @@ def twist(results: dict[int, CaseResult], path=None):
     axes[1].set_ylabel("|ω| (rad/s)")
     axes[1].set_xlabel("t (s)")
     axes[0].legend(fontsize=8)
-    return _finish(fig, plt, path)
+    return _finish(fig, path)
 
 
 def rotation_from_theta_u(tu: np.ndarray) -> np.ndarray:
@@ -76,8 +100,7 @@ def camera_positions(pose: np.ndarray) -> np.ndarray:
 
 def trajectories(results: dict[int, CaseResult], points: np.ndarray, s_star: np.ndarray, camera, path=None):
     """Left: camera paths of the cases around the target; right: image paths of the corners."""
-    plt = _pyplot(path)
-    fig = plt.figure(figsize=(12, 5.2), constrained_layout=True)
+    fig = _new_figure(path, figsize=(12, 5.2), constrained_layout=True)
     ax3 = fig.add_subplot(1, 2, 1, projection="3d")
     square = np.vstack([points, points[:1]])
     ax3.plot(square[:, 0], square[:, 1], square[:, 2], color="grey", lw=2, label="target")
@@ -108,14 +131,14 @@ def trajectories(results: dict[int, CaseResult], points: np.ndarray, s_star: np.
     ax.set_ylabel("v (px)")
     ax.set_title("image paths of the four corners")
     ax.legend(fontsize=8)
-    return _finish(fig, plt, path)
+    return _finish(fig, path)
 
 
 def annotated_frame(image: np.ndarray, detected: np.ndarray | None, desired: np.ndarray, title: str, path=None):
     """A camera frame with the detected (red circles) and desired (green crosses) corners, in pixels."""
-    plt = _pyplot(path)
     h, w = image.shape
-    fig, ax = plt.subplots(figsize=(w / 100, h / 100), dpi=100)
+    fig = _new_figure(path, figsize=(w / 100, h / 100), dpi=100)
+    ax = fig.subplots()
     fig.subplots_adjust(0, 0, 1, 1)
     ax.imshow(image, cmap="gray", vmin=0, vmax=255, interpolation="nearest")
     ax.scatter(desired[:, 0], desired[:, 1], marker="+", s=120, color="lime", label="desired")
@@ -125,8 +148,4 @@ def annotated_frame(image: np.ndarray, detected: np.ndarray | None, desired: np.
     ax.text(5, 15, title, color="yellow", fontsize=9)
     ax.legend(loc="lower right", fontsize=7)
     ax.set_axis_off()
-    if path is not None:
-        with _io.atomic_path(path) as tmp:
-            fig.savefig(tmp, dpi=100, format="png")
-        plt.close(fig)
-    return fig
+    return _finish(fig, path, dpi=100)

@@ -717,10 +717,10 @@ def _median(values) -> float | None:
 
 
 def plot_summary(df, spec: StudySpec, path: str | Path | None = None):
-    from .plots import _finish, _pyplot
+    from .plots import _finish, _new_figure
 
-    plt = _pyplot(path)
-    fig, axes = plt.subplots(1, 3, figsize=(14, 4.2))
+    fig = _new_figure(path, figsize=(14, 4.2))
+    axes = fig.subplots(1, 3)
     duration = float(spec.config(0).scenario.duration)
     for case in spec.cases:
         g = df[df["case"] == case] if not df.empty else df
@@ -747,7 +747,7 @@ def plot_summary(df, spec: StudySpec, path: str | Path | None = None):
             ax.legend(fontsize=8)
     fig.suptitle(f"{len(df['scenario'].unique()) if not df.empty else 0} of {spec.total} scenarios")
     fig.tight_layout()
-    return _finish(fig, plt, path)
+    return _finish(fig, path)
 
 
 def write_summary(out: Path, spec: StudySpec | None = None, records: dict[int, dict] | None = None) -> dict:

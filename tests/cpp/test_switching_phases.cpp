@@ -28,7 +28,7 @@ vpColVector vec(double a, double b, double c)
 
 TEST(SwitchingPhases, NormWhileActiveThenAlignThenClassical)
 {
-  SwitchingPhases sw(0.02, 0.05, 0.01);
+  SwitchingPhases sw(0.02, 0.05, 0.01, true);
   const vpMatrix L = rangeOnFirstTwo();
   EXPECT_EQ(sw.update(0.0, vec(0.1, 0, 0), vec(-0.1, 1, 0), L, true), Phase::Norm);
   EXPECT_EQ(sw.update(0.5, vec(0.09, 0, 0), vec(0.1, 1, 0), L, false), Phase::Norm)
@@ -43,7 +43,7 @@ TEST(SwitchingPhases, NormWhileActiveThenAlignThenClassical)
 
 TEST(SwitchingPhases, BackToTheNormLawWhenTheOptimisationTurnsOnAgain)
 {
-  SwitchingPhases sw(0.02, 0.05, 0.01);
+  SwitchingPhases sw(0.02, 0.05, 0.01, true);
   const vpMatrix L = rangeOnFirstTwo();
   sw.update(0.0, vec(0.1, 0, 0), vec(-1, 0, 0), L, false);
   ASSERT_EQ(sw.update(0.1, vec(0.09, 0, 0), vec(-1, 0, 0), L, false), Phase::Classical);
@@ -68,7 +68,7 @@ TEST(SwitchingPhases, AlignmentToleranceAddsTheUnreachablePart)
   const vpMatrix L = rangeOnFirstTwo();
   const vpColVector e = vec(0.03, 0, 0.03);
   EXPECT_NEAR(SwitchingPhases::unreachableFraction(e, L), std::sqrt(0.5), 1e-12);
-  SwitchingPhases sw(0.05, 0.05, 0.01);
+  SwitchingPhases sw(0.05, 0.05, 0.01, true);
   EXPECT_EQ(sw.update(0, e, vec(-1, 0, 0), L, false), Phase::Classical) << "e' = best reachable direction";
 }
 
@@ -92,7 +92,7 @@ TEST(SwitchingPhases, UnreachableFractionAgreesWithViSPsPseudoInverse)
 
 TEST(SwitchingPhases, SafeguardBelowTheFloor)
 {
-  SwitchingPhases sw(0.05, 0.05, 0.01);
+  SwitchingPhases sw(0.05, 0.05, 0.01, true);
   const vpMatrix L = rangeOnFirstTwo();
   sw.update(0, vec(0.04, 0, 0), vec(0, 1, 0), L, true);
   EXPECT_EQ(sw.update(1, vec(0.005, 0, 0), vec(0, 1, 0), L, true), Phase::Classical);
@@ -101,7 +101,22 @@ TEST(SwitchingPhases, SafeguardBelowTheFloor)
 
 TEST(SwitchingPhases, RejectsBadThresholds)
 {
-  EXPECT_THROW(SwitchingPhases(0, 0.05, 0.01), std::invalid_argument);
-  EXPECT_THROW(SwitchingPhases(0.05, 1.5, 0.01), std::invalid_argument);
-  EXPECT_THROW(SwitchingPhases(0.05, 0.05, 0.06), std::invalid_argument);
+  EXPECT_THROW(SwitchingPhases(0, 0.05, 0.01, true), std::invalid_argument);
+  EXPECT_THROW(SwitchingPhases(0.05, 1.5, 0.01, true), std::invalid_argument);
+  EXPECT_THROW(SwitchingPhases(0.05, 0.05, 0.06, true), std::invalid_argument);
+}
+
+TEST(SwitchingPhases, TakesItsThresholdsFromServoSettings)
+{
+  // One source for the defaults: the switching.* fields of ServoSettings, whatever they are.
+  ServoSettings settings;
+  settings.nuSwitch = 0.07;
+  settings.alignRatio = 0.2;
+  settings.nuFloor = 0.03;
+  settings.alignWhenInactive = !ServoSettings().alignWhenInactive;
+  const SwitchingPhases sw(settings);
+  EXPECT_EQ(sw.nuSwitch(), 0.07);
+  EXPECT_EQ(sw.alignRatio(), 0.2);
+  EXPECT_EQ(sw.nuFloor(), 0.03);
+  EXPECT_EQ(sw.alignWhenInactive(), settings.alignWhenInactive);
 }

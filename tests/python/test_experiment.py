@@ -88,7 +88,10 @@ def test_metrics_document(paper, tmp_path):
     assert header[:6] == ["case", "t", "nu", "z_norm", "phase", "active"]
     rows = np.loadtxt(paths["cases.csv"], delimiter=",", skiprows=1)
     assert rows.shape[0] == sum(len(r.t) for r in paper.results.values())
-    np.testing.assert_allclose(rows[rows[:, 0] == 1, 2], paper.results[1].nu, rtol=1e-8)  # %.9e in the file
+    for c, r in paper.results.items():  # the shortest text that reads back as the same double: exact
+        mine = rows[rows[:, 0] == c]
+        expected = np.column_stack([r.t, r.nu, r.z_norm, r.phase, r.active, r.nu_true, r.frame, r.u])
+        np.testing.assert_array_equal(mine[:, 1:], expected)
     assert paths["fig1.png"].read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 

@@ -520,7 +520,7 @@ REFUSALS = {
     "FreeCamera.set_velocity": (lambda: va.FreeCamera(va.Scenario().cMo), lambda o: o.set_velocity(np.full(6, np.inf)),
                                 lambda o: o.set_velocity(U)),
     "FreeCamera.move": (lambda: va.FreeCamera(va.Scenario().cMo), lambda o: o.move(-1.0), lambda o: o.move(1e-3)),
-    "SwitchingPhases.update": (lambda: va.SwitchingPhases(0.05, 0.05, 0.01),
+    "SwitchingPhases.update": (lambda: va.SwitchingPhases(0.05, 0.05, 0.01, True),
                                lambda o: o.update(0.0, S0 - 0.1, S0[:6], _L()),
                                lambda o: o.update(0.0, S0 - 0.1, _L() @ U, _L())),
     "ActivationCriterion.update": (lambda: va.ActivationCriterion(va.ActivationCriterion.Mode.EXCITATION, 0.1, 0.01, 500),

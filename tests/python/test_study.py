@@ -236,3 +236,27 @@ def test_load_config_takes_a_dict():
     assert load_config({"control.kp": 3.0}).scenario.kp == 3.0
     with pytest.raises(ConfigError, match=r"my study: .*control\.kp"):
         load_config({"control.kp": -1.0}, source="my study")
+
+
+def test_a_geometric_batch_worker_never_maps_the_detection_or_io_libraries(tmp_path):
+    # The worker of a geometric study (forked from a batch that imported only what it uses) runs
+    # a scenario and reads its own memory map: ViSP's core libraries are there, the detector image
+    # mode needs and our vision module are not. (visp_io is: Debian's libvisp_robot links it, and
+    # the robots module needs visp_robot for the Viper 850.)
+    code = (
+        "import sys\n"
+        "from importlib import resources\n"
+        "from visp_active import study\n"
+        "def maps_after_a_scenario(spec):\n"
+        "    study.run_scenario(spec, 0)\n"
+        "    return open('/proc/self/maps').read()\n"
+        "spec = study.StudySpec.from_file(resources.files('visp_active') / 'data' / 'batch-example.toml').canonical()\n"
+        "spec['study'].update({'scenarios': 1, 'series': [], 'mode': 'geometric'})\n"
+        "spec = study.StudySpec.from_dict(spec).canonical()\n"
+        "with study._pool(1, ()) as pool:\n"
+        "    sys.stdout.write(pool.submit(maps_after_a_scenario, spec).result())\n"
+    )
+    maps = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert "libvisp_core" in maps and "libvisp_active_core" in maps, "the worker ran the method"
+    for library in ("libvisp_detection", "libvisp_active_vision", "libapriltag"):
+        assert library not in maps, library

@@ -15,7 +15,8 @@ void bindSwitchingPhases(py::module_ &m)
   m.def("phase_name", &visp_active::phaseName, py::arg("phase"));
   py::class_<SwitchingPhases>(m, "SwitchingPhases", "Forward switching norm -> align -> classical")
       .def(py::init<double, double, double, bool>(), py::arg("nu_switch"), py::arg("align_ratio"), py::arg("nu_floor"),
-           py::arg("align_when_inactive") = true)
+           py::arg("align_when_inactive"))
+      .def(py::init<const visp_active::ServoSettings &>(), py::arg("settings"), "the switching.* thresholds of settings")
       .def_property_readonly("_address", visp_active_py::address<SwitchingPhases>())
       .def("update", &SwitchingPhases::update, py::arg("t"), py::arg("e"), py::arg("e_dot"), py::arg("L"),
            py::arg("active") = false)

@@ -83,7 +83,7 @@ ActiveServo::ActiveServo(const vpColVector &sStar, const vpColVector &chiStar, C
     m_norm(settings.kp, settings.kv), m_align(settings.kAlign),
     m_cost(settings.k, settings.kSigma, settings.gamma, settings.kd, settings.kE),
     m_criterion(settings.activation, settings.thresholdOn, settings.thresholdOff, settings.alpha),
-    m_phases(settings.nuSwitch, settings.alignRatio, settings.nuFloor, settings.alignWhenInactive), m_sStar(sStar), m_chiStar(chiStar),
+    m_phases(settings), m_sStar(sStar), m_chiStar(chiStar),
     m_uDot(6, 0.0), m_command(6, 0.0), m_lastCorrection(-settings.dt),
     m_lostTime(std::numeric_limits<double>::quiet_NaN())
 {

@@ -42,6 +42,11 @@ SwitchingPhases::SwitchingPhases(double nuSwitch, double alignRatio, double nuFl
     throw std::invalid_argument("SwitchingPhases: nuFloor must lie in (0, nuSwitch), got " + formatNumber(nuFloor));
 }
 
+SwitchingPhases::SwitchingPhases(const ServoSettings &settings)
+  : SwitchingPhases(settings.nuSwitch, settings.alignRatio, settings.nuFloor, settings.alignWhenInactive)
+{
+}
+
 double SwitchingPhases::unreachableFraction(const vpColVector &e, const vpMatrix &L)
 {
   if (L.getRows() != e.size() || L.getCols() != 6 || e.size() == 0)

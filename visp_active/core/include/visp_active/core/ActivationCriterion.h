@@ -24,12 +24,11 @@ namespace visp_active
     excitation it is the critically damped \f$ (1 + \Phi_i)e^{-\Phi_i} \f$,
     \f$ \Phi_i = \int \sqrt{\alpha}\,\sigma_i\,d\tau \f$, but an excitation whose direction turns faster
     than the gains act leaves most of the error, and so most of R, where \f$ \Phi \f$ alone would
-    declare the estimate good. The term turns off when R falls below thresholdOff (default 0.01:
-    1 % left).
+    declare the estimate good. The term turns off when R falls below thresholdOff (ServoSettings::thresholdOff).
     Off, it watches the innovation: in the excited regime \f$ \boldsymbol\xi_i \f$ settles to
     \f$ z_i/\sqrt{\alpha} \f$ along \f$ \boldsymbol\Omega_i \f$, and a feature that the model did not predict
     (a target that moved) shows at once, so \f$ \hat\epsilon = \sqrt{\alpha}\max_i\|\boldsymbol\xi_i\|/\hat\chi_i \f$
-    estimates the relative depth error. When \f$ \hat\epsilon \f$ exceeds thresholdOn (default 0.1) the
+    estimates the relative depth error. When \f$ \hat\epsilon \f$ exceeds thresholdOn (ServoSettings::thresholdOn) the
     estimate is poor again: the term turns on and restarted() asks the caller to restart the
     predicted error from 1 (Observer::resetPredictedError).
   - Mode::Oracle (simulation studies): from the truth, \f$ \|\boldsymbol\chi - \hat{\boldsymbol\chi}\| / \|\boldsymbol\chi\| \f$:
