@@ -41,9 +41,13 @@ namespace visp_active
 class ActivationCriterion
 {
 public:
+  /*! What the decision is based on: the observer's own signals, the truth, or nothing (see the class
+      description). */
   enum class Mode { Excitation, Oracle, Always };
 
-  /*! \param alpha the observer's gain (scales the innovation's error estimate); 0 < thresholdOff <=
+  /*! \param mode what the decision is based on, \param thresholdOn the error estimate above which
+      the term turns on again, \param thresholdOff the indicator below which it turns off,
+      \param alpha the observer's gain (scales the innovation's error estimate); 0 < thresholdOff <=
       thresholdOn < 1. */
   ActivationCriterion(Mode mode, double thresholdOn, double thresholdOff, double alpha);
 
@@ -70,8 +74,11 @@ public:
   double errorEstimate() const { return m_errorEstimate; }
   /*! Times the term was turned on again after being off. */
   unsigned int reactivations() const { return m_reactivations; }
+  /*! What the decision is based on. */
   Mode mode() const { return m_mode; }
+  /*! The error estimate above which the term turns on again (ServoSettings::thresholdOn). */
   double thresholdOn() const { return m_on; }
+  /*! The indicator below which the term turns off (ServoSettings::thresholdOff). */
   double thresholdOff() const { return m_off; }
 
   /*! "excitation", "oracle" or "always". */

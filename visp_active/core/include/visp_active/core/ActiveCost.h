@@ -40,7 +40,8 @@ public:
   /*! How well the ascent is going: \f$ \|\mathbf{P}\nabla\mathcal{V}_\sigma\| / (k_\sigma\|\mathbf{v}\|) \f$, about 2 for a
       lateral motion, near 0 where the gradient ascent is stuck on its symmetric equilibrium (a pure
       rotation about the optical axis, an approach along it); infinite while the camera is still
-      starting from rest (|v| < 0.01 m/s). \param P the projector of the norm task (6x6). */
+      starting from rest (|v| < 0.01 m/s). \param s the features (2N), \param u the twist (6),
+      \param P the projector of the norm task (6x6). */
   double ascentRatio(const vpColVector &s, const vpColVector &u, const vpMatrix &P) const;
   /*! The unit direction of the null space along which \f$ \sigma^2 \f$ grows fastest: the top
       eigenvector of \f$ \mathbf{P}\,\mathrm{diag}(\mathbf{Q}, \mathbf{0})\,\mathbf{P} \f$ (\f$ \sigma^2 = \mathbf{v}^T\mathbf{Q}\mathbf{v} \f$)
@@ -64,10 +65,15 @@ public:
   */
   void addSwirlPenalty(const vpColVector &e, const vpColVector &eDot, const vpMatrix &L, vpColVector &r) const;
 
+  /*! Gradient step k of \f$ \mathbf{r} = k\nabla_\mathbf{u}\mathcal{V} \f$. */
   double k() const { return m_k; }
+  /*! Weight \f$ k_\sigma \f$ of the excitation reward. */
   double kSigma() const { return m_kSigma; }
+  /*! Saturation \f$ \gamma \f$ of the log reward. */
   double gamma() const { return m_gamma; }
+  /*! Damping \f$ k_d \f$ of the whole twist. */
   double kd() const { return m_kd; }
+  /*! Weight \f$ k_e \f$ of the swirl penalty (0: none). */
   double kE() const { return m_kE; }
 
 private:

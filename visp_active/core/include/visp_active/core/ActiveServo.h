@@ -106,7 +106,9 @@ public:
   /*!
     \param sStar desired features s* (2N, normalized, N >= 3),
     \param chiStar inverse depths at the desired pose (N): the constant of DepthSource::Constant;
-    may be empty for the other sources.
+    may be empty for the other sources,
+    \param law the control law, \param depth where the inverse depths of the laws come from,
+    \param settings gains and switches (ServoSettings::validate).
     Throws std::invalid_argument naming the setting when one is out of range.
   */
   ActiveServo(const vpColVector &sStar, const vpColVector &chiStar, ControlLaw law, DepthSource depth,
@@ -179,6 +181,7 @@ public:
   const vpColVector &predictedFeatures() const { return m_sPredicted; }
   /*! \f$ \nu = \|\mathbf{e}\| \f$ of the last period; NaN before the first measurement. */
   double nu() const;
+  /*! The desired features s* (2N). */
   const vpColVector &desiredFeatures() const { return m_sStar; }
 
   /*! True once a measurement came in. */
@@ -198,8 +201,11 @@ public:
   /*! The activation criterion (ControlLaw::Active). */
   const ActivationCriterion &criterion() const { return m_criterion; }
 
+  /*! The control law it was built with. */
   ControlLaw law() const { return m_law; }
+  /*! Where the inverse depths of the laws come from. */
   DepthSource depthSource() const { return m_depth; }
+  /*! The gains and switches it was built with. */
   const ServoSettings &settings() const { return m_settings; }
 
 private:

@@ -43,6 +43,7 @@ public:
   void acceleration(const NormTask &task, const vpColVector &e, const vpMatrix &L, const vpMatrix &Ldot,
                     const vpColVector &u, vpColVector &out) const;
 
+  /*! Rate \f$ k_a \f$ (1/s) at which \f$ \mathbf{e}_\perp \f$ decays. */
   double kAlign() const { return m_kAlign; }
 
 private:

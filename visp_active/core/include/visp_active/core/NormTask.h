@@ -62,7 +62,9 @@ public:
   /*! The same into \p out (6), without allocating; \p out may be \p r. */
   void acceleration(const vpColVector &r, vpColVector &out) const;
 
+  /*! Proportional gain \f$ k_p \f$ of (4). */
   double kp() const { return m_kp; }
+  /*! Derivative gain \f$ k_v \f$ of (4). */
   double kv() const { return m_kv; }
 
 private:

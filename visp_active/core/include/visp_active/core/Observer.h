@@ -100,7 +100,9 @@ public:
   /*! Restores a state copyState() wrote for the same number of points. */
   void setState(const double *src);
 
+  /*! Estimation gain \f$ \alpha \f$ of (2). */
   double alpha() const { return m_alpha; }
+  /*! Gain d of the image direction the motion does not excite (\f$ \mathbf{H}_i \f$ across n). */
   double d() const { return m_d; }
   /*! Number of points N. */
   unsigned int pointCount() const { return m_chiHat.size(); }

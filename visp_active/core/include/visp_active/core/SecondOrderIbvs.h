@@ -60,7 +60,9 @@ public:
       directions of L (6x6), into \p P. */
   static void freedProjector(const vpMatrix &L, unsigned int freed, vpMatrix &P);
 
+  /*! Proportional gain \f$ k_p \f$ of (3). */
   double kp() const { return m_kp; }
+  /*! Derivative gain \f$ k_v \f$ of (3). */
   double kv() const { return m_kv; }
 
 private:

@@ -22,8 +22,8 @@ namespace visp_active
 class FreeCamera : public Robot
 {
 public:
-  /*! \param cMo0 initial pose; \param maxTranslationSpeed, \param maxRotationSpeed largest |v_i|
-      (m/s) and |w_i| (rad/s), 0 for none. */
+  /*! \param cMo0 initial pose; \param maxTranslationSpeed largest |v_i| (m/s), 0 for none;
+      \param maxRotationSpeed largest |w_i| (rad/s), 0 for none. */
   explicit FreeCamera(const vpHomogeneousMatrix &cMo0, double maxTranslationSpeed = 0, double maxRotationSpeed = 0);
 
   std::string name() const override { return "free_camera"; }

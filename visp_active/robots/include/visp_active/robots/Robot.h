@@ -93,6 +93,7 @@ public:
   const std::string &status() const { return m_status; }
   /*! What stopped the robot, naming the joint; empty while "ok". */
   const std::string &message() const { return m_message; }
+  /*! True once the robot has stopped at one of its limits (status() is not "ok"): for good. */
   bool stopped() const { return m_status != "ok"; }
 
 protected:
@@ -101,6 +102,8 @@ protected:
   /*! Throws std::invalid_argument unless v holds 6 finite numbers. */
   static void checkTwist(const vpColVector &v, const char *where);
 
+  /*! The twist velocity() returns (camera frame, 6): setVelocity() of the derived class sets it
+      after its limits, stop() zeroes it. */
   vpColVector m_velocity = vpColVector(6, 0.0);
 
 private:

@@ -69,9 +69,13 @@ public:
 
   /*! Joint velocities of the last command after saturation (rad/s). */
   const vpColVector &jointVelocities() const { return m_qDot; }
+  /*! Lower joint limits of vpViper850 (rad, 6). */
   vpColVector jointMin() const { return m_model.getJointMin(); }
+  /*! Upper joint limits of vpViper850 (rad, 6). */
   vpColVector jointMax() const { return m_model.getJointMax(); }
+  /*! The joint speed limit (rad/s) setVelocity() saturates to. */
   double maxJointSpeed() const { return m_maxJointSpeed; }
+  /*! The target's pose in the base frame. */
   const vpHomogeneousMatrix &fMo() const { return m_fMo; }
 
 private:

@@ -36,7 +36,7 @@ struct CaseMetrics {
   double nuDecayRate;      //!< -d ln(nu) / dt over the last decayWindow seconds (1/s)
   bool earlyStop = false;  //!< true when the run stopped once converged (the final values are at the stop)
   bool converged = false;  //!< completed with nu_final <= Scenario::convergedTolerance nu0
-  unsigned int samples = 0;
+  unsigned int samples = 0; //!< control steps added
 
   static constexpr double kDecayWindow = 4; //!< seconds of nuDecayRate
 

@@ -43,7 +43,7 @@ DepthSource caseDepthSource(Case c);
   Scenario::recordEvery; none when 0), row-major, and its metrics, always.
 */
 struct CaseLog {
-  unsigned int pointCount = 0;
+  unsigned int pointCount = 0;   //!< N, the number of points (the 2N and N per sample below)
   std::vector<double> t;         //!< time (s)
   std::vector<double> nu;        //!< ||s - s*|| of the last measured features (held between frames)
   std::vector<double> nuTrue;    //!< ||s - s*|| of the exact projection
@@ -129,8 +129,11 @@ public:
   /*! Up to \p n steps, under the same rule; returns how many ran (fewer once the run ended). */
   unsigned int runSteps(unsigned int n);
 
+  /*! The log so far (complete once the run has ended). */
   const CaseLog &log() const { return m_log; }
+  /*! The scenario it runs (validated). */
   const Scenario &scenario() const { return m_scenario; }
+  /*! Which of the paper's cases it runs. */
   Case caseId() const { return m_case; }
   /*! Desired features s* (2N). */
   const vpColVector &desiredFeatures() const { return m_servo.desiredFeatures(); }

@@ -18,7 +18,8 @@ namespace visp_active
 class GeometricSensor : public FeatureSensor
 {
 public:
-  /*! \param rate frames per second (0: every control step). */
+  /*! \param scenario the one whose points it projects (Scenario::project), \param rate frames per
+      second (0: every control step). */
   explicit GeometricSensor(const Scenario &scenario, double rate = 0) : FeatureSensor(rate), m_scenario(scenario)
   {
   }

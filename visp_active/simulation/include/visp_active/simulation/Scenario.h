@@ -72,8 +72,8 @@ struct Scenario : ServoSettings {
   /*! The same into \p out, without allocating. */
   void seenFrom(const vpHomogeneousMatrix &cMo, double t, vpHomogeneousMatrix &out) const;
 
-  /*! The most control steps a run may take, and the most bytes its kept series may need. */
-  static constexpr double kMaxSteps = 1e9, kMaxRecordBytes = 4e9;
+  /*! The most control steps a run may take. */
+  static constexpr double kMaxSteps = 1e9, kMaxRecordBytes = 4e9; //!< the most bytes its kept series may need
   /*! The most target points (the control step is linear in their number, validation too). */
   static constexpr unsigned int kMaxPoints = 10000;
 

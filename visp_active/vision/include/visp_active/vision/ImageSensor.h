@@ -53,7 +53,8 @@ struct ImageSettings {
 class ImageSensor : public FeatureSensor
 {
 public:
-  /*! \param points the target's points (Scenario::points, one a row). Throws
+  /*! \param settings the camera, its faults and the detector (ImageSettings::validate),
+      \param points the target's points (Scenario::points, one a row). Throws
       std::invalid_argument unless they are the squareCorners() of a square, the tag's black square. */
   ImageSensor(const ImageSettings &settings, const vpMatrix &points);
   /*! Renders the view from cMo, then detects the tag (in the predicted window first). */
@@ -63,13 +64,15 @@ public:
   void predict(const vpColVector &s) override;
   std::string mode() const override { return "image"; }
 
+  /*! The settings it was built with. */
   const ImageSettings &settings() const { return m_settings; }
   /*! The last rendered frame. */
   const vpImage<unsigned char> &image() const { return m_image; }
   /*! Detected corners of the last frame in pixels (empty when not detected or dropped). */
   const std::vector<vpImagePoint> &corners() const { return m_corners; }
-  /*! Frames taken, and those in which the tag was found. */
+  /*! Frames taken (dropped ones included). */
   unsigned int frames() const { return m_frames; }
+  /*! Frames in which the tag was found. */
   unsigned int detections() const { return m_detections; }
   /*! Frames in which the tag was found in the predicted window, without searching the whole image. */
   unsigned int windowDetections() const { return m_windowDetections; }
@@ -77,8 +80,9 @@ public:
   const vpRect &window() const { return m_window; }
   /*! The decimation of the next frame's window search. */
   double windowDecimation() const { return m_windowDecimation; }
-  /*! Seconds spent rendering and detecting, summed over frames. */
+  /*! Seconds spent rendering, summed over frames. */
   double renderSeconds() const { return m_renderSeconds; }
+  /*! Seconds spent detecting, summed over frames. */
   double detectSeconds() const { return m_detectSeconds; }
   /*! The rendered scene. */
   TagScene &scene() { return m_scene; }

@@ -64,8 +64,8 @@ struct ImageFaults {
 class TagScene
 {
 public:
-  /*! Cells of the texture across and cells of the black square across. */
-  static constexpr double kTextureCells = 12, kTagCells = 8;
+  /*! Cells of the texture across. */
+  static constexpr double kTextureCells = 12, kTagCells = 8; //!< cells of the black square across
   /*! Grey level of the background. */
   static constexpr unsigned char kBackground = 128;
 
