@@ -8,10 +8,12 @@ LIB_BUILD := build/install-test
 PREFIX := $(CURDIR)/build/prefix
 EXAMPLES := servo-camera servo-viper850
 APT_PACKAGES := build-essential cmake ninja-build pkg-config git libvisp-dev libeigen3-dev libgtest-dev python3-dev python3-venv xvfb xauth
+DOCS_PACKAGES := doxygen
+VERSION := $(shell sed -n 's/^project.visp_active VERSION \([0-9.]*\).*/\1/p' CMakeLists.txt)
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 SOURCES := $(shell find CMakeLists.txt pyproject.toml visp_active python examples data benchmarks -type f \( -name '*.cpp' -o -name '*.h' -o -name '*.py' -o -name '*.txt' -o -name '*.toml' -o -name '*.png' \) 2>/dev/null)
 
-.PHONY: demo test system install cpp-test examples py-test sanitize bench bench-venv clean
+.PHONY: demo test system install cpp-test examples py-test sanitize bench bench-venv docs clean
 
 demo: install
 	$(VENV)/bin/visp-active paper --mode geometric --out results/paper
@@ -19,13 +21,18 @@ demo: install
 
 test: install cpp-test examples py-test
 
-# System packages: installed only when missing (apt-get; sudo when not root).
+# System packages: $(call apt_install,LIST) installs those of LIST that are missing (apt-get; sudo
+# when not root).
+define apt_install
+@missing=$$(for p in $(1); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q ' installed$$' || echo $$p; done); \
+if [ -n "$$missing" ]; then \
+  echo "installing Debian packages:" $$missing; \
+  $(SUDO) apt-get update -qq && $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing; \
+fi
+endef
+
 system:
-	@missing=$$(for p in $(APT_PACKAGES); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q ' installed$$' || echo $$p; done); \
-	if [ -n "$$missing" ]; then \
-	  echo "installing Debian packages:" $$missing; \
-	  $(SUDO) apt-get update -qq && $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing; \
-	fi
+	$(call apt_install,$(APT_PACKAGES))
 
 $(VPY): | system
 	@echo "creating the virtual environment $(VENV)"
@@ -83,6 +90,20 @@ bench: install bench-venv
 
 py-test: install
 	VISP_ACTIVE_EXAMPLES=$(CURDIR)/build/examples $(VPY) -m pytest -q
+
+# The C++ API reference (docs/Doxyfile: the public headers of the four modules) into build/docs/html,
+# with Debian's doxygen. Fails on any warning (an undocumented public member, a malformed comment):
+# they are all printed, and kept in build/docs/warnings.log. Run by .ci/run after `make test`.
+docs:
+	$(call apt_install,$(DOCS_PACKAGES))
+	@rm -rf build/docs && mkdir -p build/docs
+	@VISP_ACTIVE_VERSION=$(VERSION) doxygen docs/Doxyfile 2> build/docs/stderr.log; status=$$?; \
+	cat build/docs/warnings.log build/docs/stderr.log >&2; \
+	if [ $$status != 0 ] || [ -s build/docs/warnings.log ] || [ -s build/docs/stderr.log ]; then \
+	  echo "make docs: failed (doxygen exit $$status; warnings: $$(grep -cE ': (warning|error): ' build/docs/warnings.log), kept in build/docs/warnings.log)" >&2; \
+	  exit 1; \
+	fi
+	@echo "API reference: build/docs/html/index.html"
 
 clean:
 	rm -rf build $(VENV) $(BENCH_VENV) results
