@@ -15,12 +15,17 @@ names is first used: ``import visp_active`` loads none of ViSP, a geometric run 
 detection library.
 
 The naming rule of the bindings, one for all: C++ ``camelCase`` members and functions are Python
-``snake_case`` (``predictedFeatures()`` -> ``predicted_features``); a const member function
-without arguments that returns a value (a getter) is a read-only property, one with arguments or
-that acts is a method; public data members are read-write attributes; static member functions are
-static methods; enum values are the C++ names in upper case (``ControlLaw::Active`` ->
-``ControlLaw.ACTIVE``); ViSP's vpColVector and vpMatrix are numpy arrays, vpHomogeneousMatrix a
-4x4 array. Members deliberately left out are listed in ``tests/python/test_bindings_mirror.py``.
+``snake_case`` (``predictedFeatures()`` -> ``predicted_features``, a number with its unit apart:
+``tNu1pct`` -> ``t_nu_1pct``), but ViSP's pose names, which are frames, stay (``cMo``, ``cdMo``,
+``fMo``); a const member function without arguments that returns a value (a getter) is a
+read-only property, one with arguments or that acts is a method, and its allocation-free
+overload (the one filling an output argument) is the same Python function; public data members
+are attributes; static member functions are static methods and ``static constexpr`` constants
+upper-case class attributes (``Scenario::kMaxSteps`` -> ``Scenario.MAX_STEPS``); enum values are
+the C++ names in upper case (``ControlLaw::Active`` -> ``ControlLaw.ACTIVE``); ViSP's vpColVector
+and vpMatrix are numpy arrays, vpHomogeneousMatrix a 4x4 array, a default argument is the C++
+one. Members deliberately left out are listed, with why, in tests/python/test_bindings_mirror.py,
+which checks the rule against every public header.
 Above the bindings, PaperExperiment runs the paper's four cases and Study a population of them.
 """
 from __future__ import annotations

@@ -40,6 +40,8 @@ def guard(cls) -> None:
         if name in ("_address", "__init__", "__new__", "__repr__", "__getstate__", "__setstate__", "__doc__",
                     "__module__", "__dict__", "__weakref__") or name.startswith("__pybind11"):
             continue
+        if type(attr).__name__ == "pybind11_static_property":  # a class constant: nothing to guard
+            continue
         if isinstance(attr, property):
             setattr(cls, name, property(_wrap(attr.fget) if attr.fget else None,
                                         _wrap(attr.fset) if attr.fset else None, None, attr.__doc__))

@@ -32,9 +32,9 @@ def _parser() -> argparse.ArgumentParser:
     paper.add_argument("--config", help="TOML scenario (keys as in data/paper.toml; default: the paper's)")
     paper.add_argument("--initial-pose", nargs=6, type=float, metavar=("TX", "TY", "TZ", "RX", "RY", "RZ"),
                        help="initial cMo: metres and theta-u degrees")
-    paper.add_argument("--robot", choices=ROBOTS, help="robot carrying the camera (default: free_camera, robot.kind)")
+    paper.add_argument("--robot", choices=ROBOTS, help="robot carrying the camera (default: the configuration's robot.kind)")
     paper.add_argument("--camera-rate", type=float, metavar="HZ",
-                       help="image mode: frames per second (default 60, camera.rate)")
+                       help="image mode: frames per second (default: the configuration's camera.rate)")
     paper.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
                        help="progress bar on stderr (default: when stderr is a terminal)")
     batch = sub.add_parser("batch", help="a study over many scenarios: parallel, resumable (runs.jsonl)")

@@ -42,7 +42,7 @@ TEST(Scenario, RejectsNegativeGains)
   for (auto [member, key] : {std::pair<double Scenario::*, const char *>{&Scenario::kp, "control.kp"},
                              {&Scenario::kv, "control.kv"},
                              {&Scenario::alpha, "observer.alpha"},
-                             {&Scenario::kd, "active.k_d"},
+                             {&Scenario::kD, "active.k_d"},
                              {&Scenario::kSigma, "active.k_sigma"}}) {
     Scenario sc;
     sc.*member = -1;

@@ -20,7 +20,7 @@ def python_loop(scenario: Scenario, case: Case):
     camera = FreeCamera(scenario.cMo)
     rows, chi_hat = [], []
     for k in range(round(scenario.duration / scenario.dt) + 1):
-        cMo = camera.cMo()
+        cMo = camera.cMo
         s, chi = scenario.project(cMo)
         servo.set_true_depths(chi)
         u = camera.velocity
@@ -94,7 +94,7 @@ def _open_loop(steps: int):
         twist = 0.05 * np.sin(0.01 * k + np.arange(6))
         twist[0] += 0.1
         camera.set_velocity(twist)
-        s.append(sc.project(camera.cMo())[0])
+        s.append(sc.project(camera.cMo)[0])
         u.append(camera.velocity.copy())
         camera.move(sc.dt)
     return sc, s, u
@@ -166,7 +166,7 @@ def test_motion_limits_from_a_robot_bound_the_command():
     servo = ActiveServo(s_star, chi_star, ControlLaw.ACTIVE, DepthSource.OBSERVER, sc)
     for k in range(500):
         servo.set_motion_limits(camera.motion_limits())
-        servo.update(sc.project(camera.cMo())[0], k * sc.dt, camera.velocity)
+        servo.update(sc.project(camera.cMo)[0], k * sc.dt, camera.velocity)
         assert np.all(np.abs(servo.command[:3]) <= 0.05 * (1 + 1e-12))
         camera.move(sc.dt)
         camera.set_velocity(servo.command)

@@ -117,7 +117,7 @@ def test_sizes_the_renderer_and_detector_cannot_take_are_refused(tmp_path):
         assert detector.detect(np.full(shape, 17, np.uint8)) is None, shape
     assert TagDetector.min_image_side(1.0) == 4
     with pytest.raises(ValueError, match="32767"):
-        detector.detect(np.full((4, TagDetector.max_image_side + 1), 128, np.uint8))
+        detector.detect(np.full((4, TagDetector.MAX_IMAGE_SIDE + 1), 128, np.uint8))
     cam = CameraSettings()
     cam.width = 32768
     with pytest.raises(ValueError, match=r"camera\.width.*\[16, 32767\]"):

@@ -26,7 +26,7 @@ def _late_camera_loop(pose, honest: bool, latency=0.033, rate=60.0, duration=5.0
     for k in range(round(duration / sc.dt) + 1):
         t = k * sc.dt
         try:
-            s, _ = sc.project(camera.cMo())
+            s, _ = sc.project(camera.cMo)
         except ValueError:  # behind the camera: the run left physics
             return float("nan"), servo.status
         nu0 = nu0 or float(np.linalg.norm(s - s_star))

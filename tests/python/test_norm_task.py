@@ -24,7 +24,7 @@ def _task(seed):
 @given(st.integers(0, 2**32 - 1))
 def test_projector_is_rank_five_and_annihilates_J(seed):
     task, *_ = _task(seed)
-    P = task.projector()
+    P = task.projector
     J = task.jacobian
     np.testing.assert_allclose(J @ P, 0, atol=1e-12 * np.linalg.norm(J))  # rounding of a 6x6 product
     assert np.linalg.matrix_rank(P, tol=1e-9) == 5

@@ -73,7 +73,7 @@ def test_viper850_from_python():
     config = load_config(robot="viper850")
     robot = make_robot(config.scenario.robot, config.scenario.cMo)
     assert isinstance(robot, Viper850Robot) and robot.name == "viper850"
-    np.testing.assert_allclose(robot.cMo(), config.scenario.cMo, atol=1e-9)
+    np.testing.assert_allclose(robot.cMo, config.scenario.cMo, atol=1e-9)
     q0 = robot.joint_positions
     assert np.all(q0 > robot.joint_min) and np.all(q0 < robot.joint_max)
     robot.set_velocity(np.array([0.0, 0.0, 0.05, 0.0, 0.0, 0.1]))

@@ -28,6 +28,6 @@ void bindActiveCost(py::module_ &m)
       .def_property_readonly("k", &ActiveCost::k)
       .def_property_readonly("k_sigma", &ActiveCost::kSigma)
       .def_property_readonly("gamma", &ActiveCost::gamma)
-      .def_property_readonly("k_d", &ActiveCost::kd)
+      .def_property_readonly("k_d", &ActiveCost::kD)
       .def_property_readonly("k_e", &ActiveCost::kE);
 }

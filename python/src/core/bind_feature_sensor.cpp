@@ -9,6 +9,19 @@ void bindFeatureSensor(py::module_ &m)
 {
   py::class_<FeatureSensor, std::shared_ptr<FeatureSensor>>(m, "FeatureSensor", "Source of the point features")
       .def_property_readonly("_address", visp_active_py::address<FeatureSensor>())
+      .def("frame_due", &FeatureSensor::frameDue, py::arg("k"), py::arg("dt"), "whether control step k takes a frame")
+      .def("frame_due_at", &FeatureSensor::frameDueAt, py::arg("t_previous"), py::arg("t"),
+           "whether a frame falls in (t_previous, t]")
+      .def(
+          "measure",
+          [](FeatureSensor &sensor, const vpHomogeneousMatrix &cMo) -> py::object {
+            vpColVector s;
+            if (!sensor.measure(cMo, s))
+              return py::none();
+            return py::cast(s);
+          },
+          py::arg("cMo"), "the features seen from cMo (2N, normalized), None when there is no measurement")
+      .def("predict", &FeatureSensor::predict, py::arg("s"), "where the controller expects the features next")
       .def_property_readonly("period", &FeatureSensor::period)
       .def_property_readonly("mode", &FeatureSensor::mode);
 }

@@ -15,6 +15,6 @@ void bindMotionLimits(py::module_ &m)
       .def_readwrite("margins", &visp_active::MotionLimits::margins, "m (p): distances to the limits")
       .def_readwrite("bands", &visp_active::MotionLimits::bands, "beta (p): moved away from below this margin")
       .def("validate", &visp_active::MotionLimits::validate)
-      .def("empty", &visp_active::MotionLimits::empty);
+      .def_property_readonly("empty", &visp_active::MotionLimits::empty);
   visp_active_py::definePickle<visp_active::MotionLimits>(limits);
 }

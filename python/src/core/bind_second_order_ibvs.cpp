@@ -8,6 +8,14 @@ using visp_active::SecondOrderIbvs;
 void bindSecondOrderIbvs(py::module_ &m)
 {
   py::class_<SecondOrderIbvs>(m, "SecondOrderIbvs", "Classical second-order IBVS, eq. (3)")
+      .def_static(
+          "freed_projector",
+          [](const vpMatrix &L, unsigned int freed) {
+            vpMatrix P;
+            SecondOrderIbvs::freedProjector(L, freed, P);
+            return P;
+          },
+          py::arg("L"), py::arg("freed"), "the projector onto L's `freed` weakest right singular vectors (6x6)")
       .def(py::init<double, double>(), py::arg("kp"), py::arg("kv"))
       .def("acceleration", py::overload_cast<const vpColVector &, const vpMatrix &, const vpMatrix &, const vpColVector &>(
                                            &SecondOrderIbvs::acceleration, py::const_), py::arg("e"), py::arg("L"), py::arg("L_dot"), py::arg("u"))

@@ -19,7 +19,7 @@ void bindServoSettings(py::module_ &m)
       .def_readwrite("k", &ServoSettings::k, "active.k: gradient step of r = k grad V")
       .def_readwrite("gamma", &ServoSettings::gamma, "active.gamma: saturation of the log reward of V")
       .def_readwrite("k_sigma", &ServoSettings::kSigma, "active.k_sigma: weight of the excitation reward of V")
-      .def_readwrite("k_d", &ServoSettings::kd, "active.k_d: damping of the whole twist in V")
+      .def_readwrite("k_d", &ServoSettings::kD, "active.k_d: damping of the whole twist in V")
       .def_readwrite("k_e", &ServoSettings::kE, "active.k_e: weight of the swirl penalty in V; 0: none")
       .def_readwrite("activation", &ServoSettings::activation, "active.activation")
       .def_readwrite("threshold_on", &ServoSettings::thresholdOn,

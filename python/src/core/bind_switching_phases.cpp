@@ -25,5 +25,9 @@ void bindSwitchingPhases(py::module_ &m)
       .def_property_readonly("phase", &SwitchingPhases::phase)
       .def_property_readonly("switch_time", &SwitchingPhases::switchTime)
       .def_property_readonly("classical_time", &SwitchingPhases::classicalTime)
-      .def_property_readonly("alignment_forced", &SwitchingPhases::alignmentForced);
+      .def_property_readonly("alignment_forced", &SwitchingPhases::alignmentForced)
+      .def_property_readonly("nu_switch", &SwitchingPhases::nuSwitch)
+      .def_property_readonly("align_ratio", &SwitchingPhases::alignRatio)
+      .def_property_readonly("nu_floor", &SwitchingPhases::nuFloor)
+      .def_property_readonly("align_when_inactive", &SwitchingPhases::alignWhenInactive);
 }

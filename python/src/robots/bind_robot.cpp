@@ -33,7 +33,7 @@ void bindRobot(py::module_ &m)
                                             "A robot carrying the camera: a twist in, a camera pose out (vpRobot-like)")
       .def_property_readonly("_address", visp_active_py::address<Robot>())
       .def_property_readonly("name", &Robot::name)
-      .def("cMo", &Robot::cMo, "camera pose with respect to the target")
+      .def_property_readonly("cMo", &Robot::cMo, "camera pose with respect to the target")
       .def("set_velocity", &Robot::setVelocity, py::arg("v"),
            "commands the camera twist (camera frame) for the coming period; the robot applies its limits")
       .def_property_readonly("velocity", &Robot::velocity, "the twist the robot executes after its limits")

@@ -20,5 +20,7 @@ void bindViper850Robot(py::module_ &m)
       .def_property_readonly("joint_min", &Viper850Robot::jointMin)
       .def_property_readonly("joint_max", &Viper850Robot::jointMax)
       .def_property_readonly("max_joint_speed", &Viper850Robot::maxJointSpeed)
-      .def_property_readonly("fMo", &Viper850Robot::fMo);
+      .def_property_readonly("fMo", &Viper850Robot::fMo)
+      .def_property_readonly_static("JOINT_BAND", [](py::object) { return Viper850Robot::kJointBand; },
+                                    "rad: within this of a joint limit the servo pushes away");
 }

@@ -48,6 +48,12 @@ void bindScenario(py::module_ &m)
             return py::make_tuple(s, chi);
           },
           py::arg("cMo"), "exact projection: (s, chi)")
+      .def("displaced_at", &Scenario::displacedAt, py::arg("t"), "whether the target has moved at time t")
+      .def("seen_from", py::overload_cast<const vpHomogeneousMatrix &, double>(&Scenario::seenFrom, py::const_),
+           py::arg("cMo"), py::arg("t"), "the pose of the (possibly displaced) target from camera pose cMo at time t")
+      .def_property_readonly_static("MAX_STEPS", [](py::object) { return Scenario::kMaxSteps; })
+      .def_property_readonly_static("MAX_RECORD_BYTES", [](py::object) { return Scenario::kMaxRecordBytes; })
+      .def_property_readonly_static("MAX_POINTS", [](py::object) { return Scenario::kMaxPoints; })
       .def("validate", &Scenario::validate)
       .def("copy", [](const Scenario &sc) { return Scenario(sc); });
   visp_active_py::definePickle<Scenario>(scenario);

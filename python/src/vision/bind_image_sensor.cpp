@@ -25,6 +25,31 @@ void bindImageSensor(py::module_ &m)
                                                                        "Rendered AprilTag detected by ViSP")
       .def(py::init<const ImageSettings &, const vpMatrix &>(), py::arg("settings"), py::arg("points"))
       .def_property_readonly("image", &ImageSensor::image, "last rendered frame")
+      .def_property_readonly("settings", &ImageSensor::settings)
+      .def_property_readonly(
+          "corners",
+          [](const ImageSensor &sensor) {
+            const auto &corners = sensor.corners();
+            py::array_t<double> px({static_cast<py::ssize_t>(corners.size()), static_cast<py::ssize_t>(2)});
+            for (size_t k = 0; k < corners.size(); ++k) {
+              px.mutable_at(k, 0) = corners[k].get_u();
+              px.mutable_at(k, 1) = corners[k].get_v();
+            }
+            return px;
+          },
+          "the last frame's detected corners (N x 2, u v pixels); 0 rows when none")
+      .def_property_readonly(
+          "window",
+          [](const ImageSensor &sensor) -> py::object {
+            const vpRect &w = sensor.window();
+            if (w.getWidth() <= 0 || w.getHeight() <= 0)
+              return py::none();
+            return py::make_tuple(w.getLeft(), w.getTop(), w.getRight(), w.getBottom());
+          },
+          "(u_min, v_min, u_max, v_max) pixels the next frame searches first, None when there is none")
+      .def_property_readonly("window_decimation", &ImageSensor::windowDecimation)
+      .def("scene", &ImageSensor::scene, py::return_value_policy::reference_internal, "the rendered scene")
+      .def_property_readonly_static("WINDOW_MARGIN", [](py::object) { return ImageSensor::kWindowMargin; })
       .def_property_readonly("frames", &ImageSensor::frames)
       .def_property_readonly("detections", &ImageSensor::detections)
       .def_property_readonly("window_detections", &ImageSensor::windowDetections,

@@ -48,10 +48,19 @@ void bindTagDetector(py::module_ &m)
           py::arg("image"), py::arg("window") = py::none(), py::arg("decimation") = 1.0,
           "(s, corners (4 x 2, u v pixels)) or None when the tag is not found, or the image is too small for the "
           "detector; window = (u_min, v_min, u_max, v_max) pixels searches that crop only, at that decimation; "
-          "ValueError for an image side over max_image_side")
+          "ValueError for an image side over MAX_IMAGE_SIDE")
       .def_static("min_image_side", &TagDetector::minImageSide, py::arg("decimation"),
                   "shortest image side the detector takes at a decimation")
       .def_static("decimation_for", &TagDetector::decimationFor, py::arg("cell_pixels"),
                   "decimation that keeps the corners' accuracy for tag cells this wide")
-      .def_readonly_static("max_image_side", &TagDetector::kMaxImageSide);
+      .def_property_readonly_static("MAX_IMAGE_SIDE", [](py::object) { return TagDetector::kMaxImageSide; })
+      .def_property_readonly_static("MIN_DECIMATED_CELL", [](py::object) { return TagDetector::kMinDecimatedCell; })
+      .def_property_readonly_static("MAX_DECIMATION", [](py::object) { return TagDetector::kMaxDecimation; })
+      .def_property_readonly_static(
+          "CORNER_ORDER",
+          [](py::object) {
+            return py::make_tuple(TagDetector::kCornerOrder[0], TagDetector::kCornerOrder[1],
+                                  TagDetector::kCornerOrder[2], TagDetector::kCornerOrder[3]);
+          },
+          "the detector's corner k is the target's point CORNER_ORDER[k]");
 }

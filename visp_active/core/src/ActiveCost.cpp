@@ -17,21 +17,21 @@ namespace
 constexpr double kMovingSpeed = 0.01;
 } // namespace
 
-ActiveCost::ActiveCost(double k, double kSigma, double gamma, double kd, double kE)
-  : m_k(k), m_kSigma(kSigma), m_gamma(gamma), m_kd(kd), m_kE(kE)
+ActiveCost::ActiveCost(double k, double kSigma, double gamma, double kD, double kE)
+  : m_k(k), m_kSigma(kSigma), m_gamma(gamma), m_kD(kD), m_kE(kE)
 {
   if (!(kE >= 0) || !std::isfinite(kE))
     throw std::invalid_argument("ActiveCost: kE must be >= 0 (0: no swirl penalty), got " + formatNumber(kE));
   requirePositive(k, "ActiveCost: k");
   requirePositive(kSigma, "ActiveCost: kSigma");
   requirePositive(gamma, "ActiveCost: gamma");
-  requirePositive(kd, "ActiveCost: kd");
+  requirePositive(kD, "ActiveCost: kD");
 }
 
 double ActiveCost::value(const vpColVector &s, const vpColVector &u) const
 {
   const double sigma2 = SfmModel::meanSigmaSquared(s, u);
-  return m_kSigma * m_gamma * std::log((m_gamma + sigma2) / m_gamma) - 0.5 * m_kd * u.sumSquare();
+  return m_kSigma * m_gamma * std::log((m_gamma + sigma2) / m_gamma) - 0.5 * m_kD * u.sumSquare();
 }
 
 double ActiveCost::excitationGradient(const vpColVector &s, const vpColVector &u, double *grad) const
@@ -57,7 +57,7 @@ void ActiveCost::gradient(const vpColVector &s, const vpColVector &u, vpColVecto
   excitationGradient(s, u, grad);
   out.resize(6, false);
   for (unsigned int k = 0; k < 6; ++k)
-    out[k] = grad[k] - u[k] * m_kd;
+    out[k] = grad[k] - u[k] * m_kD;
 }
 
 vpColVector ActiveCost::term(const vpColVector &s, const vpColVector &u, bool active) const
@@ -77,7 +77,7 @@ void ActiveCost::term(const vpColVector &s, const vpColVector &u, bool active, v
   SfmModel::checkSizes(s, nullptr, u, "ActiveCost::term");
   out.resize(6, false);
   for (unsigned int k = 0; k < 6; ++k)
-    out[k] = u[k] * (-m_k * m_kd);
+    out[k] = u[k] * (-m_k * m_kD);
 }
 
 void ActiveCost::addSwirlPenalty(const vpColVector &e, const vpColVector &eDot, const vpMatrix &L,

@@ -81,7 +81,7 @@ ActiveServo::ActiveServo(const vpColVector &sStar, const vpColVector &chiStar, C
                          const ServoSettings &settings)
   : m_settings(validated(settings)), m_law(law), m_depth(depth), m_ibvs(settings.kp, settings.kv),
     m_norm(settings.kp, settings.kv), m_align(settings.kAlign),
-    m_cost(settings.k, settings.kSigma, settings.gamma, settings.kd, settings.kE),
+    m_cost(settings.k, settings.kSigma, settings.gamma, settings.kD, settings.kE),
     m_criterion(settings.activation, settings.thresholdOn, settings.thresholdOff, settings.alpha),
     m_phases(settings), m_sStar(sStar), m_chiStar(chiStar),
     m_uDot(6, 0.0), m_command(6, 0.0), m_lastCorrection(-settings.dt),
@@ -470,7 +470,7 @@ void ActiveServo::orbitExcitation(const vpColVector &u, vpColVector &r)
   const double lateral = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
   const double target = lateral > 0 ? m_settings.orbitSpeed / lateral : 0, along = d * u;
   for (unsigned int k = 0; k < 6; ++k)
-    r[k] = -m_settings.k * m_settings.kd * u[k] + d[k] * (m_settings.k * kSeedRate * (target - along));
+    r[k] = -m_settings.k * m_settings.kD * u[k] + d[k] * (m_settings.k * kSeedRate * (target - along));
 }
 
 void ActiveServo::addLimitAvoidance(vpColVector &r) const
@@ -486,7 +486,7 @@ void ActiveServo::addLimitAvoidance(vpColVector &r) const
     const double g2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2] + g[3] * g[3] + g[4] * g[4] + g[5] * g[5];
     if (!(g2 > 0))
       continue;
-    const double push = m_settings.k * m_settings.kd * m_settings.limitRate * (lim.bands[j] - lim.margins[j]) / g2;
+    const double push = m_settings.k * m_settings.kD * m_settings.limitRate * (lim.bands[j] - lim.margins[j]) / g2;
     for (unsigned int k = 0; k < 6; ++k)
       r[k] += push * g[k];
   }

@@ -15,7 +15,7 @@ void ServoSettings::validate() const
   const std::pair<double, const char *> positives[] = {
       {chiHat0, "observer.chi_hat0"}, {alpha, "observer.alpha"},     {d, "observer.d"},
       {kp, "control.kp"},             {kv, "control.kv"},            {k, "active.k"},
-      {gamma, "active.gamma"},        {kSigma, "active.k_sigma"},    {kd, "active.k_d"},
+      {gamma, "active.gamma"},        {kSigma, "active.k_sigma"},    {kD, "active.k_d"},
       {nuSwitch, "switching.nu_switch"}, {kAlign, "switching.k_align"}, {dt, "simulation.dt"},
       {lostTimeout, "tracking.lost_timeout"}, {brakeRate, "tracking.brake_rate"}, {limitRate, "active.limit_rate"},
       {divergenceSpeed, "limits.max_speed"}, {divergenceRotationSpeed, "limits.max_rotation_speed"},
@@ -27,7 +27,7 @@ void ServoSettings::validate() const
   // Explicit Euler follows a rate r only while r dt stays below 1; beyond, every run blows up.
   const std::pair<double, const char *> rates[] = {
       {kv, "control.kv"}, {std::sqrt(kp), "control.kp (as sqrt(kp))"}, {std::sqrt(alpha), "observer.alpha (as sqrt(alpha))"},
-      {d, "observer.d"}, {k * kSigma, "active.k * active.k_sigma"}, {k * kd, "active.k * active.k_d"},
+      {d, "observer.d"}, {k * kSigma, "active.k * active.k_sigma"}, {k * kD, "active.k * active.k_d"},
       {kAlign, "switching.k_align"}, {brakeRate, "tracking.brake_rate"}, {limitRate, "active.limit_rate"}};
   for (const auto &[rate, key] : rates)
     if (rate * dt > 1) {

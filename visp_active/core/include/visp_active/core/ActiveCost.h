@@ -23,8 +23,8 @@ namespace visp_active
 class ActiveCost
 {
 public:
-  /*! All gains must be positive: k (gradient step), kSigma, gamma, kd; kE >= 0 (the swirl penalty). */
-  ActiveCost(double k, double kSigma, double gamma, double kd, double kE = 0);
+  /*! All gains must be positive: k (gradient step), kSigma, gamma, kD; kE >= 0 (the swirl penalty). */
+  ActiveCost(double k, double kSigma, double gamma, double kD, double kE = 0);
 
   /*! \f$ \mathcal{V}(\mathbf{u}) \f$ at features s. */
   double value(const vpColVector &s, const vpColVector &u) const;
@@ -72,7 +72,7 @@ public:
   /*! Saturation \f$ \gamma \f$ of the log reward. */
   double gamma() const { return m_gamma; }
   /*! Damping \f$ k_d \f$ of the whole twist. */
-  double kd() const { return m_kd; }
+  double kD() const { return m_kD; }
   /*! Weight \f$ k_e \f$ of the swirl penalty (0: none). */
   double kE() const { return m_kE; }
 
@@ -80,6 +80,6 @@ private:
   // kSigma gamma / (gamma + sigma^2) grad(sigma^2) into grad (6); returns sigma^2
   double excitationGradient(const vpColVector &s, const vpColVector &u, double *grad) const;
 
-  double m_k, m_kSigma, m_gamma, m_kd, m_kE;
+  double m_k, m_kSigma, m_gamma, m_kD, m_kE;
 };
 } // namespace visp_active

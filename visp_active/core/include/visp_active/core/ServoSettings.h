@@ -27,7 +27,7 @@ struct ServoSettings {
   double k = 1;                    //!< active.k: gradient step of r = k grad V
   double gamma = 1;                //!< active.gamma: saturation of the log reward of V
   double kSigma = 10;              //!< active.k_sigma: weight of the excitation reward of V
-  double kd = 4;                   //!< active.k_d: damping of the whole twist in V
+  double kD = 4;                   //!< active.k_d: damping of the whole twist in V
   /*! active.k_e: weight of the swirl penalty -(k_e / 2) |e_perp|^2 / nu^2 added to V while the
       optimisation is on (ActiveCost::addSwirlPenalty): the ascent excites without turning e, so
       that the observer can follow the excitation's direction. 0: none. */
