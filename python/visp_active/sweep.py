@@ -16,7 +16,7 @@ from .experiment import PaperExperiment
 __all__ = ["CLAIMS", "PoseOutcome", "check_claims", "claim_poses", "evaluate_pose", "sweep", "user_poses"]
 
 # The claims, each a function of the metrics of the four cases. Case 2 has none on convergence: its
-# slow mode is inherent (see README), its rate is reported as nu_decay_rate.
+# slow mode is inherent (docs/results.md), its rate is reported as nu_decay_rate.
 CLAIMS = {
     "cases_1_3_4_converge": "cases 1, 3 and 4 end with nu_final <= 1e-4 nu0",
     "fast_estimation": "case 1 reaches |z| < 0.1 |z0| within 1.0 s",

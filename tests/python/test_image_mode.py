@@ -166,3 +166,15 @@ def test_benchmark_loops_take_each_search_path():
     whole = bench.image_loop(1, duration=0.5)
     assert roi["found_in_window"] > 0.9  # all frames but the first, which has no prediction
     assert whole["found_in_window"] == 0
+
+
+def test_a_run_that_never_detects_the_tag_is_an_outcome_not_a_crash(tmp_path, capsys):
+    # A blur of 80 px hides the tag in every frame: no feature is ever measured, nu0 is unknown.
+    # That is an outcome (exit 1, said per case), not an internal error (it was exit 4).
+    from visp_active.cli import main
+
+    config = tmp_path / "blur.toml"
+    config.write_text("[faults]\nblur_sigma = 80.0\n[simulation]\nduration = 0.05\n")
+    assert main(["paper", "--mode", "image", "--config", str(config), "--out", str(tmp_path / "o"),
+                 "--no-progress"]) == 1
+    assert capsys.readouterr().err.count("the features were never measured") == 4

@@ -66,9 +66,8 @@ struct ServoSettings {
     switching.align_when_inactive: true starts the alignment phase as soon as the optimisation is
     off (and nu decreases); false, the default, is the paper's structure: the norm law goes on with
     its idle null space damped (r = -k k_d u) until nu < nu_switch, then the alignment phase. With
-    the swirl limiter both are stable; over the 24 poses of the claims the paper's structure keeps
-    nu monotone after the norm phase at every pose (true: 22) and ends with a 5 times better
-    estimate (median |z| 1.4e-4 against 7.0e-4), see README.
+    the swirl limiter both are stable; docs/method.md compares them over the claims' poses, with
+    the command that measures it.
   */
   bool alignWhenInactive = false;
   double lostTimeout = 0.2;        //!< tracking.lost_timeout: run on predictions this long without a measurement (s)
