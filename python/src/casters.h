@@ -4,7 +4,9 @@
 
 #include <cstdint>
 #include <sstream>
+#include <limits>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <pybind11/numpy.h>
@@ -63,6 +65,16 @@ inline bool realNumbers(py::handle src)
   return kind == 'f' || kind == 'i' || kind == 'u';
 }
 
+/*! ValueError when an array has more elements than ViSP's containers count (unsigned int: their
+    sizes would wrap and the copy run past the allocation). */
+inline void requireViSPSize(const py::array &a, const char *what)
+{
+  constexpr py::ssize_t kMax = std::numeric_limits<unsigned int>::max();
+  if (a.size() > kMax)
+    throw py::value_error(std::string(what) + ": " + std::to_string(a.size()) + " elements, more than ViSP's " +
+                          std::to_string(kMax) + " (shape " + shapeOf(a) + ")");
+}
+
 /*! Converts src to a C-contiguous float64 array of ndim dimensions: false when src is not real
     numbers (pybind11 then raises TypeError listing the arguments the function takes and those it
     was given), ValueError naming the expected shape when the dimensions differ. */
@@ -70,12 +82,15 @@ inline bool requireArray(py::handle src, py::ssize_t ndim, const char *what, Dou
 {
   if (!realNumbers(src))
     return false;
+  if (py::isinstance<py::array>(src)) // before the copy to float64 would allocate it
+    requireViSPSize(py::reinterpret_borrow<py::array>(src), what);
   out = DoubleArray::ensure(src);
   if (!out)
     return false;
   if (out.ndim() != ndim)
     throw py::value_error(std::string(what) + ": expected a " + std::to_string(ndim) + "-D array, got shape " +
                           shapeOf(out));
+  requireViSPSize(out, what);
   return true;
 }
 
@@ -108,7 +123,7 @@ template <typename T, typename Class> void definePickle(Class &cls)
 }
 
 /*! The getter of the read-only property _address: the C++ object's address, by which the Python
-    package's thread guard (visp_active._threads) asks whether another thread is using it. */
+    package's thread guard (visp_active._guards) asks whether another thread is using it. */
 template <typename T> auto address()
 {
   return [](const T &self) { return reinterpret_cast<std::uintptr_t>(&self); };
@@ -126,6 +141,38 @@ template <typename T> py::array_t<T> samples(const std::vector<T> &v, size_t col
   std::copy(v.begin(), v.end(), out.mutable_data());
   return out;
 }
+/*! TypeError unless every C++ part of the pybind11 instance obj was constructed: an object made
+    by Cls.__new__(Cls) alone has storage but no object in it, and C++ must never see it. */
+inline void requireConstructed(py::handle obj)
+{
+  auto *inst = reinterpret_cast<py::detail::instance *>(obj.ptr());
+  if (!inst->owned) // a view of a C++ object another one owns (return_value_policy::reference)
+    return;
+  for (auto v_h : py::detail::values_and_holders(inst))
+    if (!v_h.holder_constructed()) {
+      const std::string name = py::str(py::type::handle_of(obj).attr("__name__"));
+      throw py::type_error(name + " object was not constructed (made by __new__ without __init__): make it with " +
+                           name + "(...)");
+    }
+}
+
+/*! Whether T is one of visp-active's own classes (declared in namespace visp_active, found by
+    by argument-dependent lookup of the marker below), not a template instance over one. */
+template <typename T> struct IsInstance : std::false_type {};
+template <template <typename...> class C, typename... A> struct IsInstance<C<A...>> : std::true_type {};
+} // namespace visp_active_py
+
+namespace visp_active
+{
+void visp_active_py_marker(const volatile void *); // declared only: found by ADL for our types
+}
+
+namespace visp_active_py
+{
+template <typename T, typename = void> struct OwnType : std::false_type {};
+template <typename T>
+struct OwnType<T, std::void_t<decltype(visp_active_py_marker(static_cast<T *>(nullptr)))>>
+  : std::bool_constant<std::is_class_v<T> && !IsInstance<T>::value> {};
 } // namespace visp_active_py
 
 namespace pybind11
@@ -193,9 +240,13 @@ template <> struct type_caster<vpHomogeneousMatrix> {
     if (arr.shape(0) != 4 || arr.shape(1) != 4)
       throw value_error("vpHomogeneousMatrix: expected a 4x4 array, got shape " + visp_active_py::shapeOf(arr));
     std::copy(arr.data(), arr.data() + 16, value.data);
-    if (!value.isAnHomogeneousMatrix())
-      throw value_error("vpHomogeneousMatrix: not a rigid transformation (rotation not orthonormal or last row "
-                        "not (0, 0, 0, 1))");
+    const double *r = value.data; // rows of 4: the rotation is r[0..2], r[4..6], r[8..10]
+    const double det = r[0] * (r[5] * r[10] - r[6] * r[9]) - r[1] * (r[4] * r[10] - r[6] * r[8]) +
+                       r[2] * (r[4] * r[9] - r[5] * r[8]);
+    const bool lastRow = r[12] == 0 && r[13] == 0 && r[14] == 0 && r[15] == 1;
+    if (!value.isAnHomogeneousMatrix() || !(det > 0) || !lastRow)
+      throw value_error("vpHomogeneousMatrix: not a rigid transformation (rotation not orthonormal with "
+                        "determinant +1, a reflection, or last row not (0, 0, 0, 1))");
     return true;
   }
   static handle cast(const vpHomogeneousMatrix &m, return_value_policy, handle) { return castMatrix(m); }
@@ -206,9 +257,15 @@ template <> struct type_caster<vpImage<unsigned char>> {
   {
     if (!visp_active_py::realNumbers(src))
       return false;
+    if (!isinstance<array>(src) || reinterpret_borrow<array>(src).dtype().kind() != 'u' ||
+        reinterpret_borrow<array>(src).dtype().itemsize() != 1)
+      throw value_error("vpImage: expected a 2-D uint8 array (grey levels 0-255), got " +
+                        std::string(str(isinstance<array>(src) ? reinterpret_borrow<array>(src).dtype() : type::handle_of(src))));
+    visp_active_py::requireViSPSize(reinterpret_borrow<array>(src), "vpImage");
     auto arr = array_t<unsigned char, array::c_style | array::forcecast>::ensure(src);
     if (!arr || arr.ndim() != 2)
-      throw value_error("vpImage: expected a 2-D uint8 array");
+      throw value_error("vpImage: expected a 2-D uint8 array, got shape " +
+                        (arr ? visp_active_py::shapeOf(arr) : std::string("?")));
     value.resize(static_cast<unsigned int>(arr.shape(0)), static_cast<unsigned int>(arr.shape(1)));
     std::copy(arr.data(), arr.data() + arr.size(), value.bitmap);
     return true;
@@ -220,5 +277,20 @@ template <> struct type_caster<vpImage<unsigned char>> {
     return out.release();
   }
 };
+/*! Every visp-active object a Python caller passes to C++ (self included: methods, properties,
+    arguments) is checked to be constructed first (visp_active_py::requireConstructed). */
+template <typename T> class type_caster<T, enable_if_t<visp_active_py::OwnType<T>::value>> : public type_caster_base<T>
+{
+public:
+  bool load(handle src, bool convert)
+  {
+    // src itself, when it is a bound instance (not None for a null pointer, nor what an implicit
+    // conversion makes the value from), before the base caster allocates storage for it
+    if (src && !src.is_none() && get_type_info(reinterpret_cast<PyTypeObject *>(src.get_type().ptr())))
+      visp_active_py::requireConstructed(src);
+    return type_caster_base<T>::load(src, convert);
+  }
+};
+
 } // namespace detail
 } // namespace pybind11

@@ -5,6 +5,8 @@
 
 #include <pybind11/pybind11.h>
 
+#include "casters.h"
+
 namespace visp_active_py
 {
 /*! Imports the modules whose classes this one's derive from or take (pybind11 shares the types
@@ -15,7 +17,13 @@ inline void importModules(std::initializer_list<const char *> names)
     pybind11::module_::import(name);
 }
 
-/*! One thread at a time per simulation: visp_active._threads wraps the calls of the classes that a
-    CaseSimulation run takes for its thread (the run itself is refused in C++, ExclusiveUse). */
-inline void guardThreads(pybind11::module_ &m) { pybind11::module_::import("visp_active._threads").attr("guard_module")(m); }
+/*! What every module does last: numpy and numpy.ma imported now, not by a caster's first call
+    (which, holding its static's guard, could wait for a thread that waits for the GIL), then
+    visp_active._guards wraps the module's classes (threads, construction, enum values). */
+inline void finishModule(pybind11::module_ &m)
+{
+  pybind11::module_::import("numpy.ma");
+  visp_active_py::realNumbers(pybind11::none()); // initialises the casters' statics
+  pybind11::module_::import("visp_active._guards").attr("finish_module")(m);
+}
 } // namespace visp_active_py

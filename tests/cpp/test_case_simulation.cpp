@@ -225,3 +225,40 @@ TEST(CaseSimulation, AnUnreachableInitialPoseEndsTheCaseWithThatStatus)
   EXPECT_NE(sim.log().message.find("cannot reach"), std::string::npos) << sim.log().message;
   EXPECT_EQ(sim.robot(), nullptr);
 }
+
+TEST(CaseSimulation, ARunAskedToStopStopsThereAndResumesToTheSameLog)
+{
+  // run(keepGoing) asks every `every` steps; false stops it (resumable), and the run resumed gives
+  // the log of an uninterrupted run, step for step.
+  Scenario sc;
+  sc.duration = 1;
+  CaseSimulation whole(sc, Case::Active);
+  whole.run();
+  CaseSimulation asked(sc, Case::Active);
+  unsigned int questions = 0;
+  EXPECT_FALSE(asked.run([&] { return ++questions < 3; }, 100));
+  EXPECT_EQ(asked.log().size(), 300u) << "stopped at the third question";
+  EXPECT_TRUE(asked.run([] { return true; }, 100));
+  ASSERT_EQ(asked.log().size(), whole.log().size());
+  for (size_t k = 0; k < whole.log().u.size(); ++k)
+    ASSERT_EQ(asked.log().u[k], whole.log().u[k]) << k;
+  EXPECT_THROW(CaseSimulation(sc, Case::Active).run([] { return true; }, 0), std::invalid_argument);
+}
+
+TEST(CaseSimulation, ASensorMadeForAnotherTargetIsRefusedAtItsFirstMeasurement)
+{
+  // A sensor measuring 5 points in a 4-point scenario would be read past its end: refused, naming both.
+  Scenario sc, five;
+  five.points.resize(5, 3);
+  for (unsigned int i = 0; i < 5; ++i) {
+    five.points[i][0] = 0.03 * std::cos(1.2 * i);
+    five.points[i][1] = 0.03 * std::sin(1.2 * i);
+  }
+  CaseSimulation sim(sc, Case::Active, std::make_shared<GeometricSensor>(five));
+  try {
+    sim.step();
+    FAIL() << "accepted a 5-point sensor";
+  } catch (const std::invalid_argument &err) {
+    EXPECT_NE(std::string(err.what()).find("measured 5 points, the scenario has 4"), std::string::npos) << err.what();
+  }
+}

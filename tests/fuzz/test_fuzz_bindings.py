@@ -158,9 +158,9 @@ def test_activation_criterion(on, off, alpha, predicted, xi, chi_hat, chi):
 @given(floats, floats, floats, st.booleans(), anything, anything, anything, floats)
 def test_switching_phases(nu_s, rho, nu_f, active, e, e_dot, L, t):
     try:
-        sw = va.SwitchingPhases(nu_s, rho, nu_f)
+        sw = va.SwitchingPhases(nu_s, rho, nu_f, True)
     except REFUSALS:
-        sw = va.SwitchingPhases(0.05, 0.05, 0.01)
+        sw = va.SwitchingPhases(0.05, 0.05, 0.01, True)
     call(sw.update, t, e, e_dot, L, active)
     call(va.SwitchingPhases.unreachable_fraction, e, L)
 

@@ -266,7 +266,7 @@ def test_the_parser_sees_the_members_it_must():
 _CHECKS = "internal argument checks the C++ classes share; Python gets their ValueError messages"
 _STATE = "the observer's state as a flat vector is ActiveServo's history (late measurements); Python sets no state"
 _ACCUMULATE = "CaseSimulation accumulates the metrics at each step; Python reads the finished ones"
-_GUARD = "the one-thread-at-a-time guard behind every bound call (visp_active._threads); not a user object"
+_GUARD = "the one-thread-at-a-time guard behind every bound call (visp_active._guards); not a user object"
 LEFT_OUT = {
     "formatNumber": _CHECKS, "requirePositive": _CHECKS, "checkTaskSizes": _CHECKS, "requireUsable": _CHECKS,
     "guardLinearAlgebra": _CHECKS, "SfmModel::checkSizes": _CHECKS,

@@ -4,6 +4,7 @@ each test here covers a category with a table of kinds, not one case.
 `python tests/python/test_reliability.py` prints the tables with what each kind gets.
 """
 import errno
+import inspect
 import json
 import os
 import signal
@@ -464,6 +465,53 @@ def test_a_running_simulation_refuses_every_call_from_another_thread_and_so_do_i
     assert other.run().status == "completed", "free again once the run is over"
 
 
+def test_calls_racing_runs_that_start_and_stop_never_overlap_them():
+    # Steps started and stopped thousands of times (run_steps(1)) against readers of the log, the
+    # interpreter switching threads every microsecond: each call takes the object for its whole
+    # length, so a reader and a step never overlap (they did when a call only checked first:
+    # heap corruption); the steps give what a run alone gives.
+    import sys
+
+    sc = va.Scenario()
+    sc.duration = 1.0
+    sim = va.CaseSimulation(sc, va.Case.ACTIVE)
+    log = sim.log
+    done = {"steps": 0, "reads": 0, "refused": 0}
+    stop = threading.Event()
+
+    def step():
+        while not stop.is_set():
+            try:
+                if not sim.run_steps(1):
+                    break
+                done["steps"] += 1
+            except RuntimeError:
+                done["refused"] += 1
+
+    def read():
+        while not stop.is_set():
+            try:
+                log.s, log.t
+                done["reads"] += 1
+            except RuntimeError:
+                done["refused"] += 1
+
+    interval = sys.getswitchinterval()
+    sys.setswitchinterval(1e-6)
+    try:
+        threads = [threading.Thread(target=f) for f in (step, read, read)]
+        for t in threads:
+            t.start()
+        threads[0].join(timeout=60)
+        stop.set()
+        for t in threads:
+            t.join()
+    finally:
+        sys.setswitchinterval(interval)
+    assert done["steps"] == 1000 and done["reads"] > 0, done
+    np.testing.assert_array_equal(log.u, va.CaseSimulation(sc, va.Case.ACTIVE).run().u)
+
+
 def test_objects_that_hold_the_interpreter_are_safe_to_share_between_threads():
     """TagScene, TagDetector and the laws hold the GIL for the whole of a call: four threads
     rendering and detecting at once give what one does."""
@@ -604,10 +652,6 @@ def test_arrays_must_be_real_numbers(entry, kind):
         ENTRY_POINTS[entry](NOT_NUMBERS[kind])
 
 
-if __name__ == "__main__":  # the tables of the kinds and what each gets
-    sys.exit(subprocess.call([sys.executable, "-m", "pytest", "-q", "-rA", __file__]))
-
-
 def test_documented_values_at_their_edges_run_or_are_refused_cleanly(tmp_path, capsys):
     """simulation.record_every = 0 (metrics only) in image mode writes the files that need no time
     series; a blur too small to change a pixel (which rendered black frames) is refused."""
@@ -615,3 +659,126 @@ def test_documented_values_at_their_edges_run_or_are_refused_cleanly(tmp_path, c
     assert code in (0, 1) and "Traceback" not in err and (out / "metrics.json").exists(), err
     code, err, _ = _paper(tmp_path, capsys, "[faults]\nblur_sigma = 1e-154\n" + SHORT, ["--mode", "image"])
     assert code == 2 and "faults.blur_sigma" in err, err
+
+
+def _bound_classes():
+    import importlib
+
+    for name in ("_core", "_robots", "_vision", "_simulation"):
+        module = importlib.import_module(f"visp_active.{name}")
+        for cls in vars(module).values():
+            if isinstance(cls, type) and cls.__module__ == module.__name__ and not hasattr(cls, "__members__"):
+                yield cls
+
+
+@pytest.mark.parametrize("cls", list(_bound_classes()), ids=lambda c: c.__name__)
+def test_an_object_never_constructed_is_refused_wherever_it_goes(cls):
+    # Cls.__new__(Cls) skips the C++ constructor. Every visp-active type's caster refuses such an
+    # object (TypeError), as self of any property or method and as an argument.
+    obj = cls.__new__(cls)
+    for name in dir(cls):
+        attr = inspect.getattr_static(cls, name)
+        if name.startswith("__") or type(attr).__name__ == "pybind11_static_property" or isinstance(attr, staticmethod):
+            continue  # no object involved
+        with pytest.raises(TypeError):
+            value = getattr(obj, name)
+            value()  # a method: refused before its arguments are even looked at, or for lacking them
+    if cls is va.Scenario:
+        with pytest.raises(TypeError, match="Scenario object was not constructed"):
+            va.CaseSimulation(obj, va.Case.ACTIVE)
+    if cls is va.ServoSettings:
+        with pytest.raises(TypeError, match="ServoSettings object was not constructed"):
+            va.SwitchingPhases(obj)
+
+
+def _bound_enums():
+    for cls in _bound_classes():
+        yield from (c for c in vars(cls).values() if isinstance(c, type) and hasattr(c, "__members__"))
+    import importlib
+
+    for name in ("_core", "_robots", "_simulation"):
+        module = importlib.import_module(f"visp_active.{name}")
+        yield from (c for c in vars(module).values() if isinstance(c, type) and hasattr(c, "__members__"))
+
+
+@pytest.mark.parametrize("enum", list(_bound_enums()), ids=lambda c: c.__name__)
+def test_an_enum_takes_only_the_values_it_names(enum):
+    named = {int(v) for v in enum.__members__.values()}
+    for value in list(range(-3, 12)) + [2**31 - 1, -2**31]:
+        if value in named:
+            assert int(enum(value)) == value
+        else:
+            with pytest.raises(ValueError, match="is not one of its values"):
+                enum(value)
+
+
+POSES = {
+    "a reflection": np.diag([1.0, 1.0, -1.0, 1.0]) + np.array([[0, 0, 0, 0], [0, 0, 0, 0], [0, 0, 0, 0.5], [0, 0, 0, 0]]),
+    "a scaled rotation": np.diag([2.0, 2.0, 2.0, 1.0]),
+    "a last row not (0, 0, 0, 1)": np.vstack([np.eye(4)[:3], [0.0, 0.0, 1.0, 1.0]]),
+    "a NaN": np.where(np.eye(4) == 1, np.nan, 0.0),
+}
+POSE_ENTRIES = {
+    "FreeCamera": lambda M: va.FreeCamera(M),
+    "Scenario.project": lambda M: va.Scenario().project(M),
+    "Scenario.cMo": lambda M: setattr(va.Scenario(), "cMo", M),
+    "Scenario.seen_from": lambda M: va.Scenario().seen_from(M, 0.0),
+}
+
+
+@pytest.mark.parametrize("pose", list(POSES))
+@pytest.mark.parametrize("entry", list(POSE_ENTRIES))
+def test_a_pose_must_be_a_rigid_transformation(entry, pose):
+    with pytest.raises(ValueError, match="not a rigid transformation"):
+        POSE_ENTRIES[entry](POSES[pose])
+
+
+def test_arrays_beyond_visp_sizes_are_refused_before_any_copy():
+    # 2**32 + 8 elements (a broadcast view: no memory behind it) would wrap ViSP's unsigned sizes.
+    huge = np.broadcast_to(0.0, (2**32 + 8,))
+    with pytest.raises(ValueError, match="more than ViSP's"):
+        va.SfmModel.fm(huge, np.zeros(6))
+    with pytest.raises(ValueError, match="more than ViSP's"):
+        va.SecondOrderIbvs(1, 1).acceleration(np.zeros(8), np.broadcast_to(0.0, (65536, 65537)),
+                                              np.zeros((8, 6)), np.zeros(6))
+    with pytest.raises(ValueError, match="more than ViSP's"):
+        va.TagDetector(800, 800, 320, 240).detect(np.broadcast_to(np.uint8(0), (65536, 65537)))
+
+
+def test_an_image_must_be_grey_levels():
+    detector = va.TagDetector(800, 800, 320, 240)
+    for image in (np.zeros((480, 640)), np.zeros((480, 640), np.int16), np.zeros((480, 640), np.uint16)):
+        with pytest.raises(ValueError, match="uint8"):
+            detector.detect(image)
+
+
+def test_a_sensor_made_for_another_target_is_refused():
+    five = va.Scenario()
+    five.points = np.array([[0.03 * np.cos(1.2 * i), 0.03 * np.sin(1.2 * i), 0.0] for i in range(5)])
+    sim = va.CaseSimulation(va.Scenario(), va.Case.ACTIVE, va.GeometricSensor(five))
+    with pytest.raises(ValueError, match="measured 5 points, the scenario has 4"):
+        sim.run()
+
+
+@pytest.mark.parametrize("text, key", [("[detector]\nthreads = 100000\n", "detector.threads"),
+                                       ("[camera]\nwidth = 32767\nheight = 32767\n", "camera.width")])
+def test_image_resources_beyond_their_maxima_are_refused(tmp_path, capsys, text, key):
+    code, err, _ = _paper(tmp_path, capsys, text + SHORT, ["--mode", "image"])
+    assert code == 2 and key in err and "Traceback" not in err, err
+
+
+def test_a_long_run_stops_on_ctrl_c():
+    # CaseSimulation.run() releases the GIL; it checks the interpreter's signals every
+    # STEPS_BETWEEN_CHECKS steps, so SIGINT stops a run of 10**8 steps at once (KeyboardInterrupt).
+    code = ("import signal, threading, time, visp_active as va\n"
+            "sc = va.Scenario(); sc.duration = 1e5; sc.record_every = 0\n"
+            "sim = va.CaseSimulation(sc, va.Case.ACTIVE)\n"
+            "threading.Timer(0.5, signal.raise_signal, (signal.SIGINT,)).start()\n"
+            "start = time.perf_counter()\n"
+            "try:\n    sim.run()\nexcept KeyboardInterrupt:\n    print(round(time.perf_counter() - start, 1))\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0 and 0 < float(out.stdout) < 5, out.stdout + out.stderr
+
+
+if __name__ == "__main__":  # the tables of the kinds and what each gets
+    sys.exit(subprocess.call([sys.executable, "-m", "pytest", "-q", "-rA", __file__]))

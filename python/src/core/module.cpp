@@ -30,12 +30,12 @@ PYBIND11_MODULE(_core, m)
   bindAlignmentTask(m);
   bindActiveCost(m);
   bindActivationCriterion(m);
-  bindSwitchingPhases(m);
   bindServoSettings(m);
+  bindSwitchingPhases(m);
   bindMotionLimits(m);
   bindActiveServo(m);
   bindFeatureSensor(m);
   bindTargetPoints(m);
   bindExclusiveUse(m);
-  visp_active_py::guardThreads(m);
+  visp_active_py::finishModule(m);
 }

@@ -14,5 +14,5 @@ PYBIND11_MODULE(_robots, m)
   bindRobot(m);
   bindFreeCamera(m);
   bindViper850Robot(m);
-  visp_active_py::guardThreads(m);
+  visp_active_py::finishModule(m);
 }

@@ -1,5 +1,7 @@
 #include "casters.h"
 
+#include <algorithm>
+
 #include <visp_active/simulation/CaseSimulation.h>
 
 namespace py = pybind11;
@@ -59,12 +61,44 @@ void bindCaseSimulation(py::module_ &m)
       .def_property_readonly("_address", visp_active_py::address<CaseSimulation>())
       .def("step", &CaseSimulation::step, "one control step; False once ended")
       .def(
-          "run_steps", [](CaseSimulation &sim, unsigned int n) { return sim.runSteps(n) == n; }, py::arg("n"),
-          py::call_guard<py::gil_scoped_release>(),
+          "run_steps",
+          [](CaseSimulation &sim, unsigned int n) {
+            unsigned int done = 0;
+            while (done < n) {
+              const unsigned int chunk = std::min(n - done, CaseSimulation::kStepsBetweenChecks);
+              unsigned int ran;
+              {
+                py::gil_scoped_release release;
+                ran = sim.runSteps(chunk);
+              }
+              done += ran;
+              if (ran < chunk)
+                return false;
+              if (PyErr_CheckSignals() != 0) // Ctrl-C, SIGTERM's handler: between chunks, resumable
+                throw py::error_already_set();
+            }
+            return true;
+          },
+          py::arg("n"),
           "up to n steps (GIL released; one thread at a time per simulation, sensor and robot); False once ended")
-      .def("run", &CaseSimulation::run, py::return_value_policy::reference_internal,
-           py::call_guard<py::gil_scoped_release>(),
-           "run to the end (GIL released; one thread at a time per simulation, sensor and robot)")
+      .def(
+          "run",
+          [](CaseSimulation &sim) -> const CaseLog & {
+            bool ended;
+            {
+              py::gil_scoped_release release;
+              ended = sim.run([] {
+                py::gil_scoped_acquire gil;
+                return PyErr_CheckSignals() == 0;
+              });
+            }
+            if (!ended) // a signal handler raised (KeyboardInterrupt): the run stopped there, resumable
+              throw py::error_already_set();
+            return sim.log();
+          },
+          py::return_value_policy::reference_internal,
+          "run to the end (GIL released; one thread at a time per simulation, sensor and robot); the "
+          "interpreter's signals are checked every 10 000 steps, so Ctrl-C stops it")
       .def_property_readonly("log", &CaseSimulation::log, py::return_value_policy::reference_internal)
       .def_property_readonly("scenario", &CaseSimulation::scenario)
       .def_property_readonly("case_id", &CaseSimulation::caseId)
@@ -73,6 +107,8 @@ void bindCaseSimulation(py::module_ &m)
       .def_property_readonly("twist", &CaseSimulation::twist)
       .def_property_readonly("step_count", &CaseSimulation::stepCount)
       .def_property_readonly("time", &CaseSimulation::time, "the clock: the sum of the periods run (s)")
+      .def_property_readonly_static("STEPS_BETWEEN_CHECKS", [](py::object) { return CaseSimulation::kStepsBetweenChecks; },
+                                    "run() checks the interpreter's signals this often")
       .def_property_readonly("sensor", &CaseSimulation::sensor)
       .def_property_readonly("servo", &CaseSimulation::servo, py::return_value_policy::reference_internal)
       .def_property_readonly("robot", &CaseSimulation::robot);

@@ -16,5 +16,5 @@ PYBIND11_MODULE(_simulation, m)
   bindGeometricSensor(m);
   bindCaseMetrics(m);
   bindCaseSimulation(m);
-  visp_active_py::guardThreads(m);
+  visp_active_py::finishModule(m);
 }

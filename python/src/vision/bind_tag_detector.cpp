@@ -12,6 +12,7 @@ void bindTagDetector(py::module_ &m)
       .def(py::init<>())
       .def_readwrite("decimation", &DetectorSettings::decimation)
       .def_readwrite("threads", &DetectorSettings::threads)
+      .def_property_readonly_static("MAX_THREADS", [](py::object) { return DetectorSettings::kMaxThreads; })
       .def("validate", &DetectorSettings::validate);
   visp_active_py::definePickle<DetectorSettings>(detector);
   py::class_<TagDetector>(m, "TagDetector", "AprilTag 36h11 id 0 corners as normalized features")

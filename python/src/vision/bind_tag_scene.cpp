@@ -17,7 +17,8 @@ void bindTagScene(py::module_ &m)
       .def_readwrite("py", &CameraSettings::py)
       .def_readwrite("u0", &CameraSettings::u0)
       .def_readwrite("v0", &CameraSettings::v0)
-      .def("validate", &CameraSettings::validate);
+      .def("validate", &CameraSettings::validate)
+      .def_property_readonly_static("MAX_PIXELS", [](py::object) { return CameraSettings::kMaxPixels; });
   visp_active_py::definePickle<CameraSettings>(camera);
   auto faults = py::class_<ImageFaults>(m, "ImageFaults", "Gaussian noise (grey levels) and blur (pixels), seeded")
       .def(py::init<>())

@@ -14,5 +14,5 @@ PYBIND11_MODULE(_vision, m)
   bindTagScene(m);
   bindTagDetector(m);
   bindImageSensor(m);
-  visp_active_py::guardThreads(m);
+  visp_active_py::finishModule(m);
 }

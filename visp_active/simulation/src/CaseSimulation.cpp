@@ -76,6 +76,19 @@ DepthSource caseDepthSource(Case c)
   }
 }
 
+bool CaseSimulation::measure(const vpHomogeneousMatrix &cMo)
+{
+  if (!m_sensor->measure(cMo, m_measured))
+    return false;
+  // Every measurement is checked where it enters the loop: a sensor made for another target
+  // (another point count) would otherwise be read and predicted past its end.
+  if (m_measured.size() != m_sTrue.size())
+    throw std::invalid_argument("CaseSimulation: the sensor measured " + std::to_string(m_measured.size() / 2) +
+                                " points, the scenario has " + std::to_string(m_sTrue.size() / 2) +
+                                ": a sensor made for another target");
+  return true;
+}
+
 CaseSimulation::CaseSimulation(const Scenario &scenario, Case c, std::shared_ptr<FeatureSensor> sensor,
                                std::shared_ptr<Robot> robot)
   : m_scenario(validated(scenario)), m_case(checkedCase(c)),
@@ -197,10 +210,10 @@ bool CaseSimulation::step()
   bool fresh = false;
   double stamp = t;
   if (due && m_pendingSlots == 0)
-    fresh = m_sensor->measure(cMo, m_measured);
+    fresh = measure(cMo);
   else if (due) {
     const unsigned int stride = 1 + m_sTrue.size();
-    if (m_sensor->measure(cMo, m_measured)) { // on its way: a full ring drops its oldest frame
+    if (measure(cMo)) { // on its way: a full ring drops its oldest frame
       double *slot = &m_pending[static_cast<size_t>(m_pendingHead) * stride];
       slot[0] = t;
       std::copy(m_measured.data, m_measured.data + m_measured.size(), slot + 1);
@@ -276,6 +289,19 @@ unsigned int CaseSimulation::runSteps(unsigned int n)
   while (done < n && step())
     ++done;
   return done;
+}
+
+bool CaseSimulation::run(const std::function<bool()> &keepGoing, unsigned int every)
+{
+  if (every == 0)
+    throw std::invalid_argument("CaseSimulation::run: every must be at least 1 step");
+  const ExclusiveUse use({this, &m_log, &m_servo, m_servo.observer(), &m_servo.switching(), &m_servo.criterion(),
+                          m_sensor.get(), m_robot.get()},
+                         "this CaseSimulation");
+  while (runSteps(every) == every)
+    if (!keepGoing())
+      return false;
+  return true;
 }
 
 void CaseSimulation::record(double t, double nu, double nuTrue, double z, bool fresh, const vpColVector &u,

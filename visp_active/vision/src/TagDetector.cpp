@@ -17,8 +17,9 @@ void DetectorSettings::validate() const
 {
   if (!(decimation >= 1) || !std::isfinite(decimation))
     throw std::invalid_argument("detector.decimation must be >= 1, got " + formatNumber(decimation));
-  if (threads < 1)
-    throw std::invalid_argument("detector.threads must be >= 1, got " + std::to_string(threads));
+  if (threads < 1 || threads > kMaxThreads)
+    throw std::invalid_argument("detector.threads must lie in [1, " + std::to_string(kMaxThreads) + "], got " +
+                                std::to_string(threads));
 }
 
 TagDetector::TagDetector(const vpCameraParameters &camera, const DetectorSettings &settings)

@@ -45,6 +45,10 @@ void CameraSettings::validate() const
 {
   requireSide(width, "camera.width");
   requireSide(height, "camera.height");
+  if (static_cast<double>(width) * height > kMaxPixels)
+    throw std::invalid_argument("camera.width x camera.height = " + std::to_string(width) + " x " +
+                                std::to_string(height) + " is more than the " + formatNumber(kMaxPixels / 1048576) +
+                                " Mpx a frame may have");
   requirePositive(px, "camera.px");
   requirePositive(py, "camera.py");
   if (!std::isfinite(u0) || !std::isfinite(v0))

@@ -4,6 +4,7 @@
 */
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <random>
 #include <string>
@@ -128,6 +129,12 @@ public:
   const CaseLog &run();
   /*! Up to \p n steps, under the same rule; returns how many ran (fewer once the run ended). */
   unsigned int runSteps(unsigned int n);
+  /*! Runs to the end under the same rule, asking \p keepGoing every \p every steps whether to go
+      on: false stops the run there (it can be resumed) and is returned; true once the run ended.
+      The bindings pass a check of the interpreter's signals, so that Ctrl-C stops a long run. */
+  bool run(const std::function<bool()> &keepGoing, unsigned int every = kStepsBetweenChecks);
+  /*! Steps between two questions of run(keepGoing): 10 ms of 1 kHz control. */
+  static constexpr unsigned int kStepsBetweenChecks = 10000;
 
   /*! The log so far (complete once the run has ended). */
   const CaseLog &log() const { return m_log; }
@@ -153,6 +160,8 @@ public:
   const std::shared_ptr<Robot> &robot() const { return m_robot; }
 
 private:
+  // The sensor's measurement into m_measured, its size checked (std::invalid_argument).
+  bool measure(const vpHomogeneousMatrix &cMo);
   std::shared_ptr<Robot> robotOrUnreachable(std::shared_ptr<Robot> robot);
   void deliver(double t, vpColVector &s, double &stamp, bool &fresh);
   double nextPeriod();

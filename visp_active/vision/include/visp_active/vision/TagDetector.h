@@ -20,6 +20,9 @@ namespace visp_active
 struct DetectorSettings {
   double decimation = 1; //!< detector.decimation: quad decimation (1 = full resolution)
   int threads = 1;       //!< detector.threads
+  /*! The most detector threads: each is an OS thread the AprilTag library starts, and beyond the
+      cores of any machine they only cost memory (100 000 aborted the process). */
+  static constexpr int kMaxThreads = 64;
   /*! Throws std::invalid_argument naming the key. */
   void validate() const;
 };

@@ -25,8 +25,11 @@ struct CameraSettings {
   /*! The intrinsics as ViSP's camera model. */
   vpCameraParameters parameters() const { return vpCameraParameters(px, py, u0, v0); }
   /*! Throws std::invalid_argument naming the key ("camera.px", ...); width and height must lie in
-      [16, TagDetector::kMaxImageSide]. */
+      [16, TagDetector::kMaxImageSide], and at most kMaxPixels in all. */
   void validate() const;
+  /*! The most pixels a frame may have (64 Mpx): a frame and the renderer's buffers take about 9
+      bytes a pixel, so the detector's largest side squared (1 Gpx) would need 9 GB. */
+  static constexpr double kMaxPixels = 67108864;
 };
 
 /*! Image faults applied to each rendered frame; all off by default. */
