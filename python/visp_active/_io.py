@@ -33,7 +33,16 @@ def write_text(path: str | Path, text: str) -> None:
         tmp.write_text(text)
 
 
-MARKER = ".visp-active"  # in every folder visp-active owns: {"kind": "paper" | "study", ...}
+MARKER = ".visp-active"  # in every folder visp-active owns: {"kind": "paper" | "study", "files": [...]}
+TMP_MARKER = ".visp-active-tmp"  # inside a temporary folder visp-active made: only those are stale temporaries
+PATH_MAX, NAME_MAX = 4096, 255
+NAME_ROOM = len(".tmp-") + 8 + 2  # what a temporary or lock name adds to --out's last component
+# a study folder's own files: what batch writes (series/ holds scenario_NNNNNN.npz)
+STUDY_FILES = ("study.json", "runs.jsonl", "runs.parquet", "summary.json", "summary.png")
+
+
+class BadPath(ValueError):
+    """A path given for output cannot be used as given: exit status 2, the message names it."""
 
 
 def open_nofollow(path: str | Path, flags: int, mode: int = 0o666) -> int:
@@ -44,8 +53,31 @@ def open_nofollow(path: str | Path, flags: int, mode: int = 0o666) -> int:
         return os.open(path, flags | os.O_NOFOLLOW | os.O_CLOEXEC, mode)
     except OSError as err:
         if err.errno == 40:  # ELOOP: the last component is a symlink
-            raise ValueError(f"{path}: is a symbolic link; visp-active writes only files it creates there") from None
+            raise BadPath(f"{path}: is a symbolic link; visp-active writes only files it creates there") from None
         raise
+
+
+def open_regular(path: str | Path, flags: int, mode: int = 0o666) -> int:
+    """The one way visp-active opens a file it reads or appends to in an output folder (a lock,
+    runs.jsonl, study.json): never through a symlink (open_nofollow), never blocking on a pipe
+    (O_NONBLOCK), and only a regular file: BadPath naming the path for a folder, a pipe, a device
+    or a socket; FileNotFoundError when it is missing and not created."""
+    import stat
+
+    try:
+        fd = open_nofollow(path, flags | os.O_NONBLOCK, mode)
+    except IsADirectoryError:
+        raise BadPath(f"{path}: is a folder, not a file visp-active wrote") from None
+    except OSError as err:
+        if err.errno == 6:  # ENXIO: a pipe opened for writing with no reader
+            raise BadPath(f"{path}: not a regular file (a pipe); not one visp-active wrote") from None
+        raise
+    if not stat.S_ISREG(os.fstat(fd).st_mode):
+        os.close(fd)
+        raise BadPath(f"{path}: not a regular file (a folder, a pipe, a device or a socket); not one visp-active "
+                      f"wrote")
+    os.set_blocking(fd, True)
+    return fd
 
 
 def lock(path: str | Path, what: str):
@@ -53,17 +85,110 @@ def lock(path: str | Path, what: str):
     the returned file object is open; ValueError when another process holds it."""
     import fcntl
 
-    fd = open_nofollow(path, os.O_RDWR | os.O_CREAT)
-    if not _regular(fd):
-        os.close(fd)
-        raise ValueError(f"{what}: {path} is not a regular file; visp-active keeps its lock there")
+    try:
+        fd = open_regular(path, os.O_RDWR | os.O_CREAT)
+    except BadPath as err:
+        raise BadPath(f"{what}: {err}") from None
     handle = os.fdopen(fd, "r+")
     try:
         fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
     except BlockingIOError:
         handle.close()
-        raise ValueError(f"{what}: another run is writing there") from None
+        raise BadPath(f"{what}: another run is writing there") from None
     return handle
+
+
+def output_lock(out: Path, what: str):
+    """The one lock of an output path, whatever writes there (paper, batch, a Python caller):
+    ``.NAME.lock`` beside it, so that two kinds of run on one path refuse each other."""
+    return lock(out.parent / f".{out.name}.lock", f"{what} {out}")
+
+
+def environment_failure(err: OSError, what: str, path: Path) -> Exception:
+    """The exception for an OSError met while preparing ``path``: the environment's (a permission,
+    a read-only or full disk: exit 3) or the path's (it cannot be made: exit 2), naming the
+    user's path, not a temporary file."""
+    from ._errors import _ENVIRONMENT_ERRNOS, EnvironmentFailure
+
+    reason = err.strerror or os.strerror(err.errno or 0)
+    if err.errno in _ENVIRONMENT_ERRNOS:
+        return EnvironmentFailure(f"{what} {path}: cannot write there: {reason}")
+    return BadPath(f"{what} {path}: cannot write there: {reason}")
+
+
+def check_path_text(text: str, what: str) -> Path:
+    """The checks of a path's text that every output path goes through (--out, --json, a folder
+    given to save()), before anything runs: not empty, no NUL, UTF-8 (a name the messages, the
+    journal and the marker can hold), no '..' component, within PATH_MAX and NAME_MAX with room
+    for the temporary names visp-active makes beside it. BadPath naming it otherwise."""
+    if not isinstance(text, str):
+        raise BadPath(f"{what}: expected a path, got {type(text).__name__}")
+    if not text.strip():
+        raise BadPath(f"{what}: an empty path; give a folder")
+    if "\x00" in text:
+        raise BadPath(f"{what} {text!r}: a path cannot hold a NUL character")
+    try:
+        text.encode("utf-8")
+    except UnicodeEncodeError:
+        raise BadPath(f"{what} {text!r}: not a UTF-8 name; give a name in UTF-8") from None
+    parts = Path(text).parts
+    if ".." in parts:
+        raise BadPath(f"{what} {text}: holds '..'; give the folder by its own name")
+    path = Path(text).absolute()
+    if len(os.fsencode(str(path))) + NAME_ROOM >= PATH_MAX:
+        raise BadPath(f"{what}: a path of {len(os.fsencode(str(path)))} bytes, beyond what the system takes "
+                      f"({PATH_MAX - NAME_ROOM - 1} with visp-active's temporary names)")
+    for part in path.parts:
+        if len(os.fsencode(part)) > NAME_MAX:
+            raise BadPath(f"{what} {path}: a name of {len(os.fsencode(part))} bytes, beyond {NAME_MAX}")
+    if len(os.fsencode(path.name)) > NAME_MAX - NAME_ROOM:
+        raise BadPath(f"{what} {path}: its last name has {len(os.fsencode(path.name))} bytes; at most "
+                      f"{NAME_MAX - NAME_ROOM} (visp-active makes temporary names beside it)")
+    return path
+
+
+def check_output_path(out, kind: str, what: str = "--out") -> Path:
+    """The one check of an output folder, before anything runs, for every kind of output (paper,
+    study): its text (check_path_text); not a symbolic link (it would be renamed or written
+    through); not inside another visp-active output (a paper set inside a study folder, a study
+    inside a paper set); and what check_output_folder asks. Returns it absolute."""
+    out = check_path_text(os.fspath(out), what)
+    if out.is_symlink():
+        raise BadPath(f"{what} {out}: is a symbolic link; give the folder it points to, or another")
+    for parent in out.parents:
+        found = folder_kind(parent)
+        if found is not None:
+            raise BadPath(f"{what} {out}: inside {parent}, which holds visp-active's {found} output; give a folder "
+                          f"outside it")
+    check_output_folder(out, kind, what)
+    return out
+
+
+def check_file_target(path, what: str) -> Path:
+    """A file visp-active will write (bench --json), checked before anything runs: its text
+    (check_path_text), not a folder, in a folder that exists and can be written (exit 3 if not)."""
+    target = check_path_text(os.fspath(path), what)
+    if target.is_dir():
+        raise BadPath(f"{what} {target}: is a folder; give a file name")
+    if not target.parent.is_dir():
+        raise BadPath(f"{what} {target}: {target.parent} is not a folder")
+    if not os.access(target.parent, os.W_OK | os.X_OK):
+        from ._errors import EnvironmentFailure
+
+        raise EnvironmentFailure(f"{what} {target}: cannot write there: {os.strerror(13)}")
+    return target
+
+
+@contextmanager
+def naming(path: Path):
+    """An OSError raised in the block without a file name (a full disk during savefig, for
+    instance) gets ``path``: the one line of exit status 3 names where it happened."""
+    try:
+        yield
+    except OSError as err:
+        if err.filename or err.errno is None:
+            raise
+        raise OSError(err.errno, err.strerror or os.strerror(err.errno), str(path)) from err
 
 
 def _regular(fd: int) -> bool:
@@ -72,52 +197,97 @@ def _regular(fd: int) -> bool:
     return stat.S_ISREG(os.fstat(fd).st_mode)
 
 
-def folder_kind(folder: Path) -> str | None:
-    """The kind of output a folder holds ("paper", "study"), None when it has no marker; a study
-    folder written before markers is known by its study.json."""
+def _marker(folder: Path) -> dict | None:
     import json
 
     marker = folder / MARKER
-    if marker.is_file() and not marker.is_symlink():
-        try:
-            kind = json.loads(marker.read_text()).get("kind")
-            return kind if isinstance(kind, str) else "unknown"
-        except (ValueError, OSError, AttributeError):
-            return "unknown"
-    if (folder / "study.json").is_file():
-        return "study"
+    if not marker.is_file() or marker.is_symlink():
+        return None
+    try:
+        doc = json.loads(marker.read_text())
+        return doc if isinstance(doc, dict) else {"kind": "unknown"}
+    except (ValueError, OSError):
+        return {"kind": "unknown"}
+
+
+def folder_kind(folder: Path) -> str | None:
+    """The kind of output a folder holds ("paper", "study"), None when it has no marker; a study
+    folder written before markers is known by its study.json."""
+    doc = _marker(folder)
+    if doc is not None:
+        kind = doc.get("kind")
+        return kind if isinstance(kind, str) else "unknown"
+    try:
+        if (folder / "study.json").is_file():
+            return "study"
+    except OSError:
+        pass
     return None
+
+
+def foreign_files(out: Path) -> list[str]:
+    """The files of a paper set's folder that its marker does not list: a user's, which a new set
+    would replace; [] when every file is visp-active's."""
+    doc = _marker(out) or {}
+    listed = doc.get("files") if isinstance(doc.get("files"), list) else []
+    known = set(map(str, listed)) | {MARKER}
+    found = []
+    for root, dirs, files in os.walk(out):
+        for name in files + [d for d in dirs if os.path.islink(os.path.join(root, d))]:
+            rel = os.path.relpath(os.path.join(root, name), out)
+            if rel not in known:
+                found.append(rel)
+    return sorted(found)
 
 
 def check_output_folder(out: Path, kind: str, what: str) -> None:
     """A folder may receive output of ``kind`` when it is new, empty, or holds that kind already:
-    ValueError naming it otherwise (a folder of a user's files, or another kind of output)."""
+    ValueError naming it otherwise (a folder of a user's files, or another kind of output); a
+    paper set whose folder holds files it did not write is refused, naming the first (a new set
+    replaces the folder whole)."""
     if out.is_symlink() and not out.exists():
-        raise ValueError(f"{what} {out}: a dangling symbolic link")
+        raise BadPath(f"{what} {out}: a dangling symbolic link")
     if out.exists() and not out.is_dir():
-        raise ValueError(f"{what} {out}: exists and is not a folder")
-    if not out.is_dir() or not any(out.iterdir()):
-        return
+        raise BadPath(f"{what} {out}: exists and is not a folder")
+    try:
+        if not out.is_dir() or not any(out.iterdir()):
+            return
+    except OSError as err:
+        raise environment_failure(err, what, out) from None
     found = folder_kind(out)
     if found is None:
-        raise ValueError(f"{what} {out}: a folder with other files in it (no {MARKER}); give a new or empty folder, "
-                         f"or one visp-active wrote")
+        raise BadPath(f"{what} {out}: a folder with other files in it (no {MARKER}); give a new or empty folder, "
+                      f"or one visp-active wrote")
     if found != kind:
-        raise ValueError(f"{what} {out}: holds visp-active's {found} output, not a {kind} set; give another folder")
+        raise BadPath(f"{what} {out}: holds visp-active's {found} output, not a {kind} set; give another folder")
+    if kind == "paper":
+        foreign = foreign_files(out)
+        if foreign:
+            raise BadPath(f"{what} {out}: holds {out / foreign[0]}, which visp-active did not write"
+                          f"{f' (and {len(foreign) - 1} more)' if len(foreign) > 1 else ''}; a new set replaces "
+                          f"the folder whole: move them away or give another folder")
 
 
 def stale_temporaries(parent: Path, prefix: str) -> list[Path]:
     """The temporary folders ``tempfile.mkdtemp(prefix=prefix)`` made in ``parent`` (and the
     "old" one of a publish without an atomic swap): the names compared as text, the prefix then
     exactly 8 of mkdtemp's characters, never a glob pattern built from a user's path (another
-    output named "x.tmp-1" has temporaries ".x.tmp-1.tmp-…", which this never matches for "x")."""
+    output named "x.tmp-1" has temporaries ".x.tmp-1.tmp-…", which this never matches for "x");
+    and only folders visp-active made: a real folder (not a link) holding its TMP_MARKER (the
+    "old" one: the marker of a published set). A user's folder of the same name is left alone."""
     import re
 
     pattern = re.compile(re.escape(prefix) + r"([a-z0-9_]{8}|old)")
     try:
-        return [Path(e.path) for e in os.scandir(parent) if pattern.fullmatch(e.name)]
+        entries = [Path(e.path) for e in os.scandir(parent) if pattern.fullmatch(e.name)]
     except OSError:
         return []
+    owned = []
+    for entry in entries:
+        marker = entry / (MARKER if entry.name.endswith("old") else TMP_MARKER)
+        if entry.is_dir() and not entry.is_symlink() and marker.is_file() and not marker.is_symlink():
+            owned.append(entry)
+    return owned
 
 
 _RENAME_EXCHANGE = 2
@@ -144,34 +314,36 @@ class OutputSet:
     """A set of files published whole into a folder: written in a temporary folder beside it, then
     swapped in at once, so the folder holds the previous set or the new one, never a mix.
 
-    Opening checks the folder before anything runs (a refusal raises ValueError naming it): it
-    must be new, empty, or hold an earlier set (its marker file .visp-active); a lock beside it
-    refuses a second writer; temporary folders a killed run left are removed.
+    Opening checks the folder before anything runs (check_output_path; a refusal raises
+    BadPath, a ValueError, naming it; a permission or a read-only disk EnvironmentFailure): it
+    must be new, empty, or hold an earlier set whose every file it wrote; the one lock of the
+    path (output_lock) refuses a second writer of any kind; temporary folders a killed run left
+    (holding TMP_MARKER) are removed.
     """
 
     def __init__(self, out: str | Path, what: str = "--out", kind: str = "paper"):
-        text = os.fspath(out)
-        if not text.strip():
-            raise ValueError(f"{what}: an empty path; give a folder")
-        self.out, self.what, self.kind = Path(text).absolute(), what, kind
-        out = self.out
-        check_output_folder(out, kind, what)
+        self.out = out = check_output_path(out, kind, what)
+        self.what, self.kind = what, kind
         try:
             out.parent.mkdir(parents=True, exist_ok=True)
-            self._lock = lock(out.parent / f".{out.name}.lock", f"{what} {out}")
+            self._lock = output_lock(out, what)
         except OSError as err:
-            raise ValueError(f"{what} {out}: cannot write there: {err.strerror}") from None
-        import shutil
-
-        for stale in stale_temporaries(out.parent, f".{out.name}.tmp-"):  # left by a killed run: we hold the lock
-            if stale.is_dir() and not stale.is_symlink():
-                shutil.rmtree(stale, ignore_errors=True)
+            raise environment_failure(err, what, out) from None
         try:
-            self.tmp = Path(tempfile.mkdtemp(dir=out.parent, prefix=f".{out.name}.tmp-"))
-            os.chmod(self.tmp, 0o777 & ~_umask())
-        except OSError as err:
+            check_output_path(out, kind, what)  # again, now that we hold the lock
+            import shutil
+
+            for stale in stale_temporaries(out.parent, f".{out.name}.tmp-"):  # a killed run's: we hold the lock
+                shutil.rmtree(stale, ignore_errors=True)
+            try:
+                self.tmp = Path(tempfile.mkdtemp(dir=out.parent, prefix=f".{out.name}.tmp-"))
+                os.chmod(self.tmp, 0o777 & ~_umask())
+                (self.tmp / TMP_MARKER).write_text(f"{os.getpid()}\n")
+            except OSError as err:
+                raise environment_failure(err, what, out) from None
+        except BaseException:
             self._lock.close()
-            raise ValueError(f"{what} {out}: cannot write there: {err.strerror}") from None
+            raise
 
     def publish(self, kind: str | None = None) -> Path:
         """Moves the written set into place and releases the folder; returns it."""
@@ -179,17 +351,20 @@ class OutputSet:
         import json
         import shutil
 
-        (self.tmp / MARKER).write_text(json.dumps({"kind": kind, "files": sorted(
-            str(p.relative_to(self.tmp)) for p in self.tmp.rglob("*") if p.is_file())}, indent=1) + "\n")
-        if self.out.exists():
-            if not _exchange(self.tmp, self.out):
-                old = self.out.parent / f".{self.out.name}.tmp-old"
-                os.replace(self.out, old)  # without an atomic swap: a kill here leaves no folder, not a mix
+        with naming(self.out):
+            (self.tmp / TMP_MARKER).unlink(missing_ok=True)
+            (self.tmp / MARKER).write_text(json.dumps({"kind": kind, "files": sorted(
+                str(p.relative_to(self.tmp)) for p in self.tmp.rglob("*") if p.is_file())}, indent=1) + "\n")
+            if self.out.exists():
+                check_output_folder(self.out, kind, self.what)  # a file a user added while it ran stays
+                if not _exchange(self.tmp, self.out):
+                    old = self.out.parent / f".{self.out.name}.tmp-old"
+                    os.replace(self.out, old)  # without an atomic swap: a kill here leaves no folder, not a mix
+                    os.replace(self.tmp, self.out)
+                    self.tmp = old
+                shutil.rmtree(self.tmp, ignore_errors=True)  # now the previous set, every file of it ours
+            else:
                 os.replace(self.tmp, self.out)
-                self.tmp = old
-            shutil.rmtree(self.tmp, ignore_errors=True)  # now the previous set
-        else:
-            os.replace(self.tmp, self.out)
         self.close()
         return self.out
 
@@ -209,4 +384,6 @@ class OutputSet:
     def __exit__(self, kind, value, tb) -> None:
         if value is not None:
             self.discard()
+            if isinstance(value, OSError) and not value.filename and value.errno is not None:
+                raise OSError(value.errno, value.strerror or os.strerror(value.errno), str(self.out)) from value
         self.close()

@@ -42,6 +42,7 @@ from typing import Any, Callable, Iterable, Iterator
 import numpy as np
 
 from . import _io
+from ._errors import _ENVIRONMENT_ERRNOS
 from ._progress import ProgressBar
 from .config import KEYS, ConfigError, config_items, load_config, read_toml
 from .experiment import MODES, PaperExperiment
@@ -346,7 +347,7 @@ def read_journal(path: Path, spec: StudySpec, cut: bool = False) -> dict[int, di
     symbolic link; ConfigError naming the file and the line for anything else."""
     records: dict[int, dict] = {}
     try:
-        fd = _io.open_nofollow(path, os.O_RDWR if cut else os.O_RDONLY)
+        fd = _io.open_regular(path, os.O_RDWR if cut else os.O_RDONLY)
     except FileNotFoundError:
         return records
     except ValueError as err:
@@ -380,7 +381,7 @@ class _Journal:
         self.path, self.lock = path, lock
         self.records = read_journal(path, spec, cut=True)
         try:
-            self.fd = _io.open_nofollow(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT)
+            self.fd = _io.open_regular(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT)
         except ValueError as err:
             raise ConfigError(str(err)) from None
 
@@ -574,17 +575,28 @@ def _bounded(submit: Callable, todo: Iterable[int], width: int, first_done: Call
 
 
 def _open_study_dir(out: Path, spec: StudySpec) -> _Journal:
-    """Creates or reopens a study folder: refuses a folder of other files or of another kind of
-    output, another spec (by hash), records without their study.json, and a folder in use."""
+    """Creates or reopens a study folder: refuses a path that cannot be one (_io.check_output_path:
+    a link, inside another output, a folder of other files or of another kind of output), another
+    spec (by hash), records without their study.json, one of its own names taken by something
+    else (a folder, a pipe, a link where series/ goes), and a folder in use (the path's one lock,
+    _io.output_lock, which paper takes too)."""
     try:
-        _io.check_output_folder(out, "study", "--out")
+        out = _io.check_output_path(out, "study", "--out")
+    except ValueError as err:
+        raise ConfigError(str(err)) from None
+    try:
         out.mkdir(parents=True, exist_ok=True)
-        lock = _io.lock(out / ".lock", f"--out {out}")
+        lock = _io.output_lock(out, "--out")
     except ValueError as err:
         raise ConfigError(str(err)) from None
     except OSError as err:
-        raise ConfigError(f"--out {out}: cannot write there: {err.strerror}") from None
+        raise _io.environment_failure(err, "--out", out) from None
     try:
+        try:
+            _io.check_output_path(out, "study", "--out")  # again, now that we hold the lock
+            _check_own_names(out, spec)
+        except ValueError as err:
+            raise ConfigError(str(err)) from None
         meta = out / "study.json"
         if meta.exists() or meta.is_symlink():
             stored = _read_study_json(meta)
@@ -595,22 +607,56 @@ def _open_study_dir(out: Path, spec: StudySpec) -> _Journal:
             raise ConfigError(f"--out {out}: runs.jsonl without its study.json: the records cannot be checked against "
                               f"this spec; restore study.json or give another folder")
         else:
-            _io.write_text(meta, json.dumps({"hash": spec.hash(), "spec": spec.canonical()}, indent=1) + "\n")
+            with _io.naming(out):
+                _io.write_text(meta, json.dumps({"hash": spec.hash(), "spec": spec.canonical()}, indent=1) + "\n")
         if not (out / _io.MARKER).exists():
-            _io.write_text(out / _io.MARKER, json.dumps({"kind": "study"}) + "\n")
+            with _io.naming(out):
+                _io.write_text(out / _io.MARKER, json.dumps({"kind": "study"}) + "\n")
         return _Journal(out / "runs.jsonl", lock, spec)
+    except OSError as err:
+        lock.close()
+        if err.errno in _ENVIRONMENT_ERRNOS:
+            raise _io.environment_failure(err, "--out", out) from None
+        raise
     except BaseException:
         lock.close()
         raise
 
 
+def _check_own_names(out: Path, spec: StudySpec) -> None:
+    """The names a study folder's files take are free for them, before anything runs: each of
+    study.json, runs.jsonl, runs.parquet, summary.json, summary.png and .visp-active a regular
+    file if it exists (a link is replaced, never written through); series/ a real folder (not a
+    link, not a file). BadPath naming the path otherwise."""
+    import stat
+
+    for name in (*_io.STUDY_FILES, _io.MARKER):
+        path = out / name
+        try:
+            mode = os.lstat(path).st_mode
+        except FileNotFoundError:
+            continue
+        if stat.S_ISLNK(mode) and name in ("runs.jsonl", "study.json", _io.MARKER):
+            raise _io.BadPath(f"{path}: is a symbolic link; visp-active writes only files it creates there")
+        if not stat.S_ISREG(mode) and not stat.S_ISLNK(mode):
+            raise _io.BadPath(f"{path}: not a regular file (a folder, a pipe, a device or a socket); visp-active "
+                              f"writes its {name} there")
+    series = out / "series"
+    if series.is_symlink() or (series.exists() and not series.is_dir()):
+        raise _io.BadPath(f"{series}: not a folder visp-active made (a symbolic link or a file); it writes the "
+                          f"time series there")
+
+
 def _read_study_json(meta: Path) -> dict:
-    """study.json, checked: ConfigError naming it when it is damaged."""
+    """study.json, checked: ConfigError naming it when it is damaged, not a regular file, or a link."""
     try:
-        fd = _io.open_nofollow(meta, os.O_RDONLY)
+        fd = _io.open_regular(meta, os.O_RDONLY)
         with os.fdopen(fd, "rb") as f:
-            stored = json.loads(f.read(16 << 20))
+            data = f.read(16 << 20)
+        stored = json.loads(data, parse_constant=_no_constant)
     except ValueError as err:
+        if isinstance(err, _io.BadPath):
+            raise ConfigError(str(err)) from None
         raise ConfigError(f"{meta}: damaged ({err}); not a study.json visp-active wrote") from None
     except RecursionError:
         raise ConfigError(f"{meta}: damaged (nested too deeply); not a study.json visp-active wrote") from None
@@ -619,14 +665,46 @@ def _read_study_json(meta: Path) -> dict:
     return stored
 
 
+def _no_constant(name: str):
+    """json's NaN, Infinity and -Infinity, which visp-active never writes (it writes null)."""
+    raise ValueError(f"{name} is not a JSON number")
+
+
 def _write_series(out: Path, index: int, series: dict) -> None:
+    """series/scenario_NNNNNN.npz, written through a descriptor of the series/ folder opened
+    without following a link (O_NOFOLLOW | O_DIRECTORY): a link put there, even after the
+    check, is refused, its target untouched; the file made exclusively (O_EXCL) and renamed in."""
     folder = out / "series"
-    if folder.is_symlink() or (folder.exists() and not folder.is_dir()):
-        raise ConfigError(f"{folder}: not a folder visp-active made (a symbolic link or a file)")
-    folder.mkdir(exist_ok=True)
+    try:
+        folder.mkdir(exist_ok=True)
+        dfd = os.open(folder, os.O_RDONLY | os.O_DIRECTORY | os.O_NOFOLLOW | os.O_CLOEXEC)
+    except (NotADirectoryError, FileExistsError) as err:
+        raise ConfigError(f"{folder}: not a folder visp-active made (a symbolic link or a file)") from err
+    except OSError as err:
+        if err.errno == 40:  # ELOOP: a link
+            raise ConfigError(f"{folder}: not a folder visp-active made (a symbolic link or a file)") from None
+        raise
     arrays = {f"case{c}_{name}": np.asarray(v, dtype=float) for c, s in series.items() for name, v in s.items()}
-    with _io.atomic_path(folder / f"scenario_{index:06d}.npz") as tmp, open(tmp, "wb") as f:
-        np.savez_compressed(f, **arrays)
+    name = f"scenario_{index:06d}.npz"
+    tmp = f".{name}.{os.getpid()}.{threading.get_ident()}.tmp"
+    try:
+        fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW | os.O_CLOEXEC, 0o666, dir_fd=dfd)
+        try:
+            with os.fdopen(fd, "wb") as f:
+                np.savez_compressed(f, **arrays)
+            os.replace(tmp, name, src_dir_fd=dfd, dst_dir_fd=dfd)
+        except BaseException:
+            try:
+                os.unlink(tmp, dir_fd=dfd)
+            except OSError:
+                pass
+            raise
+    except OSError as err:
+        if err.filename:
+            raise
+        raise OSError(err.errno, err.strerror, str(folder / name)) from err
+    finally:
+        os.close(dfd)
 
 
 def _load_records(out: Path) -> tuple[StudySpec, dict[int, dict]]:
