@@ -96,8 +96,16 @@ def _count(value: Any) -> int:
 
 
 def _text(value: Any) -> str:
+    """A string a TOML file, a message and a file name can hold: UTF-8 (no lone surrogate, as a
+    file name in another encoding gives), no NUL."""
     if not isinstance(value, str):
-        raise ValueError(f"expected a string, got {value!r}")
+        raise ValueError(f"expected a string, got {_short(value)}")
+    if "\x00" in value:
+        raise ValueError(f"a string cannot hold a NUL character, got {_short(value)}")
+    try:
+        value.encode("utf-8")
+    except UnicodeEncodeError:
+        raise ValueError(f"not UTF-8 text, got {_short(value)}") from None
     return value
 
 
@@ -390,11 +398,25 @@ def load_scenario(path: str | Path | None = None, *, initial_pose: Sequence[floa
     return load_config(path, initial_pose=initial_pose).scenario
 
 
+def _toml_string(text: str) -> str:
+    """A TOML basic string that reads back as ``text``: the quote, the backslash and the control
+    characters escaped (a texture named 'q"uote.png' cannot end the string or break the file)."""
+    out = []
+    for ch in text:
+        if ch in '"\\':
+            out.append("\\" + ch)
+        elif ord(ch) < 0x20 or ord(ch) == 0x7F:
+            out.append(f"\\u{ord(ch):04X}")
+        else:
+            out.append(ch)
+    return '"' + "".join(out) + '"'
+
+
 def _toml_value(value: Any) -> str:
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, str):
-        return f'"{value}"'
+        return _toml_string(value)
     if isinstance(value, list):
         return "[" + ", ".join(_toml_value(v) for v in value) + "]"
     if isinstance(value, int):

@@ -585,8 +585,8 @@ def _open_study_dir(out: Path, spec: StudySpec) -> _Journal:
     except ValueError as err:
         raise ConfigError(str(err)) from None
     try:
-        out.mkdir(parents=True, exist_ok=True)
-        lock = _io.output_lock(out, "--out")
+        out.parent.mkdir(parents=True, exist_ok=True)
+        lock = _io.output_lock(out, "--out")  # before the folder is made: a refused run makes nothing
     except ValueError as err:
         raise ConfigError(str(err)) from None
     except OSError as err:
@@ -594,6 +594,7 @@ def _open_study_dir(out: Path, spec: StudySpec) -> _Journal:
     try:
         try:
             _io.check_output_path(out, "study", "--out")  # again, now that we hold the lock
+            out.mkdir(exist_ok=True)
             _check_own_names(out, spec)
         except ValueError as err:
             raise ConfigError(str(err)) from None

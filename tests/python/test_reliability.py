@@ -604,8 +604,6 @@ def test_arrays_must_be_real_numbers(entry, kind):
         ENTRY_POINTS[entry](NOT_NUMBERS[kind])
 
 
-if __name__ == "__main__":  # the tables of the kinds and what each gets
-    sys.exit(subprocess.call([sys.executable, "-m", "pytest", "-q", "-rA", __file__]))
 
 
 def test_documented_values_at_their_edges_run_or_are_refused_cleanly(tmp_path, capsys):
@@ -615,3 +613,185 @@ def test_documented_values_at_their_edges_run_or_are_refused_cleanly(tmp_path, c
     assert code in (0, 1) and "Traceback" not in err and (out / "metrics.json").exists(), err
     code, err, _ = _paper(tmp_path, capsys, "[faults]\nblur_sigma = 1e-154\n" + SHORT, ["--mode", "image"])
     assert code == 2 and "faults.blur_sigma" in err, err
+
+
+# --- the file system, second round: every output path through one check (_io.check_output_path) --
+TINY_SPEC = "[study]\nscenarios = 2\ncases = [4]\nseries = [0]\n[base]\n\"simulation.duration\" = 0.2\n"
+
+
+def _batch(tmp_path, out, spec_text=TINY_SPEC):
+    spec = tmp_path / "tiny.toml"
+    spec.write_text(spec_text)
+    return main(["batch", "--spec", str(spec), "--out", str(out), "--workers", "1", "--no-progress"])
+
+
+def _snapshot(root: Path) -> dict:
+    """Every file under root (links not followed) with its content: what must not change."""
+    found = {}
+    for dirpath, dirs, files in os.walk(root):
+        for name in files + dirs:
+            p = Path(dirpath) / name
+            rel = str(p.relative_to(root))
+            found[rel] = ("link", os.readlink(p)) if p.is_symlink() else p.read_bytes() if p.is_file() else "dir"
+    return found
+
+
+def _fs_kind(kind: str, tmp_path: Path):
+    """(command, out, expected status, text the message holds, what must be left as it is)."""
+    home = tmp_path / "home"
+    home.mkdir()
+    user = home / "user"
+    user.mkdir()
+    (user / "thesis.tex").write_text("precious")
+    if kind == "paper rerun over a user's file":
+        assert main(["paper", "--out", str(home / "p")]) == 0
+        (home / "p" / "notes.txt").write_text("mine")
+        return "paper", home / "p", 2, "notes.txt", home
+    if kind == "paper rerun over a user's folder":
+        assert main(["paper", "--out", str(home / "p")]) == 0
+        (home / "p" / "drafts").mkdir()
+        (home / "p" / "drafts" / "a.txt").write_text("mine")
+        return "paper", home / "p", 2, "a.txt", home
+    if kind in ("a user's folder named like a temporary", "a user's folder named like the old set"):
+        suffix = "abcdefgh" if "temporary" in kind else "old"
+        mine = home / f".p.tmp-{suffix}"
+        mine.mkdir()
+        (mine / "data.txt").write_text("mine")
+        return "paper", home / "p", 0, None, mine
+    if kind == "paper inside a study folder":
+        assert _batch(tmp_path, home / "s") == 0
+        return "paper", home / "s" / "fig", 2, "study", home
+    if kind == "a study inside a paper folder":
+        assert main(["paper", "--out", str(home / "p")]) == 0
+        return "batch", home / "p" / "s", 2, "paper", home
+    if kind == "paper inside a paper folder, deeper":
+        assert main(["paper", "--out", str(home / "p")]) == 0
+        return "paper", home / "p" / "a" / "b", 2, "paper", home
+    if kind == "a study inside a study":
+        assert _batch(tmp_path, home / "s") == 0
+        return "batch", home / "s" / "series" / "x", 2, "study", home
+    if kind.startswith("'..' in the path"):
+        return kind.split()[-1], Path(str(home / "new") + "/.."), 2, "'..'", home
+    if kind.startswith("--out a link to a folder"):
+        (home / "link").symlink_to(user)
+        return kind.split()[-1], home / "link", 2, "symbolic link", home
+    if kind.startswith("a path beyond PATH_MAX"):
+        return kind.split()[-1], Path(str(home) + "/" + "/".join(["d" * 200] * 25)), 2, "bytes", home
+    if kind.startswith("a last name too long for the temporary names"):
+        return kind.split()[-1], home / ("n" * 250), 2, "bytes", home
+    if kind.startswith("a name not in UTF-8"):
+        return kind.split()[-1], Path(str(home) + "/bad\udcff"), 2, "UTF-8", home
+    if kind.startswith("runs.jsonl a"):
+        assert _batch(tmp_path, home / "s") == 0
+        (home / "s" / "runs.jsonl").unlink()
+        (home / "s" / "runs.jsonl").mkdir() if kind.endswith("folder") else os.mkfifo(home / "s" / "runs.jsonl")
+        return "batch", home / "s", 2, "runs.jsonl", home
+    if kind.startswith("study.json a"):
+        assert _batch(tmp_path, home / "s") == 0
+        (home / "s" / "study.json").unlink()
+        (home / "s" / "study.json").mkdir() if kind.endswith("folder") else os.mkfifo(home / "s" / "study.json")
+        return "batch", home / "s", 2, "study.json", home
+    if kind in ("series a regular file", "summary.json a folder", "runs.parquet a pipe"):
+        assert _batch(tmp_path, home / "s", TINY_SPEC.replace("scenarios = 2", "scenarios = 1")) == 0
+        name = kind.split()[0]
+        (home / "s" / name).unlink() if (home / "s" / name).is_file() else __import__("shutil").rmtree(home / "s" / name)
+        if "file" in kind:
+            (home / "s" / name).write_text("x")
+        elif "folder" in kind:
+            (home / "s" / name).mkdir()
+        else:
+            os.mkfifo(home / "s" / name)
+        return "batch", home / "s", 2, name, home
+    raise AssertionError(kind)
+
+
+FS_KINDS = ["paper rerun over a user's file", "paper rerun over a user's folder", "a user's folder named like a temporary",
+            "a user's folder named like the old set", "paper inside a study folder", "a study inside a paper folder",
+            "paper inside a paper folder, deeper", "a study inside a study",
+            *[f"{k} {c}" for k in ("'..' in the path", "--out a link to a folder", "a path beyond PATH_MAX",
+                                   "a last name too long for the temporary names", "a name not in UTF-8")
+              for c in ("paper", "batch")],
+            "runs.jsonl a folder", "runs.jsonl a pipe", "study.json a folder", "study.json a pipe",
+            "series a regular file", "summary.json a folder", "runs.parquet a pipe"]
+
+
+@pytest.mark.parametrize("kind", FS_KINDS)
+def test_every_output_path_goes_through_one_check_before_anything_runs(tmp_path, capsys, kind):
+    command, out, status, text, keep = _fs_kind(kind, tmp_path)
+    capsys.readouterr()
+    before = _snapshot(keep) if keep.is_dir() else None
+    started = time.perf_counter()
+    code = main(["paper", "--out", str(out)]) if command == "paper" else _batch(tmp_path, out)
+    err = capsys.readouterr().err
+    assert code == status and "Traceback" not in err, err
+    if text is not None:
+        assert text in err, err
+    assert err.count("\n") <= 1 or status == 0, err
+    after = _snapshot(keep) if keep.is_dir() else None
+    if status == 0:
+        assert all(after.get(k) == v for k, v in before.items()), "a user's folder was touched"
+    else:
+        assert after == before, "a refusal changed something"
+        assert time.perf_counter() - started < 20
+
+
+def test_paper_and_batch_on_one_path_take_one_lock(tmp_path, capsys):
+    from visp_active import _io
+
+    out = tmp_path / "out"
+    held = _io.output_lock(out, "--out")
+    try:
+        assert main(["paper", "--out", str(out)]) == 2
+        assert "another run" in capsys.readouterr().err
+        assert _batch(tmp_path, out) == 2
+        assert "another run" in capsys.readouterr().err
+    finally:
+        held.close()
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("errnum", [errno.EACCES, errno.EROFS, errno.EPERM, errno.ENOSPC])
+@pytest.mark.parametrize("command", ["paper", "batch"])
+def test_a_permission_or_a_disk_refused_while_preparing_the_folder_is_status_3_naming_it(tmp_path, capsys,
+                                                                                       monkeypatch, command, errnum):
+    from pathlib import Path as P
+
+    def refuse(self, *args, **kwargs):
+        raise OSError(errnum, os.strerror(errnum), str(self / ".out.tmp-zzzzzzzz"))
+
+    monkeypatch.setattr(P, "mkdir", refuse)
+    out = tmp_path / "new" / "out"
+    code = main(["paper", "--out", str(out)]) if command == "paper" else _batch(tmp_path, out)
+    err = capsys.readouterr().err
+    assert code == 3 and str(out) in err and os.strerror(errnum) in err and "tmp-zzzz" not in err, err
+
+
+def test_a_full_disk_during_a_figure_names_the_output_folder(tmp_path, capsys, monkeypatch):
+    import matplotlib.figure
+
+    def full(self, *args, **kwargs):
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))  # no file name, as matplotlib's writers raise
+
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", full)
+    out = tmp_path / "out"
+    code = main(["paper", "--out", str(out)])
+    err = capsys.readouterr().err
+    assert code == 3 and str(out) in err and "No space left" in err, err
+    assert not out.exists() and not [p for p in tmp_path.iterdir() if ".tmp-" in p.name]
+
+
+def test_a_scenario_toml_holds_any_texture_name_and_reads_back(tmp_path):
+    from visp_active.config import default_texture, load_config, scenario_to_toml
+
+    for name in ['q"uote.png', "back\\slash.png", "tab\tname.png", "uni\u00e9\u2028.png", "d\x7fel.png"]:
+        texture = tmp_path / name
+        texture.write_bytes(Path(default_texture()).read_bytes())
+        config = load_config({"target.texture": str(texture)}, mode="image")
+        text = scenario_to_toml(config.scenario, config.image)
+        (tmp_path / "back.toml").write_text(text)
+        again = load_config(tmp_path / "back.toml", mode="image")
+        assert again.image.texture == str(texture), name
+
+
+if __name__ == "__main__":  # the tables of the kinds and what each gets
+    sys.exit(subprocess.call([sys.executable, "-m", "pytest", "-q", "-rA", __file__]))
