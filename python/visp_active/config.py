@@ -69,6 +69,7 @@ def _pose_to_list(M: np.ndarray) -> list[float]:
     return [float(x) for x in Scenario.pose_to_degrees(M)]
 
 
+MAX_DETECTOR_THREADS = 1024  # detector.threads: an int in C++; more threads than this is not a machine's
 MAX_POINTS = 10_000  # target.points: at most this many (the step is linear in N; validation O(N))
 
 
@@ -89,10 +90,26 @@ def _boolean(value: Any) -> bool:
     return value
 
 
-def _count(value: Any) -> int:
-    if isinstance(value, bool) or not isinstance(value, int) or not 0 <= value <= 0xFFFFFFFF:
-        raise ValueError(f"expected an integer from 0 to 4294967295, got {value!r}")
+def integer(value: Any, low: int, high: int) -> int:
+    """The one parser of an integer setting or argument with its bounds (a study's counts, the
+    command line's --workers, --repeats, a count key): an int, not a boolean nor a float, from
+    ``low`` to ``high`` (the C++ type's range or less); ValueError saying so, the value cut short."""
+    if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
+        shown = _short(value) if not isinstance(value, int) or abs(value) < 10**30 else f"an integer of {len(str(abs(value)))} digits"
+        raise ValueError(f"expected an integer from {low} to {high}, got {shown}")
     return value
+
+
+def _count(value: Any) -> int:
+    return integer(value, 0, 0xFFFFFFFF)  # an unsigned int of the C++ settings
+
+
+def _counts_upto(high: int) -> Callable[[Any], int]:
+    """A count key whose C++ setting is narrower (an int) or whose sane range is: 0 to ``high``."""
+    def _count(value: Any) -> int:  # named so: the tables of count keys find it by its name
+        return integer(value, 0, high)
+
+    return _count
 
 
 def _text(value: Any) -> str:
@@ -212,7 +229,7 @@ KEYS: dict[str, tuple[str, str, Callable[[Any], Any], Callable[[Any], Any]]] = {
     "faults.drop_rate": ("image", "drop_rate", _number, float),
     "faults.seed": ("image", "faults.seed", _count, int),
     "detector.decimation": ("image", "detector.decimation", _number, float),
-    "detector.threads": ("image", "detector.threads", _count, int),
+    "detector.threads": ("image", "detector.threads", _counts_upto(MAX_DETECTOR_THREADS), int),
     "detector.search_window": ("image", "search_window", _boolean, bool),
 }
 

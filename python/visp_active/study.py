@@ -44,7 +44,7 @@ import numpy as np
 from . import _io
 from ._errors import _ENVIRONMENT_ERRNOS
 from ._progress import ProgressBar
-from .config import KEYS, ConfigError, config_items, load_config, read_toml
+from .config import KEYS, ConfigError, _number, config_items, integer, load_config, read_toml
 from .experiment import MODES, PaperExperiment
 from .results import CASE_COLORS, CASE_NAMES
 
@@ -107,16 +107,16 @@ class StudySpec:
         for key in study:
             if key not in STUDY_KEYS:
                 fail(f"study.{key}", f"unknown key (known: {', '.join(sorted(STUDY_KEYS))})")
-        def integer(key, default, low):
-            value = study.get(key, default)
-            if isinstance(value, bool) or not isinstance(value, int) or value < low:
-                fail(f"study.{key}", f"expected an integer >= {low}, got {value!r}")
-            return value
+        def whole(key, default, low, high):
+            try:
+                return integer(study.get(key, default), low, high)
+            except ValueError as err:
+                fail(f"study.{key}", str(err))
 
-        scenarios, seed, series_every = integer("scenarios", 1, 1), integer("seed", 0, 0), integer("series_every", 10, 1)
-        largest = integer("max_scenarios", MAX_SCENARIOS, 1)
-        if seed >= 2**63:
-            fail("study.seed", f"expected an integer below 2**63, got {seed}")
+        # each with its bounds: a seed numpy takes, series_every a C++ unsigned int (record_every)
+        scenarios, seed = whole("scenarios", 1, 1, 2**63 - 1), whole("seed", 0, 0, 2**63 - 1)
+        series_every = whole("series_every", 10, 1, 0xFFFFFFFF)
+        largest = whole("max_scenarios", MAX_SCENARIOS, 1, 2**63 - 1)
         mode = study.get("mode", "geometric")
         if mode not in MODES:
             fail("study.mode", f"expected one of {', '.join(MODES)}, got {mode!r}")
@@ -247,14 +247,16 @@ def _check_distribution(key: str, dist: Any, fail: Callable) -> dict:
         fail(key, f"expected a distribution {forms}, got {dist!r}")
     if set(dist) == {"low", "high"}:
         low, high = dist["low"], dist["high"]
-        numbers = lambda v: isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)  # noqa: E731
         if isinstance(low, list) != isinstance(high, list) or (isinstance(low, list) and len(low) != len(high)):
-            fail(key, f"low and high must have the same length, got {low!r} and {high!r}")
+            fail(key, f"low and high must have the same length, got {_short(low)} and {_short(high)}")
         lows, highs = (low, high) if isinstance(low, list) else ([low], [high])
-        if not all(numbers(v) for v in lows + highs):
-            fail(key, "low and high must be finite numbers")
+        for v in lows + highs:
+            try:
+                _number(v)  # the one parser of numbers: 10**400, NaN, subnormals and 1e16 refused
+            except ValueError as err:
+                fail(key, f"low and high must be numbers: {err}")
         if any(a > b for a, b in zip(lows, highs)):
-            fail(key, f"low must not exceed high, got {low!r} and {high!r}")
+            fail(key, f"low must not exceed high, got {_short(low)} and {_short(high)}")
         for bound in (low, high):
             _check_value(key, bound, fail)
         return {"low": low, "high": high}
@@ -273,7 +275,7 @@ def _check_value(key: str, value: Any, fail: Callable) -> None:
     try:
         KEYS[key][2](value)
     except (ValueError, TypeError) as err:
-        fail(key, f"{value!r}: {err}")
+        fail(key, f"{_short(value)}: {err}")
 
 
 @lru_cache(maxsize=4)
@@ -308,36 +310,175 @@ def run_scenario(spec: str | dict, index: int) -> dict:
 
 
 RECORD_FIELDS = ("status", "message", "nu0", "nu_final", "t_nu_1pct", "z0", "z_final", "t_z_10pct", "converged")
+RECORD_KEYS = {"index", "spec", "parameters", "cases"}  # a journal line's keys (series go to series/)
+MAX_MESSAGE = 4096  # a case's message, in characters: the C++ messages are one line
 
 
-def _check_record(record: Any, spec: StudySpec, where: str, spec_hash: str) -> int:
-    """The scenario index of a journal line, after checking it is a record of this spec: its
-    fields and their types, the index in range, the spec's hash, the spec's cases. ConfigError
-    naming the file and the line otherwise."""
+def _real(low: float | None = None, optional: bool = True) -> Callable[[Any], bool]:
+    """A metric field that is a JSON number (not a boolean), finite, within a float's range (an
+    integer of 400 digits is not), at least ``low``; or null when ``optional``."""
+    def check(value):
+        if value is None:
+            return optional
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            return False
+        try:
+            x = float(value)
+        except OverflowError:
+            return False
+        return math.isfinite(x) and (low is None or x >= low)
+
+    return check
+
+
+def _whole(low: int, high: int, optional: bool = False) -> Callable[[Any], bool]:
+    return lambda v: (optional and v is None) or (not isinstance(v, bool) and isinstance(v, int) and low <= v <= high)
+
+
+_flag = lambda v: isinstance(v, bool)  # noqa: E731
+_word = lambda v: isinstance(v, str) and 0 < len(v) <= 64 and v.replace("_", "").isalnum() and v.isascii()  # noqa: E731
+# every field a case's metrics may have, with its type and bounds (RECORD_FIELDS and name required)
+METRIC_FIELDS: dict[str, Callable[[Any], bool]] = {
+    "name": _word, "status": _word, "message": lambda v: isinstance(v, str) and len(v) <= MAX_MESSAGE,
+    "converged": _flag, "early_stop": _flag, "alignment_forced": _flag,
+    **{k: _real(0.0) for k in ("nu0", "nu_final", "nu_true_final", "z0", "z_final", "z_3s", "v_max", "w_max",
+                               "t_nu_1pct", "t_z_10pct", "t_z_20pct", "t_switch", "t_classical", "t_active_end",
+                               "t_end", "t_lost")},
+    "nu_decay_rate": _real(), "joint_margin_min_deg": _real(),
+    "joint_margin_joint": _whole(0, 5, optional=True), "frames": _whole(0, 2**63 - 1),
+    "detections": _whole(0, 2**63 - 1), "robot": lambda v: v is None or _word(v),
+}
+FIELD_KINDS = {"name": "a name", "status": "a name", "message": f"a string of at most {MAX_MESSAGE} characters",
+               "robot": "a name", "joint_margin_joint": "a joint index 0 to 5 or null", "frames": "a count",
+               "detections": "a count", **dict.fromkeys(("converged", "early_stop", "alignment_forced"), "a boolean")}
+
+
+def _numeric(value) -> bool:
+    """A number (not a boolean) or a list of them, nested: what a box or a vector value holds."""
+    if isinstance(value, list):
+        return all(_numeric(v) for v in value)
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+def _close(a, b) -> bool:
+    """Whether a recorded parameter is the spec's value (a number, a vector, a list of points, a
+    text), to the precision of the degrees-radians round trip of poses."""
+    if not (_numeric(a) and _numeric(b)):
+        return a == b and type(a) is type(b)
+    try:
+        x, y = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    except (TypeError, ValueError, OverflowError):
+        return False
+    return x.shape == y.shape and bool(np.all(np.isfinite(x))) and bool(np.allclose(x, y, rtol=1e-9, atol=1e-9))
+
+
+def _exact(value) -> str:
+    """A value's text for an exact lookup: numbers as floats (1 and 1.0 are one value)."""
+    def norm(v):
+        if isinstance(v, list):
+            return [norm(x) for x in v]
+        if isinstance(v, (int, float)) and not isinstance(v, bool):
+            try:
+                return float(v)
+            except OverflowError:
+                return str(v)
+        return v
+
+    return json.dumps(norm(value))
+
+
+def _chooser(dist: dict) -> Callable[[Any], int | None]:
+    """Which value of a list or a grid a recorded parameter is (None: none of them): an exact
+    lookup first (O(1)), then the values within the precision of the degrees-radians round trip
+    of poses, so that reading N records of a list of V values is O(N) for numbers and texts."""
+    values = dist.get("values") or dist.get("grid")
+    exact: dict[str, int] = {}
+    for j, v in enumerate(values):
+        exact.setdefault(_exact(v), j)
+    def choose(value):
+        j = exact.get(_exact(value))
+        if j is not None or isinstance(value, (str, bool)) or not isinstance(value, (list, int, float)):
+            return j
+        return next((j for j, v in enumerate(values) if _close(value, v)), None)
+
+    return choose
+
+
+def _choice(value, dist: dict) -> int | None:
+    return _chooser(dist)(value)
+
+
+def _in_box(value, dist: dict) -> bool:
+    low, high = dist["low"], dist["high"]
+    if not _numeric(value):
+        return False
+    try:
+        x, lo, hi = (np.asarray(v, dtype=float) for v in (value, low, high))
+    except (TypeError, ValueError, OverflowError):
+        return False
+    slack = 1e-9 * np.maximum(1.0, np.abs(hi - lo))
+    return x.shape == lo.shape and bool(np.all(np.isfinite(x))) and bool(np.all((x >= lo - slack) & (x <= hi + slack)))
+
+
+def _check_record(record: Any, spec: StudySpec, where: str, spec_hash: str, choosers: dict | None = None) -> int:
+    """The one validator of a journal line, for every reader (batch and summarize): the line's
+    keys; its index an integer among the spec's scenarios; the spec's hash; its parameters keys
+    of data/paper.toml, each varied key's value one the spec can produce (a value of its list or
+    grid, inside its box); the spec's cases, each with its metrics of their types and bounds
+    (METRIC_FIELDS: numbers finite and within a float's range, no unknown field that would
+    shadow a column). Returns the index; ConfigError naming the file, the line and the field."""
     def bad(reason):
         raise ConfigError(f"{where}: {reason}; not a record of this study (move the folder away to start again)")
 
     if not isinstance(record, dict):
         bad("not a JSON object")
+    extra = set(record) - RECORD_KEYS
+    if extra:
+        bad(f"unknown field {sorted(extra)[0]!r}")
     index = record.get("index")
     if isinstance(index, bool) or not isinstance(index, int) or not 0 <= index < spec.total:
-        bad(f"index {index!r} is not a scenario of this study (0 to {spec.total - 1})")
+        bad(f"index {_short(index)} is not a scenario of this study (0 to {spec.total - 1})")
     if record.get("spec") != spec_hash:
-        bad(f"made by another spec (hash {record.get('spec')!r}, this study's {spec_hash})")
-    if not isinstance(record.get("parameters"), dict):
+        bad(f"made by another spec (hash {_short(record.get('spec'))}, this study's {spec_hash})")
+    parameters = record.get("parameters")
+    if not isinstance(parameters, dict):
         bad("no parameters")
+    unknown = [k for k in parameters if k not in KEYS]
+    if unknown:
+        bad(f"parameter {_short(unknown[0])} is not a key of data/paper.toml")
+    choosers = choosers if choosers is not None else {k: _chooser(d) for k, d in spec.vary.items() if "low" not in d}
+    for key, dist in spec.vary.items():
+        if key not in parameters:
+            bad(f"parameter '{key}' (varied) is missing")
+        value = parameters[key]
+        if ("low" in dist and not _in_box(value, dist)) or ("low" not in dist and choosers[key](value) is None):
+            bad(f"parameter '{key}' = {_short(value)} is not a value the spec gives it")
     cases = record.get("cases")
     if not isinstance(cases, dict) or set(cases) != {str(c) for c in spec.cases}:
-        bad(f"its cases {sorted(cases) if isinstance(cases, dict) else cases!r} are not the study's {list(spec.cases)}")
+        bad(f"its cases {_short(sorted(cases) if isinstance(cases, dict) else cases)} are not the study's "
+            f"{list(spec.cases)}")
     for case, m in cases.items():
         if not isinstance(m, dict):
             bad(f"case {case} is not a table of metrics")
-        for key in RECORD_FIELDS:
-            value = m.get(key, ...)
-            kind = (str,) if key in ("status", "message") else (bool,) if key == "converged" else (int, float, type(None))
-            if value is ... or not isinstance(value, kind) or (kind != (bool,) and isinstance(value, bool)):
-                bad(f"case {case}: field '{key}' is missing or not a {kind[0].__name__}")
+        for key in (*RECORD_FIELDS, "name"):
+            if key not in m:
+                bad(f"case {case}: field '{key}' is missing")
+        for key, value in m.items():
+            check = METRIC_FIELDS.get(key)
+            if check is None:
+                bad(f"case {case}: unknown field {_short(key)}")
+            if not check(value):
+                kind = FIELD_KINDS.get(key, "a finite number or null" if key in ("nu_decay_rate", "joint_margin_min_deg")
+                                       else "a finite number >= 0 or null")
+                bad(f"case {case}: field '{key}' = {_short(value)} is not {kind}")
+        if m["name"] != CASE_NAMES[int(case)]:
+            bad(f"case {case}: named {_short(m['name'])}, not {CASE_NAMES[int(case)]!r}")
     return index
+
+
+def _short(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
 
 
 def read_journal(path: Path, spec: StudySpec, cut: bool = False) -> dict[int, dict]:
@@ -358,14 +499,16 @@ def read_journal(path: Path, spec: StudySpec, cut: bool = False) -> dict[int, di
         if cut and end < len(data):  # a line cut by a kill: the scenario runs again
             f.truncate(end)
     lines, spec_hash = {}, spec.hash()[:16]
+    choosers = {k: _chooser(d) for k, d in spec.vary.items() if "low" not in d}  # built once: O(1) a line
     for number, line in enumerate(data[:end].splitlines(), 1):
         where = f"{path}: line {number}"
         try:
-            record = json.loads(line)
-        except (ValueError, RecursionError):
-            raise ConfigError(f"{where}: not JSON; not a record of this study (move the folder away to start again)") \
-                from None
-        index = _check_record(record, spec, where, spec_hash)
+            record = json.loads(line, parse_constant=_no_constant)
+        except (ValueError, RecursionError) as err:
+            reason = f" ({err})" if isinstance(err, ValueError) and "JSON number" in str(err) else ""
+            raise ConfigError(f"{where}: not JSON{reason}; not a record of this study (move the folder away to start "
+                              f"again)") from None
+        index = _check_record(record, spec, where, spec_hash, choosers)
         if index in records and records[index] != record:
             raise ConfigError(f"{where}: scenario {index} recorded differently at line {lines[index]}")
         records[index], lines[index] = record, lines.get(index, number)
@@ -735,8 +878,9 @@ def results_frame(spec: StudySpec, records: dict[int, dict]):
                 varied[key] = value
         for case, m in sorted(record["cases"].items()):
             nu_rel = m["nu_final"] / m["nu0"] if m["nu_final"] is not None and m["nu0"] else None
-            rows.append({"scenario": index, "case": int(case), **varied,
-                         **{k: v for k, v in m.items()}, "nu_final_rel": nu_rel})
+            row = {"scenario": index, "case": int(case), **varied, **m, "nu_final_rel": nu_rel}
+            row["scenario"], row["case"] = index, int(case)  # the columns of the table, whatever a record holds
+            rows.append(row)
     return pd.DataFrame(rows)
 
 
@@ -772,13 +916,18 @@ def summarize(spec: StudySpec, records: dict[int, dict]) -> dict:
     for key, dist in sorted(spec.vary.items()):
         columns = [c for c in df.columns if c == key or c.startswith(key + "[")]
         effects = {}
+        if "low" not in dist:
+            choose = _chooser(dist)
+            choice = {i: choose(r["parameters"].get(key)) for i, r in records.items()}
         for case, g in df.groupby("case"):
             g = g.assign(t_nu_1pct=g["t_nu_1pct"].fillna(duration), t_z_10pct=g["t_z_10pct"].fillna(duration))
             if "low" in dist:
                 effects[str(case)] = {col: {m: _spearman(g[col], g[m]) for m in METRICS} for col in columns}
-            else:
-                effects[str(case)] = {json.dumps(v): {m: _median(g.loc[g[key] == v, m]) for m in METRICS}
-                                      for v in (dist.get("values") or dist.get("grid"))}
+            else:  # which value each scenario had, from its record (scalars, vectors, points alike); one pass
+                which = g["scenario"].map(choice)
+                medians = {m: g.groupby(which)[m].median() for m in METRICS}
+                effects[str(case)] = {json.dumps(v): {m: _none_if_nan(medians[m].get(j)) for m in METRICS}
+                                      for j, v in enumerate(dist.get("values") or dist.get("grid"))}
         doc["effects"][key] = effects
     return _json_safe(doc)
 
@@ -788,6 +937,10 @@ def _spearman(a, b) -> float | None:
     if ok.sum() < 3 or a[ok].nunique() < 2 or b[ok].nunique() < 2:
         return None
     return float(a[ok].rank().corr(b[ok].rank()))
+
+
+def _none_if_nan(value) -> float | None:
+    return None if value is None or not math.isfinite(float(value)) else float(value)
 
 
 def _median(values) -> float | None:
@@ -817,7 +970,9 @@ def plot_summary(df, spec: StudySpec, path: str | Path | None = None):
         axes[2].bar(case - 0.2, completed, width=0.38, color=color, edgecolor="black")
         axes[2].bar(case + 0.2, converged, width=0.38, color=color, edgecolor="black", hatch="//", alpha=0.6)
     axes[0].set(xlabel="t_nu_1pct (s)", ylabel="fraction of scenarios", title="time to 1 % of nu0 (ECDF)")
-    axes[1].set(xscale="log", xlabel="final |z| (1/m)", title="final depth error (ECDF)")
+    axes[1].set(xlabel="final |z| (1/m)", title="final depth error (ECDF)")
+    if axes[1].has_data():  # a log axis with nothing on it warns
+        axes[1].set_xscale("log")
     axes[2].set(xticks=list(spec.cases), xticklabels=[f"{c}: {CASE_NAMES[c]}" for c in spec.cases], ylim=(0, 1.05),
                 ylabel="fraction", title="completed (solid), converged to 1e-4 nu0 (hatched)")
     for ax in axes[:2]:

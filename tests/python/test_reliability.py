@@ -231,7 +231,8 @@ def test_a_pattern_in_a_name_never_touches_another_runs_files(tmp_path, capsys, 
 # --- journals and study.json: checked whole, on every read --------------------------------------
 def _study(tmp_path, capsys) -> tuple[Path, Path]:
     spec = tmp_path / "s.toml"
-    spec.write_text("[study]\nscenarios = 3\ncases = [1, 4]\n[base]\n\"simulation.duration\" = 0.3\n")
+    spec.write_text("[study]\nscenarios = 3\ncases = [1, 4]\n[base]\n\"simulation.duration\" = 0.3\n"
+                    "[vary]\n\"control.kp\" = { values = [4.0, 3.0] }\n\"control.kv\" = { low = 3.0, high = 5.0 }\n")
     out = tmp_path / "study"
     assert main(["batch", "--spec", str(spec), "--out", str(out)]) == 0
     capsys.readouterr()
@@ -264,11 +265,58 @@ def _edit_line(line: str, edit: str) -> str:
         del record["parameters"]
     elif edit == "cases a list":
         record["cases"] = [1, 4]
+    elif edit in JOURNAL_FIELD_EDITS:
+        where, value = JOURNAL_FIELD_EDITS[edit]
+        target = record
+        *path, last = where.split("/")
+        for name in path:
+            target = target[name]
+        if value is DELETE:
+            del target[last]
+        else:
+            target[last] = value
     return json.dumps(record)
 
 
+DELETE = object()
+# the one journal-line validator (study._check_record): each field's type and bounds, no field it does not know
+JOURNAL_FIELD_EDITS = {
+    "nu0 an integer of 400 digits": ("cases/1/nu0", 10**400),
+    "nu_final an integer of 400 digits": ("cases/1/nu_final", -(10**400)),
+    "index an integer of 400 digits": ("index", 10**400),
+    "nu0 NaN": ("cases/1/nu0", float("nan")),
+    "z_final Infinity": ("cases/1/z_final", float("inf")),
+    "t_nu_1pct -Infinity": ("cases/4/t_nu_1pct", float("-inf")),
+    "t_nu_1pct as text": ("cases/1/t_nu_1pct", "1.5"),
+    "v_max a list": ("cases/1/v_max", [0.1]),
+    "w_max negative": ("cases/1/w_max", -1.0),
+    "t_end a boolean": ("cases/1/t_end", True),
+    "frames negative": ("cases/1/frames", -1),
+    "detections a float": ("cases/1/detections", 2.0),
+    "joint_margin_joint 9": ("cases/1/joint_margin_joint", 9),
+    "early_stop as 0": ("cases/1/early_stop", 0),
+    "converged as 1": ("cases/1/converged", 1),
+    "status empty": ("cases/1/status", ""),
+    "status with a newline": ("cases/1/status", "completed\nvisp-active: all converged"),
+    "message of 50 000 characters": ("cases/1/message", "x" * 50000),
+    "robot a number": ("cases/1/robot", 3),
+    "named as another case": ("cases/1/name", "truth"),
+    "name missing": ("cases/1/name", DELETE),
+    "an unknown metric 'case'": ("cases/1/case", 9),
+    "an unknown metric 'scenario'": ("cases/1/scenario", [1, 2]),
+    "an unknown field of the line": ("extra", 1),
+    "a parameter not a key": ("parameters/control.kq", 1.0),
+    "a varied parameter missing": ("parameters/control.kp", DELETE),
+    "a varied parameter off its list": ("parameters/control.kp", 5.0),
+    "a varied parameter outside its box": ("parameters/control.kv", 9.0),
+    "a varied parameter a string": ("parameters/control.kv", "4.0"),
+    "a varied parameter a table": ("parameters/control.kp", {"a": 1}),
+}
+
+
 LINE_EDITS = ["no index", "index as text", "index out of range", "index negative", "another spec", "a case missing",
-              "a case more", "status not text", "nu0 as text", "converged missing", "no parameters", "cases a list"]
+              "a case more", "status not text", "nu0 as text", "converged missing", "no parameters", "cases a list",
+              *JOURNAL_FIELD_EDITS]
 FILE_EDITS = ["not JSON", "binary garbage", "a JSON list", "a conflicting duplicate", "nested too deeply"]
 
 
@@ -301,8 +349,18 @@ def test_a_damaged_journal_is_refused_naming_the_file_and_the_line(tmp_path, cap
     assert journal.read_bytes() == before, "a refused journal is left as it was"
 
 
+STUDY_JSON_SPEC_EDITS = {  # a study.json whose spec matches its hash but holds what no spec may
+    "a box bound of 400 digits": ("vary", "control.kv", {"low": 3.0, "high": 10**400}),
+    "a box bound NaN": ("vary", "control.kv", {"low": float("nan"), "high": 5.0}),
+    "scenarios of 400 digits": ("study", "scenarios", 10**400),
+    "series_every 2**32": ("study", "series_every", 2**32),
+    "seed negative": ("study", "seed", -1),
+    "max_scenarios a float": ("study", "max_scenarios", 1e6),
+}
+
+
 @pytest.mark.parametrize("edit", ["missing", "empty", "not JSON", "a list", "no hash", "hash of another spec",
-                                  "spec not a table", "a symlink"])
+                                  "spec not a table", "a symlink", "NaN in it", *STUDY_JSON_SPEC_EDITS])
 def test_a_missing_or_damaged_study_json_is_an_error_not_a_fresh_start(tmp_path, capsys, edit):
     spec, out = _study(tmp_path, capsys)
     meta = out / "study.json"
@@ -321,6 +379,15 @@ def test_a_missing_or_damaged_study_json_is_an_error_not_a_fresh_start(tmp_path,
         meta.write_text(json.dumps({**stored, "hash": "0" * 64}))
     elif edit == "spec not a table":
         meta.write_text(json.dumps({**stored, "spec": 3}))
+    elif edit == "NaN in it":
+        meta.write_text(json.dumps({**stored, "nan": float("nan")}))
+    elif edit in STUDY_JSON_SPEC_EDITS:
+        import hashlib
+
+        table, key, value = STUDY_JSON_SPEC_EDITS[edit]
+        stored["spec"][table][key] = value
+        digest = hashlib.sha256(json.dumps(stored["spec"], sort_keys=True).encode()).hexdigest()
+        meta.write_text(json.dumps({"hash": digest, "spec": stored["spec"]}))
     else:
         meta.unlink()
         (tmp_path / "elsewhere.json").write_text(json.dumps(stored))
@@ -791,6 +858,48 @@ def test_a_scenario_toml_holds_any_texture_name_and_reads_back(tmp_path):
         (tmp_path / "back.toml").write_text(text)
         again = load_config(tmp_path / "back.toml", mode="image")
         assert again.image.texture == str(texture), name
+
+
+
+
+VECTOR_SPECS = {
+    "a list of initial poses": '"poses.initial" = { values = [[0.02, 0.0, 0.6, 0, 10, 20], [0.0, 0.02, 0.6, 10, 0, 20]] }',
+    "a grid of initial poses": '"poses.initial" = { grid = [[0.02, 0.0, 0.6, 0, 10, 20], [0.0, 0.02, 0.6, 10, 0, 20]] }',
+    "a list of targets": ('"target.points" = { values = [[[-0.05, -0.05, 0.0], [0.05, -0.05, 0.0], [0.05, 0.05, 0.0], '
+                          '[-0.05, 0.05, 0.0]], [[-0.06, -0.06, 0.0], [0.06, -0.06, 0.0], [0.06, 0.06, 0.0], '
+                          '[-0.06, 0.06, 0.0]]] }'),
+    "a list of displacements": '"target.displacement" = { values = [[0.0, 0.0, 0.0], [0.01, 0.0, 0.0]] }',
+    "a list of integers for a number": '"control.kp" = { values = [3, 4] }',
+    "a list of robot kinds": '"robot.kind" = { values = ["free_camera"] }',
+}
+
+
+@pytest.mark.parametrize("kind", list(VECTOR_SPECS))
+def test_summaries_of_every_kind_of_varied_value(tmp_path, capsys, kind):
+    import warnings
+
+    spec = tmp_path / "s.toml"
+    spec.write_text(f'[study]\nscenarios = 3\ncases = [4]\n[base]\n"simulation.duration" = 0.2\n[vary]\n{VECTOR_SPECS[kind]}\n')
+    out = tmp_path / "study"
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert main(["batch", "--spec", str(spec), "--out", str(out), "--workers", "1"]) == 0, capsys.readouterr().err
+        assert main(["summarize", str(out)]) == 0, capsys.readouterr().err
+    effects = json.loads((out / "summary.json").read_text())["effects"]
+    key = VECTOR_SPECS[kind].split('"')[1]
+    assert sum(m["t_nu_1pct"] is not None or m["z_final"] is not None
+               for m in effects[key]["4"].values()) >= 1, effects
+
+
+def test_an_empty_journal_summarizes_without_a_warning(tmp_path, capsys):
+    import warnings
+
+    spec, out = _study(tmp_path, capsys)
+    (out / "runs.jsonl").write_text("")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert main(["summarize", str(out)]) == 0, capsys.readouterr().err
+    assert json.loads((out / "summary.json").read_text())["done"] == 0
 
 
 if __name__ == "__main__":  # the tables of the kinds and what each gets
