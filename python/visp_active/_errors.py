@@ -92,6 +92,37 @@ def internal_error(err: BaseException, program: str, debug: bool) -> int:
     return INTERNAL
 
 
+def install_signal_handlers():
+    """The command line's handling of SIGINT and SIGTERM, in the main thread: the first raises
+    KeyboardInterrupt (SIGINT) or Interrupted(143) (SIGTERM) where the program is; every later one,
+    of either kind, is ignored, so that the shutdown the first started (workers stopped, cases
+    stopped at their next chunk, the journal closed) finishes and the status is the first
+    signal's, never a second exception in the middle of the cleanup or a kill by the default
+    action. Returns a function that restores the previous handlers."""
+    previous = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM)}
+    received = []
+
+    def handler(signum, frame):
+        received.append(signum)
+        for s in previous:
+            signal.signal(s, signal.SIG_IGN)  # the first signal only: the shutdown is under way
+        if signum == signal.SIGINT:
+            raise KeyboardInterrupt
+        raise Interrupted(SIGTERM, "terminated")
+
+    for s in previous:
+        signal.signal(s, handler)
+
+    def restore(exiting: bool = False) -> None:
+        """``exiting``: the process ends now; after a signal, later ones stay ignored until it has."""
+        if exiting and received:
+            return
+        for s, h in previous.items():
+            signal.signal(s, h if h is not None else signal.SIG_DFL)
+
+    return restore
+
+
 def install_termination_handler() -> None:
     """SIGTERM raises Interrupted(143) in the main thread, as SIGINT raises KeyboardInterrupt."""
     def handler(signum, frame):

@@ -124,7 +124,7 @@ def check_path_text(text: str, what: str) -> Path:
     if not isinstance(text, str):
         raise BadPath(f"{what}: expected a path, got {type(text).__name__}")
     if not text.strip():
-        raise BadPath(f"{what}: an empty path; give a folder")
+        raise BadPath(f"{what}: an empty path")
     if "\x00" in text:
         raise BadPath(f"{what} {text!r}: a path cannot hold a NUL character")
     try:

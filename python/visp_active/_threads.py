@@ -13,6 +13,13 @@ from __future__ import annotations
 import functools
 import sys
 
+# The strict array casters (python/src/casters.h) look numpy.ma.MaskedArray up on their first call,
+# inside a C++ function-local static: were numpy.ma imported there, the import would release the
+# GIL while the static's guard is held, and a second thread entering the same caster would wait for
+# the guard holding the GIL: a deadlock. Every compiled module imports this one as it loads (after
+# numpy), so numpy.ma is imported here, before any caster runs, and their lookup imports nothing.
+import numpy.ma  # noqa: E402,F401
+
 GUARDED = ("CaseSimulation", "CaseLog", "ActiveServo", "Observer", "SwitchingPhases", "ActivationCriterion",
            "FeatureSensor", "GeometricSensor", "ImageSensor", "Robot", "FreeCamera", "Viper850Robot")
 

@@ -21,8 +21,35 @@ from .experiment import MODES, PaperExperiment
 ROBOTS = ("free_camera", "viper850")
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse, with its refusals printed through say(): an argument holding a newline or an
+    escape sequence is echoed escaped, on its line (status 2)."""
+
+    def error(self, message: str):
+        for line in self.format_usage().rstrip("\n").splitlines():
+            say(line)
+        say(f"{self.prog}: error: {message}")
+        raise SystemExit(_errors.BAD_INPUT)
+
+
+def _whole(low: int, high: int):
+    """An argparse type: an integer argument from ``low`` to ``high``, through config.integer, the
+    one parser of integers with bounds."""
+    from .config import integer
+
+    def parse(text: str) -> int:
+        try:
+            return integer(int(text.strip()), low, high)
+        except ValueError as err:
+            message = str(err) if "expected" in str(err) else f"expected an integer from {low} to {high}"
+            raise argparse.ArgumentTypeError(f"{message}, got {text!r}" if "got" not in message else message) from None
+
+    parse.__name__ = "integer"
+    return parse
+
+
 def _parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="visp-active", description="IBVS coupled with active structure from motion")
+    parser = _Parser(prog="visp-active", description="IBVS coupled with active structure from motion")
     parser.add_argument("--version", action="version", version=f"visp-active {__version__}")
     parser.add_argument("--debug", action="store_true", help="print the traceback of an internal error")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -40,7 +67,7 @@ def _parser() -> argparse.ArgumentParser:
     batch = sub.add_parser("batch", help="a study over many scenarios: parallel, resumable (runs.jsonl)")
     batch.add_argument("--spec", required=True, help="study spec (TOML: [study], [base], [vary]; data/batch-example.toml)")
     batch.add_argument("--out", required=True, help="study folder: runs.jsonl, runs.parquet, summary.json, summary.png")
-    batch.add_argument("--workers", type=int, help="local processes (default: the cores)")
+    batch.add_argument("--workers", type=_whole(1, 2**31 - 1), help="local processes (default: the cores)")
     batch.add_argument("--scheduler", metavar="ADDRESS", help="a Dask scheduler, tcp://HOST:PORT, instead of local processes")
     batch.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
                        help="progress bar on stderr (default: when stderr is a terminal)")
@@ -48,8 +75,8 @@ def _parser() -> argparse.ArgumentParser:
     summarize.add_argument("out", metavar="DIR", help="the study folder (a partial batch works)")
     bench = sub.add_parser("bench", help="benchmarks (closed-loop image throughput, ...)")
     bench.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
-    bench.add_argument("--repeats", type=int, default=5, help="repeats per figure (default 5)")
-    bench.add_argument("--batch-scenarios", type=int, default=100, metavar="N",
+    bench.add_argument("--repeats", type=_whole(1, 10**6), default=5, help="repeats per figure (default 5)")
+    bench.add_argument("--batch-scenarios", type=_whole(1, 10**6), default=100, metavar="N",
                        help="scenarios of the example study timed for batch_runs_per_s (default 100)")
     bench.add_argument("--mvtb-python", metavar="PATH",
                        help="interpreter with machinevision-toolbox-python, for figure (b) "
@@ -67,12 +94,12 @@ def _row(label: str, summary: dict | None, scale: float = 1.0, fmt: str = ".2f")
 def _run_bench(args) -> int:
     from . import bench
 
-    if args.repeats < 1:
-        say("visp-active: --repeats must be at least 1")
-        return 2
-    if args.batch_scenarios < 1:
-        say("visp-active: --batch-scenarios must be at least 1")
-        return 2
+    if args.json is not None:
+        try:  # before the run: a path that cannot be written fails now, not after minutes of figures
+            _io.check_file_target(args.json, "--json")
+        except ValueError as err:
+            say(f"visp-active: {err}")
+            return 2
     try:
         figures = bench.run_all(args.repeats, args.batch_scenarios, args.mvtb_python)
     except bench.BenchError as err:
@@ -166,10 +193,9 @@ def _print_summary(doc: dict) -> None:
 def _run_batch(args) -> int:
     from .study import Study
 
+    study = None
     try:
         study = Study.from_spec(args.spec)
-        if args.workers is not None and args.workers < 1:
-            raise ConfigError(f"--workers: expected a positive number of processes, got {args.workers}")
         start = time.perf_counter()
         study.run(out=args.out, workers=args.workers, client=args.scheduler, progress=args.progress)
     except ConfigError as err:
@@ -177,6 +203,9 @@ def _run_batch(args) -> int:
         return 2
     except (KeyboardInterrupt, _errors.Interrupted) as err:
         status = err.status if isinstance(err, _errors.Interrupted) else _errors.SIGINT
+        if study is None:
+            say("visp-active: interrupted")
+            return status
         done = len(study.records) if study.records else _done_in(args.out)
         say(f"visp-active: interrupted: {done} of {study.spec.total} scenarios done; run the same command to resume")
         return status
@@ -223,15 +252,12 @@ COMMANDS = {"paper": _run_paper, "batch": _run_batch, "summarize": _run_summariz
 def main(argv: list[str] | None = None) -> int:
     """Runs a command and returns its exit status (see the module docstring): whatever goes wrong
     ends in one line on stderr and a status that says what kind of thing it was."""
-    args = _parser().parse_args(argv)  # a wrong argument: argparse's usage line, status 2
-    previous = None
+    args = _parser().parse_args(argv)  # a wrong argument: the usage line and one line through say(), status 2
+    restore = None
     import threading
 
     if threading.current_thread() is threading.main_thread():
-        import signal
-
-        previous = signal.getsignal(signal.SIGTERM)
-        _errors.install_termination_handler()
+        restore = _errors.install_signal_handlers()  # the first SIGINT/SIGTERM interrupts, later ones wait for it
     try:
         return COMMANDS[args.command](args)
     except ConfigError as err:
@@ -255,10 +281,8 @@ def main(argv: list[str] | None = None) -> int:
     except Exception as err:  # a bug: one line and the log, the traceback with --debug
         return _errors.internal_error(err, "visp-active", args.debug)
     finally:
-        if previous is not None:
-            import signal
-
-            signal.signal(signal.SIGTERM, previous)
+        if restore is not None:
+            restore(exiting=argv is None)  # the program (not a caller's main([...])) exits with the first's status
 
 
 if __name__ == "__main__":

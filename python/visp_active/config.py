@@ -393,9 +393,16 @@ def load_config(path: str | Path | dict | None = None, *, initial_pose: Sequence
         except (ValueError, TypeError) as err:
             raise ConfigError(f"--initial-pose: {err}") from None
     if camera_rate is not None:
-        if isinstance(camera_rate, bool) or not isinstance(camera_rate, (int, float)) or not math.isfinite(camera_rate):
-            raise ConfigError(f"--camera-rate: expected a number of frames per second, got {camera_rate!r}")
-        config._image_keys["camera.rate"] = float(camera_rate)
+        try:
+            rate = _number(camera_rate)  # the one parser of numbers: NaN, 5e-324, 1e308 refused
+        except ValueError as err:
+            raise ConfigError(f"--camera-rate: frames per second (camera.rate): {err}") from None
+        if rate <= 0:
+            raise ConfigError(f"--camera-rate: camera.rate must be positive (frames per second), got {rate:g}")
+        if rate * config.scenario.dt > 1 + 1e-9:
+            raise ConfigError(f"--camera-rate: camera.rate = {rate:g} /s is faster than the control loop "
+                              f"(1 / simulation.dt = {1 / config.scenario.dt:g} /s)")
+        config._image_keys["camera.rate"] = rate
     if robot is not None:
         try:
             config.scenario.robot.kind = _robot_kind(robot)

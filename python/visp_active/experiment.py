@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import json
 import math
+import threading
 from concurrent.futures import ThreadPoolExecutor, wait
 from pathlib import Path
 from typing import Iterable, Sequence
@@ -95,9 +96,12 @@ class PaperExperiment:
         sensors = {c: self._sensor() for c in cases}
         sims = {c: CaseSimulation(self.scenario, Case(c), sensors[c]) for c in cases}
         done = dict.fromkeys(cases, 0)
+        stop = threading.Event()  # set when this thread is interrupted: the cases stop at their next chunk
 
         def drive(c):
-            while sims[c].run_steps(_CHUNK):
+            # in chunks of _CHUNK steps (run_steps releases the GIL): a signal, which Python handles
+            # in the main thread between them, stops the run within a chunk, not at its end
+            while not stop.is_set() and sims[c].run_steps(_CHUNK):
                 done[c] += _CHUNK
             done[c] = sims[c].step_count + 1
 
@@ -108,12 +112,18 @@ class PaperExperiment:
                 for c in cases:
                     drive(c)
             else:
-                with ThreadPoolExecutor(max_workers=threads) as pool:
+                pool = ThreadPoolExecutor(max_workers=threads)
+                try:
                     futures = [pool.submit(drive, c) for c in cases]
                     while wait(futures, timeout=0.2).not_done:
                         bar.update(sum(done.values()) - bar.n)
                     for f in futures:
                         f.result()
+                except BaseException:  # interrupted (or a case failed): the others stop at their next chunk
+                    stop.set()
+                    raise
+                finally:
+                    pool.shutdown(wait=True)  # no thread is left running C++ while the interpreter exits
             bar.update(total - bar.n)
         for c in cases:
             s = sensors[c]

@@ -1,6 +1,8 @@
 """Figures of the paper's experiment: Fig. 1, twists, camera and image trajectories, annotated frames."""
 from __future__ import annotations
 
+import functools
+import threading
 from pathlib import Path
 
 import numpy as np
@@ -8,6 +10,22 @@ import numpy as np
 from . import _io
 from ._simulation import Scenario
 from .results import CASE_COLORS, CaseResult
+
+
+# matplotlib's pyplot, its font cache and its mathtext parser are not thread-safe (two threads
+# drawing at once get a ParseException or a mixed figure): every figure of visp-active is drawn and
+# written under this one process-wide lock (reentrant: a figure may draw another's parts).
+FIGURE_LOCK = threading.RLock()
+
+
+def drawing(function):
+    """Runs a figure function under FIGURE_LOCK: the one way visp-active draws."""
+    @functools.wraps(function)
+    def locked(*args, **kwargs):
+        with FIGURE_LOCK:
+            return function(*args, **kwargs)
+
+    return locked
 
 
 def _pyplot(path):
@@ -28,6 +46,7 @@ def _finish(fig, plt, path):
     return fig
 
 
+@drawing
 def fig1(results: dict[int, CaseResult], path=None):
     """(a) nu(t), (b) |z(t)|; cases in blue, red, green, black; the switch (4)->(3) dashed blue."""
     plt = _pyplot(path)
@@ -50,6 +69,7 @@ def fig1(results: dict[int, CaseResult], path=None):
     return _finish(fig, plt, path)
 
 
+@drawing
 def twist(results: dict[int, CaseResult], path=None):
     """Linear and angular speed of the camera per case."""
     plt = _pyplot(path)
@@ -74,6 +94,7 @@ def camera_positions(pose: np.ndarray) -> np.ndarray:
     return np.array([-rotation_from_theta_u(p[3:]).T @ p[:3] for p in pose])
 
 
+@drawing
 def trajectories(results: dict[int, CaseResult], points: np.ndarray, s_star: np.ndarray, camera, path=None):
     """Left: camera paths of the cases around the target; right: image paths of the corners."""
     plt = _pyplot(path)
@@ -111,6 +132,7 @@ def trajectories(results: dict[int, CaseResult], points: np.ndarray, s_star: np.
     return _finish(fig, plt, path)
 
 
+@drawing
 def annotated_frame(image: np.ndarray, detected: np.ndarray | None, desired: np.ndarray, title: str, path=None):
     """A camera frame with the detected (red circles) and desired (green crosses) corners, in pixels."""
     plt = _pyplot(path)

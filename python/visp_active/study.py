@@ -568,7 +568,15 @@ class Study:
         ``client``: a ``distributed.Client`` (or a scheduler address, "tcp://host:port") to run on
         a Dask cluster instead. ``progress``: tqdm bar (default: when stderr is a terminal).
         """
-        journal = _open_study_dir(Path(out), self.spec) if out is not None else None
+        own_client = None
+        if isinstance(client, str):  # checked (2) and reached (3) before the folder is touched
+            own_client = client = connect_scheduler(client)
+        try:
+            journal = _open_study_dir(Path(out), self.spec) if out is not None else None
+        except BaseException:
+            if own_client is not None:
+                own_client.close()
+            raise
         try:
             done = dict(journal.records) if journal else dict(self.records)
             todo = (i for i in range(self.spec.total) if i not in done)  # lazily: a study may be large
@@ -593,6 +601,8 @@ class Study:
         finally:
             if journal:
                 journal.close()
+            if own_client is not None:
+                own_client.close()
         if out is not None:
             write_summary(Path(out), self.spec, self.records)
         return self
@@ -684,18 +694,58 @@ def _worker_init(method: str, batch: int, inherited: tuple[int, ...]) -> None:
         os._exit(1)
 
 
+SCHEDULER_SCHEMES = ("tcp", "tls", "ws", "wss", "ucx")
+
+
+def check_scheduler_address(address: Any) -> str:
+    """A Dask scheduler's address as --scheduler takes it: [SCHEME://]HOST:PORT (SCHEME one of
+    SCHEDULER_SCHEMES, tcp by default; HOST a name, an IPv4 address or a bracketed IPv6 one; PORT
+    1 to 65535). ConfigError naming it otherwise: checked before anything is written."""
+    import re
+
+    def bad(reason):
+        raise ConfigError(f"--scheduler {_short(address)}: {reason}; expected tcp://HOST:PORT")
+
+    if not isinstance(address, str) or not address.strip():
+        bad("an empty address")
+    scheme, sep, rest = address.partition("://")
+    if not sep:
+        scheme, rest = "tcp", address
+    if scheme not in SCHEDULER_SCHEMES:
+        bad(f"unknown scheme {scheme!r} (known: {', '.join(SCHEDULER_SCHEMES)})")
+    match = re.fullmatch(r"(\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9](?:[A-Za-z0-9._-]{0,252}))(?::([0-9]{1,5}))?", rest)
+    if match is None:
+        bad("not a host and a port")
+    port = match.group(2)
+    if port is None or not 1 <= int(port) <= 65535:
+        bad(f"the port must be 1 to 65535, got {port or 'none'}")
+    return address
+
+
+def connect_scheduler(address: str):
+    """A distributed.Client of the scheduler at ``address`` (checked by check_scheduler_address):
+    EnvironmentFailure (exit 3) naming it when it cannot be reached."""
+    check_scheduler_address(address)
+    try:
+        from distributed import Client
+    except ImportError:
+        from ._errors import EnvironmentFailure
+
+        raise EnvironmentFailure(f"--scheduler {address}: the distributed package is not installed") from None
+    try:
+        return Client(address, timeout=10)
+    except (OSError, TimeoutError, ValueError) as err:
+        from ._errors import EnvironmentFailure
+
+        raise EnvironmentFailure(f"--scheduler {address}: cannot reach the Dask scheduler ({err})") from None
+
+
 def _on_dask(text: str, todo: list[int], client) -> Iterator[dict]:
-    from distributed import Client, wait as dask_wait
+    from distributed import wait as dask_wait
 
     own = isinstance(client, str)
     if own:
-        address = client
-        try:
-            client = Client(address, timeout=10)
-        except (OSError, TimeoutError) as err:
-            from ._errors import EnvironmentFailure
-
-            raise EnvironmentFailure(f"--scheduler {address}: cannot reach the Dask scheduler ({err})") from None
+        client = connect_scheduler(client)
     try:
         width = max(1, 4 * sum(client.nthreads().values()))
         yield from _bounded(lambda i: client.submit(run_scenario, text, i, pure=False), todo, width,
@@ -949,6 +999,13 @@ def _median(values) -> float | None:
 
 
 def plot_summary(df, spec: StudySpec, path: str | Path | None = None):
+    from .plots import FIGURE_LOCK
+
+    with FIGURE_LOCK:  # the one lock of every figure: matplotlib is not thread-safe
+        return _plot_summary(df, spec, path)
+
+
+def _plot_summary(df, spec: StudySpec, path: str | Path | None = None):
     from .plots import _finish, _pyplot
 
     plt = _pyplot(path)
