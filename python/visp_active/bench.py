@@ -76,6 +76,31 @@ class BenchError(RuntimeError):
     """A benchmark that cannot run as asked (the --mvtb-python interpreter, for instance)."""
 
 
+PROBE_START_S = 30.0  # --mvtb-python: seconds to answer as a Python interpreter
+PROBE_RUN_S = 600.0  # and to import the toolbox and time its steps
+
+
+def _bounded_run(cmd: list[str], stdin: str, timeout: float) -> subprocess.CompletedProcess:
+    """subprocess.run with a timeout that holds: the command runs in a session of its own and, past
+    ``timeout``, the whole session is killed (a shell script's children too, which would keep
+    the pipes open and make run() wait for them forever)."""
+    import os
+    import signal
+
+    proc = subprocess.Popen(cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            start_new_session=True)
+    try:
+        out, err = proc.communicate(stdin, timeout=timeout)
+    except BaseException:
+        try:
+            os.killpg(proc.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+        proc.communicate()
+        raise
+    return subprocess.CompletedProcess(cmd, proc.returncode, out, err)
+
+
 def mvtb_step_seconds(python: str | None, repeats: int = 5, steps: int = 200) -> dict | None:
     """Peter Corke's machinevision-toolbox-python IBVS step (graphics off) on the same scenario,
     timed in the interpreter ``python`` (a venv with the toolbox: ``make bench-venv``), or None
@@ -87,16 +112,20 @@ def mvtb_step_seconds(python: str | None, repeats: int = 5, steps: int = 200) ->
     job = {"points": np.asarray(sc.points).tolist(), "s_star": np.asarray(s_star).tolist(),
            "wMc0": np.linalg.inv(np.asarray(sc.cMo)).tolist(), "dt": sc.dt, "repeats": repeats, "steps": steps}
     probe = Path(__file__).with_name("mvtb_probe.py")
-    try:
-        proc = subprocess.run([python, str(probe)], input=json.dumps(job), capture_output=True, text=True,
-                              timeout=600)
+    try:  # first, in a few seconds: is it a Python interpreter at all (a script that hangs is not)
+        check = _bounded_run([python, "-I", "-c", "import sys; print(sys.version_info[0])"], "", PROBE_START_S)
+        if check.returncode != 0 or check.stdout.strip() != "3":
+            raise BenchError(f"--mvtb-python {python}: not a Python 3 interpreter (exit {check.returncode})")
+        proc = _bounded_run([python, str(probe)], json.dumps(job), PROBE_RUN_S)
     except FileNotFoundError:
         raise BenchError(f"--mvtb-python {python}: no such interpreter (make bench-venv creates "
                          f".venv-bench/bin/python)") from None
     except PermissionError:
         raise BenchError(f"--mvtb-python {python}: not executable") from None
-    except subprocess.TimeoutExpired:
-        raise BenchError(f"--mvtb-python {python}: the toolbox's steps took over 600 s") from None
+    except OSError as err:
+        raise BenchError(f"--mvtb-python {python}: cannot run it ({err.strerror})") from None
+    except subprocess.TimeoutExpired as err:
+        raise BenchError(f"--mvtb-python {python}: no answer within {err.timeout:g} s; stopped") from None
     try:
         out = json.loads(proc.stdout.strip().splitlines()[-1])
     except (IndexError, json.JSONDecodeError):

@@ -177,8 +177,8 @@ class PaperExperiment:
         scene = TagScene(self.image.texture, float(2 * self.scenario.points[1][0]), self.image.camera)
         cam = self.image.camera
         picks = {"first": 0, "last": len(r.t) - 1}
-        if r.t_switch is not None:
-            picks["switch"] = int(np.searchsorted(r.t, r.t_switch))
+        if r.t_switch is not None:  # the first sample at or after the switch (the last one, when the series stop before)
+            picks["switch"] = min(int(np.searchsorted(r.t, r.t_switch)), len(r.t) - 1)
         out = {}
         for name, k in picks.items():
             frames = np.nonzero(r.frame[: k + 1])[0]  # the last measurement at or before k

@@ -902,5 +902,257 @@ def test_an_empty_journal_summarizes_without_a_warning(tmp_path, capsys):
     assert json.loads((out / "summary.json").read_text())["done"] == 0
 
 
+
+
+# --- signals, second round: the first interrupts, later ones wait for the shutdown ----------------
+SIGNAL_KINDS = {
+    "paper, SIGINT": ("paper", [signal.SIGINT], 130), "paper, SIGTERM": ("paper", [signal.SIGTERM], 143),
+    "paper, SIGINT twice": ("paper", [signal.SIGINT, signal.SIGINT], 130),
+    "paper, SIGTERM twice": ("paper", [signal.SIGTERM, signal.SIGTERM], 143),
+    "paper, SIGINT then SIGTERM": ("paper", [signal.SIGINT, signal.SIGTERM], 130),
+    "paper, SIGTERM then SIGINT": ("paper", [signal.SIGTERM, signal.SIGINT], 143),
+    "batch, SIGINT twice": ("batch", [signal.SIGINT, signal.SIGINT], 130),
+    "batch, SIGTERM twice": ("batch", [signal.SIGTERM, signal.SIGTERM], 143),
+    "batch, SIGTERM then SIGINT, three": ("batch", [signal.SIGTERM, signal.SIGINT, signal.SIGTERM], 143),
+}
+
+
+@pytest.mark.parametrize("kind", list(SIGNAL_KINDS))
+def test_signals_interrupt_at_once_and_a_second_one_changes_nothing(tmp_path, kind):
+    command, signals, status = SIGNAL_KINDS[kind]
+    out = tmp_path / "out"
+    if command == "paper":  # 900 s of simulated time, recorded: minutes of work unless the chunks stop
+        config = tmp_path / "long.toml"
+        config.write_text("[simulation]\nduration = 900.0\nrecord_every = 1\nearly_stop = false\n")
+        args = ["paper", "--config", str(config), "--out", str(out), "--no-progress"]
+    else:
+        args = ["batch", "--spec", str(_slow_study(tmp_path)), "--out", str(out), "--workers", "2", "--no-progress"]
+    proc = subprocess.Popen([sys.executable, "-m", "visp_active.cli", *args], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    time.sleep(3.0)
+    assert proc.poll() is None, proc.communicate()
+    start = time.perf_counter()
+    for signum in signals:
+        proc.send_signal(signum)
+        time.sleep(0.05)
+    try:
+        _, err = proc.communicate(timeout=30)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        raise AssertionError("still running 30 s after the signal")
+    assert proc.returncode == status and "Traceback" not in err and len(err.splitlines()) == 1, (proc.returncode, err)
+    assert time.perf_counter() - start < 15, "the run stops within a chunk, not at its end"
+    assert not [p for p in tmp_path.iterdir() if ".tmp-" in p.name], "no temporary folder left"
+
+
+# --- messages, second round: argparse's refusals escaped; addresses checked before writing -------
+ARGUMENT_KINDS = {
+    "a choice with an escape and a newline": ["paper", "--out", "x", "--mode", "\x1b[31mred\nvisp-active: forged"],
+    "a robot with a bell": ["paper", "--out", "x", "--robot", "hex\x07apod"],
+    "an unknown option with a CR": ["paper", "--out", "x", "--colour\rblue"],
+    "a count with a tab": ["batch", "--spec", "s", "--out", "x", "--workers", "2\t3"],
+    "a rate with a C1 control": ["paper", "--out", "x", "--camera-rate", "6\x9b0"],
+    "a pose with a line separator": ["paper", "--out", "x", "--initial-pose", "0", "0", "0.6\u2028\x1b", "0", "0", "0"],
+    "an unknown command with a newline": ["pap\ner"],
+}
+
+
+@pytest.mark.parametrize("kind", list(ARGUMENT_KINDS))
+def test_refused_arguments_are_echoed_escaped(tmp_path, capsys, kind):
+    with pytest.raises(SystemExit) as exit_:
+        main(ARGUMENT_KINDS[kind])
+    err = capsys.readouterr().err
+    assert exit_.value.code == 2 and "error:" in err.splitlines()[-1], err
+    assert not any(ord(c) < 32 and c != "\n" or 0x7f <= ord(c) < 0xa0 or c == "\u2028" for c in err), repr(err)
+
+
+SCHEDULER_KINDS = ["tcp://[::1", "foo://host:8786", "tcp://host:99999", "tcp://host:0", "tcp://ho st:1", "tcp://host",
+                   "tcp://a\nb:1", "", "tcp://:8786", "tcp://host:port", "tcp://" + "h" * 300 + ":1"]
+
+
+@pytest.mark.parametrize("address", SCHEDULER_KINDS)
+def test_a_malformed_scheduler_address_is_refused_before_the_folder_is_written(tmp_path, capsys, address):
+    spec = tmp_path / "s.toml"
+    spec.write_text(TINY_SPEC)
+    out = tmp_path / "out"
+    code = main(["batch", "--spec", str(spec), "--out", str(out), "--scheduler", address])
+    err = capsys.readouterr().err
+    assert code == 2 and "--scheduler" in err and err.count("\n") == 1 and "Traceback" not in err, err
+    assert not out.exists()
+
+
+# --- numbers, second round: the command line's and a study's numbers through the one parsers -----
+ARGUMENT_NUMBERS = [
+    *[("batch", "--workers", v) for v in ("0", "-1", str(2**31), "1.5", "1e3", "x", str(10**400))],
+    *[("bench", "--repeats", v) for v in ("0", str(10**7), "2.0")],
+    *[("bench", "--batch-scenarios", v) for v in ("0", "-5", "nan")],
+    *[("paper", "--camera-rate", v) for v in ("5e-324", "-0.0", "0", "1e308", str(10**400), "nan", "inf", "-inf",
+                                              "2000", "1e-310")],
+    *[("paper", "--initial-pose", v) for v in ("5e-324", "1e308", "nan", str(10**400))],
+]
+
+
+@pytest.mark.parametrize("command, option, value", ARGUMENT_NUMBERS, ids=[f"{o}={v[:12]}" for _, o, v in ARGUMENT_NUMBERS])
+def test_numeric_arguments_beyond_their_bounds_are_refused_naming_the_argument(tmp_path, capsys, command, option, value):
+    out = tmp_path / "out"
+    if command == "batch":
+        spec = tmp_path / "s.toml"
+        spec.write_text(TINY_SPEC)
+        args = ["batch", "--spec", str(spec), "--out", str(out), option, value]
+    elif command == "bench":
+        args = ["bench", option, value]
+    elif option == "--initial-pose":
+        args = ["paper", "--out", str(out), option, "0", "0", value, "0", "0", "0"]
+    else:
+        args = ["paper", "--out", str(out), "--mode", "image", option, value]
+    try:
+        code = main(args)
+    except SystemExit as exit_:
+        code = exit_.code
+    err = capsys.readouterr().err
+    assert code == 2 and option in err and "Traceback" not in err and "incompatible" not in err, err
+    assert not out.exists()
+
+
+STUDY_NUMBERS = [("scenarios", v) for v in ("0", str(10**400), str(2**63), "1.0", "true")] + \
+                [("seed", v) for v in ("-1", str(2**63), "1.5")] + [("series_every", v) for v in ("0", str(2**32), "1e3")] + \
+                [("max_scenarios", v) for v in ("0", "1.5", str(2**64))]
+BOX_NUMBERS = [str(10**400), "5e-324", "1e308", "1e16", "nan", "inf", "-inf"]
+
+
+@pytest.mark.parametrize("key, value", STUDY_NUMBERS + [("box", v) for v in BOX_NUMBERS],
+                         ids=[f"{k}={v[:12]}" for k, v in STUDY_NUMBERS + [("box", v) for v in BOX_NUMBERS]])
+def test_a_studys_numbers_beyond_their_bounds_are_refused_naming_the_key(tmp_path, capsys, key, value):
+    spec = tmp_path / "s.toml"
+    if key == "box":
+        spec.write_text(f'[base]\n"simulation.duration" = 0.2\n[vary]\n"control.kv" = {{ low = 3.0, high = {value} }}\n')
+        named = "control.kv"
+    else:
+        spec.write_text(f'[study]\n{key} = {value}\n[base]\n"simulation.duration" = 0.2\n')
+        named = f"study.{key}"
+    code = main(["batch", "--spec", str(spec), "--out", str(tmp_path / "out")])
+    err = capsys.readouterr().err
+    assert code == 2 and named in err and "Traceback" not in err and len(err) < 400, err
+    assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("key", COUNT_KEYS)
+def test_every_count_at_the_largest_its_parser_takes_runs_or_is_refused_naming_the_key(tmp_path, capsys, key):
+    """The largest value a count key's parser takes (2**32 - 1, or its own bound) is one the C++
+    setting holds: the run goes, or the validation refuses it naming the key; never pybind's text."""
+    from visp_active.config import KEYS as keys
+
+    largest = 0
+    for bound in (2**32 - 1, 2**31 - 1, 1024):
+        try:
+            keys[key][2](bound)
+            largest = bound
+            break
+        except ValueError:
+            continue
+    section, name = key.split(".")
+
+    def text(value):
+        if section == "simulation":
+            return f"[simulation]\n{name} = {value}\nduration = 0.3\n"
+        return f"[{section}]\n{name} = {value}\n[simulation]\nduration = 0.3\nrecord_every = 0\n"
+
+    code, err, _ = _paper(tmp_path, capsys, text(largest), ["--mode", "image"])
+    assert code in (0, 1, 2) and "Traceback" not in err and "incompatible" not in err, err
+    if code == 2:
+        assert key in err, err
+    code, err, _ = _paper(tmp_path, capsys, text(largest + 1), ["--mode", "image"])
+    assert code == 2 and key in err, err
+
+
+# --- threads, second round --------------------------------------------------------------------------
+def test_the_first_calls_of_the_array_casters_from_four_threads_do_not_deadlock():
+    code = (
+        "import sys, threading, faulthandler\n"
+        "faulthandler.dump_traceback_later(60, exit=True)\n"
+        "sys.setswitchinterval(1e-6)\n"
+        "import numpy as np\n"
+        "from visp_active import _core\n"
+        "assert 'numpy.ma' in sys.modules, 'numpy.ma is imported before any caster runs'\n"
+        "def go():\n"
+        "    for _ in range(20): _core.InteractionMatrix.compute(np.zeros(8), np.ones(4))\n"
+        "ts = [threading.Thread(target=go) for _ in range(4)]\n"
+        "[t.start() for t in ts]; [t.join() for t in ts]\n"
+        "print('done')\n")
+    for _ in range(3):
+        proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+        assert proc.returncode == 0 and proc.stdout.strip() == "done", proc.stderr
+
+
+def test_figures_drawn_from_four_threads_at_once_are_whole(tmp_path):
+    exps = []
+    for _ in range(4):
+        exp = va.PaperExperiment()
+        exp.scenario.duration = 0.3
+        exps.append(exp.run(progress=False))
+    spec = {"study": {"scenarios": 2, "cases": [1, 4]}, "base": {"simulation.duration": 0.2}}
+    errors = []
+
+    def save(i):
+        try:
+            exps[i].save(tmp_path / f"paper{i}")
+            va.Study.from_spec(spec).run(out=tmp_path / f"study{i}", workers=1, progress=False)
+        except Exception as err:  # noqa: BLE001 - the test reports every failure
+            errors.append(f"{type(err).__name__}: {err}")
+
+    threads = [threading.Thread(target=save, args=(i,)) for i in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert not errors, errors
+    for i in range(4):
+        assert (tmp_path / f"paper{i}" / "fig1.png").stat().st_size > 10000
+        assert (tmp_path / f"study{i}" / "summary.png").stat().st_size > 10000
+
+
+# --- resources, second round ----------------------------------------------------------------------
+def test_a_probe_interpreter_that_hangs_is_stopped_with_its_children(tmp_path, monkeypatch):
+    from visp_active import bench
+
+    script = tmp_path / "hang.sh"
+    script.write_text("#!/bin/sh\nsleep 1000\n")
+    script.chmod(0o755)
+    monkeypatch.setattr(bench, "PROBE_START_S", 2.0)
+    start = time.perf_counter()
+    with pytest.raises(bench.BenchError, match="no answer within 2 s"):
+        bench.mvtb_step_seconds(str(script))
+    assert time.perf_counter() - start < 10
+    forged = tmp_path / "forged.sh"
+    forged.write_text("#!/bin/sh\nprintf '\\033[31mFORGED\\nvisp-active: all converged'; exit 1\n")
+    forged.chmod(0o755)
+    with pytest.raises(bench.BenchError, match="not a Python 3 interpreter"):
+        bench.mvtb_step_seconds(str(forged))
+
+
+def test_a_list_of_twenty_thousand_values_is_checked_and_summarized_in_linear_time(tmp_path, capsys):
+    values = ", ".join(f"{1.0 + i * 1e-5:.5f}" for i in range(20000))
+    spec = tmp_path / "s.toml"
+    spec.write_text(f'[study]\nscenarios = 30\ncases = [4]\n[base]\n"simulation.duration" = 0.05\n'
+                    f'[vary]\n"control.kp" = {{ values = [{values}] }}\n')
+    start = time.perf_counter()
+    assert main(["batch", "--spec", str(spec), "--out", str(tmp_path / "out"), "--workers", "1"]) == 0, \
+        capsys.readouterr().err
+    assert main(["summarize", str(tmp_path / "out")]) == 0
+    assert time.perf_counter() - start < 30
+
+
+@pytest.mark.parametrize("kind", ["empty", "a folder", "in a missing folder", "a name not in UTF-8", "'..' in it"])
+def test_bench_json_is_checked_before_the_figures_run(tmp_path, capsys, monkeypatch, kind):
+    from visp_active import bench
+
+    monkeypatch.setattr(bench, "run_all", lambda *a, **k: pytest.fail("the figures ran"))
+    path = {"empty": "", "a folder": str(tmp_path), "in a missing folder": str(tmp_path / "no" / "b.json"),
+            "a name not in UTF-8": str(tmp_path / "b\udcff.json"), "'..' in it": str(tmp_path / "x" / ".." / "b.json")}[kind]
+    code = main(["bench", "--json", path])
+    err = capsys.readouterr().err
+    assert code == 2 and "--json" in err and "Traceback" not in err, err
+
+
 if __name__ == "__main__":  # the tables of the kinds and what each gets
     sys.exit(subprocess.call([sys.executable, "-m", "pytest", "-q", "-rA", __file__]))
