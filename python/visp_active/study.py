@@ -445,7 +445,10 @@ def _check_record(record: Any, spec: StudySpec, where: str, spec_hash: str, choo
         bad("no parameters")
     unknown = [k for k in parameters if k not in KEYS]
     if unknown:
-        bad(f"parameter {_short(unknown[0])} is not a key of data/paper.toml")
+        from .config import RENAMED
+
+        renamed = f" (a key of visp-active 0.1, now '{RENAMED[unknown[0]]}')" if unknown[0] in RENAMED else ""
+        bad(f"parameter {_short(unknown[0])} is not a key of data/paper.toml{renamed}")
     choosers = choosers if choosers is not None else {k: _chooser(d) for k, d in spec.vary.items() if "low" not in d}
     for key, dist in spec.vary.items():
         if key not in parameters:
@@ -454,7 +457,9 @@ def _check_record(record: Any, spec: StudySpec, where: str, spec_hash: str, choo
         if ("low" in dist and not _in_box(value, dist)) or ("low" not in dist and choosers[key](value) is None):
             bad(f"parameter '{key}' = {_short(value)} is not a value the spec gives it")
     cases = record.get("cases")
-    if not isinstance(cases, dict) or set(cases) != {str(c) for c in spec.cases}:
+    if not isinstance(cases, dict):
+        bad(f"its cases are {_short(cases)}, not a table of the study's cases {list(spec.cases)}")
+    if set(cases) != {str(c) for c in spec.cases}:
         bad(f"its cases {_short(sorted(cases) if isinstance(cases, dict) else cases)} are not the study's "
             f"{list(spec.cases)}")
     for case, m in cases.items():
@@ -794,6 +799,7 @@ def _open_study_dir(out: Path, spec: StudySpec) -> _Journal:
         meta = out / "study.json"
         if meta.exists() or meta.is_symlink():
             stored = _read_study_json(meta)
+            _stored_spec(stored, meta)  # what summarize reads: the same checks, so batch cannot pass what it refuses
             if stored.get("hash") != spec.hash():
                 raise ConfigError(f"--out {out}: holds the results of another study spec (hash {stored.get('hash')}); "
                                   f"give another folder, or the same spec to resume")
@@ -908,10 +914,17 @@ def _load_records(out: Path) -> tuple[StudySpec, dict[int, dict]]:
     if not meta.exists():
         raise ConfigError(f"{out}: no study.json: not a batch folder")
     stored = _read_study_json(meta)
+    spec = _stored_spec(stored, meta)
+    return spec, read_journal(out / "runs.jsonl", spec)
+
+
+def _stored_spec(stored: dict, meta: Path) -> StudySpec:
+    """The spec of a study.json, validated as a spec file is and matching its hash: ConfigError
+    naming it otherwise (batch and summarize alike)."""
     spec = StudySpec.from_dict(stored["spec"], str(meta))
     if spec.hash() != stored["hash"]:
         raise ConfigError(f"{meta}: its spec does not match its hash; damaged")
-    return spec, read_journal(out / "runs.jsonl", spec)
+    return spec
 
 
 def results_frame(spec: StudySpec, records: dict[int, dict]):
