@@ -32,20 +32,22 @@ class _Parser(argparse.ArgumentParser):
         raise SystemExit(_errors.BAD_INPUT)
 
 
-def _whole(low: int, high: int):
-    """An argparse type: an integer argument from ``low`` to ``high``, through config.integer, the
-    one parser of integers with bounds."""
+# the integer arguments' bounds, checked by config.integer (the one parser of integers with bounds)
+# before anything runs: argparse reads the digits (type=int), the command checks the value
+INTEGER_ARGUMENTS = {"workers": ("--workers", 1, 2**31 - 1), "repeats": ("--repeats", 1, 10**6),
+                     "batch_scenarios": ("--batch-scenarios", 1, 10**6)}
+
+
+def _check_integers(args) -> None:
     from .config import integer
 
-    def parse(text: str) -> int:
-        try:
-            return integer(int(text.strip()), low, high)
-        except ValueError as err:
-            message = str(err) if "expected" in str(err) else f"expected an integer from {low} to {high}"
-            raise argparse.ArgumentTypeError(f"{message}, got {text!r}" if "got" not in message else message) from None
-
-    parse.__name__ = "integer"
-    return parse
+    for name, (option, low, high) in INTEGER_ARGUMENTS.items():
+        value = getattr(args, name, None)
+        if value is not None:
+            try:
+                integer(value, low, high)
+            except ValueError as err:
+                raise ConfigError(f"{option}: {err}") from None
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -67,7 +69,7 @@ def _parser() -> argparse.ArgumentParser:
     batch = sub.add_parser("batch", help="a study over many scenarios: parallel, resumable (runs.jsonl)")
     batch.add_argument("--spec", required=True, help="study spec (TOML: [study], [base], [vary]; data/batch-example.toml)")
     batch.add_argument("--out", required=True, help="study folder: runs.jsonl, runs.parquet, summary.json, summary.png")
-    batch.add_argument("--workers", type=_whole(1, 2**31 - 1), help="local processes (default: the cores)")
+    batch.add_argument("--workers", type=int, help="local processes (default: the cores)")
     batch.add_argument("--scheduler", metavar="ADDRESS", help="a Dask scheduler, tcp://HOST:PORT, instead of local processes")
     batch.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
                        help="progress bar on stderr (default: when stderr is a terminal)")
@@ -75,8 +77,8 @@ def _parser() -> argparse.ArgumentParser:
     summarize.add_argument("out", metavar="DIR", help="the study folder (a partial batch works)")
     bench = sub.add_parser("bench", help="benchmarks (closed-loop image throughput, ...)")
     bench.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
-    bench.add_argument("--repeats", type=_whole(1, 10**6), default=5, help="repeats per figure (default 5)")
-    bench.add_argument("--batch-scenarios", type=_whole(1, 10**6), default=100, metavar="N",
+    bench.add_argument("--repeats", type=int, default=5, help="repeats per figure (default 5)")
+    bench.add_argument("--batch-scenarios", type=int, default=100, metavar="N",
                        help="scenarios of the example study timed for batch_runs_per_s (default 100)")
     bench.add_argument("--mvtb-python", metavar="PATH",
                        help="interpreter with machinevision-toolbox-python, for figure (b) "
@@ -259,6 +261,7 @@ def main(argv: list[str] | None = None) -> int:
     if threading.current_thread() is threading.main_thread():
         restore = _errors.install_signal_handlers()  # the first SIGINT/SIGTERM interrupts, later ones wait for it
     try:
+        _check_integers(args)
         return COMMANDS[args.command](args)
     except ConfigError as err:
         say(f"visp-active: {err}")
