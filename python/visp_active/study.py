@@ -196,8 +196,9 @@ class StudySpec:
 
     def config(self, index: int):
         """Scenario ``index`` as a Config, with the study's recording and early-stop settings."""
-        config = load_config(self.parameters(index), source=f"{self.source}: scenario {index}", mode=self.mode)
-        config.scenario.record_every = self.series_every if index in self.series else 0
+        recording = {"simulation.record_every": self.series_every if index in self.series else 0}
+        config = load_config({**self.parameters(index), **recording}, source=f"{self.source}: scenario {index}",
+                             mode=self.mode)  # validated with the recording it runs with (the series' memory)
         config.scenario.early_stop = self.early_stop
         return config
 
@@ -223,12 +224,17 @@ def _check_every_value(spec: "StudySpec", source: str) -> None:
     scenario (and in image mode as the tag's view) before the study's folder is touched:
     ConfigError naming the key and the value."""
     first = {k: _sample(d) for k, d in spec.vary.items()}
-    checked = [{**spec.base, **first}]
+    # the recording a scenario runs with (StudySpec.config): series_every for those of study.series, else none
+    recording = {"simulation.record_every": spec.series_every if spec.series else 0}
+    base = {**spec.base, **recording}
+    checked = [{**base, **first}]
     for key, dist in sorted(spec.vary.items()):
-        checked += [{**spec.base, **first, key: value} for value in _candidates(dist)[1:]]
+        checked += [{**base, **first, key: value} for value in _candidates(dist)[1:]]
     for table in checked:
         differing = {k: v for k, v in table.items() if k in spec.vary and v != first[k]}
-        label = ", ".join(f"{k} = {v!r}" for k, v in differing.items()) or "the first values"
+        label = ", ".join(f"{k} = {_short(v)}" for k, v in differing.items()) or "the first values"
+        if spec.series:
+            label += f"; the scenarios of study.series kept every study.series_every = {spec.series_every} steps"
         try:
             config = load_config(table, source=f"{source} ({label})", mode=spec.mode)
             if spec.mode == "image":

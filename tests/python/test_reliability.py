@@ -1154,5 +1154,39 @@ def test_bench_json_is_checked_before_the_figures_run(tmp_path, capsys, monkeypa
     assert code == 2 and "--json" in err and "Traceback" not in err, err
 
 
+
+
+def test_a_studys_memory_check_uses_the_recording_its_scenarios_run_with(tmp_path, capsys):
+    """Scenarios outside study.series keep no series (record_every = 0): a long run is not refused for
+    memory it never uses; the scenarios of study.series are checked at study.series_every."""
+    spec = tmp_path / "s.toml"
+    spec.write_text('[study]\nscenarios = 1\ncases = [4]\n[base]\n"simulation.duration" = 1e5\n')
+    assert main(["batch", "--spec", str(spec), "--out", str(tmp_path / "a"), "--workers", "1"]) == 0, \
+        capsys.readouterr().err
+    spec.write_text('[study]\nscenarios = 1\ncases = [4]\nseries = [0]\nseries_every = 1\n'
+                    '[base]\n"simulation.duration" = 1e5\n')
+    code = main(["batch", "--spec", str(spec), "--out", str(tmp_path / "b"), "--workers", "1"])
+    err = capsys.readouterr().err
+    assert code == 2 and "study.series_every" in err and "GB" in err, err
+    assert not (tmp_path / "b").exists()
+
+
+def test_a_link_put_in_place_of_series_during_a_run_is_refused_its_target_untouched(tmp_path):
+    from visp_active.config import ConfigError
+    from visp_active.study import _write_series
+
+    study, outside = tmp_path / "study", tmp_path / "outside"
+    study.mkdir()
+    outside.mkdir()
+    (study / "series").symlink_to(outside)
+    with pytest.raises(ConfigError, match="symbolic link"):
+        _write_series(study, 0, {"1": {"t": [0.0, 1.0]}})
+    assert not any(outside.iterdir())
+    (study / "series").unlink()
+    (study / "series").write_text("a file")
+    with pytest.raises(ConfigError, match="not a folder"):
+        _write_series(study, 0, {"1": {"t": [0.0, 1.0]}})
+
+
 if __name__ == "__main__":  # the tables of the kinds and what each gets
     sys.exit(subprocess.call([sys.executable, "-m", "pytest", "-q", "-rA", __file__]))
