@@ -65,6 +65,11 @@ CASES += [
     ("faults.noise_sigma = -1", "[faults]\nnoise_sigma = -1.0\n", IMAGE, "faults.noise_sigma"),
     ("detector.decimation = 0.5", "[detector]\ndecimation = 0.5\n", IMAGE, "detector.decimation"),
     ("detector.threads = 0", "[detector]\nthreads = 0\n", IMAGE, "detector.threads"),
+    ("detector.threads = 4294967295 (an int in C++)", "[detector]\nthreads = 4294967295\n", IMAGE, "detector.threads"),
+    ("detector.threads = 1025", "[detector]\nthreads = 1025\n", IMAGE, "detector.threads"),
+    ("target.texture with a NUL", '[target]\ntexture = "tag\\u0000.png"\n', IMAGE, "target.texture"),
+    ("--camera-rate -0.0 names the argument", None, ["--mode", "image", "--camera-rate", "-0.0"], "--camera-rate"),
+    ("--camera-rate 5e-324", None, ["--mode", "image", "--camera-rate", "5e-324"], "--camera-rate"),
     ("robot.kind unknown", '[robot]\nkind = "hexapod"\n', [], "robot.kind"),
     ("robot.joints_deg of 2", "[robot]\njoints_deg = [1.0, 2.0]\n", [], "robot.joints_deg"),
     ("robot.max_joint_speed_deg = -1", "[robot]\nmax_joint_speed_deg = -1.0\n", [], "robot.max_joint_speed_deg"),
@@ -214,7 +219,8 @@ def test_bad_out_is_refused_before_running(tmp_path, capsys, kind):
         (out / "thesis.tex").write_text("precious")
     code = main(["paper", "--out", str(out), "--initial-pose", "0.02", "0", "0.6", "0", "10", "20"])
     err = capsys.readouterr().err
-    assert code == 2 and "--out" in err and "Traceback" not in err, err
+    # a folder the user may not write is the environment's refusal (3), naming it; the others the path's (2)
+    assert code == (3 if kind == "read-only" else 2) and "--out" in err and "Traceback" not in err, err
     if kind == "a folder of other files":
         assert (out / "thesis.tex").read_text() == "precious"
 
