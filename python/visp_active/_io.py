@@ -155,9 +155,10 @@ def check_output_path(out, kind: str, what: str = "--out") -> Path:
     out = check_path_text(os.fspath(out), what)
     if out.is_symlink():
         raise BadPath(f"{what} {out}: is a symbolic link; give the folder it points to, or another")
-    for parent in out.parents:
-        found = folder_kind(parent)
-        if found is not None:
+    for parent in out.parents:  # by the marker only: a user's own study.json higher up is not an output
+        doc = _marker(parent)
+        if doc is not None:
+            found = doc.get("kind") if isinstance(doc.get("kind"), str) else "unknown"
             raise BadPath(f"{what} {out}: inside {parent}, which holds visp-active's {found} output; give a folder "
                           f"outside it")
     check_output_folder(out, kind, what)
@@ -201,7 +202,10 @@ def _marker(folder: Path) -> dict | None:
     import json
 
     marker = folder / MARKER
-    if not marker.is_file() or marker.is_symlink():
+    try:
+        if not marker.is_file() or marker.is_symlink():
+            return None
+    except OSError:  # a folder we may not search holds no marker we can read
         return None
     try:
         doc = json.loads(marker.read_text())
