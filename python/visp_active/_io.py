@@ -119,7 +119,7 @@ def environment_failure(err: OSError, what: str, path: Path) -> Exception:
 def check_path_text(text: str, what: str) -> Path:
     """The checks of a path's text that every output path goes through (--out, --json, a folder
     given to save()), before anything runs: not empty, no NUL, UTF-8 (a name the messages, the
-    journal and the marker can hold), no '..' component, within PATH_MAX and NAME_MAX with room
+    journal and the marker can hold), not ending with '..' (a folder named as the one above it), within PATH_MAX and NAME_MAX with room
     for the temporary names visp-active makes beside it. BadPath naming it otherwise."""
     if not isinstance(text, str):
         raise BadPath(f"{what}: expected a path, got {type(text).__name__}")
@@ -132,8 +132,8 @@ def check_path_text(text: str, what: str) -> Path:
     except UnicodeEncodeError:
         raise BadPath(f"{what} {text!r}: not a UTF-8 name; give a name in UTF-8") from None
     parts = Path(text).parts
-    if ".." in parts:
-        raise BadPath(f"{what} {text}: holds '..'; give the folder by its own name")
+    if parts and parts[-1] == "..":  # "new/..": the folder above, named as if it were a new one beside it
+        raise BadPath(f"{what} {text}: ends with '..'; give the folder by its own name")
     path = Path(text).absolute()
     if len(os.fsencode(str(path))) + NAME_ROOM >= PATH_MAX:
         raise BadPath(f"{what}: a path of {len(os.fsencode(str(path)))} bytes, beyond what the system takes "

@@ -914,6 +914,10 @@ def _write_series(out: Path, index: int, series: dict) -> None:
 
 
 def _load_records(out: Path) -> tuple[StudySpec, dict[int, dict]]:
+    try:
+        _io.check_path_text(os.fspath(out), "study folder")  # a name the system cannot take: 2, not an OSError
+    except ValueError as err:
+        raise ConfigError(str(err)) from None
     meta = out / "study.json"
     if not out.is_dir():
         raise ConfigError(f"{out}: not a folder")

@@ -737,8 +737,11 @@ def _fs_kind(kind: str, tmp_path: Path):
     if kind == "a study inside a study":
         assert _batch(tmp_path, home / "s") == 0
         return "batch", home / "s" / "series" / "x", 2, "study", home
-    if kind.startswith("'..' in the path"):
+    if kind.startswith("'..' at the end of the path"):
         return kind.split()[-1], Path(str(home / "new") + "/.."), 2, "'..'", home
+    if kind.startswith("'..' inside the path"):
+        (home / "sub").mkdir()
+        return kind.split()[-1], Path(str(home / "sub") + "/../fresh"), 0, None, user
     if kind.startswith("--out a link to a folder"):
         (home / "link").symlink_to(user)
         return kind.split()[-1], home / "link", 2, "symbolic link", home
@@ -775,7 +778,7 @@ def _fs_kind(kind: str, tmp_path: Path):
 FS_KINDS = ["paper rerun over a user's file", "paper rerun over a user's folder", "a user's folder named like a temporary",
             "a user's folder named like the old set", "paper inside a study folder", "a study inside a paper folder",
             "paper inside a paper folder, deeper", "a study inside a study",
-            *[f"{k} {c}" for k in ("'..' in the path", "--out a link to a folder", "a path beyond PATH_MAX",
+            *[f"{k} {c}" for k in ("'..' at the end of the path", "'..' inside the path", "--out a link to a folder", "a path beyond PATH_MAX",
                                    "a last name too long for the temporary names", "a name not in UTF-8")
               for c in ("paper", "batch")],
             "runs.jsonl a folder", "runs.jsonl a pipe", "study.json a folder", "study.json a pipe",
@@ -1142,13 +1145,13 @@ def test_a_list_of_twenty_thousand_values_is_checked_and_summarized_in_linear_ti
     assert time.perf_counter() - start < 30
 
 
-@pytest.mark.parametrize("kind", ["empty", "a folder", "in a missing folder", "a name not in UTF-8", "'..' in it"])
+@pytest.mark.parametrize("kind", ["empty", "a folder", "in a missing folder", "a name not in UTF-8", "'..' through a missing folder"])
 def test_bench_json_is_checked_before_the_figures_run(tmp_path, capsys, monkeypatch, kind):
     from visp_active import bench
 
     monkeypatch.setattr(bench, "run_all", lambda *a, **k: pytest.fail("the figures ran"))
     path = {"empty": "", "a folder": str(tmp_path), "in a missing folder": str(tmp_path / "no" / "b.json"),
-            "a name not in UTF-8": str(tmp_path / "b\udcff.json"), "'..' in it": str(tmp_path / "x" / ".." / "b.json")}[kind]
+            "a name not in UTF-8": str(tmp_path / "b\udcff.json"), "'..' through a missing folder": str(tmp_path / "x" / ".." / "b.json")}[kind]
     code = main(["bench", "--json", path])
     err = capsys.readouterr().err
     assert code == 2 and "--json" in err and "Traceback" not in err, err
