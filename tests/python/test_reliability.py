@@ -1191,5 +1191,85 @@ def test_a_link_put_in_place_of_series_during_a_run_is_refused_its_target_untouc
         _write_series(study, 0, {"1": {"t": [0.0, 1.0]}})
 
 
+
+
+# --- properties: the one journal validator and the one path check take anything --------------------
+from hypothesis import HealthCheck, given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+JSON_VALUES = st.recursive(
+    st.none() | st.booleans() | st.integers(min_value=-(10**400), max_value=10**400) | st.floats()
+    | st.text(max_size=20),
+    lambda inner: st.lists(inner, max_size=4) | st.dictionaries(st.text(max_size=8), inner, max_size=4), max_leaves=12)
+
+
+@pytest.fixture(scope="module")
+def journal_study(tmp_path_factory):
+    from visp_active.study import Study
+
+    out = tmp_path_factory.mktemp("journal") / "study"
+    spec = {"study": {"scenarios": 2, "cases": [1, 4]}, "base": {"simulation.duration": 0.2},
+            "vary": {"control.kp": {"values": [4.0, 3.0]}, "control.kv": {"low": 3.0, "high": 5.0},
+                     "poses.initial": {"grid": [[0.02, 0.0, 0.6, 0, 10, 20], [0.0, 0.02, 0.6, 10, 0, 20]]}}}
+    study = Study.from_spec(spec).run(out=out, workers=1, progress=False)
+    return study.spec, (out / "runs.jsonl").read_text().splitlines()
+
+
+def _paths(obj, prefix=()):
+    yield prefix
+    if isinstance(obj, dict):
+        for k, v in obj.items():
+            yield from _paths(v, prefix + (k,))
+
+
+@settings(max_examples=300, deadline=None, suppress_health_check=list(HealthCheck))
+@given(data=st.data())
+def test_any_edit_of_a_journal_line_is_read_or_refused_never_a_crash(journal_study, tmp_path_factory, data):
+    """A line with any field replaced by any JSON value (huge integers, NaN, nested tables) is either
+    a record every reader and the summary take, or refused with ConfigError naming the line."""
+    from visp_active.config import ConfigError
+    from visp_active.study import read_journal, results_frame, summarize
+
+    spec, lines = journal_study
+    record = json.loads(lines[0])
+    path = data.draw(st.sampled_from(list(_paths(record))[1:]))
+    value = data.draw(JSON_VALUES)
+    target = record
+    for key in path[:-1]:
+        target = target[key]
+    if data.draw(st.booleans()):
+        target[path[-1]] = value
+    else:
+        del target[path[-1]]
+    journal = tmp_path_factory.mktemp("j") / "runs.jsonl"
+    journal.write_text(json.dumps(record) + "\n" + "\n".join(lines[1:]) + "\n")
+    try:
+        records = read_journal(journal, spec)
+    except ConfigError as err:
+        assert "runs.jsonl: line" in str(err)
+        return
+    results_frame(spec, records)
+    summarize(spec, records)
+
+
+@settings(max_examples=300, deadline=None)
+@given(text=st.text(min_size=0, max_size=300) | st.binary(max_size=300).map(os.fsdecode))
+def test_any_text_as_an_output_path_is_taken_or_refused_naming_it(tmp_path_factory, text):
+    from visp_active import _io
+
+    base = tmp_path_factory.mktemp("paths")
+    try:
+        out = _io.check_output_path(os.path.join(str(base), text), "paper", "--out")
+    except ValueError as err:
+        assert "--out" in str(err)
+        return
+    except Exception as err:  # noqa: BLE001 - only the environment's refusal is another kind
+        from visp_active._errors import EnvironmentFailure
+
+        assert isinstance(err, EnvironmentFailure), err
+        return
+    assert out.is_absolute() and len(os.fsencode(str(out))) < _io.PATH_MAX
+
+
 if __name__ == "__main__":  # the tables of the kinds and what each gets
     sys.exit(subprocess.call([sys.executable, "-m", "pytest", "-q", "-rA", __file__]))
