@@ -263,7 +263,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         _check_integers(args)
         return COMMANDS[args.command](args)
-    except ConfigError as err:
+    except (ConfigError, _io.BadPath) as err:  # BadPath: a path found unusable later (a file added while it ran)
         say(f"visp-active: {err}")
         return _errors.BAD_INPUT
     except KeyboardInterrupt:

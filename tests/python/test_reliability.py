@@ -1271,5 +1271,25 @@ def test_any_text_as_an_output_path_is_taken_or_refused_naming_it(tmp_path_facto
     assert out.is_absolute() and len(os.fsencode(str(out))) < _io.PATH_MAX
 
 
+
+
+def test_a_file_added_to_a_paper_folder_while_it_runs_is_kept_and_the_set_refused(tmp_path, capsys, monkeypatch):
+    out = tmp_path / "p"
+    assert main(["paper", "--out", str(out)]) == 0
+    real_run = va.PaperExperiment.run
+
+    def run_then_add(self, *args, **kwargs):
+        result = real_run(self, *args, **kwargs)
+        (out / "added while it ran.txt").write_text("mine")
+        return result
+
+    monkeypatch.setattr(va.PaperExperiment, "run", run_then_add)
+    code = main(["paper", "--out", str(out)])
+    err = capsys.readouterr().err
+    assert code == 2 and "added while it ran.txt" in err and "Traceback" not in err, err
+    assert (out / "added while it ran.txt").read_text() == "mine" and (out / "fig1.png").exists()
+    assert not [p for p in tmp_path.iterdir() if ".tmp-" in p.name]
+
+
 if __name__ == "__main__":  # the tables of the kinds and what each gets
     sys.exit(subprocess.call([sys.executable, "-m", "pytest", "-q", "-rA", __file__]))
