@@ -11,12 +11,20 @@ from pathlib import Path
 def atomic_path(path: str | Path):
     """Yields a temporary path beside ``path``; renames it onto ``path`` if the block succeeds."""
     path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=path.suffix)
+    try:
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=path.suffix)
+    except OSError as err:  # named by the file it was for, not by mkstemp's temporary name
+        raise OSError(err.errno, err.strerror, str(path)) from err
     os.fchmod(fd, 0o666 & ~_umask())  # mkstemp makes 0600; a written file gets what the umask allows
     os.close(fd)
     try:
         yield Path(tmp)
         os.replace(tmp, path)
+    except OSError as err:
+        Path(tmp).unlink(missing_ok=True)
+        if err.filename in (tmp, None) and err.errno is not None:  # the temporary's error is the file's
+            raise OSError(err.errno, err.strerror or os.strerror(err.errno), str(path)) from err
+        raise
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
@@ -388,6 +396,11 @@ class OutputSet:
     def __exit__(self, kind, value, tb) -> None:
         if value is not None:
             self.discard()
-            if isinstance(value, OSError) and not value.filename and value.errno is not None:
-                raise OSError(value.errno, value.strerror or os.strerror(value.errno), str(self.out)) from value
+            if isinstance(value, OSError) and value.errno is not None:
+                # named by the user's path: the output folder, or the file's place in it, never the temporary set
+                where = str(value.filename) if value.filename else ""
+                tmp = str(self.tmp)
+                if not where or where == tmp or where.startswith(tmp + os.sep):
+                    named = self.out / where[len(tmp) + 1:] if where.startswith(tmp + os.sep) else self.out
+                    raise OSError(value.errno, value.strerror or os.strerror(value.errno), str(named)) from value
         self.close()

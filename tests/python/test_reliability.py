@@ -1291,5 +1291,21 @@ def test_a_file_added_to_a_paper_folder_while_it_runs_is_kept_and_the_set_refuse
     assert not [p for p in tmp_path.iterdir() if ".tmp-" in p.name]
 
 
+
+
+def test_an_atomic_write_that_fails_names_the_file_it_was_for_not_the_temporary(tmp_path, monkeypatch):
+    import tempfile
+
+    from visp_active import _io
+
+    def refuse(*args, **kwargs):
+        raise PermissionError(errno.EACCES, os.strerror(errno.EACCES), str(tmp_path / ".summary.json.abc123"))
+
+    monkeypatch.setattr(tempfile, "mkstemp", refuse)
+    with pytest.raises(OSError) as caught:
+        _io.write_text(tmp_path / "summary.json", "{}")
+    assert caught.value.filename == str(tmp_path / "summary.json") and caught.value.errno == errno.EACCES
+
+
 if __name__ == "__main__":  # the tables of the kinds and what each gets
     sys.exit(subprocess.call([sys.executable, "-m", "pytest", "-q", "-rA", __file__]))
