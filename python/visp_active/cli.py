@@ -21,8 +21,37 @@ from .experiment import MODES, PaperExperiment
 ROBOTS = ("free_camera", "viper850")
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse, with its refusals printed through say(): an argument holding a newline or an
+    escape sequence is echoed escaped, on its line (status 2)."""
+
+    def error(self, message: str):
+        for line in self.format_usage().rstrip("\n").splitlines():
+            say(line)
+        say(f"{self.prog}: error: {message}")
+        raise SystemExit(_errors.BAD_INPUT)
+
+
+# the integer arguments' bounds, checked by config.integer (the one parser of integers with bounds)
+# before anything runs: argparse reads the digits (type=int), the command checks the value
+INTEGER_ARGUMENTS = {"workers": ("--workers", 1, 2**31 - 1), "repeats": ("--repeats", 1, 10**6),
+                     "batch_scenarios": ("--batch-scenarios", 1, 10**6)}
+
+
+def _check_integers(args) -> None:
+    from .config import integer
+
+    for name, (option, low, high) in INTEGER_ARGUMENTS.items():
+        value = getattr(args, name, None)
+        if value is not None:
+            try:
+                integer(value, low, high)
+            except ValueError as err:
+                raise ConfigError(f"{option}: {err}") from None
+
+
 def _parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="visp-active", description="IBVS coupled with active structure from motion")
+    parser = _Parser(prog="visp-active", description="IBVS coupled with active structure from motion")
     parser.add_argument("--version", action="version", version=f"visp-active {__version__}")
     parser.add_argument("--debug", action="store_true", help="print the traceback of an internal error")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -67,12 +96,12 @@ def _row(label: str, summary: dict | None, scale: float = 1.0, fmt: str = ".2f")
 def _run_bench(args) -> int:
     from . import bench
 
-    if args.repeats < 1:
-        say("visp-active: --repeats must be at least 1")
-        return 2
-    if args.batch_scenarios < 1:
-        say("visp-active: --batch-scenarios must be at least 1")
-        return 2
+    if args.json is not None:
+        try:  # before the run: a path that cannot be written fails now, not after minutes of figures
+            _io.check_file_target(args.json, "--json")
+        except ValueError as err:
+            say(f"visp-active: {err}")
+            return 2
     try:
         figures = bench.run_all(args.repeats, args.batch_scenarios, args.mvtb_python)
     except bench.BenchError as err:
@@ -175,10 +204,9 @@ def _print_summary(doc: dict) -> None:
 def _run_batch(args) -> int:
     from .study import Study
 
+    study = None
     try:
         study = Study.from_spec(args.spec)
-        if args.workers is not None and args.workers < 1:
-            raise ConfigError(f"--workers: expected a positive number of processes, got {args.workers}")
         start = time.perf_counter()
         study.run(out=args.out, workers=args.workers, client=args.scheduler, progress=args.progress)
     except ConfigError as err:
@@ -186,6 +214,9 @@ def _run_batch(args) -> int:
         return 2
     except (KeyboardInterrupt, _errors.Interrupted) as err:
         status = err.status if isinstance(err, _errors.Interrupted) else _errors.SIGINT
+        if study is None:
+            say("visp-active: interrupted")
+            return status
         done = len(study.records) if study.records else _done_in(args.out)
         say(f"visp-active: interrupted: {done} of {study.spec.total} scenarios done; run the same command to resume")
         return status
@@ -232,18 +263,16 @@ COMMANDS = {"paper": _run_paper, "batch": _run_batch, "summarize": _run_summariz
 def main(argv: list[str] | None = None) -> int:
     """Runs a command and returns its exit status (see the module docstring): whatever goes wrong
     ends in one line on stderr and a status that says what kind of thing it was."""
-    args = _parser().parse_args(argv)  # a wrong argument: argparse's usage line, status 2
-    previous = None
+    args = _parser().parse_args(argv)  # a wrong argument: the usage line and one line through say(), status 2
+    restore = None
     import threading
 
     if threading.current_thread() is threading.main_thread():
-        import signal
-
-        previous = signal.getsignal(signal.SIGTERM)
-        _errors.install_termination_handler()
+        restore = _errors.install_signal_handlers()  # the first SIGINT/SIGTERM interrupts, later ones wait for it
     try:
+        _check_integers(args)
         return COMMANDS[args.command](args)
-    except ConfigError as err:
+    except (ConfigError, _io.BadPath) as err:  # BadPath: a path found unusable later (a file added while it ran)
         say(f"visp-active: {err}")
         return _errors.BAD_INPUT
     except KeyboardInterrupt:
@@ -264,10 +293,8 @@ def main(argv: list[str] | None = None) -> int:
     except Exception as err:  # a bug: one line and the log, the traceback with --debug
         return _errors.internal_error(err, "visp-active", args.debug)
     finally:
-        if previous is not None:
-            import signal
-
-            signal.signal(signal.SIGTERM, previous)
+        if restore is not None:
+            restore(exiting=argv is None)  # the program (not a caller's main([...])) exits with the first's status
 
 
 if __name__ == "__main__":

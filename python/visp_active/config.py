@@ -18,6 +18,7 @@ import numpy as np
 
 from importlib import resources
 
+from . import _io
 from ._core import ActivationCriterion
 from ._robots import robot_kind_from_name, robot_kind_name
 from ._simulation import Scenario
@@ -69,6 +70,7 @@ def _pose_to_list(M: np.ndarray) -> list[float]:
     return [float(x) for x in Scenario.pose_to_degrees(M)]
 
 
+MAX_DETECTOR_THREADS = 2**31 - 1  # detector.threads: an int in C++ (DetectorSettings::kMaxThreads bounds it further)
 MAX_POINTS = 10_000  # target.points: at most this many (the step is linear in N; validation O(N))
 
 
@@ -89,15 +91,36 @@ def _boolean(value: Any) -> bool:
     return value
 
 
-def _count(value: Any) -> int:
-    if isinstance(value, bool) or not isinstance(value, int) or not 0 <= value <= 0xFFFFFFFF:
-        raise ValueError(f"expected an integer from 0 to 4294967295, got {value!r}")
+def integer(value: Any, low: int, high: int) -> int:
+    """The one parser of an integer setting or argument with its bounds (a study's counts, the
+    command line's --workers, --repeats, a count key): an int, not a boolean nor a float, from
+    ``low`` to ``high`` (the C++ type's range or less); ValueError saying so, the value cut short."""
+    if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
+        shown = _short(value) if not isinstance(value, int) or abs(value) < 10**30 else f"an integer of {len(str(abs(value)))} digits"
+        raise ValueError(f"expected an integer from {low} to {high}, got {shown}")
     return value
 
 
+def _count(value: Any) -> int:
+    return integer(value, 0, 0xFFFFFFFF)  # an unsigned int of the C++ settings
+
+
+def _counts_upto(high: int) -> Callable[[Any], int]:
+    """A count key whose C++ setting is narrower (an int) or whose sane range is: 0 to ``high``."""
+    def _count(value: Any) -> int:  # named so: the tables of count keys find it by its name
+        return integer(value, 0, high)
+
+    return _count
+
+
 def _text(value: Any) -> str:
+    """A string a TOML file, a message and a file name can hold: UTF-8 (no lone surrogate, as a
+    file name in another encoding gives), no NUL."""
     if not isinstance(value, str):
-        raise ValueError(f"expected a string, got {value!r}")
+        raise ValueError(f"expected a string, got {_short(value)}")
+    problem = _io.text_problem(value)
+    if problem:
+        raise ValueError(f"{problem}, got {_short(value)}")
     return value
 
 
@@ -204,7 +227,7 @@ KEYS: dict[str, tuple[str, str, Callable[[Any], Any], Callable[[Any], Any]]] = {
     "faults.drop_rate": ("image", "drop_rate", _number, float),
     "faults.seed": ("image", "faults.seed", _count, int),
     "detector.decimation": ("image", "detector.decimation", _number, float),
-    "detector.threads": ("image", "detector.threads", _count, int),
+    "detector.threads": ("image", "detector.threads", _counts_upto(MAX_DETECTOR_THREADS), int),
     "detector.search_window": ("image", "search_window", _boolean, bool),
 }
 
@@ -368,9 +391,16 @@ def load_config(path: str | Path | dict | None = None, *, initial_pose: Sequence
         except (ValueError, TypeError) as err:
             raise ConfigError(f"--initial-pose: {err}") from None
     if camera_rate is not None:
-        if isinstance(camera_rate, bool) or not isinstance(camera_rate, (int, float)) or not math.isfinite(camera_rate):
-            raise ConfigError(f"--camera-rate: expected a number of frames per second, got {camera_rate!r}")
-        config._image_keys["camera.rate"] = float(camera_rate)
+        try:
+            rate = _number(camera_rate)  # the one parser of numbers: NaN, 5e-324, 1e308 refused
+        except ValueError as err:
+            raise ConfigError(f"--camera-rate: frames per second (camera.rate): {err}") from None
+        if rate <= 0:
+            raise ConfigError(f"--camera-rate: camera.rate must be positive (frames per second), got {rate:g}")
+        if rate * config.scenario.dt > 1 + 1e-9:
+            raise ConfigError(f"--camera-rate: camera.rate = {rate:g} /s is faster than the control loop "
+                              f"(1 / simulation.dt = {1 / config.scenario.dt:g} /s)")
+        config._image_keys["camera.rate"] = rate
     if robot is not None:
         try:
             config.scenario.robot.kind = _robot_kind(robot)
@@ -390,11 +420,25 @@ def load_scenario(path: str | Path | None = None, *, initial_pose: Sequence[floa
     return load_config(path, initial_pose=initial_pose).scenario
 
 
+def _toml_string(text: str) -> str:
+    """A TOML basic string that reads back as ``text``: the quote, the backslash and the control
+    characters escaped (a texture named 'q"uote.png' cannot end the string or break the file)."""
+    out = []
+    for ch in text:
+        if ch in '"\\':
+            out.append("\\" + ch)
+        elif ord(ch) < 0x20 or ord(ch) == 0x7F:
+            out.append(f"\\u{ord(ch):04X}")
+        else:
+            out.append(ch)
+    return '"' + "".join(out) + '"'
+
+
 def _toml_value(value: Any) -> str:
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, str):
-        return f'"{value}"'
+        return _toml_string(value)
     if isinstance(value, list):
         return "[" + ", ".join(_toml_value(v) for v in value) + "]"
     if isinstance(value, int):

@@ -42,8 +42,9 @@ from typing import Any, Callable, Iterable, Iterator
 import numpy as np
 
 from . import _io
+from ._errors import _ENVIRONMENT_ERRNOS
 from ._progress import ProgressBar
-from .config import KEYS, ConfigError, config_items, load_config, read_toml
+from .config import KEYS, ConfigError, _number, config_items, integer, load_config, read_toml
 from .experiment import MODES, PaperExperiment
 from .results import CASE_COLORS, CASE_NAMES
 
@@ -106,16 +107,16 @@ class StudySpec:
         for key in study:
             if key not in STUDY_KEYS:
                 fail(f"study.{key}", f"unknown key (known: {', '.join(sorted(STUDY_KEYS))})")
-        def integer(key, default, low):
-            value = study.get(key, default)
-            if isinstance(value, bool) or not isinstance(value, int) or value < low:
-                fail(f"study.{key}", f"expected an integer >= {low}, got {value!r}")
-            return value
+        def whole(key, default, low, high):
+            try:
+                return integer(study.get(key, default), low, high)
+            except ValueError as err:
+                fail(f"study.{key}", str(err))
 
-        scenarios, seed, series_every = integer("scenarios", 1, 1), integer("seed", 0, 0), integer("series_every", 10, 1)
-        largest = integer("max_scenarios", MAX_SCENARIOS, 1)
-        if seed >= 2**63:
-            fail("study.seed", f"expected an integer below 2**63, got {seed}")
+        # each with its bounds: a seed numpy takes, series_every a C++ unsigned int (record_every)
+        scenarios, seed = whole("scenarios", 1, 1, 2**63 - 1), whole("seed", 0, 0, 2**63 - 1)
+        series_every = whole("series_every", 10, 1, 0xFFFFFFFF)
+        largest = whole("max_scenarios", MAX_SCENARIOS, 1, 2**63 - 1)
         mode = study.get("mode", "geometric")
         if mode not in MODES:
             fail("study.mode", f"expected one of {', '.join(MODES)}, got {mode!r}")
@@ -195,8 +196,9 @@ class StudySpec:
 
     def config(self, index: int):
         """Scenario ``index`` as a Config, with the study's recording and early-stop settings."""
-        config = load_config(self.parameters(index), source=f"{self.source}: scenario {index}", mode=self.mode)
-        config.scenario.record_every = self.series_every if index in self.series else 0
+        recording = {"simulation.record_every": self.series_every if index in self.series else 0}
+        config = load_config({**self.parameters(index), **recording}, source=f"{self.source}: scenario {index}",
+                             mode=self.mode)  # validated with the recording it runs with (the series' memory)
         config.scenario.early_stop = self.early_stop
         return config
 
@@ -222,12 +224,17 @@ def _check_every_value(spec: "StudySpec", source: str) -> None:
     scenario (and in image mode as the tag's view) before the study's folder is touched:
     ConfigError naming the key and the value."""
     first = {k: _sample(d) for k, d in spec.vary.items()}
-    checked = [{**spec.base, **first}]
+    # the recording a scenario runs with (StudySpec.config): series_every for those of study.series, else none
+    recording = {"simulation.record_every": spec.series_every if spec.series else 0}
+    base = {**spec.base, **recording}
+    checked = [{**base, **first}]
     for key, dist in sorted(spec.vary.items()):
-        checked += [{**spec.base, **first, key: value} for value in _candidates(dist)[1:]]
+        checked += [{**base, **first, key: value} for value in _candidates(dist)[1:]]
     for table in checked:
         differing = {k: v for k, v in table.items() if k in spec.vary and v != first[k]}
-        label = ", ".join(f"{k} = {v!r}" for k, v in differing.items()) or "the first values"
+        label = ", ".join(f"{k} = {_short(v)}" for k, v in differing.items()) or "the first values"
+        if spec.series:
+            label += f"; the scenarios of study.series kept every study.series_every = {spec.series_every} steps"
         try:
             config = load_config(table, source=f"{source} ({label})", mode=spec.mode)
             if spec.mode == "image":
@@ -246,14 +253,16 @@ def _check_distribution(key: str, dist: Any, fail: Callable) -> dict:
         fail(key, f"expected a distribution {forms}, got {dist!r}")
     if set(dist) == {"low", "high"}:
         low, high = dist["low"], dist["high"]
-        numbers = lambda v: isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)  # noqa: E731
         if isinstance(low, list) != isinstance(high, list) or (isinstance(low, list) and len(low) != len(high)):
-            fail(key, f"low and high must have the same length, got {low!r} and {high!r}")
+            fail(key, f"low and high must have the same length, got {_short(low)} and {_short(high)}")
         lows, highs = (low, high) if isinstance(low, list) else ([low], [high])
-        if not all(numbers(v) for v in lows + highs):
-            fail(key, "low and high must be finite numbers")
+        for v in lows + highs:
+            try:
+                _number(v)  # the one parser of numbers: 10**400, NaN, subnormals and 1e16 refused
+            except ValueError as err:
+                fail(key, f"low and high must be numbers: {err}")
         if any(a > b for a, b in zip(lows, highs)):
-            fail(key, f"low must not exceed high, got {low!r} and {high!r}")
+            fail(key, f"low must not exceed high, got {_short(low)} and {_short(high)}")
         for bound in (low, high):
             _check_value(key, bound, fail)
         return {"low": low, "high": high}
@@ -272,7 +281,7 @@ def _check_value(key: str, value: Any, fail: Callable) -> None:
     try:
         KEYS[key][2](value)
     except (ValueError, TypeError) as err:
-        fail(key, f"{value!r}: {err}")
+        fail(key, f"{_short(value)}: {err}")
 
 
 @lru_cache(maxsize=4)
@@ -307,36 +316,180 @@ def run_scenario(spec: str | dict, index: int) -> dict:
 
 
 RECORD_FIELDS = ("status", "message", "nu0", "nu_final", "t_nu_1pct", "z0", "z_final", "t_z_10pct", "converged")
+RECORD_KEYS = {"index", "spec", "parameters", "cases"}  # a journal line's keys (series go to series/)
+MAX_MESSAGE = 4096  # a case's message, in characters: the C++ messages are one line
 
 
-def _check_record(record: Any, spec: StudySpec, where: str, spec_hash: str) -> int:
-    """The scenario index of a journal line, after checking it is a record of this spec: its
-    fields and their types, the index in range, the spec's hash, the spec's cases. ConfigError
-    naming the file and the line otherwise."""
+def _real(low: float | None = None, optional: bool = True) -> Callable[[Any], bool]:
+    """A metric field that is a JSON number (not a boolean), finite, within a float's range (an
+    integer of 400 digits is not), at least ``low``; or null when ``optional``."""
+    def check(value):
+        if value is None:
+            return optional
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            return False
+        try:
+            x = float(value)
+        except OverflowError:
+            return False
+        return math.isfinite(x) and (low is None or x >= low)
+
+    return check
+
+
+def _whole(low: int, high: int, optional: bool = False) -> Callable[[Any], bool]:
+    return lambda v: (optional and v is None) or (not isinstance(v, bool) and isinstance(v, int) and low <= v <= high)
+
+
+_flag = lambda v: isinstance(v, bool)  # noqa: E731
+_word = lambda v: isinstance(v, str) and 0 < len(v) <= 64 and v.replace("_", "").isalnum() and v.isascii()  # noqa: E731
+# every field a case's metrics may have, with its type and bounds (RECORD_FIELDS and name required)
+METRIC_FIELDS: dict[str, Callable[[Any], bool]] = {
+    "name": _word, "status": _word, "message": lambda v: isinstance(v, str) and len(v) <= MAX_MESSAGE,
+    "converged": _flag, "early_stop": _flag, "alignment_forced": _flag,
+    **{k: _real(0.0) for k in ("nu0", "nu_final", "nu_true_final", "z0", "z_final", "z_3s", "v_max", "w_max",
+                               "t_nu_1pct", "t_z_10pct", "t_z_20pct", "t_switch", "t_classical", "t_active_end",
+                               "t_end", "t_lost")},
+    "nu_decay_rate": _real(), "joint_margin_min_deg": _real(),
+    "joint_margin_joint": _whole(0, 5, optional=True), "frames": _whole(0, 2**63 - 1),
+    "detections": _whole(0, 2**63 - 1), "robot": lambda v: v is None or _word(v),
+}
+FIELD_KINDS = {"name": "a name", "status": "a name", "message": f"a string of at most {MAX_MESSAGE} characters",
+               "robot": "a name", "joint_margin_joint": "a joint index 0 to 5 or null", "frames": "a count",
+               "detections": "a count", **dict.fromkeys(("converged", "early_stop", "alignment_forced"), "a boolean")}
+
+
+def _numeric(value) -> bool:
+    """A number (not a boolean) or a list of them, nested: what a box or a vector value holds."""
+    if isinstance(value, list):
+        return all(_numeric(v) for v in value)
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+def _close(a, b) -> bool:
+    """Whether a recorded parameter is the spec's value (a number, a vector, a list of points, a
+    text), to the precision of the degrees-radians round trip of poses."""
+    if not (_numeric(a) and _numeric(b)):
+        return a == b and type(a) is type(b)
+    try:
+        x, y = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    except (TypeError, ValueError, OverflowError):
+        return False
+    return x.shape == y.shape and bool(np.all(np.isfinite(x))) and bool(np.allclose(x, y, rtol=1e-9, atol=1e-9))
+
+
+def _exact(value) -> str:
+    """A value's text for an exact lookup: numbers as floats (1 and 1.0 are one value)."""
+    def norm(v):
+        if isinstance(v, list):
+            return [norm(x) for x in v]
+        if isinstance(v, (int, float)) and not isinstance(v, bool):
+            try:
+                return float(v)
+            except OverflowError:
+                return str(v)
+        return v
+
+    return json.dumps(norm(value))
+
+
+def _chooser(dist: dict) -> Callable[[Any], int | None]:
+    """Which value of a list or a grid a recorded parameter is (None: none of them): an exact
+    lookup first (O(1)), then the values within the precision of the degrees-radians round trip
+    of poses, so that reading N records of a list of V values is O(N) for numbers and texts."""
+    values = dist.get("values") or dist.get("grid")
+    exact: dict[str, int] = {}
+    for j, v in enumerate(values):
+        exact.setdefault(_exact(v), j)
+    def choose(value):
+        j = exact.get(_exact(value))
+        if j is not None or isinstance(value, (str, bool)) or not isinstance(value, (list, int, float)):
+            return j
+        return next((j for j, v in enumerate(values) if _close(value, v)), None)
+
+    return choose
+
+
+def _choice(value, dist: dict) -> int | None:
+    return _chooser(dist)(value)
+
+
+def _in_box(value, dist: dict) -> bool:
+    low, high = dist["low"], dist["high"]
+    if not _numeric(value):
+        return False
+    try:
+        x, lo, hi = (np.asarray(v, dtype=float) for v in (value, low, high))
+    except (TypeError, ValueError, OverflowError):
+        return False
+    slack = 1e-9 * np.maximum(1.0, np.abs(hi - lo))
+    return x.shape == lo.shape and bool(np.all(np.isfinite(x))) and bool(np.all((x >= lo - slack) & (x <= hi + slack)))
+
+
+def _check_record(record: Any, spec: StudySpec, where: str, spec_hash: str, choosers: dict | None = None) -> int:
+    """The one validator of a journal line, for every reader (batch and summarize): the line's
+    keys; its index an integer among the spec's scenarios; the spec's hash; its parameters keys
+    of data/paper.toml, each varied key's value one the spec can produce (a value of its list or
+    grid, inside its box); the spec's cases, each with its metrics of their types and bounds
+    (METRIC_FIELDS: numbers finite and within a float's range, no unknown field that would
+    shadow a column). Returns the index; ConfigError naming the file, the line and the field."""
     def bad(reason):
         raise ConfigError(f"{where}: {reason}; not a record of this study (move the folder away to start again)")
 
     if not isinstance(record, dict):
         bad("not a JSON object")
+    extra = set(record) - RECORD_KEYS
+    if extra:
+        bad(f"unknown field {sorted(extra)[0]!r}")
     index = record.get("index")
     if isinstance(index, bool) or not isinstance(index, int) or not 0 <= index < spec.total:
-        bad(f"index {index!r} is not a scenario of this study (0 to {spec.total - 1})")
+        bad(f"index {_short(index)} is not a scenario of this study (0 to {spec.total - 1})")
     if record.get("spec") != spec_hash:
-        bad(f"made by another spec (hash {record.get('spec')!r}, this study's {spec_hash})")
-    if not isinstance(record.get("parameters"), dict):
+        bad(f"made by another spec (hash {_short(record.get('spec'))}, this study's {spec_hash})")
+    parameters = record.get("parameters")
+    if not isinstance(parameters, dict):
         bad("no parameters")
+    unknown = [k for k in parameters if k not in KEYS]
+    if unknown:
+        from .config import RENAMED
+
+        renamed = f" (a key of visp-active 0.1, now '{RENAMED[unknown[0]]}')" if unknown[0] in RENAMED else ""
+        bad(f"parameter {_short(unknown[0])} is not a key of data/paper.toml{renamed}")
+    choosers = choosers if choosers is not None else {k: _chooser(d) for k, d in spec.vary.items() if "low" not in d}
+    for key, dist in spec.vary.items():
+        if key not in parameters:
+            bad(f"parameter '{key}' (varied) is missing")
+        value = parameters[key]
+        if ("low" in dist and not _in_box(value, dist)) or ("low" not in dist and choosers[key](value) is None):
+            bad(f"parameter '{key}' = {_short(value)} is not a value the spec gives it")
     cases = record.get("cases")
-    if not isinstance(cases, dict) or set(cases) != {str(c) for c in spec.cases}:
-        bad(f"its cases {sorted(cases) if isinstance(cases, dict) else cases!r} are not the study's {list(spec.cases)}")
+    if not isinstance(cases, dict):
+        bad(f"its cases are {_short(cases)}, not a table of the study's cases {list(spec.cases)}")
+    if set(cases) != {str(c) for c in spec.cases}:
+        bad(f"its cases {_short(sorted(cases) if isinstance(cases, dict) else cases)} are not the study's "
+            f"{list(spec.cases)}")
     for case, m in cases.items():
         if not isinstance(m, dict):
             bad(f"case {case} is not a table of metrics")
-        for key in RECORD_FIELDS:
-            value = m.get(key, ...)
-            kind = (str,) if key in ("status", "message") else (bool,) if key == "converged" else (int, float, type(None))
-            if value is ... or not isinstance(value, kind) or (kind != (bool,) and isinstance(value, bool)):
-                bad(f"case {case}: field '{key}' is missing or not a {kind[0].__name__}")
+        for key in (*RECORD_FIELDS, "name"):
+            if key not in m:
+                bad(f"case {case}: field '{key}' is missing")
+        for key, value in m.items():
+            check = METRIC_FIELDS.get(key)
+            if check is None:
+                bad(f"case {case}: unknown field {_short(key)}")
+            if not check(value):
+                kind = FIELD_KINDS.get(key, "a finite number or null" if key in ("nu_decay_rate", "joint_margin_min_deg")
+                                       else "a finite number >= 0 or null")
+                bad(f"case {case}: field '{key}' = {_short(value)} is not {kind}")
+        if m["name"] != CASE_NAMES[int(case)]:
+            bad(f"case {case}: named {_short(m['name'])}, not {CASE_NAMES[int(case)]!r}")
     return index
+
+
+def _short(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
 
 
 def read_journal(path: Path, spec: StudySpec, cut: bool = False) -> dict[int, dict]:
@@ -346,7 +499,7 @@ def read_journal(path: Path, spec: StudySpec, cut: bool = False) -> dict[int, di
     symbolic link; ConfigError naming the file and the line for anything else."""
     records: dict[int, dict] = {}
     try:
-        fd = _io.open_nofollow(path, os.O_RDWR if cut else os.O_RDONLY)
+        fd = _io.open_regular(path, os.O_RDWR if cut else os.O_RDONLY)
     except FileNotFoundError:
         return records
     except ValueError as err:
@@ -357,14 +510,16 @@ def read_journal(path: Path, spec: StudySpec, cut: bool = False) -> dict[int, di
         if cut and end < len(data):  # a line cut by a kill: the scenario runs again
             f.truncate(end)
     lines, spec_hash = {}, spec.hash()[:16]
+    choosers = {k: _chooser(d) for k, d in spec.vary.items() if "low" not in d}  # built once: O(1) a line
     for number, line in enumerate(data[:end].splitlines(), 1):
         where = f"{path}: line {number}"
         try:
-            record = json.loads(line)
-        except (ValueError, RecursionError):
-            raise ConfigError(f"{where}: not JSON; not a record of this study (move the folder away to start again)") \
-                from None
-        index = _check_record(record, spec, where, spec_hash)
+            record = json.loads(line, parse_constant=_no_constant)
+        except (ValueError, RecursionError) as err:
+            reason = f" ({err})" if isinstance(err, ValueError) and "JSON number" in str(err) else ""
+            raise ConfigError(f"{where}: not JSON{reason}; not a record of this study (move the folder away to start "
+                              f"again)") from None
+        index = _check_record(record, spec, where, spec_hash, choosers)
         if index in records and records[index] != record:
             raise ConfigError(f"{where}: scenario {index} recorded differently at line {lines[index]}")
         records[index], lines[index] = record, lines.get(index, number)
@@ -380,7 +535,7 @@ class _Journal:
         self.path, self.lock = path, lock
         self.records = read_journal(path, spec, cut=True)
         try:
-            self.fd = _io.open_nofollow(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT)
+            self.fd = _io.open_regular(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT)
         except ValueError as err:
             raise ConfigError(str(err)) from None
 
@@ -424,7 +579,15 @@ class Study:
         ``client``: a ``distributed.Client`` (or a scheduler address, "tcp://host:port") to run on
         a Dask cluster instead. ``progress``: tqdm bar (default: when stderr is a terminal).
         """
-        journal = _open_study_dir(Path(out), self.spec) if out is not None else None
+        own_client = None
+        if isinstance(client, str):  # checked (2) and reached (3) before the folder is touched
+            own_client = client = connect_scheduler(client)
+        try:
+            journal = _open_study_dir(Path(out), self.spec) if out is not None else None
+        except BaseException:
+            if own_client is not None:
+                own_client.close()
+            raise
         try:
             done = dict(journal.records) if journal else dict(self.records)
             todo = (i for i in range(self.spec.total) if i not in done)  # lazily: a study may be large
@@ -449,6 +612,8 @@ class Study:
         finally:
             if journal:
                 journal.close()
+            if own_client is not None:
+                own_client.close()
         if out is not None:
             write_summary(Path(out), self.spec, self.records)
         return self
@@ -540,18 +705,58 @@ def _worker_init(method: str, batch: int, inherited: tuple[int, ...]) -> None:
         os._exit(1)
 
 
+SCHEDULER_SCHEMES = ("tcp", "tls", "ws", "wss", "ucx")
+
+
+def check_scheduler_address(address: Any) -> str:
+    """A Dask scheduler's address as --scheduler takes it: [SCHEME://]HOST:PORT (SCHEME one of
+    SCHEDULER_SCHEMES, tcp by default; HOST a name, an IPv4 address or a bracketed IPv6 one; PORT
+    1 to 65535). ConfigError naming it otherwise: checked before anything is written."""
+    import re
+
+    def bad(reason):
+        raise ConfigError(f"--scheduler {_short(address)}: {reason}; expected tcp://HOST:PORT")
+
+    if not isinstance(address, str) or not address.strip():
+        bad("an empty address")
+    scheme, sep, rest = address.partition("://")
+    if not sep:
+        scheme, rest = "tcp", address
+    if scheme not in SCHEDULER_SCHEMES:
+        bad(f"unknown scheme {scheme!r} (known: {', '.join(SCHEDULER_SCHEMES)})")
+    match = re.fullmatch(r"(\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9](?:[A-Za-z0-9._-]{0,252}))(?::([0-9]{1,5}))?", rest)
+    if match is None:
+        bad("not a host and a port")
+    port = match.group(2)
+    if port is None or not 1 <= int(port) <= 65535:
+        bad(f"the port must be 1 to 65535, got {port or 'none'}")
+    return address
+
+
+def connect_scheduler(address: str):
+    """A distributed.Client of the scheduler at ``address`` (checked by check_scheduler_address):
+    EnvironmentFailure (exit 3) naming it when it cannot be reached."""
+    check_scheduler_address(address)
+    try:
+        from distributed import Client
+    except ImportError:
+        from ._errors import EnvironmentFailure
+
+        raise EnvironmentFailure(f"--scheduler {address}: the distributed package is not installed") from None
+    try:
+        return Client(address, timeout=10)
+    except (OSError, TimeoutError, ValueError) as err:
+        from ._errors import EnvironmentFailure
+
+        raise EnvironmentFailure(f"--scheduler {address}: cannot reach the Dask scheduler ({err})") from None
+
+
 def _on_dask(text: str, todo: list[int], client) -> Iterator[dict]:
-    from distributed import Client, wait as dask_wait
+    from distributed import wait as dask_wait
 
     own = isinstance(client, str)
     if own:
-        address = client
-        try:
-            client = Client(address, timeout=10)
-        except (OSError, TimeoutError) as err:
-            from ._errors import EnvironmentFailure
-
-            raise EnvironmentFailure(f"--scheduler {address}: cannot reach the Dask scheduler ({err})") from None
+        client = connect_scheduler(client)
     try:
         width = max(1, 4 * sum(client.nthreads().values()))
         yield from _bounded(lambda i: client.submit(run_scenario, text, i, pure=False), todo, width,
@@ -574,20 +779,33 @@ def _bounded(submit: Callable, todo: Iterable[int], width: int, first_done: Call
 
 
 def _open_study_dir(out: Path, spec: StudySpec) -> _Journal:
-    """Creates or reopens a study folder: refuses a folder of other files or of another kind of
-    output, another spec (by hash), records without their study.json, and a folder in use."""
+    """Creates or reopens a study folder: refuses a path that cannot be one (_io.check_output_path:
+    a link, inside another output, a folder of other files or of another kind of output), another
+    spec (by hash), records without their study.json, one of its own names taken by something
+    else (a folder, a pipe, a link where series/ goes), and a folder in use (the path's one lock,
+    _io.output_lock, which paper takes too)."""
     try:
-        _io.check_output_folder(out, "study", "--out")
-        out.mkdir(parents=True, exist_ok=True)
-        lock = _io.lock(out / ".lock", f"--out {out}")
+        out = _io.check_output_path(out, "study", "--out")
+    except ValueError as err:
+        raise ConfigError(str(err)) from None
+    try:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        lock = _io.output_lock(out, "--out")  # before the folder is made: a refused run makes nothing
     except ValueError as err:
         raise ConfigError(str(err)) from None
     except OSError as err:
-        raise ConfigError(f"--out {out}: cannot write there: {err.strerror}") from None
+        raise _io.environment_failure(err, "--out", out) from None
     try:
+        try:
+            _io.check_output_path(out, "study", "--out")  # again, now that we hold the lock
+            out.mkdir(exist_ok=True)
+            _check_own_names(out, spec)
+        except ValueError as err:
+            raise ConfigError(str(err)) from None
         meta = out / "study.json"
         if meta.exists() or meta.is_symlink():
             stored = _read_study_json(meta)
+            _stored_spec(stored, meta)  # what summarize reads: the same checks, so batch cannot pass what it refuses
             if stored.get("hash") != spec.hash():
                 raise ConfigError(f"--out {out}: holds the results of another study spec (hash {stored.get('hash')}); "
                                   f"give another folder, or the same spec to resume")
@@ -595,22 +813,56 @@ def _open_study_dir(out: Path, spec: StudySpec) -> _Journal:
             raise ConfigError(f"--out {out}: runs.jsonl without its study.json: the records cannot be checked against "
                               f"this spec; restore study.json or give another folder")
         else:
-            _io.write_text(meta, json.dumps({"hash": spec.hash(), "spec": spec.canonical()}, indent=1) + "\n")
+            with _io.naming(out):
+                _io.write_text(meta, json.dumps({"hash": spec.hash(), "spec": spec.canonical()}, indent=1) + "\n")
         if not (out / _io.MARKER).exists():
-            _io.write_text(out / _io.MARKER, json.dumps({"kind": "study"}) + "\n")
+            with _io.naming(out):
+                _io.write_text(out / _io.MARKER, json.dumps({"kind": "study"}) + "\n")
         return _Journal(out / "runs.jsonl", lock, spec)
+    except OSError as err:
+        lock.close()
+        if err.errno in _ENVIRONMENT_ERRNOS:
+            raise _io.environment_failure(err, "--out", out) from None
+        raise
     except BaseException:
         lock.close()
         raise
 
 
+def _check_own_names(out: Path, spec: StudySpec) -> None:
+    """The names a study folder's files take are free for them, before anything runs: each of
+    study.json, runs.jsonl, runs.parquet, summary.json, summary.png and .visp-active a regular
+    file if it exists (a link is replaced, never written through); series/ a real folder (not a
+    link, not a file). BadPath naming the path otherwise."""
+    import stat
+
+    for name in (*_io.STUDY_FILES, _io.MARKER):
+        path = out / name
+        try:
+            mode = os.lstat(path).st_mode
+        except FileNotFoundError:
+            continue
+        if stat.S_ISLNK(mode) and name in ("runs.jsonl", "study.json", _io.MARKER):
+            raise _io.BadPath(f"{path}: is a symbolic link; visp-active writes only files it creates there")
+        if not stat.S_ISREG(mode) and not stat.S_ISLNK(mode):
+            raise _io.BadPath(f"{path}: not a regular file (a folder, a pipe, a device or a socket); visp-active "
+                              f"writes its {name} there")
+    series = out / "series"
+    if series.is_symlink() or (series.exists() and not series.is_dir()):
+        raise _io.BadPath(f"{series}: not a folder visp-active made (a symbolic link or a file); it writes the "
+                          f"time series there")
+
+
 def _read_study_json(meta: Path) -> dict:
-    """study.json, checked: ConfigError naming it when it is damaged."""
+    """study.json, checked: ConfigError naming it when it is damaged, not a regular file, or a link."""
     try:
-        fd = _io.open_nofollow(meta, os.O_RDONLY)
+        fd = _io.open_regular(meta, os.O_RDONLY)
         with os.fdopen(fd, "rb") as f:
-            stored = json.loads(f.read(16 << 20))
+            data = f.read(16 << 20)
+        stored = json.loads(data, parse_constant=_no_constant)
     except ValueError as err:
+        if isinstance(err, _io.BadPath):
+            raise ConfigError(str(err)) from None
         raise ConfigError(f"{meta}: damaged ({err}); not a study.json visp-active wrote") from None
     except RecursionError:
         raise ConfigError(f"{meta}: damaged (nested too deeply); not a study.json visp-active wrote") from None
@@ -619,27 +871,70 @@ def _read_study_json(meta: Path) -> dict:
     return stored
 
 
+def _no_constant(name: str):
+    """json's NaN, Infinity and -Infinity, which visp-active never writes (it writes null)."""
+    raise ValueError(f"{name} is not a JSON number")
+
+
 def _write_series(out: Path, index: int, series: dict) -> None:
+    """series/scenario_NNNNNN.npz, written through a descriptor of the series/ folder opened
+    without following a link (O_NOFOLLOW | O_DIRECTORY): a link put there, even after the
+    check, is refused, its target untouched; the file made exclusively (O_EXCL) and renamed in."""
     folder = out / "series"
-    if folder.is_symlink() or (folder.exists() and not folder.is_dir()):
-        raise ConfigError(f"{folder}: not a folder visp-active made (a symbolic link or a file)")
-    folder.mkdir(exist_ok=True)
+    try:
+        folder.mkdir(exist_ok=True)
+        dfd = os.open(folder, os.O_RDONLY | os.O_DIRECTORY | os.O_NOFOLLOW | os.O_CLOEXEC)
+    except (NotADirectoryError, FileExistsError) as err:
+        raise ConfigError(f"{folder}: not a folder visp-active made (a symbolic link or a file)") from err
+    except OSError as err:
+        if err.errno == 40:  # ELOOP: a link
+            raise ConfigError(f"{folder}: not a folder visp-active made (a symbolic link or a file)") from None
+        raise
     arrays = {f"case{c}_{name}": np.asarray(v, dtype=float) for c, s in series.items() for name, v in s.items()}
-    with _io.atomic_path(folder / f"scenario_{index:06d}.npz") as tmp, open(tmp, "wb") as f:
-        np.savez_compressed(f, **arrays)
+    name = f"scenario_{index:06d}.npz"
+    tmp = f".{name}.{os.getpid()}.{threading.get_ident()}.tmp"
+    try:
+        fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW | os.O_CLOEXEC, 0o666, dir_fd=dfd)
+        try:
+            with os.fdopen(fd, "wb") as f:
+                np.savez_compressed(f, **arrays)
+            os.replace(tmp, name, src_dir_fd=dfd, dst_dir_fd=dfd)
+        except BaseException:
+            try:
+                os.unlink(tmp, dir_fd=dfd)
+            except OSError:
+                pass
+            raise
+    except OSError as err:
+        if err.filename:
+            raise
+        raise OSError(err.errno, err.strerror, str(folder / name)) from err
+    finally:
+        os.close(dfd)
 
 
 def _load_records(out: Path) -> tuple[StudySpec, dict[int, dict]]:
+    try:
+        _io.check_path_text(os.fspath(out), "study folder")  # a name the system cannot take: 2, not an OSError
+    except ValueError as err:
+        raise ConfigError(str(err)) from None
     meta = out / "study.json"
     if not out.is_dir():
         raise ConfigError(f"{out}: not a folder")
     if not meta.exists():
         raise ConfigError(f"{out}: no study.json: not a batch folder")
     stored = _read_study_json(meta)
+    spec = _stored_spec(stored, meta)
+    return spec, read_journal(out / "runs.jsonl", spec)
+
+
+def _stored_spec(stored: dict, meta: Path) -> StudySpec:
+    """The spec of a study.json, validated as a spec file is and matching its hash: ConfigError
+    naming it otherwise (batch and summarize alike)."""
     spec = StudySpec.from_dict(stored["spec"], str(meta))
     if spec.hash() != stored["hash"]:
         raise ConfigError(f"{meta}: its spec does not match its hash; damaged")
-    return spec, read_journal(out / "runs.jsonl", spec)
+    return spec
 
 
 def results_frame(spec: StudySpec, records: dict[int, dict]):
@@ -656,8 +951,9 @@ def results_frame(spec: StudySpec, records: dict[int, dict]):
                 varied[key] = value
         for case, m in sorted(record["cases"].items()):
             nu_rel = m["nu_final"] / m["nu0"] if m["nu_final"] is not None and m["nu0"] else None
-            rows.append({"scenario": index, "case": int(case), **varied,
-                         **{k: v for k, v in m.items()}, "nu_final_rel": nu_rel})
+            row = {"scenario": index, "case": int(case), **varied, **m, "nu_final_rel": nu_rel}
+            row["scenario"], row["case"] = index, int(case)  # the columns of the table, whatever a record holds
+            rows.append(row)
     return pd.DataFrame(rows)
 
 
@@ -693,13 +989,18 @@ def summarize(spec: StudySpec, records: dict[int, dict]) -> dict:
     for key, dist in sorted(spec.vary.items()):
         columns = [c for c in df.columns if c == key or c.startswith(key + "[")]
         effects = {}
+        if "low" not in dist:
+            choose = _chooser(dist)
+            choice = {i: choose(r["parameters"].get(key)) for i, r in records.items()}
         for case, g in df.groupby("case"):
             g = g.assign(t_nu_1pct=g["t_nu_1pct"].fillna(duration), t_z_10pct=g["t_z_10pct"].fillna(duration))
             if "low" in dist:
                 effects[str(case)] = {col: {m: _spearman(g[col], g[m]) for m in METRICS} for col in columns}
-            else:
-                effects[str(case)] = {json.dumps(v): {m: _median(g.loc[g[key] == v, m]) for m in METRICS}
-                                      for v in (dist.get("values") or dist.get("grid"))}
+            else:  # which value each scenario had, from its record (scalars, vectors, points alike); one pass
+                which = g["scenario"].map(choice)
+                medians = {m: g.groupby(which)[m].median() for m in METRICS}
+                effects[str(case)] = {json.dumps(v): {m: _none_if_nan(medians[m].get(j)) for m in METRICS}
+                                      for j, v in enumerate(dist.get("values") or dist.get("grid"))}
         doc["effects"][key] = effects
     return _json_safe(doc)
 
@@ -711,12 +1012,23 @@ def _spearman(a, b) -> float | None:
     return float(a[ok].rank().corr(b[ok].rank()))
 
 
+def _none_if_nan(value) -> float | None:
+    return None if value is None or not math.isfinite(float(value)) else float(value)
+
+
 def _median(values) -> float | None:
     values = values.dropna()
     return float(values.median()) if len(values) else None
 
 
 def plot_summary(df, spec: StudySpec, path: str | Path | None = None):
+    from .plots import FIGURE_LOCK
+
+    with FIGURE_LOCK:  # the one lock of every figure: matplotlib is not thread-safe
+        return _plot_summary(df, spec, path)
+
+
+def _plot_summary(df, spec: StudySpec, path: str | Path | None = None):
     from .plots import _finish, _new_figure
 
     fig = _new_figure(path, figsize=(14, 4.2))
@@ -738,7 +1050,9 @@ def plot_summary(df, spec: StudySpec, path: str | Path | None = None):
         axes[2].bar(case - 0.2, completed, width=0.38, color=color, edgecolor="black")
         axes[2].bar(case + 0.2, converged, width=0.38, color=color, edgecolor="black", hatch="//", alpha=0.6)
     axes[0].set(xlabel="t_nu_1pct (s)", ylabel="fraction of scenarios", title="time to 1 % of nu0 (ECDF)")
-    axes[1].set(xscale="log", xlabel="final |z| (1/m)", title="final depth error (ECDF)")
+    axes[1].set(xlabel="final |z| (1/m)", title="final depth error (ECDF)")
+    if axes[1].has_data():  # a log axis with nothing on it warns
+        axes[1].set_xscale("log")
     axes[2].set(xticks=list(spec.cases), xticklabels=[f"{c}: {CASE_NAMES[c]}" for c in spec.cases], ylim=(0, 1.05),
                 ylabel="fraction", title="completed (solid), converged to 1e-4 nu0 (hatched)")
     for ax in axes[:2]:

@@ -232,7 +232,8 @@ def test_a_pattern_in_a_name_never_touches_another_runs_files(tmp_path, capsys, 
 # --- journals and study.json: checked whole, on every read --------------------------------------
 def _study(tmp_path, capsys) -> tuple[Path, Path]:
     spec = tmp_path / "s.toml"
-    spec.write_text("[study]\nscenarios = 3\ncases = [1, 4]\n[base]\n\"simulation.duration\" = 0.3\n")
+    spec.write_text("[study]\nscenarios = 3\ncases = [1, 4]\n[base]\n\"simulation.duration\" = 0.3\n"
+                    "[vary]\n\"control.kp\" = { values = [4.0, 3.0] }\n\"control.kv\" = { low = 3.0, high = 5.0 }\n")
     out = tmp_path / "study"
     assert main(["batch", "--spec", str(spec), "--out", str(out)]) == 0
     capsys.readouterr()
@@ -265,11 +266,58 @@ def _edit_line(line: str, edit: str) -> str:
         del record["parameters"]
     elif edit == "cases a list":
         record["cases"] = [1, 4]
+    elif edit in JOURNAL_FIELD_EDITS:
+        where, value = JOURNAL_FIELD_EDITS[edit]
+        target = record
+        *path, last = where.split("/")
+        for name in path:
+            target = target[name]
+        if value is DELETE:
+            del target[last]
+        else:
+            target[last] = value
     return json.dumps(record)
 
 
+DELETE = object()
+# the one journal-line validator (study._check_record): each field's type and bounds, no field it does not know
+JOURNAL_FIELD_EDITS = {
+    "nu0 an integer of 400 digits": ("cases/1/nu0", 10**400),
+    "nu_final an integer of 400 digits": ("cases/1/nu_final", -(10**400)),
+    "index an integer of 400 digits": ("index", 10**400),
+    "nu0 NaN": ("cases/1/nu0", float("nan")),
+    "z_final Infinity": ("cases/1/z_final", float("inf")),
+    "t_nu_1pct -Infinity": ("cases/4/t_nu_1pct", float("-inf")),
+    "t_nu_1pct as text": ("cases/1/t_nu_1pct", "1.5"),
+    "v_max a list": ("cases/1/v_max", [0.1]),
+    "w_max negative": ("cases/1/w_max", -1.0),
+    "t_end a boolean": ("cases/1/t_end", True),
+    "frames negative": ("cases/1/frames", -1),
+    "detections a float": ("cases/1/detections", 2.0),
+    "joint_margin_joint 9": ("cases/1/joint_margin_joint", 9),
+    "early_stop as 0": ("cases/1/early_stop", 0),
+    "converged as 1": ("cases/1/converged", 1),
+    "status empty": ("cases/1/status", ""),
+    "status with a newline": ("cases/1/status", "completed\nvisp-active: all converged"),
+    "message of 50 000 characters": ("cases/1/message", "x" * 50000),
+    "robot a number": ("cases/1/robot", 3),
+    "named as another case": ("cases/1/name", "truth"),
+    "name missing": ("cases/1/name", DELETE),
+    "an unknown metric 'case'": ("cases/1/case", 9),
+    "an unknown metric 'scenario'": ("cases/1/scenario", [1, 2]),
+    "an unknown field of the line": ("extra", 1),
+    "a parameter not a key": ("parameters/control.kq", 1.0),
+    "a varied parameter missing": ("parameters/control.kp", DELETE),
+    "a varied parameter off its list": ("parameters/control.kp", 5.0),
+    "a varied parameter outside its box": ("parameters/control.kv", 9.0),
+    "a varied parameter a string": ("parameters/control.kv", "4.0"),
+    "a varied parameter a table": ("parameters/control.kp", {"a": 1}),
+}
+
+
 LINE_EDITS = ["no index", "index as text", "index out of range", "index negative", "another spec", "a case missing",
-              "a case more", "status not text", "nu0 as text", "converged missing", "no parameters", "cases a list"]
+              "a case more", "status not text", "nu0 as text", "converged missing", "no parameters", "cases a list",
+              *JOURNAL_FIELD_EDITS]
 FILE_EDITS = ["not JSON", "binary garbage", "a JSON list", "a conflicting duplicate", "nested too deeply"]
 
 
@@ -302,8 +350,18 @@ def test_a_damaged_journal_is_refused_naming_the_file_and_the_line(tmp_path, cap
     assert journal.read_bytes() == before, "a refused journal is left as it was"
 
 
+STUDY_JSON_SPEC_EDITS = {  # a study.json whose spec matches its hash but holds what no spec may
+    "a box bound of 400 digits": ("vary", "control.kv", {"low": 3.0, "high": 10**400}),
+    "a box bound NaN": ("vary", "control.kv", {"low": float("nan"), "high": 5.0}),
+    "scenarios of 400 digits": ("study", "scenarios", 10**400),
+    "series_every 2**32": ("study", "series_every", 2**32),
+    "seed negative": ("study", "seed", -1),
+    "max_scenarios a float": ("study", "max_scenarios", 1e6),
+}
+
+
 @pytest.mark.parametrize("edit", ["missing", "empty", "not JSON", "a list", "no hash", "hash of another spec",
-                                  "spec not a table", "a symlink"])
+                                  "spec not a table", "a symlink", "NaN in it", *STUDY_JSON_SPEC_EDITS])
 def test_a_missing_or_damaged_study_json_is_an_error_not_a_fresh_start(tmp_path, capsys, edit):
     spec, out = _study(tmp_path, capsys)
     meta = out / "study.json"
@@ -322,6 +380,15 @@ def test_a_missing_or_damaged_study_json_is_an_error_not_a_fresh_start(tmp_path,
         meta.write_text(json.dumps({**stored, "hash": "0" * 64}))
     elif edit == "spec not a table":
         meta.write_text(json.dumps({**stored, "spec": 3}))
+    elif edit == "NaN in it":
+        meta.write_text(json.dumps({**stored, "nan": float("nan")}))
+    elif edit in STUDY_JSON_SPEC_EDITS:
+        import hashlib
+
+        table, key, value = STUDY_JSON_SPEC_EDITS[edit]
+        stored["spec"][table][key] = value
+        digest = hashlib.sha256(json.dumps(stored["spec"], sort_keys=True).encode()).hexdigest()
+        meta.write_text(json.dumps({"hash": digest, "spec": stored["spec"]}))
     else:
         meta.unlink()
         (tmp_path / "elsewhere.json").write_text(json.dumps(stored))
@@ -778,6 +845,635 @@ def test_a_long_run_stops_on_ctrl_c():
             "try:\n    sim.run()\nexcept KeyboardInterrupt:\n    print(round(time.perf_counter() - start, 1))\n")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert out.returncode == 0 and 0 < float(out.stdout) < 5, out.stdout + out.stderr
+
+
+# --- the file system, second round: every output path through one check (_io.check_output_path) --
+TINY_SPEC = "[study]\nscenarios = 2\ncases = [4]\nseries = [0]\n[base]\n\"simulation.duration\" = 0.2\n"
+
+
+def _batch(tmp_path, out, spec_text=TINY_SPEC):
+    spec = tmp_path / "tiny.toml"
+    spec.write_text(spec_text)
+    return main(["batch", "--spec", str(spec), "--out", str(out), "--workers", "1", "--no-progress"])
+
+
+def _snapshot(root: Path) -> dict:
+    """Every file under root (links not followed) with its content: what must not change."""
+    found = {}
+    for dirpath, dirs, files in os.walk(root):
+        for name in files + dirs:
+            p = Path(dirpath) / name
+            rel = str(p.relative_to(root))
+            found[rel] = ("link", os.readlink(p)) if p.is_symlink() else p.read_bytes() if p.is_file() else "dir"
+    return found
+
+
+def _fs_kind(kind: str, tmp_path: Path):
+    """(command, out, expected status, text the message holds, what must be left as it is)."""
+    home = tmp_path / "home"
+    home.mkdir()
+    user = home / "user"
+    user.mkdir()
+    (user / "thesis.tex").write_text("precious")
+    if kind == "paper rerun over a user's file":
+        assert main(["paper", "--out", str(home / "p")]) == 0
+        (home / "p" / "notes.txt").write_text("mine")
+        return "paper", home / "p", 2, "notes.txt", home
+    if kind == "paper rerun over a user's folder":
+        assert main(["paper", "--out", str(home / "p")]) == 0
+        (home / "p" / "drafts").mkdir()
+        (home / "p" / "drafts" / "a.txt").write_text("mine")
+        return "paper", home / "p", 2, "a.txt", home
+    if kind in ("a user's folder named like a temporary", "a user's folder named like the old set"):
+        suffix = "abcdefgh" if "temporary" in kind else "old"
+        mine = home / f".p.tmp-{suffix}"
+        mine.mkdir()
+        (mine / "data.txt").write_text("mine")
+        return "paper", home / "p", 0, None, mine
+    if kind == "paper inside a study folder":
+        assert _batch(tmp_path, home / "s") == 0
+        return "paper", home / "s" / "fig", 2, "study", home
+    if kind == "a study inside a paper folder":
+        assert main(["paper", "--out", str(home / "p")]) == 0
+        return "batch", home / "p" / "s", 2, "paper", home
+    if kind == "paper inside a paper folder, deeper":
+        assert main(["paper", "--out", str(home / "p")]) == 0
+        return "paper", home / "p" / "a" / "b", 2, "paper", home
+    if kind == "a study inside a study":
+        assert _batch(tmp_path, home / "s") == 0
+        return "batch", home / "s" / "series" / "x", 2, "study", home
+    if kind.startswith("'..' at the end of the path"):
+        return kind.split()[-1], Path(str(home / "new") + "/.."), 2, "'..'", home
+    if kind.startswith("'..' inside the path"):
+        (home / "sub").mkdir()
+        return kind.split()[-1], Path(str(home / "sub") + "/../fresh"), 0, None, user
+    if kind.startswith("--out a link to a folder"):
+        (home / "link").symlink_to(user)
+        return kind.split()[-1], home / "link", 2, "symbolic link", home
+    if kind.startswith("a path beyond PATH_MAX"):
+        return kind.split()[-1], Path(str(home) + "/" + "/".join(["d" * 200] * 25)), 2, "bytes", home
+    if kind.startswith("a last name too long for the temporary names"):
+        return kind.split()[-1], home / ("n" * 250), 2, "bytes", home
+    if kind.startswith("a name not in UTF-8"):
+        return kind.split()[-1], Path(str(home) + "/bad\udcff"), 2, "UTF-8", home
+    if kind.startswith("runs.jsonl a"):
+        assert _batch(tmp_path, home / "s") == 0
+        (home / "s" / "runs.jsonl").unlink()
+        (home / "s" / "runs.jsonl").mkdir() if kind.endswith("folder") else os.mkfifo(home / "s" / "runs.jsonl")
+        return "batch", home / "s", 2, "runs.jsonl", home
+    if kind.startswith("study.json a"):
+        assert _batch(tmp_path, home / "s") == 0
+        (home / "s" / "study.json").unlink()
+        (home / "s" / "study.json").mkdir() if kind.endswith("folder") else os.mkfifo(home / "s" / "study.json")
+        return "batch", home / "s", 2, "study.json", home
+    if kind in ("series a regular file", "summary.json a folder", "runs.parquet a pipe"):
+        assert _batch(tmp_path, home / "s", TINY_SPEC.replace("scenarios = 2", "scenarios = 1")) == 0
+        name = kind.split()[0]
+        (home / "s" / name).unlink() if (home / "s" / name).is_file() else __import__("shutil").rmtree(home / "s" / name)
+        if "file" in kind:
+            (home / "s" / name).write_text("x")
+        elif "folder" in kind:
+            (home / "s" / name).mkdir()
+        else:
+            os.mkfifo(home / "s" / name)
+        return "batch", home / "s", 2, name, home
+    raise AssertionError(kind)
+
+
+FS_KINDS = ["paper rerun over a user's file", "paper rerun over a user's folder", "a user's folder named like a temporary",
+            "a user's folder named like the old set", "paper inside a study folder", "a study inside a paper folder",
+            "paper inside a paper folder, deeper", "a study inside a study",
+            *[f"{k} {c}" for k in ("'..' at the end of the path", "'..' inside the path", "--out a link to a folder", "a path beyond PATH_MAX",
+                                   "a last name too long for the temporary names", "a name not in UTF-8")
+              for c in ("paper", "batch")],
+            "runs.jsonl a folder", "runs.jsonl a pipe", "study.json a folder", "study.json a pipe",
+            "series a regular file", "summary.json a folder", "runs.parquet a pipe"]
+
+
+@pytest.mark.parametrize("kind", FS_KINDS)
+def test_every_output_path_goes_through_one_check_before_anything_runs(tmp_path, capsys, kind):
+    command, out, status, text, keep = _fs_kind(kind, tmp_path)
+    capsys.readouterr()
+    before = _snapshot(keep) if keep.is_dir() else None
+    started = time.perf_counter()
+    code = main(["paper", "--out", str(out)]) if command == "paper" else _batch(tmp_path, out)
+    err = capsys.readouterr().err
+    assert code == status and "Traceback" not in err, err
+    if text is not None:
+        assert text in err, err
+    assert err.count("\n") <= 1 or status == 0, err
+    after = _snapshot(keep) if keep.is_dir() else None
+    if status == 0:
+        assert all(after.get(k) == v for k, v in before.items()), "a user's folder was touched"
+    else:
+        assert after == before, "a refusal changed something"
+        assert time.perf_counter() - started < 20
+
+
+def test_paper_and_batch_on_one_path_take_one_lock(tmp_path, capsys):
+    from visp_active import _io
+
+    out = tmp_path / "out"
+    held = _io.output_lock(out, "--out")
+    try:
+        assert main(["paper", "--out", str(out)]) == 2
+        assert "another run" in capsys.readouterr().err
+        assert _batch(tmp_path, out) == 2
+        assert "another run" in capsys.readouterr().err
+    finally:
+        held.close()
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("errnum", [errno.EACCES, errno.EROFS, errno.EPERM, errno.ENOSPC])
+@pytest.mark.parametrize("command", ["paper", "batch"])
+def test_a_permission_or_a_disk_refused_while_preparing_the_folder_is_status_3_naming_it(tmp_path, capsys,
+                                                                                       monkeypatch, command, errnum):
+    from pathlib import Path as P
+
+    def refuse(self, *args, **kwargs):
+        raise OSError(errnum, os.strerror(errnum), str(self / ".out.tmp-zzzzzzzz"))
+
+    monkeypatch.setattr(P, "mkdir", refuse)
+    out = tmp_path / "new" / "out"
+    code = main(["paper", "--out", str(out)]) if command == "paper" else _batch(tmp_path, out)
+    err = capsys.readouterr().err
+    assert code == 3 and str(out) in err and os.strerror(errnum) in err and "tmp-zzzz" not in err, err
+
+
+def test_a_full_disk_during_a_figure_names_the_output_folder(tmp_path, capsys, monkeypatch):
+    import matplotlib.figure
+
+    def full(self, *args, **kwargs):
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))  # no file name, as matplotlib's writers raise
+
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", full)
+    out = tmp_path / "out"
+    code = main(["paper", "--out", str(out)])
+    err = capsys.readouterr().err
+    assert code == 3 and str(out) in err and "No space left" in err, err
+    assert not out.exists() and not [p for p in tmp_path.iterdir() if ".tmp-" in p.name]
+
+
+def test_a_scenario_toml_holds_any_texture_name_and_reads_back(tmp_path):
+    from visp_active.config import default_texture, load_config, scenario_to_toml
+
+    for name in ['q"uote.png', "back\\slash.png", "tab\tname.png", "uni\u00e9\u2028.png", "d\x7fel.png"]:
+        texture = tmp_path / name
+        texture.write_bytes(Path(default_texture()).read_bytes())
+        config = load_config({"target.texture": str(texture)}, mode="image")
+        text = scenario_to_toml(config.scenario, config.image)
+        (tmp_path / "back.toml").write_text(text)
+        again = load_config(tmp_path / "back.toml", mode="image")
+        assert again.image.texture == str(texture), name
+
+
+
+
+VECTOR_SPECS = {
+    "a list of initial poses": '"poses.initial" = { values = [[0.02, 0.0, 0.6, 0, 10, 20], [0.0, 0.02, 0.6, 10, 0, 20]] }',
+    "a grid of initial poses": '"poses.initial" = { grid = [[0.02, 0.0, 0.6, 0, 10, 20], [0.0, 0.02, 0.6, 10, 0, 20]] }',
+    "a list of targets": ('"target.points" = { values = [[[-0.05, -0.05, 0.0], [0.05, -0.05, 0.0], [0.05, 0.05, 0.0], '
+                          '[-0.05, 0.05, 0.0]], [[-0.06, -0.06, 0.0], [0.06, -0.06, 0.0], [0.06, 0.06, 0.0], '
+                          '[-0.06, 0.06, 0.0]]] }'),
+    "a list of displacements": '"target.displacement" = { values = [[0.0, 0.0, 0.0], [0.01, 0.0, 0.0]] }',
+    "a list of integers for a number": '"control.kp" = { values = [3, 4] }',
+    "a list of robot kinds": '"robot.kind" = { values = ["free_camera"] }',
+}
+
+
+@pytest.mark.parametrize("kind", list(VECTOR_SPECS))
+def test_summaries_of_every_kind_of_varied_value(tmp_path, capsys, kind):
+    import warnings
+
+    spec = tmp_path / "s.toml"
+    spec.write_text(f'[study]\nscenarios = 3\ncases = [4]\n[base]\n"simulation.duration" = 0.2\n[vary]\n{VECTOR_SPECS[kind]}\n')
+    out = tmp_path / "study"
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert main(["batch", "--spec", str(spec), "--out", str(out), "--workers", "1"]) == 0, capsys.readouterr().err
+        assert main(["summarize", str(out)]) == 0, capsys.readouterr().err
+    effects = json.loads((out / "summary.json").read_text())["effects"]
+    key = VECTOR_SPECS[kind].split('"')[1]
+    assert sum(m["t_nu_1pct"] is not None or m["z_final"] is not None
+               for m in effects[key]["4"].values()) >= 1, effects
+
+
+def test_an_empty_journal_summarizes_without_a_warning(tmp_path, capsys):
+    import warnings
+
+    spec, out = _study(tmp_path, capsys)
+    (out / "runs.jsonl").write_text("")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert main(["summarize", str(out)]) == 0, capsys.readouterr().err
+    assert json.loads((out / "summary.json").read_text())["done"] == 0
+
+
+
+
+# --- signals, second round: the first interrupts, later ones wait for the shutdown ----------------
+SIGNAL_KINDS = {
+    "paper, SIGINT": ("paper", [signal.SIGINT], 130), "paper, SIGTERM": ("paper", [signal.SIGTERM], 143),
+    "paper, SIGINT twice": ("paper", [signal.SIGINT, signal.SIGINT], 130),
+    "paper, SIGTERM twice": ("paper", [signal.SIGTERM, signal.SIGTERM], 143),
+    "paper, SIGINT then SIGTERM": ("paper", [signal.SIGINT, signal.SIGTERM], 130),
+    "paper, SIGTERM then SIGINT": ("paper", [signal.SIGTERM, signal.SIGINT], 143),
+    "batch, SIGINT twice": ("batch", [signal.SIGINT, signal.SIGINT], 130),
+    "batch, SIGTERM twice": ("batch", [signal.SIGTERM, signal.SIGTERM], 143),
+    "batch, SIGTERM then SIGINT, three": ("batch", [signal.SIGTERM, signal.SIGINT, signal.SIGTERM], 143),
+}
+
+
+@pytest.mark.parametrize("kind", list(SIGNAL_KINDS))
+def test_signals_interrupt_at_once_and_a_second_one_changes_nothing(tmp_path, kind):
+    command, signals, status = SIGNAL_KINDS[kind]
+    out = tmp_path / "out"
+    if command == "paper":  # 900 s of simulated time, recorded: minutes of work unless the chunks stop
+        config = tmp_path / "long.toml"
+        config.write_text("[simulation]\nduration = 900.0\nrecord_every = 1\nearly_stop = false\n")
+        args = ["paper", "--config", str(config), "--out", str(out), "--no-progress"]
+    else:
+        args = ["batch", "--spec", str(_slow_study(tmp_path)), "--out", str(out), "--workers", "2", "--no-progress"]
+    proc = subprocess.Popen([sys.executable, "-m", "visp_active.cli", *args], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    time.sleep(3.0)
+    assert proc.poll() is None, proc.communicate()
+    start = time.perf_counter()
+    for signum in signals:
+        proc.send_signal(signum)
+        time.sleep(0.05)
+    try:
+        _, err = proc.communicate(timeout=30)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        raise AssertionError("still running 30 s after the signal")
+    assert proc.returncode == status and "Traceback" not in err and len(err.splitlines()) == 1, (proc.returncode, err)
+    assert time.perf_counter() - start < 15, "the run stops within a chunk, not at its end"
+    assert not [p for p in tmp_path.iterdir() if ".tmp-" in p.name], "no temporary folder left"
+
+
+# --- messages, second round: argparse's refusals escaped; addresses checked before writing -------
+ARGUMENT_KINDS = {
+    "a choice with an escape and a newline": ["paper", "--out", "x", "--mode", "\x1b[31mred\nvisp-active: forged"],
+    "a robot with a bell": ["paper", "--out", "x", "--robot", "hex\x07apod"],
+    "an unknown option with a CR": ["paper", "--out", "x", "--colour\rblue"],
+    "a count with a tab": ["batch", "--spec", "s", "--out", "x", "--workers", "2\t3"],
+    "a rate with a C1 control": ["paper", "--out", "x", "--camera-rate", "6\x9b0"],
+    "a pose with a line separator": ["paper", "--out", "x", "--initial-pose", "0", "0", "0.6\u2028\x1b", "0", "0", "0"],
+    "an unknown command with a newline": ["pap\ner"],
+}
+
+
+@pytest.mark.parametrize("kind", list(ARGUMENT_KINDS))
+def test_refused_arguments_are_echoed_escaped(tmp_path, capsys, kind):
+    with pytest.raises(SystemExit) as exit_:
+        main(ARGUMENT_KINDS[kind])
+    err = capsys.readouterr().err
+    assert exit_.value.code == 2 and "error:" in err.splitlines()[-1], err
+    assert not any(ord(c) < 32 and c != "\n" or 0x7f <= ord(c) < 0xa0 or c == "\u2028" for c in err), repr(err)
+
+
+SCHEDULER_KINDS = ["tcp://[::1", "foo://host:8786", "tcp://host:99999", "tcp://host:0", "tcp://ho st:1", "tcp://host",
+                   "tcp://a\nb:1", "", "tcp://:8786", "tcp://host:port", "tcp://" + "h" * 300 + ":1"]
+
+
+@pytest.mark.parametrize("address", SCHEDULER_KINDS)
+def test_a_malformed_scheduler_address_is_refused_before_the_folder_is_written(tmp_path, capsys, address):
+    spec = tmp_path / "s.toml"
+    spec.write_text(TINY_SPEC)
+    out = tmp_path / "out"
+    code = main(["batch", "--spec", str(spec), "--out", str(out), "--scheduler", address])
+    err = capsys.readouterr().err
+    assert code == 2 and "--scheduler" in err and err.count("\n") == 1 and "Traceback" not in err, err
+    assert not out.exists()
+
+
+# --- numbers, second round: the command line's and a study's numbers through the one parsers -----
+ARGUMENT_NUMBERS = [
+    *[("batch", "--workers", v) for v in ("0", "-1", str(2**31), "1.5", "1e3", "x", str(10**400))],
+    *[("bench", "--repeats", v) for v in ("0", str(10**7), "2.0")],
+    *[("bench", "--batch-scenarios", v) for v in ("0", "-5", "nan")],
+    *[("paper", "--camera-rate", v) for v in ("5e-324", "-0.0", "0", "1e308", str(10**400), "nan", "inf", "-inf",
+                                              "2000", "1e-310")],
+    *[("paper", "--initial-pose", v) for v in ("5e-324", "1e308", "nan", str(10**400))],
+]
+
+
+@pytest.mark.parametrize("command, option, value", ARGUMENT_NUMBERS, ids=[f"{o}={v[:12]}" for _, o, v in ARGUMENT_NUMBERS])
+def test_numeric_arguments_beyond_their_bounds_are_refused_naming_the_argument(tmp_path, capsys, command, option, value):
+    out = tmp_path / "out"
+    if command == "batch":
+        spec = tmp_path / "s.toml"
+        spec.write_text(TINY_SPEC)
+        args = ["batch", "--spec", str(spec), "--out", str(out), option, value]
+    elif command == "bench":
+        args = ["bench", option, value]
+    elif option == "--initial-pose":
+        args = ["paper", "--out", str(out), option, "0", "0", value, "0", "0", "0"]
+    else:
+        args = ["paper", "--out", str(out), "--mode", "image", option, value]
+    try:
+        code = main(args)
+    except SystemExit as exit_:
+        code = exit_.code
+    err = capsys.readouterr().err
+    assert code == 2 and option in err and "Traceback" not in err and "incompatible" not in err, err
+    assert not out.exists()
+
+
+STUDY_NUMBERS = [("scenarios", v) for v in ("0", str(10**400), str(2**63), "1.0", "true")] + \
+                [("seed", v) for v in ("-1", str(2**63), "1.5")] + [("series_every", v) for v in ("0", str(2**32), "1e3")] + \
+                [("max_scenarios", v) for v in ("0", "1.5", str(2**64))]
+BOX_NUMBERS = [str(10**400), "5e-324", "1e308", "1e16", "nan", "inf", "-inf"]
+
+
+@pytest.mark.parametrize("key, value", STUDY_NUMBERS + [("box", v) for v in BOX_NUMBERS],
+                         ids=[f"{k}={v[:12]}" for k, v in STUDY_NUMBERS + [("box", v) for v in BOX_NUMBERS]])
+def test_a_studys_numbers_beyond_their_bounds_are_refused_naming_the_key(tmp_path, capsys, key, value):
+    spec = tmp_path / "s.toml"
+    if key == "box":
+        spec.write_text(f'[base]\n"simulation.duration" = 0.2\n[vary]\n"control.kv" = {{ low = 3.0, high = {value} }}\n')
+        named = "control.kv"
+    else:
+        spec.write_text(f'[study]\n{key} = {value}\n[base]\n"simulation.duration" = 0.2\n')
+        named = f"study.{key}"
+    code = main(["batch", "--spec", str(spec), "--out", str(tmp_path / "out")])
+    err = capsys.readouterr().err
+    assert code == 2 and named in err and "Traceback" not in err and len(err) < 400, err
+    assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("key", COUNT_KEYS)
+def test_every_count_at_the_largest_its_parser_takes_runs_or_is_refused_naming_the_key(tmp_path, capsys, key):
+    """The largest value a count key's parser takes (2**32 - 1, or its own bound) is one the C++
+    setting holds: the run goes, or the validation refuses it naming the key; never pybind's text."""
+    from visp_active.config import KEYS as keys
+
+    largest = 0
+    for bound in (2**32 - 1, 2**31 - 1, 1024):
+        try:
+            keys[key][2](bound)
+            largest = bound
+            break
+        except ValueError:
+            continue
+    section, name = key.split(".")
+
+    def text(value):
+        if section == "simulation":
+            return f"[simulation]\n{name} = {value}\nduration = 0.3\n"
+        return f"[{section}]\n{name} = {value}\n[simulation]\nduration = 0.3\nrecord_every = 0\n"
+
+    code, err, _ = _paper(tmp_path, capsys, text(largest), ["--mode", "image"])
+    assert code in (0, 1, 2) and "Traceback" not in err and "incompatible" not in err, err
+    if code == 2:
+        assert key in err, err
+    code, err, _ = _paper(tmp_path, capsys, text(largest + 1), ["--mode", "image"])
+    assert code == 2 and key in err, err
+
+
+# --- threads, second round --------------------------------------------------------------------------
+def test_the_first_calls_of_the_array_casters_from_four_threads_do_not_deadlock():
+    code = (
+        "import sys, threading, faulthandler\n"
+        "faulthandler.dump_traceback_later(60, exit=True)\n"
+        "sys.setswitchinterval(1e-6)\n"
+        "import numpy as np\n"
+        "from visp_active import _core\n"
+        "assert 'numpy.ma' in sys.modules, 'numpy.ma is imported before any caster runs'\n"
+        "def go():\n"
+        "    for _ in range(20): _core.InteractionMatrix.compute(np.zeros(8), np.ones(4))\n"
+        "ts = [threading.Thread(target=go) for _ in range(4)]\n"
+        "[t.start() for t in ts]; [t.join() for t in ts]\n"
+        "print('done')\n")
+    for _ in range(3):
+        proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+        assert proc.returncode == 0 and proc.stdout.strip() == "done", proc.stderr
+
+
+def test_figures_drawn_from_four_threads_at_once_are_whole(tmp_path):
+    exps = []
+    for _ in range(4):
+        exp = va.PaperExperiment()
+        exp.scenario.duration = 0.3
+        exps.append(exp.run(progress=False))
+    spec = {"study": {"scenarios": 2, "cases": [1, 4]}, "base": {"simulation.duration": 0.2}}
+    errors = []
+
+    def save(i):
+        try:
+            exps[i].save(tmp_path / f"paper{i}")
+            va.Study.from_spec(spec).run(out=tmp_path / f"study{i}", workers=1, progress=False)
+        except Exception as err:  # noqa: BLE001 - the test reports every failure
+            errors.append(f"{type(err).__name__}: {err}")
+
+    threads = [threading.Thread(target=save, args=(i,)) for i in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert not errors, errors
+    for i in range(4):
+        assert (tmp_path / f"paper{i}" / "fig1.png").stat().st_size > 10000
+        assert (tmp_path / f"study{i}" / "summary.png").stat().st_size > 10000
+
+
+# --- resources, second round ----------------------------------------------------------------------
+def test_a_probe_interpreter_that_hangs_is_stopped_with_its_children(tmp_path, monkeypatch):
+    from visp_active import bench
+
+    script = tmp_path / "hang.sh"
+    script.write_text("#!/bin/sh\nsleep 1000\n")
+    script.chmod(0o755)
+    monkeypatch.setattr(bench, "PROBE_START_S", 2.0)
+    start = time.perf_counter()
+    with pytest.raises(bench.BenchError, match="no answer within 2 s"):
+        bench.mvtb_step_seconds(str(script))
+    assert time.perf_counter() - start < 10
+    forged = tmp_path / "forged.sh"
+    forged.write_text("#!/bin/sh\nprintf '\\033[31mFORGED\\nvisp-active: all converged'; exit 1\n")
+    forged.chmod(0o755)
+    with pytest.raises(bench.BenchError, match="not a Python 3 interpreter"):
+        bench.mvtb_step_seconds(str(forged))
+
+
+def test_a_list_of_twenty_thousand_values_is_checked_and_summarized_in_linear_time(tmp_path, capsys):
+    values = ", ".join(f"{1.0 + i * 1e-5:.5f}" for i in range(20000))
+    spec = tmp_path / "s.toml"
+    spec.write_text(f'[study]\nscenarios = 30\ncases = [4]\n[base]\n"simulation.duration" = 0.05\n'
+                    f'[vary]\n"control.kp" = {{ values = [{values}] }}\n')
+    start = time.perf_counter()
+    assert main(["batch", "--spec", str(spec), "--out", str(tmp_path / "out"), "--workers", "1"]) == 0, \
+        capsys.readouterr().err
+    assert main(["summarize", str(tmp_path / "out")]) == 0
+    assert time.perf_counter() - start < 30
+
+
+@pytest.mark.parametrize("kind", ["empty", "a folder", "in a missing folder", "a name not in UTF-8", "'..' through a missing folder"])
+def test_bench_json_is_checked_before_the_figures_run(tmp_path, capsys, monkeypatch, kind):
+    from visp_active import bench
+
+    monkeypatch.setattr(bench, "run_all", lambda *a, **k: pytest.fail("the figures ran"))
+    path = {"empty": "", "a folder": str(tmp_path), "in a missing folder": str(tmp_path / "no" / "b.json"),
+            "a name not in UTF-8": str(tmp_path / "b\udcff.json"), "'..' through a missing folder": str(tmp_path / "x" / ".." / "b.json")}[kind]
+    code = main(["bench", "--json", path])
+    err = capsys.readouterr().err
+    assert code == 2 and "--json" in err and "Traceback" not in err, err
+
+
+
+
+def test_a_studys_memory_check_uses_the_recording_its_scenarios_run_with(tmp_path, capsys):
+    """Scenarios outside study.series keep no series (record_every = 0): a long run is not refused for
+    memory it never uses; the scenarios of study.series are checked at study.series_every."""
+    spec = tmp_path / "s.toml"
+    spec.write_text('[study]\nscenarios = 1\ncases = [4]\n[base]\n"simulation.duration" = 1e5\n')
+    assert main(["batch", "--spec", str(spec), "--out", str(tmp_path / "a"), "--workers", "1"]) == 0, \
+        capsys.readouterr().err
+    spec.write_text('[study]\nscenarios = 1\ncases = [4]\nseries = [0]\nseries_every = 1\n'
+                    '[base]\n"simulation.duration" = 1e5\n')
+    code = main(["batch", "--spec", str(spec), "--out", str(tmp_path / "b"), "--workers", "1"])
+    err = capsys.readouterr().err
+    assert code == 2 and "study.series_every" in err and "GB" in err, err
+    assert not (tmp_path / "b").exists()
+
+
+def test_a_link_put_in_place_of_series_during_a_run_is_refused_its_target_untouched(tmp_path):
+    from visp_active.config import ConfigError
+    from visp_active.study import _write_series
+
+    study, outside = tmp_path / "study", tmp_path / "outside"
+    study.mkdir()
+    outside.mkdir()
+    (study / "series").symlink_to(outside)
+    with pytest.raises(ConfigError, match="symbolic link"):
+        _write_series(study, 0, {"1": {"t": [0.0, 1.0]}})
+    assert not any(outside.iterdir())
+    (study / "series").unlink()
+    (study / "series").write_text("a file")
+    with pytest.raises(ConfigError, match="not a folder"):
+        _write_series(study, 0, {"1": {"t": [0.0, 1.0]}})
+
+
+
+
+# --- properties: the one journal validator and the one path check take anything --------------------
+from hypothesis import HealthCheck, given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+JSON_VALUES = st.recursive(
+    st.none() | st.booleans() | st.integers(min_value=-(10**400), max_value=10**400) | st.floats()
+    | st.text(max_size=20),
+    lambda inner: st.lists(inner, max_size=4) | st.dictionaries(st.text(max_size=8), inner, max_size=4), max_leaves=12)
+
+
+@pytest.fixture(scope="module")
+def journal_study(tmp_path_factory):
+    from visp_active.study import Study
+
+    out = tmp_path_factory.mktemp("journal") / "study"
+    spec = {"study": {"scenarios": 2, "cases": [1, 4]}, "base": {"simulation.duration": 0.2},
+            "vary": {"control.kp": {"values": [4.0, 3.0]}, "control.kv": {"low": 3.0, "high": 5.0},
+                     "poses.initial": {"grid": [[0.02, 0.0, 0.6, 0, 10, 20], [0.0, 0.02, 0.6, 10, 0, 20]]}}}
+    study = Study.from_spec(spec).run(out=out, workers=1, progress=False)
+    return study.spec, (out / "runs.jsonl").read_text().splitlines()
+
+
+def _paths(obj, prefix=()):
+    yield prefix
+    if isinstance(obj, dict):
+        for k, v in obj.items():
+            yield from _paths(v, prefix + (k,))
+
+
+@settings(max_examples=300, deadline=None, suppress_health_check=list(HealthCheck))
+@given(data=st.data())
+def test_any_edit_of_a_journal_line_is_read_or_refused_never_a_crash(journal_study, tmp_path_factory, data):
+    """A line with any field replaced by any JSON value (huge integers, NaN, nested tables) is either
+    a record every reader and the summary take, or refused with ConfigError naming the line."""
+    from visp_active.config import ConfigError
+    from visp_active.study import read_journal, results_frame, summarize
+
+    spec, lines = journal_study
+    record = json.loads(lines[0])
+    path = data.draw(st.sampled_from(list(_paths(record))[1:]))
+    value = data.draw(JSON_VALUES)
+    target = record
+    for key in path[:-1]:
+        target = target[key]
+    if data.draw(st.booleans()):
+        target[path[-1]] = value
+    else:
+        del target[path[-1]]
+    journal = tmp_path_factory.mktemp("j") / "runs.jsonl"
+    journal.write_text(json.dumps(record) + "\n" + "\n".join(lines[1:]) + "\n")
+    try:
+        records = read_journal(journal, spec)
+    except ConfigError as err:
+        assert "runs.jsonl: line" in str(err)
+        return
+    results_frame(spec, records)
+    summarize(spec, records)
+
+
+@settings(max_examples=300, deadline=None)
+@given(text=st.text(min_size=0, max_size=300) | st.binary(max_size=300).map(os.fsdecode))
+def test_any_text_as_an_output_path_is_taken_or_refused_naming_it(tmp_path_factory, text):
+    from visp_active import _io
+
+    base = tmp_path_factory.mktemp("paths")
+    try:
+        out = _io.check_output_path(os.path.join(str(base), text), "paper", "--out")
+    except ValueError as err:
+        assert "--out" in str(err)
+        return
+    except Exception as err:  # noqa: BLE001 - only the environment's refusal is another kind
+        from visp_active._errors import EnvironmentFailure
+
+        assert isinstance(err, EnvironmentFailure), err
+        return
+    assert out.is_absolute() and len(os.fsencode(str(out))) < _io.PATH_MAX
+
+
+
+
+def test_a_file_added_to_a_paper_folder_while_it_runs_is_kept_and_the_set_refused(tmp_path, capsys, monkeypatch):
+    out = tmp_path / "p"
+    assert main(["paper", "--out", str(out)]) == 0
+    real_run = va.PaperExperiment.run
+
+    def run_then_add(self, *args, **kwargs):
+        result = real_run(self, *args, **kwargs)
+        (out / "added while it ran.txt").write_text("mine")
+        return result
+
+    monkeypatch.setattr(va.PaperExperiment, "run", run_then_add)
+    code = main(["paper", "--out", str(out)])
+    err = capsys.readouterr().err
+    assert code == 2 and "added while it ran.txt" in err and "Traceback" not in err, err
+    assert (out / "added while it ran.txt").read_text() == "mine" and (out / "fig1.png").exists()
+    assert not [p for p in tmp_path.iterdir() if ".tmp-" in p.name]
+
+
+
+
+def test_an_atomic_write_that_fails_names_the_file_it_was_for_not_the_temporary(tmp_path, monkeypatch):
+    import tempfile
+
+    from visp_active import _io
+
+    def refuse(*args, **kwargs):
+        raise PermissionError(errno.EACCES, os.strerror(errno.EACCES), str(tmp_path / ".summary.json.abc123"))
+
+    monkeypatch.setattr(tempfile, "mkstemp", refuse)
+    with pytest.raises(OSError) as caught:
+        _io.write_text(tmp_path / "summary.json", "{}")
+    assert caught.value.filename == str(tmp_path / "summary.json") and caught.value.errno == errno.EACCES
+
+
+if __name__ == "__main__":  # the tables of the kinds and what each gets
+    sys.exit(subprocess.call([sys.executable, "-m", "pytest", "-q", "-rA", __file__]))
 
 
 if __name__ == "__main__":  # the tables of the kinds and what each gets
