@@ -13,6 +13,8 @@ kind of misuse a Python caller could make of a C++ object:
   wherever it is passed to C++, as ``self`` of a method or property or as an argument.
 - **enum values**: an enum made from an integer it does not name (``Case(7)``) is refused with
   ValueError, so no C++ function ever sees one.
+- **pickled state**: ``__setstate__`` on an object that exists already (which pybind11 ignores,
+  dropping the state) raises TypeError.
 """
 from __future__ import annotations
 
@@ -80,6 +82,23 @@ def _strict_enum(cls) -> None:
     cls.__setstate__ = __setstate__
 
 
+def _unpickling_only(cls) -> None:
+    """__setstate__ makes an object from a pickled state; pybind11 ignores it (returns None) on an
+    object already constructed, so that a state given there would be dropped without a word."""
+    original = cls.__setstate__
+
+    @functools.wraps(original)
+    def __setstate__(self, *state):
+        try:
+            _core()._require_constructed(self)
+        except TypeError:  # not constructed yet: pickle's own call, the one use
+            return original(self, *state)
+        raise TypeError(f"{cls.__name__}.__setstate__ makes an object while unpickling; this one exists already: "
+                        f"set its attributes instead")
+
+    cls.__setstate__ = __setstate__
+
+
 def finish_module(module) -> None:
     """Called by each compiled module as it loads: guards every class ``module`` defines."""
     for cls in list(vars(module).values()):
@@ -89,5 +108,7 @@ def finish_module(module) -> None:
         for c in classes:  # and the enums inside classes (ActivationCriterion.Mode)
             if hasattr(c, "__members__"):  # a pybind11 enum
                 _strict_enum(c)
+        if "__setstate__" in vars(cls) and not hasattr(cls, "__members__"):
+            _unpickling_only(cls)
         if cls.__name__ in GUARDED:
             _wrap_class(cls, _taking)

@@ -758,6 +758,19 @@ def test_an_object_never_constructed_is_refused_wherever_it_goes(cls):
             va.SwitchingPhases(obj)
 
 
+def test_a_pickled_state_is_taken_only_while_unpickling():
+    # pybind11 ignores __setstate__ on an object that exists (the state would be dropped silently):
+    # refused, and the object unchanged; unpickling itself works.
+    import pickle
+
+    for cls in [c for c in _bound_classes() if "__setstate__" in vars(c)]:
+        obj = cls()
+        before = obj.__getstate__()
+        with pytest.raises(TypeError, match="while unpickling"):
+            obj.__setstate__(before)
+        assert pickle.loads(pickle.dumps(obj)).__getstate__().keys() == before.keys()
+
+
 def _bound_enums():
     for cls in _bound_classes():
         yield from (c for c in vars(cls).values() if isinstance(c, type) and hasattr(c, "__members__"))
