@@ -192,13 +192,15 @@ def _run_paper(args) -> int:
 
 
 def _print_summary(doc: dict) -> None:
-    print(f"{'case':<12}{'runs':>6}{'completed':>11}{'converged':>11}{'t_nu_1pct':>11}{'t_z_10pct':>11}"
+    print(f"{'case':<12}{'runs':>6}{'completed':>11}{'converged':>11}{'to 1e-4':>9}{'t_nu_1pct':>11}{'t_z_10pct':>11}"
           f"{'z_final':>11}   (medians; never = the duration)")
     fmt = lambda x, spec: "-" if x is None else format(x, spec)  # noqa: E731
     for key, c in doc["cases"].items():
         print(f"{key + ' ' + c['name']:<12}{c['count']:>6}{c['status'].get('completed', 0) / c['count']:>11.1%}"
-              f"{c['converged']:>11.1%}{fmt(c['t_nu_1pct']['median'], '.3f'):>11}"
+              f"{c['converged']:>11.1%}{c['reached_1e-4']:>9.1%}{fmt(c['t_nu_1pct']['median'], '.3f'):>11}"
               f"{fmt(c['t_z_10pct']['median'], '.3f'):>11}{fmt(c['z_final']['median'], '.2e'):>11}")
+    print("converged: nu_final <= simulation.converged_tolerance nu0, each run's own (runs.parquet 'converged'); "
+          "to 1e-4: nu_final <= 1e-4 nu0 ('reached_1e-4')")
 
 
 def _run_batch(args) -> int:

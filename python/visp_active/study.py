@@ -54,6 +54,10 @@ STUDY_KEYS = {"scenarios", "seed", "mode", "cases", "series", "series_every", "e
 MAX_SCENARIOS = 1_000_000  # study.max_scenarios' default: a study's size (draws times the grid) at most this
 TABLES = {"study", "base", "vary"}
 METRICS = ("t_nu_1pct", "t_z_10pct", "nu_final_rel", "z_final")
+# "converged" means one thing in every output: nu_final <= simulation.converged_tolerance nu0, the
+# record's own flag. The paper's stricter figure is a field of its own name.
+STRICT_TOLERANCE = 1e-4
+STRICT = "reached_1e-4"  # nu_final <= 1e-4 nu0
 
 
 def _json_safe(obj):
@@ -951,10 +955,14 @@ def results_frame(spec: StudySpec, records: dict[int, dict]):
                 varied[key] = value
         for case, m in sorted(record["cases"].items()):
             nu_rel = m["nu_final"] / m["nu0"] if m["nu_final"] is not None and m["nu0"] else None
-            row = {"scenario": index, "case": int(case), **varied, **m, "nu_final_rel": nu_rel}
+            row = {"scenario": index, "case": int(case), **varied, **m, "nu_final_rel": nu_rel,
+                   STRICT: nu_rel is not None and nu_rel <= STRICT_TOLERANCE}
             row["scenario"], row["case"] = index, int(case)  # the columns of the table, whatever a record holds
             rows.append(row)
-    return pd.DataFrame(rows)
+    frame = pd.DataFrame(rows)
+    if "converged" in frame:  # one meaning: simulation.converged_tolerance (a record's "converged")
+        frame["converged"] = frame["converged"].fillna(False).astype(bool)
+    return frame
 
 
 def _percentiles(values: np.ndarray) -> dict:
@@ -965,14 +973,17 @@ def _percentiles(values: np.ndarray) -> dict:
 
 
 def summarize(spec: StudySpec, records: dict[int, dict]) -> dict:
-    """summary.json: per case the count, the outcomes by status, the converged fraction
-    (nu_final <= 1e-4 nu0), median / p5 / p95 of t_nu_1pct and t_z_10pct (a run that never gets
+    """summary.json: per case the count, the outcomes by status, the converged fraction (the
+    records' "converged": nu_final <= simulation.converged_tolerance nu0) and the fraction that
+    reached 1e-4 nu0 ("reached_1e-4"), median / p5 / p95 of t_nu_1pct and t_z_10pct (a run that never gets
     there counts as the duration) and of the final errors; for each varied key its effect on them:
     the Spearman rank correlation for numbers (per component for vectors), the medians per value
     for a choice or a grid."""
     df = results_frame(spec, records)
     duration = float(spec.config(0).scenario.duration)
     doc = {"spec_hash": spec.hash(), "scenarios": spec.total, "done": len(records),
+           "converged_means": "nu_final <= simulation.converged_tolerance nu0 (each record's 'converged'); "
+                              f"{STRICT}: nu_final <= {STRICT_TOLERANCE:g} nu0",
            "failed": sum(_failed(r) for r in records.values()), "duration": duration, "cases": {}, "effects": {}}
     if df.empty:
         return doc
@@ -981,7 +992,8 @@ def summarize(spec: StudySpec, records: dict[int, dict]) -> dict:
         doc["cases"][str(case)] = {
             "name": CASE_NAMES[case], "count": int(len(g)),
             "status": {k: int(v) for k, v in g["status"].value_counts().items()},
-            "converged": float((g["nu_final_rel"] <= 1e-4).mean()),
+            "converged": float(g["converged"].mean()),
+            STRICT: float(g[STRICT].mean()),
             **{k: _percentiles(v) for k, v in times.items()},
             "nu_final_rel": _percentiles(g["nu_final_rel"].dropna().to_numpy(float)),
             "z_final": _percentiles(g["z_final"].dropna().to_numpy(float)),
@@ -1045,7 +1057,7 @@ def _plot_summary(df, spec: StudySpec, path: str | Path | None = None):
         if z.size and z.max() > 0:  # case 4 uses the truth: z = 0, nothing to draw on a log axis
             axes[1].step(np.maximum(z, 1e-12), np.arange(1, z.size + 1) / z.size, where="post", color=color,
                          label=label)
-        converged = (g["nu_final_rel"] <= 1e-4).mean()
+        converged = g["converged"].mean()
         completed = (g["status"] == "completed").mean()
         axes[2].bar(case - 0.2, completed, width=0.38, color=color, edgecolor="black")
         axes[2].bar(case + 0.2, converged, width=0.38, color=color, edgecolor="black", hatch="//", alpha=0.6)
@@ -1054,7 +1066,8 @@ def _plot_summary(df, spec: StudySpec, path: str | Path | None = None):
     if axes[1].has_data():  # a log axis with nothing on it warns
         axes[1].set_xscale("log")
     axes[2].set(xticks=list(spec.cases), xticklabels=[f"{c}: {CASE_NAMES[c]}" for c in spec.cases], ylim=(0, 1.05),
-                ylabel="fraction", title="completed (solid), converged to 1e-4 nu0 (hatched)")
+                ylabel="fraction", title="completed (solid), converged (hatched)")
+    axes[2].set_xlabel("converged: nu_final <= simulation.converged_tolerance nu0")
     for ax in axes[:2]:
         ax.grid(alpha=0.3)
         if ax.get_legend_handles_labels()[0]:

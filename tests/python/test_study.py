@@ -260,3 +260,31 @@ def test_a_geometric_batch_worker_never_maps_the_detection_or_io_libraries(tmp_p
     assert "libvisp_core" in maps and "libvisp_active_core" in maps, "the worker ran the method"
     for library in ("libvisp_detection", "libvisp_active_vision", "libapriltag"):
         assert library not in maps, library
+
+
+def test_converged_means_one_thing_in_the_console_summary_table_and_figure(tmp_path, capsys):
+    # converged = nu_final <= simulation.converged_tolerance nu0, each record's own flag; the
+    # paper's 1e-4 is "reached_1e-4". A tolerance of 0.05 over 3-s runs makes the two differ.
+    spec = {"study": {"scenarios": 6, "seed": 5, "cases": [1, 2]},
+            "base": {"simulation.duration": 3.0, "simulation.converged_tolerance": 0.05},
+            "vary": {"poses.initial": BOX}}
+    out = tmp_path / "out"
+    assert main(["batch", "--spec", str(_write(tmp_path, spec)), "--out", str(out), "--workers", "1"]) == 0
+    console = capsys.readouterr().out
+    table = pd.read_parquet(out / "runs.parquet")
+    doc = json.loads((out / "summary.json").read_text())
+    fig = study_module.plot_summary(table, StudySpec.from_dict(spec), tmp_path / "s.png")
+    hatched = {round(p.get_x() + p.get_width() / 2 - 0.2): p.get_height() for p in fig.axes[2].patches
+               if p.get_hatch()}
+    differ = False
+    for case in (1, 2):
+        rows = table[table["case"] == case]
+        fraction = rows["converged"].mean()
+        assert doc["cases"][str(case)]["converged"] == fraction
+        assert doc["cases"][str(case)]["reached_1e-4"] == rows["reached_1e-4"].mean()
+        assert hatched[case] == fraction
+        line = next(x for x in console.splitlines() if x.startswith(f"{case} "))
+        assert f"{fraction:.1%}" == line.split()[4], line  # case, name, runs, completed, converged
+        differ |= rows["converged"].mean() != rows["reached_1e-4"].mean()
+    assert differ, "the test needs runs converged to the tolerance but not to 1e-4"
+    assert "simulation.converged_tolerance" in doc["converged_means"]
