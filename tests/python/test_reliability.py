@@ -1111,6 +1111,9 @@ def test_signals_interrupt_at_once_and_a_second_one_changes_nothing(tmp_path, ki
     proc = subprocess.Popen([sys.executable, "-m", "visp_active.cli", *args], stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)
     time.sleep(3.0)
+    deadline = time.perf_counter() + 60  # a loaded machine: the batch is running once its study.json is
+    while command == "batch" and not (out / "study.json").exists() and time.perf_counter() < deadline:
+        time.sleep(0.1)
     assert proc.poll() is None, proc.communicate()
     start = time.perf_counter()
     for signum in signals:
