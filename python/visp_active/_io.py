@@ -295,7 +295,8 @@ def stale_temporaries(parent: Path, prefix: str) -> list[Path]:
     exactly 8 of mkdtemp's characters, never a glob pattern built from a user's path (another
     output named "x.tmp-1" has temporaries ".x.tmp-1.tmp-…", which this never matches for "x");
     and only folders visp-active made: a real folder (not a link) holding its TMP_MARKER (the
-    "old" one: the marker of a published set). A user's folder of the same name is left alone."""
+    "old" one: the marker of a published set), or an empty one (a run killed between mkdtemp and
+    its marker: removing it loses nothing). A user's folder of the same name is left alone."""
     import re
 
     pattern = re.compile(re.escape(prefix) + r"([a-z0-9_]{8}|old)")
@@ -306,7 +307,9 @@ def stale_temporaries(parent: Path, prefix: str) -> list[Path]:
     owned = []
     for entry in entries:
         marker = entry / (MARKER if entry.name.endswith("old") else TMP_MARKER)
-        if entry.is_dir() and not entry.is_symlink() and marker.is_file() and not marker.is_symlink():
+        if not entry.is_dir() or entry.is_symlink():
+            continue
+        if (marker.is_file() and not marker.is_symlink()) or not any(entry.iterdir()):
             owned.append(entry)
     return owned
 

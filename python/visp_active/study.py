@@ -674,7 +674,13 @@ def _execute(spec: StudySpec, todo: Iterable[int], remaining: int, workers: int 
     except BaseException:  # interrupted or failed: the workers are stopped, not waited for
         for process in list(getattr(pool, "_processes", {}).values()):
             process.kill()
+        manager = getattr(pool, "_executor_manager_thread", None)
         pool.shutdown(wait=False, cancel_futures=True)
+        # Python 3.11's exit hook wakes the pool's manager thread through a pipe the thread may be
+        # closing at that moment ("Exception ignored ... Bad file descriptor" on stderr, fixed in
+        # 3.12): with its workers killed the thread ends at once, so it is waited for here.
+        if manager is not None:
+            manager.join(timeout=10)
         raise
     pool.shutdown(wait=True)
 

@@ -82,3 +82,15 @@ def _umask():
     mask = os.umask(0)
     os.umask(mask)
     return mask
+
+
+def test_an_empty_temporary_a_kill_left_before_its_marker_is_removed_a_users_folder_kept(tmp_path):
+    # A run killed between mkdtemp and writing its marker leaves an empty ".out.tmp-XXXXXXXX":
+    # removing it loses nothing. A folder of that name holding anything but our marker is a user's.
+    out = tmp_path / "out"
+    empty, users = tmp_path / ".out.tmp-abcd1234", tmp_path / ".out.tmp-wxyz5678"
+    empty.mkdir()
+    users.mkdir()
+    (users / "notes.txt").write_text("mine")
+    assert _paper(out, _config(tmp_path, 1.0)).wait() in WROTE
+    assert not empty.exists() and (users / "notes.txt").read_text() == "mine"
