@@ -209,7 +209,6 @@ def _run_batch(args) -> int:
     study = None
     try:
         study = Study.from_spec(args.spec)
-        start = time.perf_counter()
         study.run(out=args.out, workers=args.workers, client=args.scheduler, progress=args.progress)
     except ConfigError as err:
         say(f"visp-active: {err}")
@@ -222,12 +221,14 @@ def _run_batch(args) -> int:
         done = len(study.records) if study.records else _done_in(args.out)
         say(f"visp-active: interrupted: {done} of {study.spec.total} scenarios done; run the same command to resume")
         return status
-    wall = time.perf_counter() - start
     doc = study.summary()
     _print_summary(doc)
     runs = doc["done"] * len(study.spec.cases)
-    say(f"{doc['done']} of {doc['scenarios']} scenarios ({runs} case runs, {doc['failed']} with a case ended early) "
-        f"in {wall:.1f} s; wrote {args.out}/runs.jsonl, runs.parquet, summary.json, summary.png", sys.stdout)
+    last = study.last_run
+    resumed = f"{last['found']} found done, " if last["found"] else ""
+    say(f"{doc['done']} of {doc['scenarios']} scenarios ({resumed}{last['ran']} run in {last['seconds']:.1f} s; "
+        f"{runs} case runs, {doc['failed']} with a case ended early); wrote {args.out}/runs.jsonl, runs.parquet, "
+        f"summary.json, summary.png", sys.stdout)
     return 0
 
 

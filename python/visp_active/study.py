@@ -32,6 +32,7 @@ import math
 import os
 import signal
 import threading
+import time
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass, field
 from functools import lru_cache
@@ -567,6 +568,8 @@ class Study:
     def __init__(self, spec: StudySpec):
         self.spec = spec
         self.records: dict[int, dict] = {}
+        #: of the last run(): scenarios found done (resumed), scenarios run, seconds running them
+        self.last_run = {"found": 0, "ran": 0, "seconds": 0.0}
 
     @classmethod
     def from_spec(cls, spec: str | Path | dict) -> "Study":
@@ -601,6 +604,8 @@ class Study:
                               disable=None if progress is None else not progress)
             bar.set_postfix(failed=failures)
             inherited = (journal.fd, journal.lock.fileno()) if journal else ()
+            self.last_run = {"found": len(done), "ran": 0, "seconds": 0.0}
+            start = time.perf_counter()
             for record in _execute(self.spec, todo, remaining, workers, client, inherited):
                 series = record.pop("series", None)
                 if journal:
@@ -608,6 +613,8 @@ class Study:
                         _write_series(Path(out), record["index"], series)
                     journal.append(record)
                 done[record["index"]] = record
+                self.last_run["ran"] += 1
+                self.last_run["seconds"] = time.perf_counter() - start
                 failures += _failed(record)
                 bar.update()
                 bar.set_postfix(failed=failures)
@@ -966,6 +973,11 @@ def results_frame(spec: StudySpec, records: dict[int, dict]):
             row["scenario"], row["case"] = index, int(case)  # the columns of the table, whatever a record holds
             rows.append(row)
     frame = pd.DataFrame(rows)
+    # one column order whoever wrote the table (records fresh from a run or read back sorted):
+    # the scenario, the case, the varied keys by name, then the fields by name
+    varied = [c for key in sorted(spec.vary) for c in frame.columns if c == key or c.startswith(key + "[")]
+    first = ["scenario", "case", *varied]
+    frame = frame[[c for c in first if c in frame] + sorted(c for c in frame.columns if c not in first)]
     if "converged" in frame:  # one meaning: simulation.converged_tolerance (a record's "converged")
         frame["converged"] = frame["converged"].fillna(False).astype(bool)
     return frame

@@ -288,3 +288,17 @@ def test_converged_means_one_thing_in_the_console_summary_table_and_figure(tmp_p
         differ |= rows["converged"].mean() != rows["reached_1e-4"].mean()
     assert differ, "the test needs runs converged to the tolerance but not to 1e-4"
     assert "simulation.converged_tolerance" in doc["converged_means"]
+
+
+def test_a_resumed_batch_says_what_it_found_and_what_it_ran_and_writes_the_same_table(tmp_path, capsys):
+    spec = _write(tmp_path, _spec(4, duration=0.5))
+    out = tmp_path / "out"
+    assert main(["batch", "--spec", str(spec), "--out", str(out), "--workers", "1"]) == 0
+    first = pd.read_parquet(out / "runs.parquet")
+    assert "(4 run in" in capsys.readouterr().out
+    assert main(["batch", "--spec", str(spec), "--out", str(out), "--workers", "1"]) == 0
+    assert "4 of 4 scenarios (4 found done, 0 run in 0.0 s;" in capsys.readouterr().out
+    assert main(["summarize", str(out)]) == 0
+    again = pd.read_parquet(out / "runs.parquet")
+    assert list(again.columns) == list(first.columns) and list(first.columns[:2]) == ["scenario", "case"]
+    pd.testing.assert_frame_equal(again, first)
