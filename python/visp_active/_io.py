@@ -251,7 +251,7 @@ def foreign_files(out: Path) -> list[str]:
     would replace; [] when every file is visp-active's."""
     doc = _marker(out) or {}
     listed = doc.get("files") if isinstance(doc.get("files"), list) else []
-    known = set(map(str, listed)) | {MARKER}
+    known = set(map(str, listed)) | {MARKER, TMP_MARKER}  # TMP_MARKER: a publish killed before removing it
     found = []
     for root, dirs, files in os.walk(out):
         for name in files + [d for d in dirs if os.path.islink(os.path.join(root, d))]:
@@ -306,12 +306,37 @@ def stale_temporaries(parent: Path, prefix: str) -> list[Path]:
         return []
     owned = []
     for entry in entries:
-        marker = entry / (MARKER if entry.name.endswith("old") else TMP_MARKER)
         if not entry.is_dir() or entry.is_symlink():
             continue
-        if (marker.is_file() and not marker.is_symlink()) or not any(entry.iterdir()):
+        markers = [entry / TMP_MARKER] + ([entry / MARKER] if entry.name.endswith("old") else [])
+        if any(m.is_file() and not m.is_symlink() for m in markers) or not any(entry.iterdir()):
             owned.append(entry)
     return owned
+
+
+def _remove_marked(folder: Path) -> None:
+    """Removes a temporary folder of visp-active's, its TMP_MARKER last: killed on the way, it is
+    left marked or empty, and the next run removes it."""
+    import shutil
+
+    if not folder.is_dir() or folder.is_symlink():
+        return
+    try:
+        (folder / TMP_MARKER).touch()  # marked first (a previous set or a stale "old" one is not yet)
+    except OSError:
+        pass
+    for entry in list(os.scandir(folder)):
+        if entry.name == TMP_MARKER:
+            continue
+        if entry.is_dir(follow_symlinks=False):
+            shutil.rmtree(entry.path, ignore_errors=True)
+        else:
+            Path(entry.path).unlink(missing_ok=True)
+    (folder / TMP_MARKER).unlink(missing_ok=True)
+    try:
+        folder.rmdir()
+    except OSError:
+        pass
 
 
 _RENAME_EXCHANGE = 2
@@ -355,10 +380,8 @@ class OutputSet:
             raise environment_failure(err, what, out) from None
         try:
             check_output_path(out, kind, what)  # again, now that we hold the lock
-            import shutil
-
             for stale in stale_temporaries(out.parent, f".{out.name}.tmp-"):  # a killed run's: we hold the lock
-                shutil.rmtree(stale, ignore_errors=True)
+                _remove_marked(stale)
             try:
                 self.tmp = Path(tempfile.mkdtemp(dir=out.parent, prefix=f".{out.name}.tmp-"))
                 os.chmod(self.tmp, 0o777 & ~_umask())
@@ -373,12 +396,13 @@ class OutputSet:
         """Moves the written set into place and releases the folder; returns it."""
         kind = kind or self.kind
         import json
-        import shutil
 
+        # A kill at any instant leaves every temporary folder holding TMP_MARKER, or empty: both
+        # are removed by the next run (stale_temporaries); the marker goes last.
         with naming(self.out):
-            (self.tmp / TMP_MARKER).unlink(missing_ok=True)
             (self.tmp / MARKER).write_text(json.dumps({"kind": kind, "files": sorted(
-                str(p.relative_to(self.tmp)) for p in self.tmp.rglob("*") if p.is_file())}, indent=1) + "\n")
+                str(p.relative_to(self.tmp)) for p in self.tmp.rglob("*") if p.is_file() and p.name != TMP_MARKER)},
+                indent=1) + "\n")
             if self.out.exists():
                 check_output_folder(self.out, kind, self.what)  # a file a user added while it ran stays
                 if not _exchange(self.tmp, self.out):
@@ -386,16 +410,17 @@ class OutputSet:
                     os.replace(self.out, old)  # without an atomic swap: a kill here leaves no folder, not a mix
                     os.replace(self.tmp, self.out)
                     self.tmp = old
-                shutil.rmtree(self.tmp, ignore_errors=True)  # now the previous set, every file of it ours
+                (self.tmp / TMP_MARKER).write_text(f"{os.getpid()}\n")  # now the previous set, every file ours
+                (self.out / TMP_MARKER).unlink(missing_ok=True)
+                _remove_marked(self.tmp)
             else:
                 os.replace(self.tmp, self.out)
+                (self.out / TMP_MARKER).unlink(missing_ok=True)
         self.close()
         return self.out
 
     def discard(self) -> None:
-        import shutil
-
-        shutil.rmtree(self.tmp, ignore_errors=True)
+        _remove_marked(self.tmp)
         self.close()
 
     def close(self) -> None:
