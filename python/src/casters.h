@@ -82,7 +82,8 @@ inline bool requireArray(py::handle src, py::ssize_t ndim, const char *what, Dou
 {
   if (!realNumbers(src))
     return false;
-  if (py::isinstance<py::array>(src)) // before the copy to float64 would allocate it
+  const bool given = py::isinstance<py::array>(src);
+  if (given) // before the copy to float64 would allocate it
     requireViSPSize(py::reinterpret_borrow<py::array>(src), what);
   out = DoubleArray::ensure(src);
   if (!out)
@@ -90,7 +91,8 @@ inline bool requireArray(py::handle src, py::ssize_t ndim, const char *what, Dou
   if (out.ndim() != ndim)
     throw py::value_error(std::string(what) + ": expected a " + std::to_string(ndim) + "-D array, got shape " +
                           shapeOf(out));
-  requireViSPSize(out, what);
+  if (!given) // a sequence: the array numpy made of it
+    requireViSPSize(out, what);
   return true;
 }
 
@@ -257,10 +259,12 @@ template <> struct type_caster<vpImage<unsigned char>> {
   {
     if (!visp_active_py::realNumbers(src))
       return false;
-    if (!isinstance<array>(src) || reinterpret_borrow<array>(src).dtype().kind() != 'u' ||
-        reinterpret_borrow<array>(src).dtype().itemsize() != 1)
-      throw value_error("vpImage: expected a 2-D uint8 array (grey levels 0-255), got " +
-                        std::string(str(isinstance<array>(src) ? reinterpret_borrow<array>(src).dtype() : type::handle_of(src))));
+    const std::string expected = "vpImage: expected a 2-D uint8 array (grey levels 0-255), got ";
+    if (!isinstance<array>(src))
+      throw value_error(expected + std::string(str(type::handle_of(src))));
+    const dtype kind = reinterpret_borrow<array>(src).dtype();
+    if (kind.kind() != 'u' || kind.itemsize() != 1)
+      throw value_error(expected + std::string(str(kind)));
     visp_active_py::requireViSPSize(reinterpret_borrow<array>(src), "vpImage");
     auto arr = array_t<unsigned char, array::c_style | array::forcecast>::ensure(src);
     if (!arr || arr.ndim() != 2)

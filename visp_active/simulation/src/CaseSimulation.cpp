@@ -270,11 +270,16 @@ bool CaseSimulation::step()
   return true;
 }
 
+ExclusiveUse CaseSimulation::takeForThisThread()
+{
+  return ExclusiveUse({this, &m_log, &m_servo, m_servo.observer(), &m_servo.switching(), &m_servo.criterion(),
+                       m_sensor.get(), m_robot.get()},
+                      "this CaseSimulation");
+}
+
 const CaseLog &CaseSimulation::run()
 {
-  const ExclusiveUse use({this, &m_log, &m_servo, m_servo.observer(), &m_servo.switching(), &m_servo.criterion(),
-                          m_sensor.get(), m_robot.get()},
-                         "this CaseSimulation");
+  const ExclusiveUse use = takeForThisThread();
   while (step()) {
   }
   return m_log;
@@ -282,9 +287,7 @@ const CaseLog &CaseSimulation::run()
 
 unsigned int CaseSimulation::runSteps(unsigned int n)
 {
-  const ExclusiveUse use({this, &m_log, &m_servo, m_servo.observer(), &m_servo.switching(), &m_servo.criterion(),
-                          m_sensor.get(), m_robot.get()},
-                         "this CaseSimulation");
+  const ExclusiveUse use = takeForThisThread();
   unsigned int done = 0;
   while (done < n && step())
     ++done;
@@ -295,9 +298,7 @@ bool CaseSimulation::run(const std::function<bool()> &keepGoing, unsigned int ev
 {
   if (every == 0)
     throw std::invalid_argument("CaseSimulation::run: every must be at least 1 step");
-  const ExclusiveUse use({this, &m_log, &m_servo, m_servo.observer(), &m_servo.switching(), &m_servo.criterion(),
-                          m_sensor.get(), m_robot.get()},
-                         "this CaseSimulation");
+  const ExclusiveUse use = takeForThisThread();
   while (runSteps(every) == every)
     if (!keepGoing())
       return false;

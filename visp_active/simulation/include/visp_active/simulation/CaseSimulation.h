@@ -23,6 +23,8 @@
 
 namespace visp_active
 {
+class ExclusiveUse;
+
 /*! The paper's cases; the values are the paper's numbering. */
 enum class Case {
   Active = 1,   //!< law (4) + active term + switching to (3), observer on (blue)
@@ -162,6 +164,9 @@ public:
 private:
   // The sensor's measurement into m_measured, its size checked (std::invalid_argument).
   bool measure(const vpHomogeneousMatrix &cMo);
+  // The simulation, its log, servo (observer, switching, criterion), sensor and robot, taken for
+  // this thread while the result lives (a run's rule: ExclusiveUse).
+  ExclusiveUse takeForThisThread();
   std::shared_ptr<Robot> robotOrUnreachable(std::shared_ptr<Robot> robot);
   void deliver(double t, vpColVector &s, double &stamp, bool &fresh);
   double nextPeriod();
