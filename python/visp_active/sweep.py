@@ -13,17 +13,28 @@ import numpy as np
 from .config import load_scenario
 from .experiment import PaperExperiment
 
-__all__ = ["CLAIMS", "PoseOutcome", "check_claims", "claim_poses", "evaluate_pose", "sweep", "user_poses"]
+__all__ = ["CLAIMS", "CLAIM_CASES", "PoseOutcome", "check_claims", "claims_of", "claim_poses", "evaluate_pose", "sweep",
+           "user_poses"]
+
+# The claims' thresholds, in one place for the sweep (check_claims on a run experiment) and a study
+# (claims_of on a record's metrics, visp_active.summary).
+CONVERGED_TOLERANCE = 1e-4  #: cases 1, 3 and 4 end with nu_final <= this nu0 (a study's "reached_1e-4")
+ESTIMATION_S = 1.0          #: case 1's t_z_10pct at most this
+ESTIMATE_FACTOR = 5.0       #: case 2's z_final at least this times case 1's
+SERVO_FACTOR = 1.25         #: case 1's t_nu_1pct at most this times case 4's
 
 # The claims, each a function of the metrics of the four cases. Case 2 has none on convergence: its
 # slow mode is inherent (docs/results.md), its rate is reported as nu_decay_rate.
 CLAIMS = {
-    "cases_1_3_4_converge": "cases 1, 3 and 4 end with nu_final <= 1e-4 nu0",
-    "fast_estimation": "case 1 reaches |z| < 0.1 |z0| within 1.0 s",
-    "better_estimate": "case 2's z_final is at least 5 times case 1's",
-    "fast_servo": "case 1's t_nu_1pct is at most 1.25 times case 4's",
+    "cases_1_3_4_converge": f"cases 1, 3 and 4 end with nu_final <= {CONVERGED_TOLERANCE:g} nu0",
+    "fast_estimation": f"case 1 reaches |z| < 0.1 |z0| within {ESTIMATION_S:g} s",
+    "better_estimate": f"case 2's z_final is at least {ESTIMATE_FACTOR:g} times case 1's",
+    "fast_servo": f"case 1's t_nu_1pct is at most {SERVO_FACTOR:g} times case 4's",
     "monotone": "nu decreases monotonically after the norm phase, the alignment phase runs and is not forced",
 }
+#: the cases each claim needs; "monotone" also needs case 1's nu series after the norm phase
+CLAIM_CASES = {"cases_1_3_4_converge": (1, 3, 4), "fast_estimation": (1,), "better_estimate": (1, 2),
+               "fast_servo": (1, 4), "monotone": (1,)}
 
 
 def user_poses(count: int = 16, seed: int = 2026) -> list[list[float]]:
@@ -63,22 +74,43 @@ class PoseOutcome:
         return all(self.claims.values())
 
 
-def check_claims(exp: PaperExperiment) -> dict[str, bool]:
-    """Each CLAIMS key -> whether it holds for the four cases of a run experiment."""
-    m = exp.metrics()["cases"]
-    r1 = exp.results[1]
-    tail = r1.nu[r1.after_norm_phase()]
-    t1, t4 = m["1"]["t_nu_1pct"], m["4"]["t_nu_1pct"]
-    aligned = r1.t_switch is not None and r1.t_classical is not None and r1.t_classical > r1.t_switch
-    z1, z2 = m["1"]["z_final"], m["2"]["z_final"]  # None for a case that could not start (unreachable)
-    return {
-        "cases_1_3_4_converge": all(m[c]["status"] == "completed" and m[c]["nu_final"] <= 1e-4 * m[c]["nu0"]
-                                    for c in "134"),
-        "fast_estimation": m["1"]["t_z_10pct"] is not None and m["1"]["t_z_10pct"] <= 1.0,
-        "better_estimate": z1 is not None and z2 is not None and z2 >= 5 * z1,
-        "fast_servo": t1 is not None and t4 is not None and t1 <= 1.25 * t4,
-        "monotone": tail.size > 0 and bool(np.all(np.diff(tail) <= 0)) and aligned and not r1.alignment_forced,
-    }
+def claims_of(cases: dict[str, dict], nu_after_norm: np.ndarray | None = None) -> dict[str, bool | None]:
+    """Each CLAIMS key -> whether it holds for these cases' metrics (metrics.json's "cases", or a
+    study record's), or None when it cannot be told: a case it needs (CLAIM_CASES) did not run, or,
+    for "monotone", case 1's nu after the norm phase (every step of it) is not given."""
+    def ran(claim):
+        return all(str(c) in cases for c in CLAIM_CASES[claim])
+
+    def converged(m):
+        return m["status"] == "completed" and m["nu_final"] is not None and m["nu0"] is not None \
+            and m["nu_final"] <= CONVERGED_TOLERANCE * m["nu0"]
+
+    m = cases
+    holds: dict[str, bool | None] = dict.fromkeys(CLAIMS)
+    if ran("cases_1_3_4_converge"):
+        holds["cases_1_3_4_converge"] = all(converged(m[c]) for c in "134")
+    if ran("fast_estimation"):
+        holds["fast_estimation"] = m["1"]["t_z_10pct"] is not None and m["1"]["t_z_10pct"] <= ESTIMATION_S
+    if ran("better_estimate"):  # None for a case that could not start (unreachable)
+        z1, z2 = m["1"]["z_final"], m["2"]["z_final"]
+        holds["better_estimate"] = z1 is not None and z2 is not None and z2 >= ESTIMATE_FACTOR * z1
+    if ran("fast_servo"):
+        t1, t4 = m["1"]["t_nu_1pct"], m["4"]["t_nu_1pct"]
+        holds["fast_servo"] = t1 is not None and t4 is not None and t1 <= SERVO_FACTOR * t4
+    if ran("monotone") and nu_after_norm is not None:
+        r1 = m["1"]
+        aligned = r1["t_switch"] is not None and r1["t_classical"] is not None and r1["t_classical"] > r1["t_switch"]
+        holds["monotone"] = (nu_after_norm.size > 0 and bool(np.all(np.diff(nu_after_norm) <= 0)) and aligned
+                             and not r1["alignment_forced"])
+    return holds
+
+
+def check_claims(exp: PaperExperiment) -> dict[str, bool | None]:
+    """Each CLAIMS key -> whether it holds for the cases of a run experiment (claims_of its
+    metrics and case 1's nu series; None for a claim whose cases did not run)."""
+    r1 = exp.results.get(1)
+    tail = r1.nu[r1.after_norm_phase()] if r1 is not None else None
+    return claims_of(exp.metrics()["cases"], tail)
 
 
 def evaluate_pose(pose: Sequence[float], config=None) -> PoseOutcome:
