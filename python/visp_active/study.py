@@ -49,7 +49,7 @@ from .config import KEYS, ConfigError, _number, config_items, integer, load_conf
 from .experiment import MODES, PaperExperiment
 from .results import CASE_COLORS, CASE_NAMES
 
-__all__ = ["Study", "StudySpec", "run_scenario", "summarize"]
+__all__ = ["Study", "StudySpec", "failed_record", "run_scenario", "summarize"]
 
 STUDY_KEYS = {"scenarios", "seed", "mode", "cases", "series", "series_every", "early_stop", "max_scenarios"}
 MAX_SCENARIOS = 1_000_000  # study.max_scenarios' default: a study's size (draws times the grid) at most this
@@ -296,7 +296,7 @@ def _spec_from_canonical(text: str) -> StudySpec:
 
 def run_scenario(spec: str | dict, index: int) -> dict:
     """Runs scenario ``index`` of a study (its canonical spec as JSON text or dict): the record of
-    runs.jsonl, {"index", "parameters" (every setting), "cases": {case: metrics}}, and, for the
+    runs.jsonl, {"scenario" (the index), "spec", "parameters" (every setting), "cases": {case: metrics}}, and, for the
     scenarios of study.series, "series": {case: {name: list}} every series_every steps.
 
     Deterministic: the same spec and index give the same record, on any machine running this build.
@@ -305,14 +305,11 @@ def run_scenario(spec: str | dict, index: int) -> dict:
     try:
         config = spec.config(index)
     except ConfigError as err:  # a draw inside a box the checks of its corners did not foresee
-        record = {"index": index, "spec": spec.hash()[:16], "parameters": spec.parameters(index),
-                  "cases": {str(c): {**dict.fromkeys(RECORD_FIELDS), "name": CASE_NAMES[c], "status": "invalid",
-                                     "message": str(err), "converged": False} for c in spec.cases}}
-        return _json_safe(record)
+        return failed_record(spec, index, "invalid", str(err))
     image = config.image if spec.mode == "image" else None
     exp = PaperExperiment(config.scenario, mode=spec.mode, image=image)
     exp.run(cases=spec.cases, progress=False, threads=1)
-    record = {"index": index, "spec": spec.hash()[:16], "parameters": config_items(config.scenario, image),
+    record = {"scenario": index, "spec": spec.hash()[:16], "parameters": config_items(config.scenario, image),
               "cases": {str(c): r.metrics() for c, r in sorted(exp.results.items())}}
     if index in spec.series:
         record["series"] = {str(c): {"t": r.t, "nu": r.nu, "z_norm": r.z_norm, "phase": r.phase, "u": r.u}
@@ -320,8 +317,19 @@ def run_scenario(spec: str | dict, index: int) -> dict:
     return _json_safe(record)
 
 
+def failed_record(spec: StudySpec, index: int, status: str, message: str) -> dict:
+    """The record of scenario ``index`` when its cases could not run: every case with ``status``
+    and ``message``, its metrics null, not converged; the parameters the spec gives it."""
+    cases = {str(c): {**dict.fromkeys(RECORD_FIELDS), "name": CASE_NAMES[c], "status": status, "message": message,
+                      "converged": False} for c in spec.cases}
+    return _json_safe({"scenario": index, "spec": spec.hash()[:16], "parameters": spec.parameters(index),
+                       "cases": cases})
+
+
 RECORD_FIELDS = ("status", "message", "nu0", "nu_final", "t_nu_1pct", "z0", "z_final", "t_z_10pct", "converged")
-RECORD_KEYS = {"index", "spec", "parameters", "cases"}  # a journal line's keys (series go to series/)
+RECORD_KEYS = {"scenario", "spec", "parameters", "cases"}  # a journal line's keys (series go to series/)
+# The scenario's field was "index" in the journals of visp-active 0.2 up to issue 18; those still read.
+LEGACY_SCENARIO = "index"
 MAX_MESSAGE = 4096  # a case's message, in characters: the C++ messages are one line
 
 
@@ -446,9 +454,9 @@ def _check_record(record: Any, spec: StudySpec, where: str, spec_hash: str, choo
     extra = set(record) - RECORD_KEYS
     if extra:
         bad(f"unknown field {sorted(extra)[0]!r}")
-    index = record.get("index")
+    index = record.get("scenario")
     if isinstance(index, bool) or not isinstance(index, int) or not 0 <= index < spec.total:
-        bad(f"index {_short(index)} is not a scenario of this study (0 to {spec.total - 1})")
+        bad(f"scenario {_short(index)} is not a scenario of this study (0 to {spec.total - 1})")
     if record.get("spec") != spec_hash:
         bad(f"made by another spec (hash {_short(record.get('spec'))}, this study's {spec_hash})")
     parameters = record.get("parameters")
@@ -524,6 +532,8 @@ def read_journal(path: Path, spec: StudySpec, cut: bool = False) -> dict[int, di
             reason = f" ({err})" if isinstance(err, ValueError) and "JSON number" in str(err) else ""
             raise ConfigError(f"{where}: not JSON{reason}; not a record of this study (move the folder away to start "
                               f"again)") from None
+        if isinstance(record, dict) and LEGACY_SCENARIO in record and "scenario" not in record:
+            record["scenario"] = record.pop(LEGACY_SCENARIO)  # a line of an earlier version: the same record
         index = _check_record(record, spec, where, spec_hash, choosers)
         if index in records and records[index] != record:
             raise ConfigError(f"{where}: scenario {index} recorded differently at line {lines[index]}")
@@ -550,7 +560,7 @@ class _Journal:
         if written != len(line):  # a full disk can write part of it: the line is cut on reopening
             raise OSError(28, os.strerror(28), str(self.path))
         os.fsync(self.fd)
-        self.records[record["index"]] = record
+        self.records[record["scenario"]] = record
 
     def close(self) -> None:
         os.close(self.fd)
@@ -610,9 +620,9 @@ class Study:
                 series = record.pop("series", None)
                 if journal:
                     if series is not None:
-                        _write_series(Path(out), record["index"], series)
+                        _write_series(Path(out), record["scenario"], series)
                     journal.append(record)
-                done[record["index"]] = record
+                done[record["scenario"]] = record
                 self.last_run["ran"] += 1
                 self.last_run["seconds"] = time.perf_counter() - start
                 failures += _failed(record)
@@ -631,7 +641,7 @@ class Study:
 
     @property
     def results(self):
-        """One row per scenario and case: index, case, name, the varied settings (vectors as one
+        """One row per scenario and case: scenario, case, name, the varied settings (vectors as one
         column per component) and the metrics."""
         return results_frame(self.spec, self.records)
 

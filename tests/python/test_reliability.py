@@ -243,13 +243,13 @@ def _study(tmp_path, capsys) -> tuple[Path, Path]:
 def _edit_line(line: str, edit: str) -> str:
     record = json.loads(line)
     if edit == "no index":
-        del record["index"]
+        del record["scenario"]
     elif edit == "index as text":
-        record["index"] = "1"
+        record["scenario"] = "1"
     elif edit == "index out of range":
-        record["index"] = 99
+        record["scenario"] = 99
     elif edit == "index negative":
-        record["index"] = -1
+        record["scenario"] = -1
     elif edit == "another spec":
         record["spec"] = "0" * 16
     elif edit == "a case missing":
@@ -284,7 +284,8 @@ DELETE = object()
 JOURNAL_FIELD_EDITS = {
     "nu0 an integer of 400 digits": ("cases/1/nu0", 10**400),
     "nu_final an integer of 400 digits": ("cases/1/nu_final", -(10**400)),
-    "index an integer of 400 digits": ("index", 10**400),
+    "index an integer of 400 digits": ("scenario", 10**400),
+    "both the index and its earlier name": ("index", 1),
     "nu0 NaN": ("cases/1/nu0", float("nan")),
     "z_final Infinity": ("cases/1/z_final", float("inf")),
     "t_nu_1pct -Infinity": ("cases/4/t_nu_1pct", float("-inf")),

@@ -2,6 +2,7 @@
 import json
 import os
 import pickle
+import shutil
 import signal
 import subprocess
 import sys
@@ -15,7 +16,7 @@ import pytest
 from visp_active import ConfigError, Scenario, Study, StudySpec, load_config
 from visp_active.cli import main
 from visp_active import study as study_module
-from visp_active.study import run_scenario
+from visp_active.study import read_journal, run_scenario
 
 BOX = {"low": [-0.05, -0.05, 0.55, -20, -20, -45], "high": [0.05, 0.05, 0.8, 20, 20, 45]}
 
@@ -48,7 +49,7 @@ def _toml(value):
 
 
 def _records(path):
-    return {r["index"]: r for r in map(json.loads, path.read_text().splitlines())}
+    return {r["scenario"]: r for r in map(json.loads, path.read_text().splitlines())}
 
 
 def test_scenario_parameters_depend_only_on_seed_and_index():
@@ -97,7 +98,7 @@ def _batch_in_background(spec, out, records):
 
 
 def _indices(journal):
-    return sorted(json.loads(line)["index"] for line in journal.read_text().splitlines())
+    return sorted(json.loads(line)["scenario"] for line in journal.read_text().splitlines())
 
 
 def test_a_killed_batch_resumes_to_the_records_of_an_uninterrupted_one(tmp_path):
@@ -302,3 +303,38 @@ def test_a_resumed_batch_says_what_it_found_and_what_it_ran_and_writes_the_same_
     again = pd.read_parquet(out / "runs.parquet")
     assert list(again.columns) == list(first.columns) and list(first.columns[:2]) == ["scenario", "case"]
     pd.testing.assert_frame_equal(again, first)
+
+
+def _as_before(journal):
+    """The journal as visp-active wrote it before issue 18: the scenario's field named "index"."""
+    lines = []
+    for line in journal.read_text().splitlines():
+        record = json.loads(line)
+        record["index"] = record.pop("scenario")
+        lines.append(json.dumps(record, sort_keys=True, separators=(",", ":")))
+    journal.write_text("\n".join(lines) + "\n")
+
+
+def test_the_scenario_has_one_name_and_journals_of_the_previous_version_still_read(tmp_path):
+    spec = {"study": {"scenarios": 4, "seed": 2, "cases": [1, 4]}, "base": {"simulation.duration": 0.5},
+            "vary": {"poses.initial": BOX}}
+    Study.from_spec(spec).run(out=tmp_path / "new", workers=1)
+    journal = (tmp_path / "new" / "runs.jsonl").read_text()
+    assert all(set(json.loads(line)) == {"scenario", "spec", "parameters", "cases"} for line in journal.splitlines())
+    assert list(pd.read_parquet(tmp_path / "new" / "runs.parquet").columns[:2]) == ["scenario", "case"]
+    # summarize reads an old journal as the same records
+    shutil.copytree(tmp_path / "new", tmp_path / "old")
+    _as_before(tmp_path / "old" / "runs.jsonl")
+    assert main(["summarize", str(tmp_path / "old")]) == 0
+    for name in ("summary.json", "runs.parquet"):
+        assert (tmp_path / "old" / name).read_bytes() == (tmp_path / "new" / name).read_bytes(), name
+    # a batch resumes an old journal cut after two scenarios: old lines and new ones, the same records
+    shutil.copytree(tmp_path / "new", tmp_path / "cut")
+    _as_before(tmp_path / "cut" / "runs.jsonl")
+    lines = (tmp_path / "cut" / "runs.jsonl").read_text().splitlines()
+    (tmp_path / "cut" / "runs.jsonl").write_text("\n".join(lines[:2]) + "\n")
+    resumed = Study.from_spec(spec).run(out=tmp_path / "cut", workers=1)
+    assert resumed.last_run["found"] == 2 and resumed.last_run["ran"] == 2
+    s = StudySpec.from_dict(spec)
+    assert read_journal(tmp_path / "cut" / "runs.jsonl", s) == read_journal(tmp_path / "new" / "runs.jsonl", s)
+    assert (tmp_path / "cut" / "summary.json").read_bytes() == (tmp_path / "new" / "summary.json").read_bytes()
