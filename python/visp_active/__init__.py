@@ -55,7 +55,7 @@ _HOME = {
 }
 _MODULE_OF = {name: module for module, names in _HOME.items() for name in names}
 _SUBMODULES = ("_core", "_robots", "_vision", "_simulation", "_bench", "bench", "cli", "config", "experiment", "plots",
-               "results", "study", "sweep")
+               "report", "results", "stats", "study", "summary", "sweep")
 
 __all__ = sorted(_MODULE_OF) + ["__version__"]
 

@@ -46,7 +46,8 @@ TMP_MARKER = ".visp-active-tmp"  # inside a temporary folder visp-active made: o
 PATH_MAX, NAME_MAX = 4096, 255
 NAME_ROOM = len(".tmp-") + 8 + 2  # what a temporary or lock name adds to --out's last component
 # a study folder's own files: what batch writes (series/ holds scenario_NNNNNN.npz)
-STUDY_FILES = ("study.json", "runs.jsonl", "runs.parquet", "summary.json", "summary.png")
+STUDY_FILES = ("study.json", "runs.jsonl", "runs.parquet", "summary.json", "summary.png", "summary.pdf", "summary.svg",
+               "report.html")
 
 
 class BadPath(ValueError):

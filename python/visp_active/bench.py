@@ -216,11 +216,74 @@ def batch(repeats: int = 5, scenarios: int = 100, workers: int | None = None) ->
             "efficiency": statistics.median(rates) / (cores / single)}
 
 
+# The study summarize is timed on: the example's box of initial poses and a choice of observer.alpha
+SUMMARY_SPEC = {"study": {"scenarios": 1000, "seed": 7, "cases": [1, 2, 3, 4]},
+                "base": {"simulation.duration": 12.0},
+                "vary": {"poses.initial": {"low": [-0.05, -0.05, 0.55, -20, -20, -45],
+                                           "high": [0.05, 0.05, 0.8, 20, 20, 45]},
+                         "observer.alpha": {"values": [250.0, 500.0, 1000.0]}}}
+
+
+def synthetic_study(out: str | Path, spec: dict | None = None, seed: int = 0):
+    """A study folder (study.json, runs.jsonl) of ``spec`` (default SUMMARY_SPEC) with every
+    scenario recorded, made without running them: scenario 0 is run once and each record is its
+    metrics with the times and errors scaled by seeded log-normal factors, 2 % of case 2's runs
+    not converged and 1 % of case 3's diverged; valid records of the spec, which batch and
+    summarize read as any other. Returns the StudySpec."""
+    from . import _io
+    from .study import StudySpec, run_scenario
+
+    spec = StudySpec.from_dict(spec or SUMMARY_SPEC)
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    template = run_scenario(spec.canonical(), 0)
+    rng = np.random.default_rng(seed)
+    lines = []
+    for i in range(spec.total):
+        record = json.loads(json.dumps(template))
+        record["scenario"] = i
+        record["parameters"].update(spec.parameters(i))
+        for case, m in record["cases"].items():
+            for key in ("t_nu_1pct", "t_z_10pct", "z_final", "nu_final"):
+                if m[key] is not None:
+                    m[key] *= float(rng.lognormal(0.0, 0.3))
+            if case == "2" and rng.random() < 0.02:
+                m.update(converged=False, t_nu_1pct=None, nu_final=m["nu0"] * 0.1)
+            if case == "3" and rng.random() < 0.01:
+                m.update(status="diverged", message="|u| above the divergence bound at t = 1.2 s", converged=False)
+        lines.append(json.dumps(record, sort_keys=True, separators=(",", ":")) + "\n")
+    _io.write_text(out / "study.json", json.dumps({"hash": spec.hash(), "spec": spec.canonical()}, indent=1) + "\n")
+    _io.write_text(out / _io.MARKER, json.dumps({"kind": "study"}) + "\n")
+    _io.write_text(out / "runs.jsonl", "".join(lines))
+    return spec
+
+
+def summarize_wall(repeats: int = 5, scenarios: int = 1000, baseline_scenarios: int = 10) -> dict:
+    """Wall time of ``visp-active summarize DIR`` (a fresh process: imports, runs.parquet,
+    summary.json, summary.png and report.html) over a synthetic study (synthetic_study) of
+    ``scenarios`` x 4 cases, plain and with ``--claims --by observer.alpha``; beside it, alternately,
+    the same command over ``baseline_scenarios`` (what a summary costs whatever its size: the
+    interpreter, the imports, the figure), and the ratio of the two."""
+    times = {"wall_s": [], "claims_by_s": [], "baseline_s": []}
+    with tempfile.TemporaryDirectory(prefix="visp-active-bench-") as tmp:
+        spec = {**SUMMARY_SPEC, "study": {**SUMMARY_SPEC["study"], "scenarios": scenarios}}
+        synthetic_study(f"{tmp}/large", spec)
+        synthetic_study(f"{tmp}/small", {**spec, "study": {**spec["study"], "scenarios": baseline_scenarios}})
+        command = [sys.executable, "-m", "visp_active.cli", "summarize"]
+        for _ in range(repeats):
+            times["baseline_s"].append(_wall(command + [f"{tmp}/small"]))
+            times["wall_s"].append(_wall(command + [f"{tmp}/large"]))
+            times["claims_by_s"].append(_wall(command + [f"{tmp}/large", "--claims", "--by", "observer.alpha"]))
+    return {**{k: _summary(v) for k, v in times.items()}, "rows": scenarios * 4, "baseline_rows": baseline_scenarios * 4,
+            "ratio": statistics.median(times["wall_s"]) / statistics.median(times["baseline_s"])}
+
+
 def run_all(repeats: int = 5, batch_scenarios: int = 100, mvtb_python: str | None = None) -> dict:
     """Every figure, with the summary keys of the issue: step_ratio_vs_visp, step_speedup_vs_mvtb,
     image_fps (whole-image search), image_fps_roi (predicted-window search), paper_wall_s (the
     simulation from Python), paper_cli_wall_s (the command, files and figure included), import_s
-    (import visp_active, beside import_numpy_s), scaling (N -> seconds per step); the toolbox's step only with ``mvtb_python``, its interpreter."""
+    (import visp_active, beside import_numpy_s), scaling (N -> seconds per step), summarize_4000_s
+    (summarize_wall); the toolbox's step only with ``mvtb_python``, its interpreter."""
     mvtb = mvtb_step_seconds(mvtb_python, repeats)  # first: a wrong interpreter fails before the long figures
     step = step_vs_visp(repeats)
     loop = image_loop(repeats)
@@ -230,6 +293,7 @@ def run_all(repeats: int = 5, batch_scenarios: int = 100, mvtb_python: str | Non
     imports = import_time(repeats)
     scale = scaling(repeats=max(3, repeats // 2))
     study = batch(repeats, batch_scenarios)
+    summary = summarize_wall(repeats)
     return {
         "step_ratio_vs_visp": step["ratio"],
         "step_speedup_vs_mvtb": None if mvtb is None else mvtb["median"] / step["ours_s"]["median"],
@@ -242,7 +306,9 @@ def run_all(repeats: int = 5, batch_scenarios: int = 100, mvtb_python: str | Non
         "scaling": {str(n): v["median"] for n, v in scale.items()},
         "batch_runs_per_s": study["runs_per_s"]["median"],
         "batch_efficiency": study["efficiency"],
+        "summarize_4000_s": summary["wall_s"]["median"],
         "details": {"step": step, "mvtb_step_s": mvtb, "image_loop": loop, "image_loop_roi": loop_roi,
                     "paper_wall_s": wall, "paper_cli_wall_s": cli_wall, "import": imports,
-                    "scaling_s": {str(n): v for n, v in scale.items()}, "batch": study},
+                    "scaling_s": {str(n): v for n, v in scale.items()}, "batch": study,
+                    "summarize": summary},
     }

@@ -68,13 +68,20 @@ def _parser() -> argparse.ArgumentParser:
                        help="progress bar on stderr (default: when stderr is a terminal)")
     batch = sub.add_parser("batch", help="a study over many scenarios: parallel, resumable (runs.jsonl)")
     batch.add_argument("--spec", required=True, help="study spec (TOML: [study], [base], [vary]; data/batch-example.toml)")
-    batch.add_argument("--out", required=True, help="study folder: runs.jsonl, runs.parquet, summary.json, summary.png")
+    batch.add_argument("--out", required=True, help="study folder: runs.jsonl, runs.parquet, summary.json, summary.png, "
+                                                    "report.html")
     batch.add_argument("--workers", type=int, help="local processes (default: the cores)")
     batch.add_argument("--scheduler", metavar="ADDRESS", help="a Dask scheduler, tcp://HOST:PORT, instead of local processes")
     batch.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
                        help="progress bar on stderr (default: when stderr is a terminal)")
-    summarize = sub.add_parser("summarize", help="runs.parquet, summary.json and summary.png of a study folder")
+    summarize = sub.add_parser("summarize", help="runs.parquet, summary.json, summary.png and report.html of a study folder")
     summarize.add_argument("out", metavar="DIR", help="the study folder (a partial batch works)")
+    summarize.add_argument("--claims", action="store_true",
+                           help="evaluate the claims (visp_active.sweep.CLAIMS) over the scenarios")
+    summarize.add_argument("--by", metavar="KEY",
+                           help="the figure per value of a varied key, or per quartile of a number ('poses.initial[2]')")
+    summarize.add_argument("--figure-format", default="png", metavar="FORMATS",
+                           help="summary.png and, comma-separated, summary.pdf and summary.svg (e.g. png,pdf,svg)")
     bench = sub.add_parser("bench", help="benchmarks (closed-loop image throughput, ...)")
     bench.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
     bench.add_argument("--repeats", type=int, default=5, help="repeats per figure (default 5)")
@@ -139,6 +146,11 @@ def _run_bench(args) -> int:
                b["runs_per_s"], 1, ".1f"))
     print(_row("    one case run alone (ms)", b["single_run_s"], 1e3))
     print(f"    efficiency (runs/s over cores / single-run time){figures['batch_efficiency']:>12.2f}")
+    sm = d["summarize"]
+    print(_row(f"(h) summarize, {sm['rows']} rows, a fresh process (s)", sm["wall_s"], 1, ".3f"))
+    print(_row("    with --claims --by observer.alpha (s)", sm["claims_by_s"], 1, ".3f"))
+    print(_row(f"    baseline: summarize, {sm['baseline_rows']} rows (s)", sm["baseline_s"], 1, ".3f"))
+    print(f"    ratio {sm['rows']} rows / {sm['baseline_rows']} rows{sm['ratio']:>34.2f}")
     if args.json:
         _io.write_text(args.json, json.dumps(figures, indent=2) + "\n")
         say(f"wrote {args.json}", sys.stdout)
@@ -192,15 +204,21 @@ def _run_paper(args) -> int:
 
 
 def _print_summary(doc: dict) -> None:
-    print(f"{'case':<12}{'runs':>6}{'completed':>11}{'converged':>11}{'to 1e-4':>9}{'t_nu_1pct':>11}{'t_z_10pct':>11}"
-          f"{'z_final':>11}   (medians; never = the duration)")
-    fmt = lambda x, spec: "-" if x is None else format(x, spec)  # noqa: E731
-    for key, c in doc["cases"].items():
-        print(f"{key + ' ' + c['name']:<12}{c['count']:>6}{c['status'].get('completed', 0) / c['count']:>11.1%}"
-              f"{c['converged']:>11.1%}{c['reached_1e-4']:>9.1%}{fmt(c['t_nu_1pct']['median'], '.3f'):>11}"
-              f"{fmt(c['t_z_10pct']['median'], '.3f'):>11}{fmt(c['z_final']['median'], '.2e'):>11}")
-    print("converged: nu_final <= simulation.converged_tolerance nu0, each run's own (runs.parquet 'converged'); "
-          "to 1e-4: nu_final <= 1e-4 nu0 ('reached_1e-4')")
+    """The outcome table (a column per case, [95 % intervals]), the paired ratios and the claims."""
+    from .summary import aligned, claim_lines, outcome_table, paired_lines
+
+    if doc["cases"]:
+        for line in aligned(*outcome_table(doc)):
+            print(line)
+        print("fractions [95 % Wilson interval], medians [95 % bootstrap interval]; never = the duration; converged: "
+              "nu_final <= simulation.converged_tolerance nu0 (runs.parquet 'converged'); reached 1e-4: nu_final <= "
+              "1e-4 nu0 ('reached_1e-4')")
+    for line in paired_lines(doc):
+        print(line)
+    if "claims" in doc:
+        print("claims: the fraction of scenarios meeting each [95 % Wilson interval]")
+        for line in claim_lines(doc["claims"]):
+            print("  " + line)
 
 
 def _run_batch(args) -> int:
@@ -228,7 +246,7 @@ def _run_batch(args) -> int:
     resumed = f"{last['found']} found done, " if last["found"] else ""
     say(f"{doc['done']} of {doc['scenarios']} scenarios ({resumed}{last['ran']} run in {last['seconds']:.1f} s; "
         f"{runs} case runs, {doc['failed']} with a case ended early); wrote {args.out}/runs.jsonl, runs.parquet, "
-        f"summary.json, summary.png", sys.stdout)
+        f"summary.json, summary.png, report.html", sys.stdout)
     return 0
 
 
@@ -247,16 +265,18 @@ def _done_in(out) -> int:
 def _run_summarize(args) -> int:
     from pathlib import Path
 
-    from .study import write_summary
+    from .summary import write_summary
 
+    formats = tuple(f.strip() for f in args.figure_format.split(","))
     try:
-        doc = write_summary(Path(args.out))
+        doc = write_summary(Path(args.out), claims=args.claims, by=args.by, formats=formats)
     except ConfigError as err:
         say(f"visp-active: {err}")
         return 2
     _print_summary(doc)
-    say(f"{doc['done']} of {doc['scenarios']} scenarios; wrote {args.out}/runs.parquet, summary.json, summary.png",
-        sys.stdout)
+    figures = ", ".join(f"summary.{f}" for f in dict.fromkeys(("png", *formats)))
+    say(f"{doc['done']} of {doc['scenarios']} scenarios; wrote {args.out}/runs.parquet, summary.json, {figures}, "
+        f"report.html", sys.stdout)
     return 0
 
 

@@ -20,7 +20,9 @@ from numpy's generator seeded with (seed, draw), so any scenario can be run agai
 
 >>> study = Study.from_spec("data/batch-example.toml").run(workers=2)
 >>> study.results          # pandas DataFrame, one row per scenario and case
->>> study.plot_summary("summary.png")
+>>> study.plot_summary("summary.png", by="observer.chi_hat0")
+
+The summary (summary.json, the figures, report.html, the claims over a study) is visp_active.summary.
 """
 from __future__ import annotations
 
@@ -47,9 +49,10 @@ from ._errors import _ENVIRONMENT_ERRNOS
 from ._progress import ProgressBar
 from .config import KEYS, ConfigError, _number, config_items, integer, load_config, read_toml
 from .experiment import MODES, PaperExperiment
-from .results import CASE_COLORS, CASE_NAMES
+from .results import CASE_NAMES
+from .sweep import CONVERGED_TOLERANCE as STRICT_TOLERANCE
 
-__all__ = ["Study", "StudySpec", "failed_record", "run_scenario", "summarize"]
+__all__ = ["Study", "StudySpec", "failed_record", "results_frame", "run_scenario"]
 
 STUDY_KEYS = {"scenarios", "seed", "mode", "cases", "series", "series_every", "early_stop", "max_scenarios"}
 MAX_SCENARIOS = 1_000_000  # study.max_scenarios' default: a study's size (draws times the grid) at most this
@@ -57,8 +60,7 @@ TABLES = {"study", "base", "vary"}
 METRICS = ("t_nu_1pct", "t_z_10pct", "nu_final_rel", "z_final")
 # "converged" means one thing in every output: nu_final <= simulation.converged_tolerance nu0, the
 # record's own flag. The paper's stricter figure is a field of its own name.
-STRICT_TOLERANCE = 1e-4
-STRICT = "reached_1e-4"  # nu_final <= 1e-4 nu0
+STRICT = "reached_1e-4"  # nu_final <= STRICT_TOLERANCE nu0: the claims' own threshold (visp_active.sweep)
 
 
 def _json_safe(obj):
@@ -578,6 +580,7 @@ class Study:
     def __init__(self, spec: StudySpec):
         self.spec = spec
         self.records: dict[int, dict] = {}
+        self.out: Path | None = None  #: the folder of the last run(out=...): its series/ for the claims
         #: of the last run(): scenarios found done (resumed), scenarios run, seconds running them
         self.last_run = {"found": 0, "ran": 0, "seconds": 0.0}
 
@@ -591,7 +594,7 @@ class Study:
         """Runs every scenario not done yet.
 
         ``out``: a folder for runs.jsonl (appended as scenarios finish, resumed on the next call,
-        refused if it holds another spec), series/, runs.parquet, summary.json and summary.png.
+        refused if it holds another spec), series/, and the summary files (summary.write_summary).
         ``workers``: processes of the local pool (default: the cores; 1 runs here, in this process).
         ``client``: a ``distributed.Client`` (or a scheduler address, "tcp://host:port") to run on
         a Dask cluster instead. ``progress``: tqdm bar (default: when stderr is a terminal).
@@ -636,7 +639,10 @@ class Study:
             if own_client is not None:
                 own_client.close()
         if out is not None:
-            write_summary(Path(out), self.spec, self.records)
+            from .summary import write_summary
+
+            self.out = Path(out)
+            write_summary(self.out, self.spec, self.records)
         return self
 
     @property
@@ -645,13 +651,27 @@ class Study:
         column per component) and the metrics."""
         return results_frame(self.spec, self.records)
 
-    def summary(self) -> dict:
-        """The summary.json document (see summarize)."""
-        return summarize(self.spec, self.records)
+    def summary(self, claims: bool = False) -> dict:
+        """The summary.json document (summary.summarize), with the claims (summary.study_claims)
+        when ``claims``."""
+        from .summary import study_claims, summarize
 
-    def plot_summary(self, path: str | Path | None = None):
-        """ECDFs of t_nu_1pct and of z_final per case, and the success rates; returns the Figure."""
-        return plot_summary(self.results, self.spec, path)
+        return summarize(self.spec, self.records, claims=study_claims(self.spec, self.records, self.out)
+                         if claims else None)
+
+    def claims(self) -> dict:
+        """Each claim of visp_active.sweep.CLAIMS over the scenarios done (summary.study_claims)."""
+        from .summary import study_claims
+
+        return study_claims(self.spec, self.records, self.out)
+
+    def plot_summary(self, path: str | Path | None = None, by: str | None = None):
+        """ECDFs of t_nu_1pct and of z_final and the success rates, per case or, with ``by`` (a
+        varied key; a vector's component as "poses.initial[2]"), per value or quartile of it
+        (summary.plot_summary); returns the Figure."""
+        from .summary import plot_summary
+
+        return plot_summary(self.results, self.spec, path, by=by)
 
 
 WORKERS_PER_CORE = 4  # the most local workers: this many per core (and never more than the scenarios left)
@@ -991,128 +1011,3 @@ def results_frame(spec: StudySpec, records: dict[int, dict]):
     if "converged" in frame:  # one meaning: simulation.converged_tolerance (a record's "converged")
         frame["converged"] = frame["converged"].fillna(False).astype(bool)
     return frame
-
-
-def _percentiles(values: np.ndarray) -> dict:
-    if values.size == 0:
-        return {"median": None, "p5": None, "p95": None}
-    return {"median": float(np.median(values)), "p5": float(np.percentile(values, 5)),
-            "p95": float(np.percentile(values, 95))}
-
-
-def summarize(spec: StudySpec, records: dict[int, dict]) -> dict:
-    """summary.json: per case the count, the outcomes by status, the converged fraction (the
-    records' "converged": nu_final <= simulation.converged_tolerance nu0) and the fraction that
-    reached 1e-4 nu0 ("reached_1e-4"), median / p5 / p95 of t_nu_1pct and t_z_10pct (a run that never gets
-    there counts as the duration) and of the final errors; for each varied key its effect on them:
-    the Spearman rank correlation for numbers (per component for vectors), the medians per value
-    for a choice or a grid."""
-    df = results_frame(spec, records)
-    duration = float(spec.config(0).scenario.duration)
-    doc = {"spec_hash": spec.hash(), "scenarios": spec.total, "done": len(records),
-           "converged_means": "nu_final <= simulation.converged_tolerance nu0 (each record's 'converged'); "
-                              f"{STRICT}: nu_final <= {STRICT_TOLERANCE:g} nu0",
-           "failed": sum(_failed(r) for r in records.values()), "duration": duration, "cases": {}, "effects": {}}
-    if df.empty:
-        return doc
-    for case, g in df.groupby("case"):
-        times = {k: g[k].fillna(duration).to_numpy(float) for k in ("t_nu_1pct", "t_z_10pct")}
-        doc["cases"][str(case)] = {
-            "name": CASE_NAMES[case], "count": int(len(g)),
-            "status": {k: int(v) for k, v in g["status"].value_counts().items()},
-            "converged": float(g["converged"].mean()),
-            STRICT: float(g[STRICT].mean()),
-            **{k: _percentiles(v) for k, v in times.items()},
-            "nu_final_rel": _percentiles(g["nu_final_rel"].dropna().to_numpy(float)),
-            "z_final": _percentiles(g["z_final"].dropna().to_numpy(float)),
-        }
-    for key, dist in sorted(spec.vary.items()):
-        columns = [c for c in df.columns if c == key or c.startswith(key + "[")]
-        effects = {}
-        if "low" not in dist:
-            choose = _chooser(dist)
-            choice = {i: choose(r["parameters"].get(key)) for i, r in records.items()}
-        for case, g in df.groupby("case"):
-            g = g.assign(t_nu_1pct=g["t_nu_1pct"].fillna(duration), t_z_10pct=g["t_z_10pct"].fillna(duration))
-            if "low" in dist:
-                effects[str(case)] = {col: {m: _spearman(g[col], g[m]) for m in METRICS} for col in columns}
-            else:  # which value each scenario had, from its record (scalars, vectors, points alike); one pass
-                which = g["scenario"].map(choice)
-                medians = {m: g.groupby(which)[m].median() for m in METRICS}
-                effects[str(case)] = {json.dumps(v): {m: _none_if_nan(medians[m].get(j)) for m in METRICS}
-                                      for j, v in enumerate(dist.get("values") or dist.get("grid"))}
-        doc["effects"][key] = effects
-    return _json_safe(doc)
-
-
-def _spearman(a, b) -> float | None:
-    ok = a.notna() & b.notna()
-    if ok.sum() < 3 or a[ok].nunique() < 2 or b[ok].nunique() < 2:
-        return None
-    return float(a[ok].rank().corr(b[ok].rank()))
-
-
-def _none_if_nan(value) -> float | None:
-    return None if value is None or not math.isfinite(float(value)) else float(value)
-
-
-def _median(values) -> float | None:
-    values = values.dropna()
-    return float(values.median()) if len(values) else None
-
-
-def plot_summary(df, spec: StudySpec, path: str | Path | None = None):
-    from .plots import FIGURE_LOCK
-
-    with FIGURE_LOCK:  # the one lock of every figure: matplotlib is not thread-safe
-        return _plot_summary(df, spec, path)
-
-
-def _plot_summary(df, spec: StudySpec, path: str | Path | None = None):
-    from .plots import _finish, _new_figure
-
-    fig = _new_figure(path, figsize=(14, 4.2))
-    axes = fig.subplots(1, 3)
-    duration = float(spec.config(0).scenario.duration)
-    for case in spec.cases:
-        g = df[df["case"] == case] if not df.empty else df
-        if g.empty:
-            continue
-        color, label = CASE_COLORS[case], f"{case}: {CASE_NAMES[case]}"
-        t = np.sort(g["t_nu_1pct"].fillna(np.inf).to_numpy(float))
-        axes[0].step(np.minimum(t, duration), np.arange(1, t.size + 1) / t.size, where="post", color=color, label=label)
-        z = np.sort(g["z_final"].dropna().to_numpy(float))
-        if z.size and z.max() > 0:  # case 4 uses the truth: z = 0, nothing to draw on a log axis
-            axes[1].step(np.maximum(z, 1e-12), np.arange(1, z.size + 1) / z.size, where="post", color=color,
-                         label=label)
-        converged = g["converged"].mean()
-        completed = (g["status"] == "completed").mean()
-        axes[2].bar(case - 0.2, completed, width=0.38, color=color, edgecolor="black")
-        axes[2].bar(case + 0.2, converged, width=0.38, color=color, edgecolor="black", hatch="//", alpha=0.6)
-    axes[0].set(xlabel="t_nu_1pct (s)", ylabel="fraction of scenarios", title="time to 1 % of nu0 (ECDF)")
-    axes[1].set(xlabel="final |z| (1/m)", title="final depth error (ECDF)")
-    if axes[1].has_data():  # a log axis with nothing on it warns
-        axes[1].set_xscale("log")
-    axes[2].set(xticks=list(spec.cases), xticklabels=[f"{c}: {CASE_NAMES[c]}" for c in spec.cases], ylim=(0, 1.05),
-                ylabel="fraction", title="completed (solid), converged (hatched)")
-    axes[2].set_xlabel("converged: nu_final <= simulation.converged_tolerance nu0")
-    for ax in axes[:2]:
-        ax.grid(alpha=0.3)
-        if ax.get_legend_handles_labels()[0]:
-            ax.legend(fontsize=8)
-    fig.suptitle(f"{len(df['scenario'].unique()) if not df.empty else 0} of {spec.total} scenarios")
-    fig.tight_layout()
-    return _finish(fig, path)
-
-
-def write_summary(out: Path, spec: StudySpec | None = None, records: dict[int, dict] | None = None) -> dict:
-    """runs.parquet, summary.json and summary.png in ``out``, from its runs.jsonl (a partial batch works)."""
-    if spec is None or records is None:
-        spec, records = _load_records(out)
-    df = results_frame(spec, records)
-    with _io.atomic_path(out / "runs.parquet") as tmp:
-        df.to_parquet(tmp, index=False)
-    doc = summarize(spec, records)
-    _io.write_text(out / "summary.json", json.dumps(doc, indent=1) + "\n")
-    plot_summary(df, spec, out / "summary.png")
-    return doc

@@ -1410,7 +1410,8 @@ def test_any_edit_of_a_journal_line_is_read_or_refused_never_a_crash(journal_stu
     """A line with any field replaced by any JSON value (huge integers, NaN, nested tables) is either
     a record every reader and the summary take, or refused with ConfigError naming the line."""
     from visp_active.config import ConfigError
-    from visp_active.study import read_journal, results_frame, summarize
+    from visp_active.study import read_journal, results_frame
+    from visp_active.summary import summarize
 
     spec, lines = journal_study
     record = json.loads(lines[0])

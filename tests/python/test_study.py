@@ -1,6 +1,7 @@
 """Studies (issue 9): the spec, the resumable parallel batch, the Dask cluster, the summary."""
 import json
 import os
+import re
 import pickle
 import shutil
 import signal
@@ -16,6 +17,7 @@ import pytest
 from visp_active import ConfigError, Scenario, Study, StudySpec, load_config
 from visp_active.cli import main
 from visp_active import study as study_module
+from visp_active import summary
 from visp_active.study import read_journal, run_scenario
 
 BOX = {"low": [-0.05, -0.05, 0.55, -20, -20, -45], "high": [0.05, 0.05, 0.8, 20, 20, 45]}
@@ -274,7 +276,7 @@ def test_converged_means_one_thing_in_the_console_summary_table_and_figure(tmp_p
     console = capsys.readouterr().out
     table = pd.read_parquet(out / "runs.parquet")
     doc = json.loads((out / "summary.json").read_text())
-    fig = study_module.plot_summary(table, StudySpec.from_dict(spec), tmp_path / "s.png")
+    fig = summary.plot_summary(table, StudySpec.from_dict(spec), tmp_path / "s.png")
     hatched = {round(p.get_x() + p.get_width() / 2 - 0.2): p.get_height() for p in fig.axes[2].patches
                if p.get_hatch()}
     differ = False
@@ -284,8 +286,9 @@ def test_converged_means_one_thing_in_the_console_summary_table_and_figure(tmp_p
         assert doc["cases"][str(case)]["converged"] == fraction
         assert doc["cases"][str(case)]["reached_1e-4"] == rows["reached_1e-4"].mean()
         assert hatched[case] == fraction
-        line = next(x for x in console.splitlines() if x.startswith(f"{case} "))
-        assert f"{fraction:.1%}" == line.split()[4], line  # case, name, runs, completed, converged
+        line = next(x for x in console.splitlines() if x.startswith("converged "))
+        cells = re.split(r"\s{2,}", line.strip())  # converged, then a column per case: "93.3% [70.2, 98.8]"
+        assert f"{fraction:.1%}" == cells[case].split()[0], line
         differ |= rows["converged"].mean() != rows["reached_1e-4"].mean()
     assert differ, "the test needs runs converged to the tolerance but not to 1e-4"
     assert "simulation.converged_tolerance" in doc["converged_means"]
