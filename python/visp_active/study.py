@@ -26,11 +26,14 @@ from __future__ import annotations
 
 import ctypes
 import hashlib
+import importlib.machinery
 import itertools
 import json
 import math
+import multiprocessing.context
 import os
 import signal
+import sys
 import threading
 import time
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
@@ -697,10 +700,45 @@ def _pool(workers: int, inherited: tuple[int, ...]) -> ProcessPoolExecutor:
     they start at once, with ViSP's libraries already loaded. Otherwise (a notebook, a program
     with threads of its own) fork could copy a lock another thread holds, and they come from a
     fork server, a fresh interpreter that first loads the ~270 shared libraries ViSP links
-    (0.4 s on the 2-core reference machine, a tenth of a 100-scenario study)."""
-    method = "fork" if threading.active_count() == 1 else "forkserver"
-    return ProcessPoolExecutor(max_workers=workers, mp_context=get_context(method),
+    (0.4 s on the 2-core reference machine, a tenth of a 100-scenario study), and that never
+    imports the caller's script (_WorkerContext)."""
+    if threading.active_count() == 1:
+        method, context = "fork", get_context("fork")
+    else:
+        method, context = "forkserver", _WorkerContext()
+    return ProcessPoolExecutor(max_workers=workers, mp_context=context,
                                initializer=_worker_init, initargs=(method, os.getpid(), inherited))
+
+
+_MAIN_LOCK = threading.Lock()
+
+
+class _WorkerProcess(multiprocessing.context.ForkServerProcess):
+    """A fork server's process that does not import the caller's __main__. multiprocessing
+    re-runs the main script in every new interpreter (to find functions pickled from it), so a
+    script calling Study.run() without an ``if __name__ == "__main__":`` guard would run again in
+    each worker and start pools of its own there. A worker runs only visp_active's functions:
+    while it is started, __main__ is given a spec named "__main__", which multiprocessing reads
+    as "nothing to import"."""
+
+    def start(self):
+        main = sys.modules["__main__"]
+        with _MAIN_LOCK:
+            had, spec = hasattr(main, "__spec__"), getattr(main, "__spec__", None)
+            main.__spec__ = importlib.machinery.ModuleSpec("__main__", None)
+            try:
+                super().start()
+            finally:
+                if had:
+                    main.__spec__ = spec
+                else:
+                    del main.__spec__
+
+
+class _WorkerContext(multiprocessing.context.ForkServerContext):
+    """The fork server's start method, with _WorkerProcess as its Process."""
+
+    Process = _WorkerProcess
 
 
 _PR_SET_PDEATHSIG = 1  # linux/prctl.h

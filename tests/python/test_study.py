@@ -302,3 +302,36 @@ def test_a_resumed_batch_says_what_it_found_and_what_it_ran_and_writes_the_same_
     again = pd.read_parquet(out / "runs.parquet")
     assert list(again.columns) == list(first.columns) and list(first.columns[:2]) == ["scenario", "case"]
     pd.testing.assert_frame_equal(again, first)
+
+
+_UNGUARDED = """
+import os, sys, threading, time
+from visp_active import Study
+with open(sys.argv[1], "a") as f:  # one line each time this top-level code runs
+    f.write(f"{{os.getpid()}}\\n")
+{thread}
+study = Study.from_spec({spec!r}).run(workers=2, progress=False)
+print(len(study.records), __spec__ is None)
+"""
+
+
+@pytest.mark.parametrize("caller", ["script", "script with a thread", "python -c"])
+def test_study_run_works_from_callers_without_a_main_guard(tmp_path, caller):
+    """Issue 18, point 8: workers never import the caller's script, with fork (no thread) or the
+    fork server (a thread of the caller's own). Without that, the script ran in each worker too
+    (its top-level code 3 times) and the pool broke."""
+    spec = _spec(scenarios=3, duration=1.0, cases=[1])
+    thread = ("threading.Thread(target=time.sleep, args=(60,), daemon=True).start()"
+              if caller == "script with a thread" else "")
+    code = _UNGUARDED.format(thread=thread, spec=spec)
+    ran = tmp_path / "ran.txt"
+    if caller == "python -c":
+        argv = [sys.executable, "-c", code, str(ran)]
+    else:
+        script = tmp_path / "unguarded.py"
+        script.write_text(code)
+        argv = [sys.executable, str(script), str(ran)]
+    done = subprocess.run(argv, capture_output=True, text=True, timeout=300, cwd=tmp_path)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert done.stdout.split() == ["3", "True"]  # every record; __main__.__spec__ (None when run as a file or -c) restored
+    assert len(ran.read_text().splitlines()) == 1
