@@ -335,3 +335,26 @@ def test_study_run_works_from_callers_without_a_main_guard(tmp_path, caller):
     assert done.returncode == 0, done.stderr[-2000:]
     assert done.stdout.split() == ["3", "True"]  # every record; __main__.__spec__ (None when run as a file or -c) restored
     assert len(ran.read_text().splitlines()) == 1
+
+
+def test_a_robot_study_records_the_poses_the_arm_cannot_reach_and_counts_them(tmp_path, capsys):
+    """Issue 18, point 10: a Viper 850 study over poses some of which the arm cannot reach (out
+    of its joint limits, or at the shoulder singularity) completes; those scenarios are records of
+    status "unreachable" with their message, counted by summarize like any other outcome."""
+    reachable = [-0.0414, -0.0263, 0.7503, 3.2865, -16.2349, -6.0186]
+    out_of_reach = [0.0478, -0.0101, 0.7899, 18.5601, -7.2699, -44.8466]
+    singular = [-0.0254, -0.0338, 0.7638, -15.6156, 4.4383, -7.051]
+    spec = {"study": {"scenarios": 1, "seed": 3, "cases": [1, 4]},
+            "base": {"robot.kind": "viper850", "simulation.duration": 0.5},
+            "vary": {"poses.initial": {"grid": [reachable, out_of_reach, singular]}}}
+    assert main(["batch", "--spec", str(_write(tmp_path, spec)), "--out", str(tmp_path / "s"), "--workers", "1",
+                 "--no-progress"]) == 0
+    records = _records(tmp_path / "s" / "runs.jsonl")
+    status = {i: {c: m["status"] for c, m in r["cases"].items()} for i, r in records.items()}
+    assert status == {0: {"1": "completed", "4": "completed"}, 1: {"1": "unreachable", "4": "unreachable"},
+                      2: {"1": "unreachable", "4": "unreachable"}}
+    assert "cannot reach" in records[1]["cases"]["1"]["message"] and "singularity" in records[2]["cases"]["1"]["message"]
+    summary = json.loads((tmp_path / "s" / "summary.json").read_text())
+    for case in ("1", "4"):
+        assert summary["cases"][case]["status"] == {"completed": 1, "unreachable": 2}
+    assert set(pd.read_parquet(tmp_path / "s" / "runs.parquet").query("scenario > 0")["status"]) == {"unreachable"}
