@@ -100,13 +100,18 @@ def _indices(journal):
     return sorted(json.loads(line)["index"] for line in journal.read_text().splitlines())
 
 
-def test_a_killed_batch_resumes_to_the_records_of_an_uninterrupted_one(tmp_path):
+@pytest.mark.parametrize("signum, status", [(signal.SIGKILL, -9), (signal.SIGINT, 130), (signal.SIGTERM, 143)],
+                         ids=["kill -9 of all", "SIGINT", "SIGTERM"])
+def test_an_interrupted_batch_resumes_to_the_records_of_an_uninterrupted_one(tmp_path, signum, status):
     spec = _write(tmp_path, _spec(16, duration=4.0))
     whole, cut = tmp_path / "whole", tmp_path / "cut"
     assert main(["batch", "--spec", str(spec), "--out", str(whole), "--workers", "2"]) == 0
     proc = _batch_in_background(spec, cut, 4)
-    os.killpg(proc.pid, signal.SIGKILL)  # the batch and its workers, mid-run
-    proc.wait()
+    if signum == signal.SIGKILL:
+        os.killpg(proc.pid, signal.SIGKILL)  # the batch and its workers, mid-run
+    else:
+        os.kill(proc.pid, signum)  # as Ctrl-C or `kill PID` does: the batch stops its workers itself
+    assert proc.wait() == status
     journal = cut / "runs.jsonl"
     written = journal.read_text().count("\n")
     assert 4 <= written < 16, "killed mid-batch"
