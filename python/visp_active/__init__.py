@@ -52,9 +52,10 @@ _HOME = {
     "experiment": ("PaperExperiment",),
     "results": ("CaseResult",),
     "study": ("Study", "StudySpec"),
+    "compare": ("Comparison",),
 }
 _MODULE_OF = {name: module for module, names in _HOME.items() for name in names}
-_SUBMODULES = ("_core", "_robots", "_vision", "_simulation", "_bench", "bench", "cli", "config", "experiment", "plots",
+_SUBMODULES = ("_core", "_robots", "_vision", "_simulation", "_bench", "bench", "cli", "compare", "config", "experiment", "plots",
                "results", "study", "sweep")
 
 __all__ = sorted(_MODULE_OF) + ["__version__"]

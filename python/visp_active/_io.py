@@ -41,7 +41,9 @@ def write_text(path: str | Path, text: str) -> None:
         tmp.write_text(text)
 
 
-MARKER = ".visp-active"  # in every folder visp-active owns: {"kind": "paper" | "study", "files": [...]}
+MARKER = ".visp-active"  # in every folder visp-active owns: {"kind": "paper" | "study" | "compare", "files": [...]}
+# the kinds of output published whole (OutputSet): a new set replaces the folder, so a user's file there is refused
+WHOLE_SETS = ("paper", "compare")
 TMP_MARKER = ".visp-active-tmp"  # inside a temporary folder visp-active made: only those are stale temporaries
 PATH_MAX, NAME_MAX = 4096, 255
 NAME_ROOM = len(".tmp-") + 8 + 2  # what a temporary or lock name adds to --out's last component
@@ -232,7 +234,7 @@ def _marker(folder: Path) -> dict | None:
 
 
 def folder_kind(folder: Path) -> str | None:
-    """The kind of output a folder holds ("paper", "study"), None when it has no marker; a study
+    """The kind of output a folder holds ("paper", "study", "compare"), None when it has no marker; a study
     folder written before markers is known by its study.json."""
     doc = _marker(folder)
     if doc is not None:
@@ -247,7 +249,7 @@ def folder_kind(folder: Path) -> str | None:
 
 
 def foreign_files(out: Path) -> list[str]:
-    """The files of a paper set's folder that its marker does not list: a user's, which a new set
+    """The files of a paper or compare set's folder that its marker does not list: a user's, which a new set
     would replace; [] when every file is visp-active's."""
     doc = _marker(out) or {}
     listed = doc.get("files") if isinstance(doc.get("files"), list) else []
@@ -264,8 +266,8 @@ def foreign_files(out: Path) -> list[str]:
 def check_output_folder(out: Path, kind: str, what: str) -> None:
     """A folder may receive output of ``kind`` when it is new, empty, or holds that kind already:
     ValueError naming it otherwise (a folder of a user's files, or another kind of output); a
-    paper set whose folder holds files it did not write is refused, naming the first (a new set
-    replaces the folder whole)."""
+    set published whole (WHOLE_SETS: paper, compare) whose folder holds files it did not write is
+    refused, naming the first (a new set replaces the folder whole)."""
     if out.is_symlink() and not out.exists():
         raise BadPath(f"{what} {out}: a dangling symbolic link")
     if out.exists() and not out.is_dir():
@@ -281,7 +283,7 @@ def check_output_folder(out: Path, kind: str, what: str) -> None:
                       f"or one visp-active wrote")
     if found != kind:
         raise BadPath(f"{what} {out}: holds visp-active's {found} output, not a {kind} set; give another folder")
-    if kind == "paper":
+    if kind in WHOLE_SETS:
         foreign = foreign_files(out)
         if foreign:
             raise BadPath(f"{what} {out}: holds {out / foreign[0]}, which visp-active did not write"

@@ -1,4 +1,4 @@
-"""Command line: ``visp-active paper|batch|summarize|bench``.
+"""Command line: ``visp-active paper|batch|summarize|compare|bench``.
 
 Exit statuses (visp_active._errors): 0 done (``paper``: every case completed and converged), 1 a
 named outcome (``paper``: a case ended early, "unreachable", "target_lost", "point_behind_camera",
@@ -75,6 +75,15 @@ def _parser() -> argparse.ArgumentParser:
                        help="progress bar on stderr (default: when stderr is a terminal)")
     summarize = sub.add_parser("summarize", help="runs.parquet, summary.json and summary.png of a study folder")
     summarize.add_argument("out", metavar="DIR", help="the study folder (a partial batch works)")
+    compare = sub.add_parser("compare", help="study B against study A over the same draws, scenario by scenario")
+    compare.add_argument("a", metavar="DIR_A", help="study folder A (the reference; a partial batch works)")
+    compare.add_argument("b", metavar="DIR_B", help="study folder B: A's spec with a [base] setting changed")
+    compare.add_argument("--out", required=True,
+                         help="output folder (new, empty or an earlier comparison's, replaced whole): compare.json, "
+                              "compare.parquet, compare.png, report.html")
+    compare.add_argument("--by", metavar="KEY",
+                         help="compare.png: one line per value of a varied key (per quartile of a number; a vector's "
+                              "component as KEY[j])")
     bench = sub.add_parser("bench", help="benchmarks (closed-loop image throughput, ...)")
     bench.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
     bench.add_argument("--repeats", type=int, default=5, help="repeats per figure (default 5)")
@@ -260,7 +269,32 @@ def _run_summarize(args) -> int:
     return 0
 
 
-COMMANDS = {"paper": _run_paper, "batch": _run_batch, "summarize": _run_summarize, "bench": _run_bench}
+def _run_compare(args) -> int:
+    from .compare import HEADLINE, Comparison, _fraction, _interval, _p
+
+    comparison = Comparison.from_folders(args.a, args.b)  # refusals: ConfigError, exit 2 (main)
+    paths = comparison.write(args.out, by=args.by, what="--out")
+    s = comparison.summary
+    changed = ", ".join(f"{k} {v['a']} -> {v['b']}" for k, v in s["differences"].items())
+    print(f"B against A: {changed}; {s['matched']} of {s['scenarios']} scenarios matched "
+          f"(done: A {s['a']['done']}, B {s['b']['done']})")
+    print(f"{'case':<12}{'metric':<14}{'pairs':>6}  {'median B/A [95 %]':<28}{'B lower':>8}{'B higher':>9}"
+          f"{'equal':>6}{'sign p':>9}")
+    for case, d in s["per_case"].items():
+        for m in (m for m in HEADLINE if m in d["metrics"]):
+            doc = d["metrics"][m]
+            print(f"{case + ' ' + d['name']:<12}{m:<14}{doc['pairs']:>6}  {_interval(doc['ratio']):<28}"
+                  f"{doc['b_lower']:>8}{doc['b_higher']:>9}{doc['equal']:>6}{_p(doc['sign_test_p']):>9}")
+        c = d["converged"]
+        print(f"{'':<12}{'converged':<14}A {_fraction(c, 'a')}, B {_fraction(c, 'b')}; A only {c['a_only']}, "
+              f"B only {c['b_only']}; p {_p(c['sign_test_p'])}")
+    say(f"times never reached count as the duration; every metric in compare.json; wrote "
+        f"{', '.join(str(p) for p in paths.values())}", sys.stdout)
+    return 0
+
+
+COMMANDS = {"paper": _run_paper, "batch": _run_batch, "summarize": _run_summarize, "compare": _run_compare,
+            "bench": _run_bench}
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -643,6 +643,13 @@ class Study:
         """ECDFs of t_nu_1pct and of z_final per case, and the success rates; returns the Figure."""
         return plot_summary(self.results, self.spec, path)
 
+    def compare(self, other: "Study"):
+        """``other`` (B) against this study (A) over the scenarios done in both, matched scenario
+        by scenario: a visp_active.compare.Comparison (ConfigError when their draws differ)."""
+        from .compare import Comparison
+
+        return Comparison(self, other)
+
 
 WORKERS_PER_CORE = 4  # the most local workers: this many per core (and never more than the scenarios left)
 
