@@ -204,7 +204,7 @@ class Comparison:
                               f"{key}[{size - 1}]")
         per_scenario = self.table.groupby("scenario")[by].first()
         bins = pd.qcut(per_scenario, 4, duplicates="drop")  # fewer than 4 when values repeat (a tiny study)
-        labels = [f"Q{j + 1} {by} [{iv.left:.3g}, {iv.right:.3g}]" for j, iv in enumerate(bins.cat.categories)]
+        labels = [f"Q{j + 1} [{iv.left:.3g}, {iv.right:.3g}]" for j, iv in enumerate(bins.cat.categories)]
         return labels, self.table["scenario"].map(bins.cat.codes).to_numpy(int)
 
     def plot(self, path: str | Path | None = None, by: str | None = None):
@@ -227,6 +227,7 @@ class Comparison:
                           layout="constrained")
         axes = fig.subplots(max(1, len(shown)), len(self.cases), squeeze=False)
         colours = matplotlib.colormaps["viridis"](np.linspace(0.0, 0.85, len(labels)))
+        sizes = np.bincount(which[self.table["case"].to_numpy() == self.cases[0]], minlength=len(labels))
         for row, m in enumerate(shown):
             for col, case in enumerate(self.cases):
                 ax = axes[row][col]
@@ -235,18 +236,25 @@ class Comparison:
                 for j, label in enumerate(labels):
                     ratio = self.table.loc[in_case & (which == j), f"{m}_ratio"].dropna().to_numpy(float)
                     colour = CASE_COLORS[case] if by is None else colours[j]
-                    drawn.append(_ecdf(ax, ratio, colour, f"{label} ({ratio.size})"))
-                ax.axvline(1.0, color="grey", ls="--", lw=1)
-                if any(d.size for d in drawn):  # a log axis with nothing on it warns
-                    _ratio_axis(ax, np.concatenate(drawn))
+                    drawn.append(_ecdf(ax, ratio, colour))
+                ratios = np.concatenate(drawn)
+                if ratios.size:  # a log axis with nothing on it warns
+                    ax.axvline(1.0, color="grey", ls="--", lw=1)
+                    _ratio_axis(ax, ratios)
                 else:
+                    ax.set_xticks([])
                     ax.text(0.5, 0.5, "no pair with A > 0", transform=ax.transAxes, ha="center", fontsize=8)
                 ax.set(ylim=(0, 1.02), xlabel=f"{m}: B / A", title=f"case {case}: {CASE_NAMES[case]}")
                 ax.grid(alpha=0.3)
                 if col == 0:
                     ax.set_ylabel("fraction of scenarios")
-                if by is not None and row == 0 and col == 0:
-                    ax.legend(fontsize=6, title=by, title_fontsize=6, loc="upper left")
+        if by is not None:  # below the panels, where it hides no line
+            from matplotlib.lines import Line2D
+
+            handles = [Line2D([], [], color=colours[j], label=f"{label}: {sizes[j]} scenarios")
+                       for j, label in enumerate(labels)]
+            fig.legend(handles=handles, loc="outside lower center", ncols=min(4, len(labels)), fontsize=8, title=by,
+                       title_fontsize=8)
         fig.suptitle(f"B / A per scenario ({len(self.matched)} of {self.a.spec.total} matched; left of 1: B lower)",
                      fontsize=10)
         return _finish(fig, path)
@@ -301,7 +309,7 @@ class Comparison:
         ])
 
 
-def _ecdf(ax, values: np.ndarray, colour, label: str) -> np.ndarray:
+def _ecdf(ax, values: np.ndarray, colour) -> np.ndarray:
     """Draws the ECDF of ``values`` at their positive ones (zeros, which a log axis cannot show,
     raise its start); returns the values drawn."""
     x = np.sort(values)
@@ -310,17 +318,25 @@ def _ecdf(ax, values: np.ndarray, colour, label: str) -> np.ndarray:
     if positive.size:
         # from the fraction below the first value drawn, so that its step shows too
         ax.step(np.concatenate([positive[:1], positive]), np.arange(zeros, x.size + 1) / x.size, where="post",
-                color=colour, label=label)
+                color=colour)
     return positive
 
 
 def _ratio_axis(ax, ratios: np.ndarray) -> None:
-    """A log axis of ratios, as far on each side of 1 (a ratio r and 1 / r equally far), with
-    ticks its width can label without overlap: linear steps within 0.7 of a decade (where
-    matplotlib would label every minor tick), 1-2-5 within 2.5 decades, decades beyond."""
+    """A log axis of ratios, as far on each side of 1 (a ratio r and 1 / r equally far) as the
+    middle 95 % of them (a few far ratios would squeeze the rest into a line; how many lie beyond
+    is written on the panel), with ticks its width can label without overlap: linear steps
+    within 0.7 of a decade (where matplotlib would label every minor tick), 1-2-5 within 2.5
+    decades, decades beyond."""
     from matplotlib.ticker import FuncFormatter, LogLocator, MaxNLocator, NullFormatter
 
-    reach = 1.08 * max(1.05, float(ratios.max()), 1.0 / float(ratios.min()))
+    low, high = np.quantile(ratios, [0.025, 0.975])
+    reach = 1.08 * max(1.05, float(high), 1.0 / float(low))
+    beyond = int(np.sum((ratios < 1.0 / reach) | (ratios > reach)))
+    if beyond:
+        ax.text(0.03, 0.97, f"{beyond} beyond the axis", transform=ax.transAxes, va="top", fontsize=7)
+    elif np.all(ratios == 1.0):
+        ax.text(0.03, 0.97, f"B = A in all {ratios.size}", transform=ax.transAxes, va="top", fontsize=7)
     ax.set_xscale("log")
     ax.set_xlim(1.0 / reach, reach)
     span = 2.0 * np.log10(reach)
@@ -343,7 +359,7 @@ def _interval(doc: dict) -> str:
     if doc["median"] is None:
         return "-"
     low, high = doc["median_ci"]
-    return f"{doc['median']:.3g} [{low:.3g}, {high:.3g}]"
+    return f"{doc['median']:.4g} [{low:.4g}, {high:.4g}]"  # 4 digits: ratios near 1 differ in the third
 
 
 def _p(p: float | None) -> str:

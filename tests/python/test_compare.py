@@ -116,7 +116,7 @@ def test_study_compare_from_python_is_the_command(studies, compared):
     assert {k: v for k, v in folders.summary.items() if k not in ("a", "b")} == \
         {k: v for k, v in doc.items() if k not in ("a", "b", "by")}
     labels, which = comparison.groups("poses.initial[2]")  # quartiles of a box's component
-    assert labels[0].startswith("Q1 poses.initial[2]") and set(which) <= set(range(len(labels)))
+    assert labels[0].startswith("Q1 [") and set(which) <= set(range(len(labels)))
     z = comparison.table["poses.initial[2]"].to_numpy()
     assert all(z[which == j].max() <= z[which == j + 1].min() for j in range(len(labels) - 1)), "ordered by value"
 
@@ -243,7 +243,9 @@ def test_the_figure_has_no_clipped_text(studies, tmp_path, by):
     case1_z = axes[len(CASES)]
     assert case1_z.get_xscale() == "log" and case1_z.lines, "the ratios of case 1 drawn on a log axis"
     if by == "observer.chi_hat0":
-        assert [t.get_text() for t in axes[0].get_legend().get_texts()] == ["0.8 (2)", "1.5 (2)"]
+        assert [t.get_text() for t in fig.legends[0].get_texts()] == ["0.8: 2 scenarios", "1.5: 2 scenarios"]
+    texts = [t.get_text() for ax in axes[CASES.index(2)::len(CASES)] for t in ax.texts]
+    assert texts == ["B = A in all 4"] * 2, "case 2 does not use active.k_d: said on its panels"
 
 
 class _Page(html.parser.HTMLParser):
