@@ -136,6 +136,14 @@ def test_a_partial_side_is_matched_on_the_scenarios_done_in_both(studies, tmp_pa
     assert "2 of 4 scenarios done in both" in (tmp_path / "c" / "report.html").read_text()
 
 
+def test_the_cases_of_both_are_compared(studies):
+    _, a, _ = studies
+    b = Study.from_spec(_spec(3.0, cases=[1])).run(workers=1)  # in memory, case 1 alone
+    comparison = a.compare(b)
+    assert comparison.cases == [1] and list(comparison.summary["per_case"]) == ["1"]
+    assert set(comparison.table["case"]) == {1} and len(comparison.table) == 4
+
+
 def _study_folder(path, spec: dict):
     """A study folder as batch makes it before any scenario is done: study.json and the marker."""
     spec = StudySpec.from_dict(spec)
