@@ -66,6 +66,58 @@ def say(message: str, stream=None) -> None:
     print(escape(str(message)), file=sys.stderr if stream is None else stream)
 
 
+class _ReaderMayLeave:
+    """stdout or stderr of the program: once its reader has gone (``visp-active summarize D | head``)
+    the rest of what it prints is dropped instead of raising BrokenPipeError, so the command still
+    completes, writes its files and exits with its own status. The stream's descriptor is pointed
+    at /dev/null, so the interpreter's last flush cannot fail either."""
+
+    def __init__(self, stream):
+        self._stream = stream
+
+    def write(self, text):
+        try:
+            return self._stream.write(text)
+        except BrokenPipeError:
+            self._drop()
+            return len(text)
+
+    def flush(self):
+        try:
+            self._stream.flush()
+        except BrokenPipeError:
+            self._drop()
+
+    def _drop(self):
+        null = os.open(os.devnull, os.O_WRONLY)
+        try:
+            os.dup2(null, self._stream.fileno())
+        finally:
+            os.close(null)
+        try:
+            self._stream.flush()  # what was buffered goes to /dev/null now
+        except (BrokenPipeError, ValueError):
+            pass
+
+    def __getattr__(self, name):
+        return getattr(self._stream, name)
+
+
+def tolerate_leaving_readers():
+    """Wraps sys.stdout and sys.stderr in _ReaderMayLeave for the program's run; returns the
+    function that flushes them and puts the originals back."""
+    saved = sys.stdout, sys.stderr
+    sys.stdout, sys.stderr = (_ReaderMayLeave(s) if s is not None else s for s in saved)
+
+    def restore():
+        for stream in (sys.stdout, sys.stderr):
+            if stream is not None:
+                stream.flush()
+        sys.stdout, sys.stderr = saved
+
+    return restore
+
+
 def environment_message(err: OSError) -> str | None:
     """The one line for an OSError the machine caused, naming the path; None for another OSError."""
     if err.errno not in _ENVIRONMENT_ERRNOS:

@@ -300,6 +300,15 @@ COMMANDS = {"paper": _run_paper, "batch": _run_batch, "summarize": _run_summariz
 def main(argv: list[str] | None = None) -> int:
     """Runs a command and returns its exit status (see the module docstring): whatever goes wrong
     ends in one line on stderr and a status that says what kind of thing it was."""
+    restore_output = _errors.tolerate_leaving_readers() if argv is None else None  # `visp-active ... | head`
+    try:
+        return _main(argv)
+    finally:
+        if restore_output is not None:
+            restore_output()
+
+
+def _main(argv: list[str] | None) -> int:
     args = _parser().parse_args(argv)  # a wrong argument: the usage line and one line through say(), status 2
     restore = None
     import threading

@@ -170,6 +170,35 @@ def test_an_interrupted_batch_exits_130_or_143_with_one_line_and_no_worker_left(
     assert not alive, f"workers left: {alive}"
 
 
+@pytest.mark.parametrize("command", ["--help", "batch", "summarize", "batch, stderr closed too"])
+def test_a_reader_that_leaves_costs_no_output_file_and_no_error(tmp_path, command):
+    """`visp-active ... | head`: the reader of stdout (and stderr) gone before the command prints,
+    every write is dropped, never an internal error (BrokenPipeError); the command completes,
+    writes its files and exits with its own status."""
+    spec = tmp_path / "s.toml"
+    spec.write_text("[study]\nscenarios = 2\ncases = [4]\n[base]\n\"simulation.duration\" = 0.3\n")
+    out = tmp_path / "study"
+    if command == "summarize":
+        assert main(["batch", "--spec", str(spec), "--out", str(out), "--no-progress"]) == 0
+        (out / "summary.json").unlink()
+    argv = {"--help": ["--help"], "summarize": ["summarize", str(out)]}.get(
+        command, ["batch", "--spec", str(spec), "--out", str(out), "--no-progress"])
+    closed_err = command.endswith("stderr closed too")
+    proc = subprocess.Popen([sys.executable, "-m", "visp_active.cli", *argv], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    proc.stdout.close()  # the reader leaves at once: the first flush meets a closed pipe
+    if closed_err:
+        proc.stderr.close()
+        err = ""
+    assert proc.wait(timeout=120) == 0
+    if not closed_err:
+        err = proc.stderr.read()
+        proc.stderr.close()
+    assert "internal error" not in err and "Broken" not in err and "Exception ignored" not in err, err
+    if command != "--help":
+        assert (out / "summary.json").is_file() and (out / "runs.parquet").is_file()
+
+
 # --- the file system: symlinks, kinds of folders, patterns ---------------------------------------
 def _victim(tmp_path) -> Path:
     victim = tmp_path / "victim.txt"
