@@ -52,10 +52,11 @@ _HOME = {
     "experiment": ("PaperExperiment",),
     "results": ("CaseResult",),
     "study": ("Study", "StudySpec"),
+    "compare": ("Comparison",),
 }
 _MODULE_OF = {name: module for module, names in _HOME.items() for name in names}
-_SUBMODULES = ("_core", "_robots", "_vision", "_simulation", "_bench", "bench", "cli", "config", "experiment", "plots",
-               "report", "results", "stats", "study", "summary", "sweep")
+_SUBMODULES = ("_core", "_robots", "_vision", "_simulation", "_bench", "bench", "cli", "compare", "config",
+               "experiment", "plots", "report", "results", "stats", "study", "summary", "sweep")
 
 __all__ = sorted(_MODULE_OF) + ["__version__"]
 

@@ -103,13 +103,18 @@ def _indices(journal):
     return sorted(json.loads(line)["scenario"] for line in journal.read_text().splitlines())
 
 
-def test_a_killed_batch_resumes_to_the_records_of_an_uninterrupted_one(tmp_path):
+@pytest.mark.parametrize("signum, status", [(signal.SIGKILL, -9), (signal.SIGINT, 130), (signal.SIGTERM, 143)],
+                         ids=["kill -9 of all", "SIGINT", "SIGTERM"])
+def test_an_interrupted_batch_resumes_to_the_records_of_an_uninterrupted_one(tmp_path, signum, status):
     spec = _write(tmp_path, _spec(16, duration=4.0))
     whole, cut = tmp_path / "whole", tmp_path / "cut"
     assert main(["batch", "--spec", str(spec), "--out", str(whole), "--workers", "2"]) == 0
     proc = _batch_in_background(spec, cut, 4)
-    os.killpg(proc.pid, signal.SIGKILL)  # the batch and its workers, mid-run
-    proc.wait()
+    if signum == signal.SIGKILL:
+        os.killpg(proc.pid, signal.SIGKILL)  # the batch and its workers, mid-run
+    else:
+        os.kill(proc.pid, signum)  # as Ctrl-C or `kill PID` does: the batch stops its workers itself
+    assert proc.wait() == status
     journal = cut / "runs.jsonl"
     written = journal.read_text().count("\n")
     assert 4 <= written < 16, "killed mid-batch"
@@ -341,3 +346,59 @@ def test_the_scenario_has_one_name_and_journals_of_the_previous_version_still_re
     s = StudySpec.from_dict(spec)
     assert read_journal(tmp_path / "cut" / "runs.jsonl", s) == read_journal(tmp_path / "new" / "runs.jsonl", s)
     assert (tmp_path / "cut" / "summary.json").read_bytes() == (tmp_path / "new" / "summary.json").read_bytes()
+
+
+_UNGUARDED = """
+import os, sys, threading, time
+from visp_active import Study
+with open(sys.argv[1], "a") as f:  # one line each time this top-level code runs
+    f.write(f"{{os.getpid()}}\\n")
+{thread}
+study = Study.from_spec({spec!r}).run(workers=2, progress=False)
+print(len(study.records), __spec__ is None)
+"""
+
+
+@pytest.mark.parametrize("caller", ["script", "script with a thread", "python -c"])
+def test_study_run_works_from_callers_without_a_main_guard(tmp_path, caller):
+    """Issue 18, point 8: workers never import the caller's script, with fork (no thread) or the
+    fork server (a thread of the caller's own). Without that, the script ran in each worker too
+    (its top-level code 3 times) and the pool broke."""
+    spec = _spec(scenarios=3, duration=1.0, cases=[1])
+    thread = ("threading.Thread(target=time.sleep, args=(60,), daemon=True).start()"
+              if caller == "script with a thread" else "")
+    code = _UNGUARDED.format(thread=thread, spec=spec)
+    ran = tmp_path / "ran.txt"
+    if caller == "python -c":
+        argv = [sys.executable, "-c", code, str(ran)]
+    else:
+        script = tmp_path / "unguarded.py"
+        script.write_text(code)
+        argv = [sys.executable, str(script), str(ran)]
+    done = subprocess.run(argv, capture_output=True, text=True, timeout=300, cwd=tmp_path)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert done.stdout.split() == ["3", "True"]  # every record; __main__.__spec__ (None when run as a file or -c) restored
+    assert len(ran.read_text().splitlines()) == 1
+
+
+def test_a_robot_study_records_the_poses_the_arm_cannot_reach_and_counts_them(tmp_path, capsys):
+    """Issue 18, point 10: a Viper 850 study over poses some of which the arm cannot reach (out
+    of its joint limits, or at the shoulder singularity) completes; those scenarios are records of
+    status "unreachable" with their message, counted by summarize like any other outcome."""
+    reachable = [-0.0414, -0.0263, 0.7503, 3.2865, -16.2349, -6.0186]
+    out_of_reach = [0.0478, -0.0101, 0.7899, 18.5601, -7.2699, -44.8466]
+    singular = [-0.0254, -0.0338, 0.7638, -15.6156, 4.4383, -7.051]
+    spec = {"study": {"scenarios": 1, "seed": 3, "cases": [1, 4]},
+            "base": {"robot.kind": "viper850", "simulation.duration": 0.5},
+            "vary": {"poses.initial": {"grid": [reachable, out_of_reach, singular]}}}
+    assert main(["batch", "--spec", str(_write(tmp_path, spec)), "--out", str(tmp_path / "s"), "--workers", "1",
+                 "--no-progress"]) == 0
+    records = _records(tmp_path / "s" / "runs.jsonl")
+    status = {i: {c: m["status"] for c, m in r["cases"].items()} for i, r in records.items()}
+    assert status == {0: {"1": "completed", "4": "completed"}, 1: {"1": "unreachable", "4": "unreachable"},
+                      2: {"1": "unreachable", "4": "unreachable"}}
+    assert "cannot reach" in records[1]["cases"]["1"]["message"] and "singularity" in records[2]["cases"]["1"]["message"]
+    summary = json.loads((tmp_path / "s" / "summary.json").read_text())
+    for case in ("1", "4"):
+        assert summary["cases"][case]["status"] == {"completed": 1, "unreachable": 2}
+    assert set(pd.read_parquet(tmp_path / "s" / "runs.parquet").query("scenario > 0")["status"]) == {"unreachable"}
