@@ -21,7 +21,7 @@ import numpy as np
 from . import _io, report, stats
 from .config import ConfigError, config_items
 from .results import CASE_COLORS, CASE_NAMES
-from .study import STRICT, Study, StudySpec, _chooser, _json_safe, _load_records, _short, results_frame
+from .study import STRICT, Study, StudySpec, _json_safe, _load_records, _short, results_frame
 
 __all__ = ["Comparison", "check_comparable", "run_settings"]
 
@@ -177,35 +177,16 @@ class Comparison:
         return _json_safe(doc)
 
     def groups(self, by: str | None) -> tuple[list[str], np.ndarray]:
-        """The table's rows grouped by a varied key: one group per value of a choice or a grid,
-        per quartile of a number (a component "key[j]" of a vector). (labels, each row's label
-        index); one group without ``by``. ConfigError naming the key when it is not varied."""
-        import pandas as pd
-
-        rows = len(self.table)
+        """The table's rows grouped by a varied key (summary.factor: one group per value of a
+        choice or a grid, per quartile of a number or a vector's component "key[j]"): (labels,
+        each row's label index); one group without ``by``. ConfigError naming the key when it is
+        not varied."""
         if by is None:
-            return ["all"], np.zeros(rows, int)
-        vary = self.a.spec.vary
-        key = by.split("[")[0]
-        dist = vary.get(key)
-        if dist is None:
-            raise ConfigError(f"--by {_short(by)}: not a varied key of the studies (varied: "
-                              f"{', '.join(sorted(vary)) or 'none'})")
-        if "low" not in dist:
-            if by != key:
-                raise ConfigError(f"--by {_short(by)}: '{key}' is a choice or a grid; give it whole")
-            choose = _chooser(dist)
-            which = self.table["scenario"].map({i: choose(self.a.records[i]["parameters"].get(key))
-                                                for i in self.matched})
-            return [_label(v) for v in dist.get("values") or dist.get("grid")], which.to_numpy(int)
-        if by not in self.table:
-            size = sum(c.startswith(key + "[") for c in self.table.columns)
-            raise ConfigError(f"--by {_short(by)}: '{key}' is a vector of {size}; give one component, {key}[0] to "
-                              f"{key}[{size - 1}]")
-        per_scenario = self.table.groupby("scenario")[by].first()
-        bins = pd.qcut(per_scenario, 4, duplicates="drop")  # fewer than 4 when values repeat (a tiny study)
-        labels = [f"Q{j + 1} [{iv.left:.3g}, {iv.right:.3g}]" for j, iv in enumerate(bins.cat.categories)]
-        return labels, self.table["scenario"].map(bins.cat.codes).to_numpy(int)
+            return ["all"], np.zeros(len(self.table), int)
+        from .summary import factor
+
+        labels, which, _ = factor(self.a.spec, self.table, by, "the studies")
+        return labels, which
 
     def plot(self, path: str | Path | None = None, by: str | None = None):
         """compare.png: per case (columns) the ECDF of the ratio B / A of t_nu_1pct and of z_final

@@ -21,7 +21,7 @@ from . import _io, report, stats
 from .config import ConfigError
 from .results import CASE_COLORS, CASE_NAMES, after_norm_phase
 from .study import METRICS, STRICT, STRICT_TOLERANCE, StudySpec, _chooser, _failed, _json_safe, _load_records, \
-    results_frame
+    _short, results_frame
 from .sweep import CLAIM_CASES, CLAIMS, claims_of
 
 __all__ = ["FIGURE_FORMATS", "PAIRED", "outcome_table", "plot_summary", "study_claims", "summarize",
@@ -289,57 +289,51 @@ LEFT_IN, RIGHT_IN, GAP_IN = 0.56, 0.16, 0.22  # the y tick labels and label; the
 TICKS_IN, PAD_IN = 0.16, 0.06  # x tick labels (a log axis' 10^-5 is the tallest), and between texts
 
 
-def factor(spec: StudySpec, frame, key: str) -> tuple[np.ndarray, list[str], bool]:
-    """--by KEY: the group of each row of ``frame`` (0, 1, ...), the groups' labels and whether they
-    are ordered. A list's or a grid's values are the groups (at most MAX_GROUPS); a number drawn
-    in a box, or a vector's component ("poses.initial[2]"), is cut at its quartiles over the
-    scenarios. ConfigError naming --by for a key the study does not vary."""
-    base, _, rest = key.partition("[")
-    component = None
-    if rest:
-        if not rest.endswith("]") or not rest[:-1].isdigit():
-            raise ConfigError(f"--by {key}: expected KEY or KEY[i] for a vector's component i")
-        component = int(rest[:-1])
-    dist = spec.vary.get(base)
+def factor(spec: StudySpec, frame, by: str, what: str = "the study") -> tuple[list[str], np.ndarray, bool]:
+    """--by KEY over a results table (results_frame, or compare's): the groups' labels, the group
+    of each row of ``frame`` (0, 1, ...) and whether the groups are in an order. A list's or a
+    grid's values are the groups (at most MAX_GROUPS); a number drawn in a box, or a vector's
+    component ("poses.initial[2]"), is cut at its quartiles over the scenarios (fewer groups
+    when values repeat). ConfigError naming --by and ``what`` for a key that is not varied."""
+    import pandas as pd
+
+    key, _, rest = by.partition("[")
+    dist = spec.vary.get(key)
     if dist is None:
-        varied = ", ".join(sorted(spec.vary)) or "none"
-        raise ConfigError(f"--by {key}: not a key this study varies (varied: {varied})")
-    if "low" in dist:
-        length = len(dist["low"]) if isinstance(dist["low"], list) else None
-        if length is None and component is not None:
-            raise ConfigError(f"--by {key}: {base} is a number, not a vector; give --by {base}")
-        if length is not None and (component is None or component >= length):
-            raise ConfigError(f"--by {key}: {base} is a vector; give one of its components, {base}[0] to "
-                              f"{base}[{length - 1}]")
-        return _quartiles(frame, key if length is not None else base)
-    if component is not None:
-        raise ConfigError(f"--by {key}: {base} is a list of values; give --by {base}")
-    values = dist.get("values") or dist.get("grid")
-    if len(values) > MAX_GROUPS:
-        raise ConfigError(f"--by {key}: {len(values)} values, more than the {MAX_GROUPS} colours one can tell apart")
-    choose = _chooser(dist)
-    columns = [c for c in frame.columns if c.startswith(base + "[")]
-    firsts = frame.drop_duplicates("scenario")
-    if base in frame:
-        picked = {s: choose(v) for s, v in zip(firsts["scenario"], firsts[base])}
-    else:  # a vector or a list of points, one column per component: the value back from its components
-        shape = np.shape(values[0])
-        picked = {s: choose(np.reshape(row, shape).tolist())
-                  for s, row in zip(firsts["scenario"], firsts[columns].to_numpy(float))}
-    group = frame["scenario"].map(picked).to_numpy()
-    numbers = all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in values)
-    return group, [_label(v) for v in values], numbers
+        raise ConfigError(f"--by {_short(by)}: not a varied key of {what} (varied: "
+                          f"{', '.join(sorted(spec.vary)) or 'none'})")
+    if rest and (not rest.endswith("]") or not rest[:-1].isdigit()):
+        raise ConfigError(f"--by {_short(by)}: expected KEY, or KEY[i] for a vector's component i")
+    if "low" not in dist:
+        if rest:
+            raise ConfigError(f"--by {_short(by)}: '{key}' is a choice or a grid; give it whole")
+        values = dist.get("values") or dist.get("grid")
+        if len(values) > MAX_GROUPS:
+            raise ConfigError(f"--by {_short(by)}: {len(values)} values, more than the {MAX_GROUPS} colours one can "
+                              f"tell apart")
+        choose = _chooser(dist)
+        firsts = frame.drop_duplicates("scenario")
+        if key in frame:
+            picked = dict(zip(firsts["scenario"], map(choose, firsts[key].map(_plain))))
+        else:  # a vector or a list of points: one column per component, the value back from them
+            columns = [c for c in frame.columns if c.startswith(key + "[")]
+            picked = {i: choose([_plain(v) for v in row])
+                      for i, row in zip(firsts["scenario"], firsts[columns].itertuples(index=False))}
+        numbers = all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in values)
+        return [_label(v) for v in values], frame["scenario"].map(picked).to_numpy(int), numbers
+    if isinstance(dist["low"], list) != bool(rest) or (rest and by not in frame):
+        size = len(dist["low"]) if isinstance(dist["low"], list) else 0
+        raise ConfigError(f"--by {_short(by)}: '{key}' is a vector of {size}; give one component, {key}[0] to "
+                          f"{key}[{size - 1}]" if size else f"--by {_short(by)}: '{key}' is a number; give it whole")
+    per_scenario = frame.groupby("scenario")[by].first()
+    bins = pd.qcut(per_scenario, 4, duplicates="drop")  # fewer than 4 when values repeat (a tiny study)
+    labels = [f"Q{j + 1} [{iv.left:.3g}, {iv.right:.3g}]" for j, iv in enumerate(bins.cat.categories)]
+    return labels, frame["scenario"].map(bins.cat.codes).to_numpy(int), True
 
 
-def _quartiles(frame, column: str) -> tuple[np.ndarray, list[str], bool]:
-    x = frame[column].to_numpy(float)
-    edges = np.quantile(frame.drop_duplicates("scenario")[column].to_numpy(float), [0.25, 0.5, 0.75])
-    group = np.searchsorted(edges, x, side="right")
-    labels = []
-    for q in range(4):
-        inside = x[group == q]
-        labels.append(f"Q{q + 1}: {inside.min():.3g} to {inside.max():.3g}" if inside.size else f"Q{q + 1}: none")
-    return group, labels, True
+def _plain(value):
+    """A table's cell as the record held it: parquet gives a list back as an array."""
+    return value.tolist() if hasattr(value, "tolist") else value
 
 
 def _label(value) -> str:
@@ -543,7 +537,7 @@ def _group_colors(count: int, ordered: bool) -> list:
 def _by_factor(fig, renderer, df, spec, duration, header, groups):
     from matplotlib.lines import Line2D
 
-    group, names, ordered = groups
+    names, group, ordered = groups
     present = [j for j in range(len(names)) if np.any(group == j)]
     colors = dict(zip(range(len(names)), _group_colors(len(names), ordered)))
     handles = [Line2D([], [], color=colors[j], lw=1.5) for j in present]

@@ -13,7 +13,7 @@ import pytest
 from PIL import Image
 
 from report_check import check_report, open_in_browser, shows
-from visp_active import PaperExperiment, Study, StudySpec, bench, stats, summary
+from visp_active import ConfigError, PaperExperiment, Study, StudySpec, bench, stats, summary
 from visp_active.cli import main
 from visp_active.study import read_journal
 from visp_active.sweep import CLAIMS, check_claims
@@ -231,10 +231,10 @@ def test_by_a_key_draws_one_ecdf_per_value_in_each_case_panel(synthetic, tmp_pat
     assert [t.get_text() for t in fig.legends[0].get_texts()] == ["250", "500", "1000"]
 
 
-@pytest.mark.parametrize("by, reason", [("control.kp", "not a key this study varies"),
-                                        ("poses.initial", "give one of its components"),
+@pytest.mark.parametrize("by, reason", [("control.kp", "not a varied key of the study"),
+                                        ("poses.initial", "a vector of 6; give one component"),
                                         ("poses.initial[6]", "poses.initial[0] to poses.initial[5]"),
-                                        ("observer.alpha[0]", "a list of values"),
+                                        ("observer.alpha[0]", "a choice or a grid; give it whole"),
                                         ("poses.initial[x]", "KEY[i]")])
 def test_a_by_key_the_study_does_not_vary_is_refused_in_one_line_before_anything_is_written(
         synthetic, tmp_path, capsys, by, reason):
@@ -242,8 +242,18 @@ def test_a_by_key_the_study_does_not_vary_is_refused_in_one_line_before_anything
     before = {p.name: p.stat().st_mtime_ns for p in out.iterdir()}
     assert main(["summarize", str(out), "--by", by]) == 2
     err = capsys.readouterr().err
-    assert err.count("\n") == 1 and f"--by {by}" in err and reason in err, err
+    assert err.count("\n") == 1 and f"--by {by!r}" in err and reason in err, err
     assert {p.name: p.stat().st_mtime_ns for p in out.iterdir()} == before
+
+
+def test_a_number_drawn_in_a_box_is_grouped_whole_by_its_quartiles():
+    spec = StudySpec.from_dict(LAYOUTS["two cases, long key names"][0])
+    frame = pd.DataFrame({"scenario": np.repeat(np.arange(8), 2), "case": [1, 2] * 8,
+                          "control.max_translation_speed": np.repeat(np.linspace(0.2, 0.6, 8), 2)})
+    labels, which, ordered = summary.factor(spec, frame, "control.max_translation_speed")
+    assert ordered and labels[0].startswith("Q1 [") and list(which) == list(np.repeat([0, 0, 1, 1, 2, 2, 3, 3], 2))
+    with pytest.raises(ConfigError, match="'control.max_translation_speed' is a number; give it whole"):
+        summary.factor(spec, frame, "control.max_translation_speed[0]")
 
 
 def test_an_unknown_figure_format_is_refused(synthetic, tmp_path, capsys):
