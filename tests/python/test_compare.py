@@ -1,7 +1,4 @@
 """visp-active compare (issue 18, point 5): two studies over the same draws, matched scenario by scenario."""
-import base64
-import html.parser
-import io
 import json
 import shutil
 
@@ -9,6 +6,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from figure_check import clipped_text
+from report_check import check_report, open_in_browser, shows
 from visp_active import Comparison, ConfigError, Study, StudySpec
 from visp_active import _io
 from visp_active.cli import main
@@ -208,28 +207,6 @@ def test_a_users_file_in_the_output_folder_is_kept(studies, compared, tmp_path, 
     assert (out / "notes.txt").read_text() == "mine"
 
 
-def clipped_text(fig) -> list[str]:
-    """The texts a figure draws (even in part) outside itself: [] when none is clipped. Only the
-    texts drawn count (a locator's ticks beyond the view are artists that are never drawn)."""
-    from unittest import mock
-
-    from matplotlib.text import Text
-
-    drawn, draw = [], Text.draw
-
-    def recording(text, renderer):
-        draw(text, renderer)
-        if text.get_visible() and text.get_text().strip():
-            drawn.append((text.get_text(), text.get_window_extent(renderer)))
-
-    with mock.patch.object(Text, "draw", recording):
-        fig.canvas.draw()
-    box = fig.bbox
-    assert drawn, "the figure draws its texts"
-    # a pixel of slack: extents are rounded to whole pixels
-    return [t for t, e in drawn if e.x0 < box.x0 - 1 or e.y0 < box.y0 - 1 or e.x1 > box.x1 + 1 or e.y1 > box.y1 + 1]
-
-
 def test_the_clipped_text_check_finds_a_title_cut_at_the_edge():
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
@@ -256,49 +233,11 @@ def test_the_figure_has_no_clipped_text(studies, tmp_path, by):
     assert texts == ["B = A in all 4"] * 2, "case 2 does not use active.k_d: said on its panels"
 
 
-class _Page(html.parser.HTMLParser):
-    """Every element opened is closed in order (void elements aside); the images' data collected."""
-
-    VOID = {"meta", "img", "br", "hr", "link", "input"}
-
-    def __init__(self):
-        super().__init__()
-        self.open, self.images, self.tags = [], [], []
-
-    def handle_starttag(self, tag, attrs):
-        self.tags.append(tag)
-        if tag == "img":
-            self.images.append(dict(attrs)["src"])
-        elif tag not in self.VOID:
-            self.open.append(tag)
-
-    def handle_endtag(self, tag):
-        assert self.open and self.open[-1] == tag, f"</{tag}> closes {self.open[-1:] or 'nothing'}"
-        self.open.pop()
-
-
-def check_report(path) -> _Page:
-    """report.html well-formed (every element closed in order), self-contained, its images PNG
-    that decode; returns the parsed page."""
-    from PIL import Image
-
-    text = path.read_text(encoding="utf-8")
-    assert text.startswith("<!DOCTYPE html>")
-    page = _Page()
-    page.feed(text)
-    page.close()
-    assert page.open == [], f"left open: {page.open}"
-    assert page.images, "a figure"
-    for src in page.images:
-        assert src.startswith("data:image/png;base64,"), "embedded, not a file beside the page"
-        with Image.open(io.BytesIO(base64.b64decode(src.split(",", 1)[1], validate=True))) as image:
-            assert image.format == "PNG"
-            image.load()  # decodes the whole image
-    return page
-
-
-def test_the_report_is_well_formed_and_self_contained(compared):
+def test_the_report_is_well_formed_and_self_contained_and_opens_in_a_browser(compared, tmp_path):
     page = check_report(compared / "report.html")
-    assert page.tags.count("table") >= 3  # the studies, the settings that differ, converged, the paired metrics
+    assert len(page.tables) >= 3  # the studies, the settings that differ, converged, the paired metrics
+    dom, screenshot = open_in_browser(compared / "report.html", tmp_path)
+    assert dom.sections == page.sections and [len(t) for t in dom.tables] == [len(t) for t in page.tables]
+    assert shows(screenshot, page.images[0]), "the browser drew the figure"
     text = (compared / "report.html").read_text()
     assert "active.k_d" in text and "median B / A [95 %]" in text

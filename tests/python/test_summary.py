@@ -6,12 +6,12 @@ import re
 import shutil
 
 import matplotlib.colors
-import matplotlib.text
 import numpy as np
 import pandas as pd
 import pytest
 from PIL import Image
 
+from figure_check import clipped_text, overlapping_text, small_text
 from report_check import check_report, open_in_browser, shows
 from visp_active import ConfigError, PaperExperiment, Study, StudySpec, bench, stats, summary
 from visp_active.cli import main
@@ -150,39 +150,6 @@ def test_the_console_lists_the_first_scenarios_not_meeting_a_claim_and_counts_th
 
 
 # --- the figure -------------------------------------------------------------------------------------
-def _drawn_texts(fig):
-    """Every text the figure draws: each axis' tick labels of the ticks in view (Axis._update_ticks,
-    what Axis.draw draws) and every other visible, non-empty text."""
-    ticks, drawn = set(), []
-    for ax in fig.axes:
-        for axis in (ax.xaxis, ax.yaxis):
-            for tick in axis.get_major_ticks() + axis.get_minor_ticks():
-                ticks |= {id(tick.label1), id(tick.label2)}
-            drawn += [t for tick in axis._update_ticks() for t in (tick.label1, tick.label2)
-                      if t.get_visible() and t.get_text().strip()]
-    drawn += [t for t in fig.findobj(matplotlib.text.Text)
-              if id(t) not in ticks and t.get_visible() and t.get_text().strip()]
-    return drawn
-
-
-def _check_layout(fig):
-    """Every text the figure draws inside it, none over another, and each at least 7 pt when the
-    figure is printed one column (3.5 in) wide."""
-    fig.canvas.draw()
-    renderer = fig.canvas.get_renderer()
-    inside = fig.bbox.padded(0.5)  # half a pixel: the rounding of an extent
-    boxes = []
-    for text in _drawn_texts(fig):
-        assert text.get_fontsize() * 3.5 / fig.get_figwidth() >= 7.0, (text.get_text(), text.get_fontsize())
-        box = text.get_window_extent(renderer)
-        assert inside.x0 <= box.x0 and box.x1 <= inside.x1 and inside.y0 <= box.y0 and box.y1 <= inside.y1, \
-            f"{text.get_text()!r} is cut: {box} outside {fig.bbox}"
-        boxes.append((text.get_text(), box.padded(-0.5)))
-    for j, (a, box_a) in enumerate(boxes):
-        for b, box_b in boxes[j + 1:]:
-            assert not box_a.overlaps(box_b), f"{a!r} and {b!r} overlap"
-
-
 LAYOUTS = {
     "per case": (SMALL, None),
     "by a list of values": (SMALL, "observer.alpha"),
@@ -208,7 +175,7 @@ def test_no_text_is_cut_and_every_text_is_readable_at_one_column(tmp_path, layou
     s.records = read_journal(out / "runs.jsonl", s.spec)
     fig = s.plot_summary(tmp_path / "s.png", by=by)
     assert fig.get_figwidth() == pytest.approx(3.5)
-    _check_layout(fig)
+    assert clipped_text(fig) == [] and overlapping_text(fig) == [] and small_text(fig) == []
 
 
 def test_by_a_key_draws_one_ecdf_per_value_in_each_case_panel(synthetic, tmp_path, capsys):
