@@ -9,6 +9,9 @@ PREFIX := $(CURDIR)/build/prefix
 EXAMPLES := servo-camera servo-viper850
 APT_PACKAGES := build-essential cmake ninja-build pkg-config git libvisp-dev libeigen3-dev libgtest-dev python3-dev python3-venv xvfb xauth
 DOCS_PACKAGES := doxygen
+# the browser the report tests open report.html in (tests/python/report_check.py): without its
+# recommends, 9 packages, 113 MB downloaded, 354 MiB installed, 10 s on the project's machine
+BROWSER_PACKAGES := chromium
 VERSION := $(shell sed -n 's/^project.visp_active VERSION \([0-9.]*\).*/\1/p' CMakeLists.txt)
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 SOURCES := $(shell find CMakeLists.txt pyproject.toml visp_active python examples data benchmarks -type f \( -name '*.cpp' -o -name '*.h' -o -name '*.py' -o -name '*.txt' -o -name '*.toml' -o -name '*.png' \) 2>/dev/null)
@@ -21,13 +24,13 @@ demo: install
 
 test: install cpp-test examples py-test
 
-# System packages: $(call apt_install,LIST) installs those of LIST that are missing (apt-get; sudo
-# when not root).
+# System packages: $(call apt_install,LIST[,OPTIONS]) installs those of LIST that are missing
+# (apt-get with OPTIONS; sudo when not root).
 define apt_install
 @missing=$$(for p in $(1); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q ' installed$$' || echo $$p; done); \
 if [ -n "$$missing" ]; then \
   echo "installing Debian packages:" $$missing; \
-  $(SUDO) apt-get update -qq && $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing; \
+  $(SUDO) apt-get update -qq && $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $(2) $$missing; \
 fi
 endef
 
@@ -88,8 +91,11 @@ bench-venv: $(BENCH_VENV)/.installed
 bench: install bench-venv
 	$(VENV)/bin/visp-active bench --mvtb-python $(BENCH_VENV)/bin/python --json results/bench.json
 
+# chromium only here, where the report tests open report.html in it (its recommends would bring
+# systemd and avahi); required, so that a report test never passes by skipping its browser.
 py-test: install
-	VISP_ACTIVE_EXAMPLES=$(CURDIR)/build/examples $(VPY) -m pytest -q
+	$(call apt_install,$(BROWSER_PACKAGES),--no-install-recommends)
+	VISP_ACTIVE_EXAMPLES=$(CURDIR)/build/examples VISP_ACTIVE_REQUIRE_BROWSER=1 $(VPY) -m pytest -q
 
 # The C++ API reference (docs/Doxyfile: the public headers of the four modules) into build/docs/html,
 # with Debian's doxygen. Fails on any warning (an undocumented public member, a malformed comment):
