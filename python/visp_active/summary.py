@@ -205,15 +205,17 @@ def _fraction(p: float | None, ci) -> str:
 
 
 def _estimate(x: float | None, ci) -> str:
-    """x [low, high] with 3 significant digits, a small or large one with its power of ten once."""
+    """x [low, high]: x to 3 significant digits and its interval to the same decimals; a small or
+    large x with its power of ten written once ("1.17 [0.89, 1.63]e-04")."""
     if x is None:
         return "-"
-    low, high = ci
-    if x != 0 and not 1e-2 <= abs(x) < 1e3:
-        e = math.floor(math.log10(abs(x)))
-        scale = 10.0 ** e
-        return f"{x / scale:.3g} [{low / scale:.3g}, {high / scale:.3g}]e{e:+03d}"
-    return f"{x:.3g} [{low:.3g}, {high:.3g}]"
+    if x == 0 and ci[0] == ci[1] == 0:
+        return "0 [0, 0]"
+    e = math.floor(math.log10(abs(x))) if x != 0 else 0
+    scale = 10.0 ** e if not 1e-2 <= abs(x) < 1e3 and x != 0 else 1.0
+    decimals = max(0, 2 - math.floor(math.log10(abs(x / scale)))) if x != 0 else 2
+    low, mid, high = (f"{v / scale:.{decimals}f}" for v in (ci[0], x, ci[1]))
+    return f"{mid} [{low}, {high}]" + (f"e{e:+03d}" if scale != 1.0 else "")
 
 
 OUTCOME_ROWS = (("completed", None), ("converged", "converged"), ("reached 1e-4", STRICT),
@@ -514,7 +516,7 @@ def _log_decades(ax, sharing=None) -> None:
     """A log x axis from the decade below its smallest value to the decade above its largest, so that
     at least two decades are labelled, and only decades (the minor ticks' labels, 3x10^-5 and the
     like, overlap on a narrow panel); left linear when nothing is drawn (a log axis without data warns)."""
-    from matplotlib.ticker import NullFormatter
+    from matplotlib.ticker import FuncFormatter, NullFormatter
 
     lines = [line for a in (sharing or [ax]) for line in a.get_lines()]
     x = np.concatenate([np.asarray(line.get_xdata(), float) for line in lines]) if lines else np.empty(0)
@@ -523,7 +525,19 @@ def _log_decades(ax, sharing=None) -> None:
         return
     ax.set_xscale("log")
     ax.set_xlim(10.0 ** np.floor(np.log10(x.min())), 10.0 ** np.ceil(np.log10(x.max()) + 1e-9))
+    ax.xaxis.set_major_formatter(FuncFormatter(_decade))
     ax.xaxis.set_minor_formatter(NullFormatter())
+
+
+SUPERSCRIPTS = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
+
+
+def _decade(value: float, _position=None) -> str:
+    """A decade's tick label, 10⁻⁴, in plain text: matplotlib's $10^{-4}$ goes through its
+    mathtext parser, 0.15 s of a summary."""
+    if value <= 0 or not math.isclose(value, 10.0 ** round(math.log10(value))):
+        return ""
+    return "10" + str(round(math.log10(value))).translate(SUPERSCRIPTS)
 
 
 def _group_colors(count: int, ordered: bool) -> list:

@@ -26,7 +26,7 @@ SERVO_FACTOR = 1.25         #: case 1's t_nu_1pct at most this times case 4's
 # The claims, each a function of the metrics of the four cases. Case 2 has none on convergence: its
 # slow mode is inherent (docs/results.md), its rate is reported as nu_decay_rate.
 CLAIMS = {
-    "cases_1_3_4_converge": f"cases 1, 3 and 4 end with nu_final <= {CONVERGED_TOLERANCE:g} nu0",
+    "cases_1_3_4_converge": f"cases 1, 3 and 4 end with nu_final <= {CONVERGED_TOLERANCE:.0e} nu0".replace("e-0", "e-"),
     "fast_estimation": f"case 1 reaches |z| < 0.1 |z0| within {ESTIMATION_S:g} s",
     "better_estimate": f"case 2's z_final is at least {ESTIMATE_FACTOR:g} times case 1's",
     "fast_servo": f"case 1's t_nu_1pct is at most {SERVO_FACTOR:g} times case 4's",
