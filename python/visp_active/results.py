@@ -96,6 +96,7 @@ class CaseResult:
             "nu_decay_rate": _finite_or_none(m.nu_decay_rate),
             "early_stop": m.early_stop,
             "converged": m.converged,
+            "nu_monotone_after_norm": m.nu_monotone_after_norm,
             "robot": self.robot,
             "joint_margin_min_deg": None if self.min_joint_margin is None else math.degrees(self.min_joint_margin),
             "joint_margin_joint": self.min_margin_joint,

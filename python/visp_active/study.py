@@ -354,7 +354,7 @@ _word = lambda v: isinstance(v, str) and 0 < len(v) <= 64 and v.replace("_", "")
 # every field a case's metrics may have, with its type and bounds (RECORD_FIELDS and name required)
 METRIC_FIELDS: dict[str, Callable[[Any], bool]] = {
     "name": _word, "status": _word, "message": lambda v: isinstance(v, str) and len(v) <= MAX_MESSAGE,
-    "converged": _flag, "early_stop": _flag, "alignment_forced": _flag,
+    "converged": _flag, "early_stop": _flag, "alignment_forced": _flag, "nu_monotone_after_norm": _flag,
     **{k: _real(0.0) for k in ("nu0", "nu_final", "nu_true_final", "z0", "z_final", "z_3s", "v_max", "w_max",
                                "t_nu_1pct", "t_z_10pct", "t_z_20pct", "t_switch", "t_classical", "t_active_end",
                                "t_end", "t_lost")},
@@ -364,7 +364,8 @@ METRIC_FIELDS: dict[str, Callable[[Any], bool]] = {
 }
 FIELD_KINDS = {"name": "a name", "status": "a name", "message": f"a string of at most {MAX_MESSAGE} characters",
                "robot": "a name", "joint_margin_joint": "a joint index 0 to 5 or null", "frames": "a count",
-               "detections": "a count", **dict.fromkeys(("converged", "early_stop", "alignment_forced"), "a boolean")}
+               "detections": "a count",
+               **dict.fromkeys(("converged", "early_stop", "alignment_forced", "nu_monotone_after_norm"), "a boolean")}
 
 
 def _numeric(value) -> bool:

@@ -55,7 +55,37 @@ TEST(CaseMetrics, AccumulatedFiguresAreThoseOfTheWholeSeries)
     const size_t last = log.size() - 1, first = last - 4000; // 4 s at 1 ms
     expectSame(m.nuDecayRate, -std::log(log.nu[last] / log.nu[first]) / (log.t[last] - log.t[first]), "rate");
     EXPECT_FALSE(m.earlyStop);
+    // nu after the norm phase, from the whole series as sweep.check_claims reads it
+    size_t k0 = 0;
+    while (k0 < log.size() && log.phase[k0] == static_cast<int>(Phase::Norm))
+      ++k0;
+    bool monotone = k0 < log.size();
+    for (size_t k = k0 + 1; k < log.size(); ++k)
+      monotone = monotone && log.nu[k] <= log.nu[k - 1];
+    EXPECT_EQ(m.nuMonotoneAfterNorm, monotone) << "case " << static_cast<int>(c);
   }
+}
+
+TEST(CaseMetrics, NuMonotoneAfterNormFollowsEveryStepFromTheFirstOutsideTheNormPhase)
+{
+  const vpColVector u(6, 0.0);
+  CaseMetrics rising; // falls in the norm phase, rises once after it
+  rising.add(0.0, 3.0, 3.0, 1.0, true, u, true);
+  rising.add(0.1, 4.0, 4.0, 1.0, true, u, true); // a rise inside law (4) does not count
+  EXPECT_FALSE(rising.nuMonotoneAfterNorm) << "the norm phase has not ended";
+  rising.add(0.2, 2.0, 2.0, 1.0, false, u, false);
+  EXPECT_TRUE(rising.nuMonotoneAfterNorm);
+  rising.add(0.3, 1.0, 1.0, 1.0, false, u, true); // back in the norm phase: still followed
+  rising.add(0.4, 1.0, 1.0, 1.0, false, u, false); // equal is not a rise
+  EXPECT_TRUE(rising.nuMonotoneAfterNorm);
+  rising.add(0.5, 1.5, 1.5, 1.0, false, u, false);
+  EXPECT_FALSE(rising.nuMonotoneAfterNorm);
+  rising.add(0.6, 0.5, 0.5, 1.0, false, u, false);
+  EXPECT_FALSE(rising.nuMonotoneAfterNorm) << "a rise is for good";
+  CaseMetrics unmeasured;
+  unmeasured.add(0.0, 2.0, 2.0, 1.0, false, u, false);
+  unmeasured.add(0.1, kNaN, 2.0, 1.0, false, u, false);
+  EXPECT_FALSE(unmeasured.nuMonotoneAfterNorm) << "a step without a measured nu";
 }
 
 TEST(CaseMetrics, MetricsOnlyRunsKeepNoSeriesAndTheSameFigures)

@@ -25,6 +25,7 @@ void bindCaseMetrics(py::module_ &m)
       .def_readonly("nu_decay_rate", &CaseMetrics::nuDecayRate)
       .def_readonly("early_stop", &CaseMetrics::earlyStop)
       .def_readonly("converged", &CaseMetrics::converged)
+      .def_readonly("nu_monotone_after_norm", &CaseMetrics::nuMonotoneAfterNorm)
       .def_readonly("samples", &CaseMetrics::samples)
       .def_property_readonly_static("DECAY_WINDOW", [](py::object) { return CaseMetrics::kDecayWindow; },
                                     "seconds over which nu_decay_rate is fitted");

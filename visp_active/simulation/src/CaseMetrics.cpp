@@ -17,8 +17,13 @@ CaseMetrics::CaseMetrics()
 {
 }
 
-void CaseMetrics::add(double t, double nu, double nuTrue, double z, bool active, const vpColVector &u)
+void CaseMetrics::add(double t, double nu, double nuTrue, double z, bool active, const vpColVector &u, bool normPhase)
 {
+  if (m_normEnded || !normPhase) { // from the first step outside law (4) on, whatever the phase after
+    nuMonotoneAfterNorm = std::isfinite(nu) && (!m_normEnded || (nuMonotoneAfterNorm && nu <= m_previousNu));
+    m_normEnded = true;
+    m_previousNu = nu;
+  }
   if (samples++ == 0) {
     z0 = z;
     if (z0 == 0)

@@ -236,7 +236,7 @@ bool CaseSimulation::step()
   const double nu = seen ? distance(m_servo.lastMeasurement(), m_servo.desiredFeatures()) : kNaN;
   const double nuTrue = distance(m_sTrue, m_servo.desiredFeatures());
   const double z = distance(m_chi, m_servo.chiHat());
-  m_metrics.add(t, nu, nuTrue, z, m_servo.active(), u);
+  m_metrics.add(t, nu, nuTrue, z, m_servo.active(), u, m_servo.phase() == Phase::Norm);
   if (m_scenario.recordEvery && m_k % m_scenario.recordEvery == 0)
     record(t, nu, nuTrue, z, fresh, u, cMo);
   if (m_servo.status() == ServoStatus::Diverged) {

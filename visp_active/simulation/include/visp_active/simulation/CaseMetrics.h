@@ -36,13 +36,17 @@ struct CaseMetrics {
   double nuDecayRate;      //!< -d ln(nu) / dt over the last decayWindow seconds (1/s)
   bool earlyStop = false;  //!< true when the run stopped once converged (the final values are at the stop)
   bool converged = false;  //!< completed with nu_final <= Scenario::convergedTolerance nu0
+  /*! Once the norm phase (law (4)) has ended, nu never rose from one step to the next (false while
+      it has not ended, or after a step without a measured nu): the monotone decrease the switching
+      of the paper keeps, over every step, not only the recorded ones. */
+  bool nuMonotoneAfterNorm = false;
   unsigned int samples = 0; //!< control steps added
 
   static constexpr double kDecayWindow = 4; //!< seconds of nuDecayRate
 
   CaseMetrics();
-  /*! Adds the sample of one control step. */
-  void add(double t, double nu, double nuTrue, double z, bool active, const vpColVector &u);
+  /*! Adds the sample of one control step; \p normPhase: the servo was in the norm phase (law (4)). */
+  void add(double t, double nu, double nuTrue, double z, bool active, const vpColVector &u, bool normPhase = false);
   /*! Sizes the buffer of the last kDecayWindow seconds for steps of dt, so that add() never allocates. */
   void reserve(double dt);
   /*! Computes the figures that need the whole run (nuDecayRate). */
@@ -54,5 +58,7 @@ private:
   // that the buffer stops growing once it holds twice the window (no allocation in a run's steady state)
   std::vector<std::pair<double, double>> m_recent;
   size_t m_head = 0;
+  bool m_normEnded = false; // a step outside the norm phase was added: nu is followed from there on
+  double m_previousNu = 0;
 };
 } // namespace visp_active
