@@ -9,7 +9,7 @@ import numpy as np
 from ._core import Phase
 from ._simulation import CaseLog, CaseMetrics
 
-__all__ = ["CaseResult", "CASE_NAMES", "CASE_COLORS", "after_norm_phase"]
+__all__ = ["CaseResult", "CASE_NAMES", "CASE_COLORS"]
 
 CASE_NAMES = {1: "active", 2: "observer", 3: "constant", 4: "truth"}
 CASE_COLORS = {1: "tab:blue", 2: "tab:red", 3: "tab:green", 4: "black"}  # the paper's Fig. 1
@@ -109,11 +109,5 @@ class CaseResult:
 
     def after_norm_phase(self) -> slice:
         """Samples from the first one outside law (4) on (empty outside case 1 if never switched)."""
-        return after_norm_phase(self.phase)
-
-
-def after_norm_phase(phase: np.ndarray) -> slice:
-    """The samples of a phase series (CaseResult.phase, or a study's series/) from the first one
-    outside law (4) on; empty if it never left it."""
-    outside = np.nonzero(np.asarray(phase) != int(Phase.NORM))[0]
-    return slice(int(outside[0]) if outside.size else len(phase), None)
+        outside = np.nonzero(self.phase != int(Phase.NORM))[0]
+        return slice(int(outside[0]) if outside.size else len(self.t), None)

@@ -324,9 +324,9 @@ def run_scenario(spec: str | dict, index: int) -> dict:
 
 def failed_record(spec: StudySpec, index: int, status: str, message: str) -> dict:
     """The record of scenario ``index`` when its cases could not run: every case with ``status``
-    and ``message``, its metrics null, not converged; the parameters the spec gives it."""
+    and ``message``, its metrics null, not converged (nor monotone); the parameters the spec gives it."""
     cases = {str(c): {**dict.fromkeys(RECORD_FIELDS), "name": CASE_NAMES[c], "status": status, "message": message,
-                      "converged": False} for c in spec.cases}
+                      "converged": False, "nu_monotone_after_norm": False} for c in spec.cases}
     return _json_safe({"scenario": index, "spec": spec.hash()[:16], "parameters": spec.parameters(index),
                        "cases": cases})
 
@@ -584,7 +584,6 @@ class Study:
     def __init__(self, spec: StudySpec):
         self.spec = spec
         self.records: dict[int, dict] = {}
-        self.out: Path | None = None  #: the folder of the last run(out=...): its series/ for the claims
         #: of the last run(): scenarios found done (resumed), scenarios run, seconds running them
         self.last_run = {"found": 0, "ran": 0, "seconds": 0.0}
 
@@ -645,8 +644,7 @@ class Study:
         if out is not None:
             from .summary import write_summary
 
-            self.out = Path(out)
-            write_summary(self.out, self.spec, self.records)
+            write_summary(Path(out), self.spec, self.records)
         return self
 
     @property
@@ -660,14 +658,13 @@ class Study:
         when ``claims``."""
         from .summary import study_claims, summarize
 
-        return summarize(self.spec, self.records, claims=study_claims(self.spec, self.records, self.out)
-                         if claims else None)
+        return summarize(self.spec, self.records, claims=study_claims(self.spec, self.records) if claims else None)
 
     def claims(self) -> dict:
         """Each claim of visp_active.sweep.CLAIMS over the scenarios done (summary.study_claims)."""
         from .summary import study_claims
 
-        return study_claims(self.spec, self.records, self.out)
+        return study_claims(self.spec, self.records)
 
     def plot_summary(self, path: str | Path | None = None, by: str | None = None):
         """ECDFs of t_nu_1pct and of z_final and the success rates, per case or, with ``by`` (a

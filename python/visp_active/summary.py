@@ -19,7 +19,7 @@ import numpy as np
 
 from . import _io, report, stats
 from .config import ConfigError
-from .results import CASE_COLORS, CASE_NAMES, after_norm_phase
+from .results import CASE_COLORS, CASE_NAMES
 from .study import METRICS, STRICT, STRICT_TOLERANCE, StudySpec, _chooser, _failed, _json_safe, _load_records, \
     _short, results_frame
 from .sweep import CLAIM_CASES, CLAIMS, claims_of
@@ -149,35 +149,14 @@ def _average_ranks(x: np.ndarray) -> np.ndarray:
 
 
 # --- the claims over a study ----------------------------------------------------------------------
-def _nu_after_norm(spec: StudySpec, out: Path | None) -> dict[int, np.ndarray]:
-    """Case 1's nu after the norm phase, at every step, for the scenarios whose series the study
-    kept at every step (study.series with series_every = 1, in out/series/): what "monotone" needs."""
-    if out is None or spec.series_every != 1 or 1 not in spec.cases:
-        return {}
-    tails = {}
-    for i in spec.series:
-        path = Path(out) / "series" / f"scenario_{i:06d}.npz"
-        try:
-            with np.load(path) as data:
-                nu, phase = data["case1_nu"], data["case1_phase"]
-        except FileNotFoundError:  # not run yet
-            continue
-        except (OSError, ValueError, KeyError) as err:
-            raise ConfigError(f"{path}: damaged ({err}); not a series file visp-active wrote") from None
-        tails[i] = nu[after_norm_phase(phase)]
-    return tails
-
-
-def study_claims(spec: StudySpec, records: dict[int, dict], out: Path | None = None) -> dict:
+def study_claims(spec: StudySpec, records: dict[int, dict]) -> dict:
     """Each claim of visp_active.sweep.CLAIMS over the scenarios done, from each record's metrics
     by sweep.claims_of (the sweep's definition): how many scenarios it can be told for
     ("evaluable"), how many meet it, the fraction with its Wilson interval, the scenarios that do
     not ("not_met", every one of them), how many it cannot be told for ("not_evaluable") and why
-    ("why_not"): a case it needs that the study did not run, or, for "monotone", case 1's nu at
-    every step, which only the scenarios of study.series kept with series_every = 1 have (in
-    ``out``/series/)."""
-    tails = _nu_after_norm(spec, out)
-    verdicts = {i: claims_of(r["cases"], tails.get(i)) for i, r in sorted(records.items())}
+    ("why_not"): a case it needs that the study did not run, or, for "monotone", records written
+    before the metrics had nu_monotone_after_norm."""
+    verdicts = {i: claims_of(r["cases"]) for i, r in sorted(records.items())}
     doc = {}
     for key, text in CLAIMS.items():
         missing = [c for c in CLAIM_CASES[key] if c not in spec.cases]
@@ -191,8 +170,8 @@ def study_claims(spec: StudySpec, records: dict[int, dict], out: Path | None = N
             entry["why_not"] = (f"needs case{'s' if len(missing) > 1 else ''} {', '.join(map(str, missing))}, which "
                                 f"this study did not run")
         elif len(told) < len(verdicts):
-            entry["why_not"] = ("needs case 1's nu at every step, which only the scenarios of study.series keep, with "
-                                "study.series_every = 1")
+            entry["why_not"] = ("records without nu_monotone_after_norm, which visp-active writes since issue 18: run "
+                                "the batch again into another folder")
         doc[key] = entry
     return doc
 
@@ -400,9 +379,8 @@ def _grid(fig, renderer, top_in: float, rows: list[dict]) -> list[list]:
     for row in rows:
         n = row.get("columns", 1)
         width_in = _columns(n)[0][1] * WIDTH_IN
-        titles = [_fitted(renderer, t, width_in, LABEL_PT, fig.dpi) if t else None for t in row.get("titles", [None] * n)]
-        xlabels = [_fitted(renderer, t, width_in, LABEL_PT, fig.dpi) if t else None
-                   for t in row.get("xlabels", [None] * n)]
+        titles, xlabels = ([_fitted(renderer, t, width_in, LABEL_PT, fig.dpi) if t else None
+                            for t in row.get(name, [None] * n)] for name in ("titles", "xlabels"))
         above = max(_text_in(t, LABEL_PT) for t in titles) + PAD_IN
         below = (TICKS_IN if row.get("ticks", True) else 0.0) + max(_text_in(t, LABEL_PT) for t in xlabels) + PAD_IN
         laid.append((n, titles, xlabels, above, below))
@@ -615,7 +593,7 @@ def write_summary(out: Path, spec: StudySpec | None = None, records: dict[int, d
         factor(spec, df, by)  # checked now: nothing is written for a key the study does not vary
     with _io.atomic_path(out / "runs.parquet") as tmp:
         df.to_parquet(tmp, index=False)
-    doc = summarize(spec, records, df, study_claims(spec, records, out) if claims else None)
+    doc = summarize(spec, records, df, study_claims(spec, records) if claims else None)
     _io.write_text(out / "summary.json", json.dumps(doc, indent=1) + "\n")
     fig = plot_summary(df, spec, out / "summary.png", by=by)
     for extra in dict.fromkeys(formats):

@@ -32,7 +32,7 @@ CLAIMS = {
     "fast_servo": f"case 1's t_nu_1pct is at most {SERVO_FACTOR:g} times case 4's",
     "monotone": "nu decreases monotonically after the norm phase, the alignment phase runs and is not forced",
 }
-#: the cases each claim needs; "monotone" also needs case 1's nu series after the norm phase
+#: the cases each claim needs
 CLAIM_CASES = {"cases_1_3_4_converge": (1, 3, 4), "fast_estimation": (1,), "better_estimate": (1, 2),
                "fast_servo": (1, 4), "monotone": (1,)}
 
@@ -74,10 +74,10 @@ class PoseOutcome:
         return all(self.claims.values())
 
 
-def claims_of(cases: dict[str, dict], nu_after_norm: np.ndarray | None = None) -> dict[str, bool | None]:
+def claims_of(cases: dict[str, dict]) -> dict[str, bool | None]:
     """Each CLAIMS key -> whether it holds for these cases' metrics (metrics.json's "cases", or a
-    study record's), or None when it cannot be told: a case it needs (CLAIM_CASES) did not run, or,
-    for "monotone", case 1's nu after the norm phase (every step of it) is not given."""
+    study record's), or None when it cannot be told: a case it needs (CLAIM_CASES) did not run,
+    or, for "monotone", case 1's metrics lack nu_monotone_after_norm (journals written before it)."""
     def ran(claim):
         return all(str(c) in cases for c in CLAIM_CASES[claim])
 
@@ -97,20 +97,17 @@ def claims_of(cases: dict[str, dict], nu_after_norm: np.ndarray | None = None) -
     if ran("fast_servo"):
         t1, t4 = m["1"]["t_nu_1pct"], m["4"]["t_nu_1pct"]
         holds["fast_servo"] = t1 is not None and t4 is not None and t1 <= SERVO_FACTOR * t4
-    if ran("monotone") and nu_after_norm is not None:
-        r1 = m["1"]
+    if ran("monotone") and m["1"].get("nu_monotone_after_norm") is not None:
+        r1 = m["1"]  # nu_monotone_after_norm: over every step, in CaseMetrics (no series needed)
         aligned = r1["t_switch"] is not None and r1["t_classical"] is not None and r1["t_classical"] > r1["t_switch"]
-        holds["monotone"] = (nu_after_norm.size > 0 and bool(np.all(np.diff(nu_after_norm) <= 0)) and aligned
-                             and not r1["alignment_forced"])
+        holds["monotone"] = r1["nu_monotone_after_norm"] and aligned and not r1["alignment_forced"]
     return holds
 
 
 def check_claims(exp: PaperExperiment) -> dict[str, bool | None]:
     """Each CLAIMS key -> whether it holds for the cases of a run experiment (claims_of its
-    metrics and case 1's nu series; None for a claim whose cases did not run)."""
-    r1 = exp.results.get(1)
-    tail = r1.nu[r1.after_norm_phase()] if r1 is not None else None
-    return claims_of(exp.metrics()["cases"], tail)
+    metrics; None for a claim whose cases did not run)."""
+    return claims_of(exp.metrics()["cases"])
 
 
 def evaluate_pose(pose: Sequence[float], config=None) -> PoseOutcome:

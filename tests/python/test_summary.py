@@ -105,12 +105,20 @@ def test_the_spearman_correlation_is_pandas_rank_correlation():
 
 # --- the claims -------------------------------------------------------------------------------------
 def test_the_claims_of_a_study_are_check_claims_of_its_scenarios_run_alone(tmp_path, capsys):
-    spec = {"study": {"scenarios": 4, "seed": 3, "series": [0, 1, 2, 3], "series_every": 1},
-            "base": {"simulation.duration": 4.0}, "vary": {"poses.initial": BOX}}
-    study = Study.from_spec(spec).run(out=tmp_path / "out", workers=1)
+    spec = {"study": {"scenarios": 4, "seed": 3}, "base": {"simulation.duration": 4.0}, "vary": {"poses.initial": BOX}}
+    study = Study.from_spec(spec).run(out=tmp_path / "out", workers=1)  # records only: no series kept
     claims = study.claims()
     s = StudySpec.from_dict(spec)
-    alone = {i: check_claims(PaperExperiment(s.config(i).scenario).run(progress=False)) for i in range(s.total)}
+    alone = {}
+    for i in range(s.total):
+        scenario = s.config(i).scenario
+        scenario.record_every = 1  # alone, with every step of the series
+        exp = PaperExperiment(scenario).run(progress=False)
+        alone[i] = check_claims(exp)
+        r1 = exp.results[1]
+        tail = r1.nu[r1.after_norm_phase()]  # what "monotone" is about, from the series itself
+        monotone = tail.size > 0 and bool(np.all(np.diff(tail) <= 0))
+        assert exp.metrics()["cases"]["1"]["nu_monotone_after_norm"] == monotone
     outcomes = set()
     for key in CLAIMS:
         assert claims[key]["evaluable"] == s.total and claims[key]["not_evaluable"] == 0, key
@@ -138,8 +146,24 @@ def test_a_claim_whose_cases_did_not_run_is_not_evaluable(synthetic, tmp_path, c
     assert claims["fast_servo"]["evaluable"] == 0 and "case 4" in claims["fast_servo"]["why_not"]
     assert "cases 3, 4" in claims["cases_1_3_4_converge"]["why_not"]
     assert claims["better_estimate"]["evaluable"] == 6
-    assert "monotone" in claims and "study.series_every = 1" in claims["monotone"]["why_not"]
+    assert claims["monotone"]["evaluable"] == 6, "from each record's nu_monotone_after_norm"
     assert re.search(r"fast_servo\s+not evaluable: needs case 4, which this study did not run", console), console
+
+
+def test_monotone_is_not_evaluable_from_records_written_before_its_metric(synthetic, tmp_path, capsys):
+    out = _copy(synthetic, tmp_path)
+    lines = []
+    for line in (out / "runs.jsonl").read_text().splitlines():
+        record = json.loads(line)
+        for m in record["cases"].values():
+            del m["nu_monotone_after_norm"]
+        lines.append(json.dumps(record))
+    (out / "runs.jsonl").write_text("\n".join(lines) + "\n")
+    assert main(["summarize", str(out), "--claims"]) == 0
+    claims = json.loads((out / "summary.json").read_text())["claims"]
+    assert claims["monotone"]["evaluable"] == 0 and "nu_monotone_after_norm" in claims["monotone"]["why_not"]
+    assert claims["fast_servo"]["evaluable"] == 40, "the other claims are told as before"
+    assert re.search(r"monotone\s+not evaluable: records without nu_monotone_after_norm", capsys.readouterr().out)
 
 
 def test_the_console_lists_the_first_scenarios_not_meeting_a_claim_and_counts_the_rest():
@@ -194,7 +218,8 @@ def test_by_a_key_draws_one_ecdf_per_value_in_each_case_panel(synthetic, tmp_pat
         for line, colour, alpha in zip(lines, colours, (250.0, 500.0, 1000.0)):
             assert matplotlib.colors.to_rgba(line.get_color()) == pytest.approx(colour)
             rows = df[(df["case"] == case) & (df["observer.alpha"] == alpha)]
-            assert line.get_ydata()[-1] == pytest.approx(rows["t_nu_1pct"].notna().mean()), "ends at the share that got there"
+            reached = rows["t_nu_1pct"].notna().mean()
+            assert line.get_ydata()[-1] == pytest.approx(reached), "ends at the share that got there"
     assert [t.get_text() for t in fig.legends[0].get_texts()] == ["250", "500", "1000"]
 
 
