@@ -188,13 +188,14 @@ def _estimate(x: float | None, ci) -> str:
     large x with its power of ten written once ("1.17 [0.89, 1.63]e-04")."""
     if x is None:
         return "-"
-    if x == 0 and ci[0] == ci[1] == 0:
-        return "0 [0, 0]"
-    e = math.floor(math.log10(abs(x))) if x != 0 else 0
-    scale = 10.0 ** e if not 1e-2 <= abs(x) < 1e3 and x != 0 else 1.0
-    decimals = max(0, 2 - math.floor(math.log10(abs(x / scale)))) if x != 0 else 2
+    if x == 0:
+        return f"0 [{ci[0]:.3g}, {ci[1]:.3g}]"
+    e = math.floor(math.log10(abs(x)))
+    scaled = not 1e-2 <= abs(x) < 1e3
+    scale = 10.0 ** e if scaled else 1.0
+    decimals = max(0, 2 - math.floor(math.log10(abs(x) / scale)))
     low, mid, high = (f"{v / scale:.{decimals}f}" for v in (ci[0], x, ci[1]))
-    return f"{mid} [{low}, {high}]" + (f"e{e:+03d}" if scale != 1.0 else "")
+    return f"{mid} [{low}, {high}]" + (f"e{e:+03d}" if scaled else "")
 
 
 OUTCOME_ROWS = (("completed", None), ("converged", "converged"), ("reached 1e-4", STRICT),
