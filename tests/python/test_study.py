@@ -150,8 +150,13 @@ def test_a_batch_killed_alone_takes_its_workers_with_it_and_frees_its_folder(tmp
 
 def test_forked_workers_and_fork_server_workers_give_the_same_records(tmp_path, monkeypatch):
     methods = []
-    get_context = study_module.get_context
-    monkeypatch.setattr(study_module, "get_context", lambda method: methods.append(method) or get_context(method))
+    pool = study_module.ProcessPoolExecutor
+
+    def recording(*args, mp_context, **kwargs):  # the start method of each pool the batch makes
+        methods.append(mp_context.get_start_method())
+        return pool(*args, mp_context=mp_context, **kwargs)
+
+    monkeypatch.setattr(study_module, "ProcessPoolExecutor", recording)
     spec = _spec(6, duration=1.0)
     assert threading.active_count() == 1, "the test process runs no other thread, so the pool forks"
     forked = Study.from_spec(spec).run(out=tmp_path / "forked", workers=2)
