@@ -203,18 +203,25 @@ OUTCOME_ROWS = (("completed", None), ("converged", "converged"), ("reached 1e-4"
                 ("z_final (1/m)", "z_final"))
 
 
+def _status_fraction(case: dict, status: str) -> str:
+    count = case["status"].get(status, 0)
+    return _fraction(count / case["count"], _wilson(count, case["count"]))
+
+
 def outcome_table(doc: dict) -> tuple[list[str], list[list[str]]]:
     """summary.json's per-case figures as a table, a column per case: fractions [Wilson interval],
     medians [bootstrap interval]; the console and report.html print it."""
     cases = doc["cases"]
     header = ["", *(f"{k} {c['name']}" for k, c in cases.items())]
     rows = [["runs", *(str(c["count"]) for c in cases.values())]]
+    # every other outcome a run had, then completed: a robot study's unreachable poses counted as any other
+    ended = sorted({s for c in cases.values() for s in c["status"]} - {"completed"})
+    rows += [[status, *(_status_fraction(c, status) for c in cases.values())] for status in ended]
     for label, key in OUTCOME_ROWS:
         row = [label]
         for c in cases.values():
             if key is None:
-                done = c["status"].get("completed", 0)
-                row.append(_fraction(done / c["count"], _wilson(done, c["count"])))
+                row.append(_status_fraction(c, label))
             elif key in METRICS:
                 row.append(_estimate(c[key]["median"], c[key]["median_ci"]))
             else:

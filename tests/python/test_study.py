@@ -407,3 +407,5 @@ def test_a_robot_study_records_the_poses_the_arm_cannot_reach_and_counts_them(tm
     for case in ("1", "4"):
         assert summary["cases"][case]["status"] == {"completed": 1, "unreachable": 2}
     assert set(pd.read_parquet(tmp_path / "s" / "runs.parquet").query("scenario > 0")["status"]) == {"unreachable"}
+    table = capsys.readouterr().out.splitlines()
+    assert [line.split()[:2] for line in table if line.startswith("unreachable")] == [["unreachable", "66.7%"]]
