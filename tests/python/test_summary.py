@@ -266,8 +266,9 @@ def test_report_holds_the_outcomes_claims_figure_and_failures_and_opens_in_a_bro
     assert failed, "the synthetic study has diverged runs"
     assert page.sections[4] == f"Failed scenarios ({len({i for i, _, _ in failed})})"
     outcomes, paired, claims, failures = page.tables
-    assert [row[0] for row in outcomes] == ["", "runs", "completed", "converged", "reached 1e-4", "t_nu_1pct (s)",
-                                            "t_z_10pct (s)", "nu_final / nu0", "z_final (1/m)"]
+    ended = sorted({status for _, _, status in failed})  # a row per other outcome, before completed
+    assert [row[0] for row in outcomes] == ["", "runs", *ended, "completed", "converged", "reached 1e-4",
+                                            "t_nu_1pct (s)", "t_z_10pct (s)", "nu_final / nu0", "z_final (1/m)"]
     assert [row[0] for row in claims[1:]] == list(CLAIMS)
     assert [(int(r[0]), int(r[1]), r[2]) for r in failures[1:]] == failed
     figure, = page.images
