@@ -13,6 +13,7 @@ B - A, how many scenarios B has lower, higher or equal, and the sign test (visp_
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 from typing import Any
 
@@ -189,9 +190,9 @@ class Comparison:
         return labels, which
 
     def plot(self, path: str | Path | None = None, by: str | None = None):
-        """compare.png: per case (columns) the ECDF of the ratio B / A of t_nu_1pct and of z_final
-        (rows) on a log axis with a line at 1 (left of it B is lower), one line per group of
-        ``by`` (see groups); returns the Figure."""
+        """compare.png, one column of a paper wide: per case (rows) the ECDF of the ratio B / A of
+        t_nu_1pct and of z_final (columns) on a log axis with a line at 1 (left of it B is
+        lower), one line per group of ``by`` (see groups); returns the Figure."""
         from .plots import FIGURE_LOCK
 
         labels, which = self.groups(by)
@@ -203,14 +204,18 @@ class Comparison:
 
         from .plots import _finish, _new_figure
 
+        from .summary import DPI, FONT_PT, LABEL_PT, WIDTH_IN
+
         shown = [m for m in SHOWN if m in self.metrics]
-        fig = _new_figure(path, figsize=(max(6.0, 3.3 * len(self.cases)), 0.6 + 2.9 * max(1, len(shown))),
+        # drawn at the size a paper prints it, one column wide: a row per case, a column per metric
+        legend_in = 0.0 if by is None else 0.45 + 0.14 * math.ceil(len(labels) / 2)
+        fig = _new_figure(path, figsize=(WIDTH_IN, 0.45 + 1.45 * len(self.cases) + legend_in), dpi=DPI,
                           layout="constrained")
-        axes = fig.subplots(max(1, len(shown)), len(self.cases), squeeze=False)
+        axes = fig.subplots(len(self.cases), max(1, len(shown)), squeeze=False)
         colours = matplotlib.colormaps["viridis"](np.linspace(0.0, 0.85, len(labels)))
         sizes = np.bincount(which[self.table["case"].to_numpy() == self.cases[0]], minlength=len(labels))
-        for row, m in enumerate(shown):
-            for col, case in enumerate(self.cases):
+        for row, case in enumerate(self.cases):
+            for col, m in enumerate(shown):
                 ax = axes[row][col]
                 in_case = (self.table["case"] == case).to_numpy()
                 drawn = []
@@ -220,24 +225,28 @@ class Comparison:
                     drawn.append(_ecdf(ax, ratio, colour))
                 ratios = np.concatenate(drawn)
                 if ratios.size:  # a log axis with nothing on it warns
-                    ax.axvline(1.0, color="grey", ls="--", lw=1)
+                    ax.axvline(1.0, color="grey", ls="--", lw=0.8)
                     _ratio_axis(ax, ratios)
                 else:
                     ax.set_xticks([])
-                    ax.text(0.5, 0.5, "no pair with A > 0", transform=ax.transAxes, ha="center", fontsize=8)
-                ax.set(ylim=(0, 1.02), xlabel=f"{m}: B / A", title=f"case {case}: {CASE_NAMES[case]}")
+                    ax.text(0.5, 0.5, "no pair with A > 0", transform=ax.transAxes, ha="center", fontsize=FONT_PT)
+                ax.set_ylim(0, 1.02)
+                ax.tick_params(labelsize=FONT_PT, pad=1.5)
+                if row == len(self.cases) - 1:
+                    ax.set_xlabel(f"{m}: B / A", fontsize=LABEL_PT, labelpad=1.5)
+                ax.set_title(f"{case}: {CASE_NAMES[case]}, {m}", fontsize=LABEL_PT, pad=2)
                 ax.grid(alpha=0.3)
                 if col == 0:
-                    ax.set_ylabel("fraction of scenarios")
+                    ax.set_ylabel("fraction", fontsize=LABEL_PT)
         if by is not None:  # below the panels, where it hides no line
             from matplotlib.lines import Line2D
 
-            handles = [Line2D([], [], color=colours[j], label=f"{label}: {sizes[j]} scenarios")
+            handles = [Line2D([], [], color=colours[j], label=f"{label}: {sizes[j]}")
                        for j, label in enumerate(labels)]
-            fig.legend(handles=handles, loc="outside lower center", ncols=min(4, len(labels)), fontsize=8, title=by,
-                       title_fontsize=8)
-        fig.suptitle(f"B / A per scenario ({len(self.matched)} of {self.a.spec.total} matched; left of 1: B lower)",
-                     fontsize=10)
+            fig.legend(handles=handles, loc="outside lower center", ncols=2, fontsize=FONT_PT, title=f"{by} (scenarios)",
+                       title_fontsize=FONT_PT, frameon=False)
+        fig.suptitle(f"B / A per scenario, {len(self.matched)} of {self.a.spec.total} matched (left of 1: B lower)",
+                     fontsize=LABEL_PT)
         return _finish(fig, path)
 
     def write(self, out: str | Path, by: str | None = None, what: str = "out") -> dict[str, Path]:
@@ -315,7 +324,7 @@ def _ratio_axis(ax, ratios: np.ndarray) -> None:
     reach = 1.08 * max(1.05, float(high), 1.0 / float(low))
     beyond = int(np.sum((ratios < 1.0 / reach) | (ratios > reach)))
     if beyond:
-        ax.text(0.03, 0.97, f"{beyond} beyond the axis", transform=ax.transAxes, va="top", fontsize=7)
+        ax.text(0.03, 0.97, f"{beyond} beyond the axis", transform=ax.transAxes, va="top", fontsize=7.0)
     elif np.all(ratios == 1.0):
         ax.text(0.03, 0.97, f"B = A in all {ratios.size}", transform=ax.transAxes, va="top", fontsize=7)
     ax.set_xscale("log")

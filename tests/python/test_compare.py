@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from figure_check import clipped_text
+from figure_check import clipped_text, overlapping_text, small_text
 from report_check import check_report, open_in_browser, shows
 from visp_active import Comparison, ConfigError, Study, StudySpec
 from visp_active import _io
@@ -222,14 +222,16 @@ def test_the_figure_has_no_clipped_text(studies, tmp_path, by):
     _, a, b = studies
     fig = a.compare(b).plot(tmp_path / "compare.png", by=by)
     assert (tmp_path / "compare.png").read_bytes().startswith(b"\x89PNG")
-    assert clipped_text(fig) == []
+    assert clipped_text(fig) == [] and overlapping_text(fig) == []
+    assert small_text(fig) == [], "readable at one column's width"
     axes = fig.axes
     assert len(axes) == 2 * len(CASES)  # t_nu_1pct and z_final, per case
-    case1_z = axes[len(CASES)]
+    case1_z = axes[1]
     assert case1_z.get_xscale() == "log" and case1_z.lines, "the ratios of case 1 drawn on a log axis"
     if by == "observer.chi_hat0":
-        assert [t.get_text() for t in fig.legends[0].get_texts()] == ["0.8: 2 scenarios", "1.5: 2 scenarios"]
-    texts = [t.get_text() for ax in axes[CASES.index(2)::len(CASES)] for t in ax.texts]
+        assert [t.get_text() for t in fig.legends[0].get_texts()] == ["0.8: 2", "1.5: 2"]
+    row = 2 * CASES.index(2)
+    texts = [t.get_text() for ax in axes[row:row + 2] for t in ax.texts]
     assert texts == ["B = A in all 4"] * 2, "case 2 does not use active.k_d: said on its panels"
 
 
