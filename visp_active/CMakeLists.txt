@@ -1,8 +1,9 @@
 # The library, in four modules as ViSP has them: each a folder, a target visp_active::<module> and a
 # component of the installed package. Dependencies go downwards only:
-#   core        the method (observer, laws (3) and (4), active term, switching, ActiveServo): visp_core, visp_visual_features
+#   core        the method (observer, laws (3) and (4), active term, switching, ActiveServo), and the
+#               recordings (Sequence, SequenceRecorder): visp_core, visp_visual_features
 #   robots      the Robot interface, FreeCamera, Viper850Robot: core, visp_robot
-#   vision      TagScene, TagDetector, ImageSensor: core, visp_detection, visp_io
+#   vision      TagScene, TagDetector, TagTracker, ImageSensor, SequenceReplay: core, visp_detection, visp_io
 #   simulation  Scenario, GeometricSensor, CaseSimulation, CaseMetrics: core, robots
 # Static by default, shared with -DBUILD_SHARED_LIBS=ON (the Python wheel ships them shared).
 function(visp_active_add_module name)
@@ -37,7 +38,7 @@ visp_active_add_module(core
     core/src/ActivationCriterion.cpp core/src/ActiveCost.cpp core/src/ActiveServo.cpp core/src/AlignmentTask.cpp
     core/src/Checks.cpp core/src/ExclusiveUse.cpp core/src/FeatureSensor.cpp core/src/InteractionMatrix.cpp
     core/src/MotionLimits.cpp core/src/NormTask.cpp core/src/Observer.cpp core/src/SecondOrderIbvs.cpp
-    core/src/ServoSettings.cpp core/src/SfmModel.cpp core/src/SwitchingPhases.cpp core/src/TargetPoints.cpp
+    core/src/Sequence.cpp core/src/SequenceRecorder.cpp core/src/ServoSettings.cpp core/src/SfmModel.cpp core/src/SwitchingPhases.cpp core/src/TargetPoints.cpp
   PUBLIC visp_core visp_visual_features
   # GSL: its error handler (ViSP's SVD may run on GSL, which aborts by default). Eigen is header-only
   # and used in the .cpp files only: nothing of it reaches the installed interface.
@@ -48,7 +49,8 @@ visp_active_add_module(robots
   PUBLIC visp_active_core visp_robot)
 
 visp_active_add_module(vision
-  SOURCES vision/src/TagScene.cpp vision/src/TagDetector.cpp vision/src/ImageSensor.cpp
+  SOURCES vision/src/TagScene.cpp vision/src/TagDetector.cpp vision/src/TagTracker.cpp vision/src/ImageSensor.cpp
+          vision/src/SequenceReplay.cpp
   PUBLIC visp_active_core visp_detection PRIVATE visp_io)
 
 visp_active_add_module(simulation

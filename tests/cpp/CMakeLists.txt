@@ -6,8 +6,8 @@ set(core_tests switching_phases)
 set(simulation_tests
   sfm_model interaction_matrix observer second_order_ibvs norm_task alignment_task active_cost
   activation_criterion active_servo scenario case_simulation case_metrics allocation_free free_camera
-  viper850_robot)
-set(vision_tests tag_scene tag_detector feature_sensor exclusive_use) # with simulation: the sensors compared
+  viper850_robot sequence)
+set(vision_tests tag_scene tag_detector feature_sensor exclusive_use sequence_replay) # with simulation: the sensors compared
 
 function(visp_active_add_tests)
   cmake_parse_arguments(T "" "" "NAMES;MODULES" ${ARGN})

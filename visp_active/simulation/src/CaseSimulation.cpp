@@ -90,16 +90,17 @@ bool CaseSimulation::measure(const vpHomogeneousMatrix &cMo)
 }
 
 CaseSimulation::CaseSimulation(const Scenario &scenario, Case c, std::shared_ptr<FeatureSensor> sensor,
-                               std::shared_ptr<Robot> robot)
+                               std::shared_ptr<Robot> robot, std::shared_ptr<SequenceRecorder> recorder)
   : m_scenario(validated(scenario)), m_case(checkedCase(c)),
     m_sensor(sensor ? std::move(sensor) : std::make_shared<GeometricSensor>(scenario)),
-    m_robot(robotOrUnreachable(std::move(robot))),
+    m_robot(robotOrUnreachable(std::move(robot))), m_recorder(std::move(recorder)),
     m_servo(desired(scenario, false), desired(scenario, true), caseLaw(c), caseDepthSource(c), scenario),
     m_zeroTwist(6, 0.0), m_jitterRng(scenario.simulationSeed),
     m_steps(static_cast<unsigned int>(std::lround(scenario.duration / scenario.dt))), m_period(scenario.dt),
     m_settledSince(kNaN)
 {
   const double latency = scenario.cameraLatency;
+  checkRecorder();
   m_servo.setMeasurementPeriod(m_sensor->period());
   if (latency > 0) { // the frames exposed within one latency, and two more
     const double interval = std::max(m_sensor->period(), (1 - scenario.periodJitter) * scenario.dt);
@@ -133,6 +134,46 @@ CaseSimulation::CaseSimulation(const Scenario &scenario, Case c, std::shared_ptr
     return;
   }
   recordJointMargins();
+}
+
+void CaseSimulation::checkRecorder() const
+{
+  if (!m_recorder)
+    return;
+  const Sequence header = m_recorder->sequence();
+  const auto differ = [](const vpArray2D<double> &a, const vpArray2D<double> &b) {
+    return a.getRows() != b.getRows() || a.getCols() != b.getCols() || !std::equal(a.data, a.data + a.size(), b.data);
+  };
+  const char *what = nullptr;
+  if (header.periodCount() > 0 || header.frameCount() > 0 || header.poseCount() > 0)
+    what = "holds rows already: a recorder records one run";
+  else if (differ(header.points, m_scenario.points))
+    what = "target.points are not the scenario's";
+  else if (differ(header.desiredFeatures, m_servo.desiredFeatures()))
+    what = "desired.features are not the scenario's (its projection at poses.desired)";
+  else if (header.desiredDepths.size() && differ(header.desiredDepths, desired(m_scenario, true)))
+    what = "desired.depths are not the scenario's";
+  else if (header.dt != m_scenario.dt)
+    what = "control.dt is not the scenario's simulation.dt";
+  else if (header.latency != m_scenario.cameraLatency)
+    what = "camera.latency is not the scenario's";
+  else if (header.rate != m_sensor->rate())
+    what = "camera.rate is not the sensor's";
+  else if (m_recorder->frames() == SequenceRecorder::Frames::Images && m_sensor->mode() != "image")
+    what = "records images, and the sensor has none (a geometric sensor): record its corners (Frames::Corners)";
+  if (what)
+    throw std::invalid_argument(std::string("CaseSimulation: the recorder of ") + m_recorder->folder() + ": its " +
+                                what);
+}
+
+void CaseSimulation::recordFrame(double t, bool found)
+{
+  if (m_recorder->frames() == SequenceRecorder::Frames::Corners) {
+    if (found)
+      m_recorder->frame(t, m_measured);
+  } else if (m_sensor->writeFrame(m_recorder->folder() + "/" + m_recorder->nextImageName())) {
+    m_recorder->imageFrame(t); // found or not: the replay searches it again
+  }
 }
 
 std::shared_ptr<Robot> CaseSimulation::robotOrUnreachable(std::shared_ptr<Robot> robot)
@@ -209,11 +250,14 @@ bool CaseSimulation::step()
     m_sensor->predict(m_servo.predictedFeatures()); // s + L u dt from the last period
   bool fresh = false;
   double stamp = t;
+  const bool found = due && measure(cMo);
+  if (due && m_recorder)
+    recordFrame(t, found);
   if (due && m_pendingSlots == 0)
-    fresh = measure(cMo);
+    fresh = found;
   else if (due) {
     const unsigned int stride = 1 + m_sTrue.size();
-    if (measure(cMo)) { // on its way: a full ring drops its oldest frame
+    if (found) { // on its way: a full ring drops its oldest frame
       double *slot = &m_pending[static_cast<size_t>(m_pendingHead) * stride];
       slot[0] = t;
       std::copy(m_measured.data, m_measured.data + m_measured.size(), slot + 1);
@@ -227,6 +271,11 @@ bool CaseSimulation::step()
   m_servo.setTrueDepths(m_chi);
   if (m_robot->motionLimits(m_limits))
     m_servo.setMotionLimits(m_limits);
+  if (m_recorder) {
+    m_recorder->period(t, m_period, u);
+    if (m_recorder->poses())
+      m_recorder->pose(t, cMo);
+  }
   if (fresh)
     m_servo.update(m_measured, stamp, u, m_period);
   else
@@ -273,7 +322,7 @@ bool CaseSimulation::step()
 ExclusiveUse CaseSimulation::takeForThisThread()
 {
   return ExclusiveUse({this, &m_log, &m_servo, m_servo.observer(), &m_servo.switching(), &m_servo.criterion(),
-                       m_sensor.get(), m_robot.get()},
+                       m_sensor.get(), m_robot.get(), m_recorder.get()},
                       "this CaseSimulation");
 }
 
@@ -360,6 +409,8 @@ void CaseSimulation::finish(const std::string &status, const std::string &messag
   m_log.alignmentForced = m_servo.switching().alignmentForced();
   m_log.tLost = m_servo.lostTime();
   m_metrics.finish();
+  if (m_recorder)
+    m_recorder->close();
   m_metrics.converged = status == "completed" && m_metrics.nuFinal <= m_scenario.convergedTolerance * m_metrics.nu0;
   m_log.metrics = m_metrics;
 }

@@ -33,8 +33,18 @@ public:
       prediction from the last measurement and the twist. A camera may search there first; the
       default ignores it. */
   virtual void predict(const vpColVector &s) { (void)s; }
+  /*! Writes the image of the last frame to \p path (its extension gives the format), for a
+      recording (SequenceRecorder::Frames::Images); false when the sensor has none (the default:
+      a sensor of features, or a frame that was lost). */
+  virtual bool writeFrame(const std::string &path) const
+  {
+    (void)path;
+    return false;
+  }
   /*! Nominal time between frames (s); 0 for a sensor read at every control step. */
   double period() const { return m_rate > 0 ? 1 / m_rate : 0; }
+  /*! Frames per second; 0 for a sensor read at every control step. */
+  double rate() const { return m_rate; }
   /*! "geometric" or "image". */
   virtual std::string mode() const = 0;
 

@@ -18,6 +18,7 @@
 #include <visp_active/core/ActiveServo.h>
 #include <visp_active/simulation/CaseMetrics.h>
 #include <visp_active/core/FeatureSensor.h>
+#include <visp_active/core/SequenceRecorder.h>
 #include <visp_active/robots/Robot.h>
 #include <visp_active/simulation/Scenario.h>
 
@@ -111,6 +112,12 @@ struct CaseLog {
   moved: at rest the observer is no longer excited and nothing changes but the last digits, so
   every time metric has already fallen; the final values are those at the stop
   (CaseMetrics::earlyStop).
+
+  With a SequenceRecorder the run is recorded as it goes (docs/recordings.md): each step's time,
+  period and the twist given to the servo (twists.csv), each frame at its exposure (frames.csv:
+  the measured features, or the sensor's image for SequenceRecorder::Frames::Images; a dropped
+  frame is not there) and the pose the target is seen from (poses.csv). SequenceReplay replays it
+  to the same estimates and commands.
 */
 class CaseSimulation
 {
@@ -119,9 +126,11 @@ public:
       Without a sensor the features are the exact projection at every step (geometric mode);
       without a robot, the scenario's (Scenario::robot) starts at Scenario::cMo, and when it cannot
       the run has ended "unreachable" (step() returns false). A sensor later than the servo's
-      tracking.max_latency is refused. */
+      tracking.max_latency is refused. A \p recorder must be new (no rows) and its header the
+      run's: the scenario's points, desired features (and depths, if given), dt and latency, the
+      sensor's rate; Frames::Images needs an image sensor (std::invalid_argument otherwise). */
   CaseSimulation(const Scenario &scenario, Case c, std::shared_ptr<FeatureSensor> sensor = nullptr,
-                 std::shared_ptr<Robot> robot = nullptr);
+                 std::shared_ptr<Robot> robot = nullptr, std::shared_ptr<SequenceRecorder> recorder = nullptr);
 
   /*! Advances one control step; returns false once the run has ended. */
   bool step();
@@ -160,10 +169,14 @@ public:
   const ActiveServo &servo() const { return m_servo; }
   /*! The robot (nullptr when unreachable). */
   const std::shared_ptr<Robot> &robot() const { return m_robot; }
+  /*! The recorder (nullptr when the run is not recorded). */
+  const std::shared_ptr<SequenceRecorder> &recorder() const { return m_recorder; }
 
 private:
   // The sensor's measurement into m_measured, its size checked (std::invalid_argument).
   bool measure(const vpHomogeneousMatrix &cMo);
+  void checkRecorder() const;
+  void recordFrame(double t, bool found);
   // The simulation, its log, servo (observer, switching, criterion), sensor and robot, taken for
   // this thread while the result lives (a run's rule: ExclusiveUse).
   ExclusiveUse takeForThisThread();
@@ -181,6 +194,7 @@ private:
   std::string m_unreachable; // why the robot cannot start, if it cannot (before m_robot: set by its initialiser)
   std::shared_ptr<FeatureSensor> m_sensor;
   std::shared_ptr<Robot> m_robot;
+  std::shared_ptr<SequenceRecorder> m_recorder;
   ActiveServo m_servo;
   // the step's storage, sized once
   vpColVector m_sTrue, m_chi, m_measured, m_zeroTwist;

@@ -17,6 +17,7 @@
 
 #include <visp_active/core/FeatureSensor.h>
 #include <visp_active/vision/TagDetector.h>
+#include <visp_active/vision/TagTracker.h>
 #include <visp_active/vision/TagScene.h>
 
 namespace visp_active
@@ -30,7 +31,7 @@ struct ImageSettings {
   double dropRate = 0;          //!< faults.drop_rate: probability that a frame is lost
   DetectorSettings detector;    //!< detector.*
   /*! Search each frame first in the window around the corners the controller predicts
-      (ImageSensor::predict), in the whole image when the tag is not there; false: always the whole
+      (ImageSensor::predict, TagTracker), in the whole image when the tag is not there; false: always the whole
       image, as the benchmarks' comparison figure does (detector.search_window). */
   bool searchWindow = true;
   /*! Throws std::invalid_argument naming the key. */
@@ -39,16 +40,11 @@ struct ImageSettings {
 
 /*!
   \class ImageSensor
-  \brief The camera of image mode: renders the tag (TagScene) and detects it (TagDetector).
+  \brief The camera of image mode: renders the tag (TagScene) and detects it (TagTracker: in the
+  window the controller predicted first, then in the whole image).
 
   Frames come at settings.rate (see FeatureSensor::frameDue). They are dropped at random with
   probability dropRate (seeded by faults.seed). The last frame and its corners are kept for display.
-
-  With settings.searchWindow, a frame that follows predict() is searched first in the predicted
-  corners' bounding box widened by kWindowMargin times its larger side on each side, at the
-  decimation TagDetector::decimationFor() allows for the predicted cells (at least
-  detector.decimation); then, if the tag is not found there, in the whole image at
-  detector.decimation. A prediction serves the next frame only.
 */
 class ImageSensor : public FeatureSensor
 {
@@ -57,11 +53,14 @@ public:
       \param points the target's points (Scenario::points, one a row). Throws
       std::invalid_argument unless they are the squareCorners() of a square, the tag's black square. */
   ImageSensor(const ImageSettings &settings, const vpMatrix &points);
-  /*! Renders the view from cMo, then detects the tag (in the predicted window first). */
+  /*! Renders the view from cMo, then detects the tag (TagTracker::track); false for a dropped frame. */
   bool measure(const vpHomogeneousMatrix &cMo, vpColVector &s) override;
   /*! Sets the window searched first at the next frame from the predicted features s (8,
-      normalized, scenario order); throws std::invalid_argument for another size. */
+      normalized, scenario order; TagTracker::predict); throws std::invalid_argument for another size. */
   void predict(const vpColVector &s) override;
+  /*! Writes the last frame to \p path (PNG or PGM by its extension); false for a dropped frame or
+      before the first. Throws std::system_error (its errno) naming the file when it cannot be written. */
+  bool writeFrame(const std::string &path) const override;
   std::string mode() const override { return "image"; }
 
   /*! The settings it was built with. */
@@ -69,40 +68,39 @@ public:
   /*! The last rendered frame. */
   const vpImage<unsigned char> &image() const { return m_image; }
   /*! Detected corners of the last frame in pixels (empty when not detected or dropped). */
-  const std::vector<vpImagePoint> &corners() const { return m_corners; }
+  const std::vector<vpImagePoint> &corners() const { return m_tracker.corners(); }
   /*! Frames taken (dropped ones included). */
   unsigned int frames() const { return m_frames; }
   /*! Frames in which the tag was found. */
-  unsigned int detections() const { return m_detections; }
+  unsigned int detections() const { return m_tracker.detections(); }
   /*! Frames in which the tag was found in the predicted window, without searching the whole image. */
-  unsigned int windowDetections() const { return m_windowDetections; }
+  unsigned int windowDetections() const { return m_tracker.windowDetections(); }
   /*! The window the next frame searches first (pixels); empty when there is none. */
-  const vpRect &window() const { return m_window; }
+  const vpRect &window() const { return m_tracker.window(); }
   /*! The decimation of the next frame's window search. */
-  double windowDecimation() const { return m_windowDecimation; }
+  double windowDecimation() const { return m_tracker.windowDecimation(); }
+  /*! True when the last frame was dropped. */
+  bool dropped() const { return m_dropped; }
   /*! Seconds spent rendering, summed over frames. */
   double renderSeconds() const { return m_renderSeconds; }
   /*! Seconds spent detecting, summed over frames. */
-  double detectSeconds() const { return m_detectSeconds; }
+  double detectSeconds() const { return m_tracker.detectSeconds(); }
   /*! The rendered scene. */
   TagScene &scene() { return m_scene; }
+  /*! The detection step. */
+  const TagTracker &tracker() const { return m_tracker; }
 
-  /*! Margin of the search window on each side, as a fraction of the predicted corners' bounding
-      box's larger side: the tag's white border (2 cells of 8, 0.25) holds all of it when the
-      prediction is right, and the prediction errs by less than 0.1 of the tag's side over the
-      paper's cases at 30 and 60 Hz, 30 % of the frames dropped included. */
-  static constexpr double kWindowMargin = 0.25;
+  /*! TagTracker::kWindowMargin, the search window's margin. */
+  static constexpr double kWindowMargin = TagTracker::kWindowMargin;
 
 private:
   ImageSettings m_settings;
   TagScene m_scene;
-  TagDetector m_detector;
+  TagTracker m_tracker;
   vpImage<unsigned char> m_image;
-  std::vector<vpImagePoint> m_corners;
   std::mt19937 m_dropRng;
-  vpRect m_window;
-  double m_windowDecimation = 1;
-  unsigned int m_frames = 0, m_detections = 0, m_windowDetections = 0;
-  double m_renderSeconds = 0, m_detectSeconds = 0;
+  unsigned int m_frames = 0;
+  bool m_dropped = false;
+  double m_renderSeconds = 0;
 };
 } // namespace visp_active

@@ -1,0 +1,191 @@
+// SequenceReplay: a run recorded by CaseSimulation (SequenceRecorder) and replayed in open loop
+// gives the closed loop's estimates and commands.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include <visp_active/simulation/CaseSimulation.h>
+#include <visp_active/vision/ImageSensor.h>
+#include <visp_active/vision/SequenceReplay.h>
+
+using namespace visp_active;
+namespace fs = std::filesystem;
+
+namespace
+{
+fs::path freshFolder(const std::string &name)
+{
+  const fs::path dir = fs::temp_directory_path() / ("visp_active_test_replay_" + std::to_string(::getpid())) / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir.parent_path());
+  return dir;
+}
+
+// The header of a run of \p sc whose sensor takes \p rate frames per second.
+Sequence headerOf(const Scenario &sc, double rate)
+{
+  Sequence h;
+  h.points = sc.points;
+  vpColVector s, chi;
+  sc.project(sc.cdMo, s, chi);
+  h.desiredFeatures = s;
+  h.desiredDepths = chi;
+  h.dt = sc.dt;
+  h.latency = sc.cameraLatency;
+  h.rate = rate;
+  return h;
+}
+
+// The largest |a - b| over a series of \p width columns, relative to the largest |b| of each column:
+// the size of a difference against the size of what is compared (a command passes through 0).
+double relativeDifference(const std::vector<double> &a, const std::vector<double> &b, size_t width, size_t offsetB = 0)
+{
+  double worst = 0;
+  for (size_t c = 0; c < width; ++c) {
+    double scale = 0, diff = 0;
+    for (size_t k = 0; k * width + c < a.size() && (k + offsetB) * width + c < b.size(); ++k) {
+      scale = std::max(scale, std::abs(b[(k + offsetB) * width + c]));
+      diff = std::max(diff, std::abs(a[k * width + c] - b[(k + offsetB) * width + c]));
+    }
+    worst = std::max(worst, scale > 0 ? diff / scale : diff);
+  }
+  return worst;
+}
+
+ImageSettings imageSettings(double rate)
+{
+  ImageSettings settings;
+  settings.texture = std::string(VISP_ACTIVE_DATA_DIR) + "/tag36h11_0.png";
+  settings.rate = rate;
+  return settings;
+}
+} // namespace
+
+TEST(SequenceReplay, AGeometricRunWithJitterAndLatencyReplaysToItsEstimatesAndCommands)
+{
+  Scenario sc;
+  sc.duration = 2;
+  sc.periodJitter = 0.3;   // periods of 0.7 to 1.3 ms
+  sc.cameraLatency = 0.033; // every frame 33 ms late
+  const fs::path dir = freshFolder("geometric");
+  auto recorder = std::make_shared<SequenceRecorder>(dir.string(), headerOf(sc, 0));
+  CaseSimulation sim(sc, Case::Active, nullptr, nullptr, recorder);
+  const CaseLog &closed = sim.run();
+  ASSERT_EQ(closed.status, "completed") << closed.message;
+  EXPECT_FALSE(recorder->isOpen()) << "closed when the run ended";
+
+  const Sequence sequence = recorder->sequence();
+  ASSERT_EQ(sequence.periodCount(), closed.size());
+  SequenceReplay replay(sequence, sc);
+  const ReplayLog &open = replay.run();
+  ASSERT_EQ(open.size(), closed.size());
+  EXPECT_EQ(open.framesDelivered, static_cast<unsigned int>(std::count(closed.frame.begin(), closed.frame.end(), 1)));
+  EXPECT_EQ(open.frame, closed.frame) << "each frame delivered at the period the closed loop delivered it";
+  EXPECT_EQ(open.phase, closed.phase);
+  EXPECT_EQ(open.active, closed.active);
+  // 1e-12: the corners go through pixels (x = (u - u0) / px rounds once), the rest is the same doubles
+  const double chiHat = relativeDifference(open.chiHat, closed.chiHat, 4),
+               command = relativeDifference(open.command, closed.u, 6, 1); // command k: the twist executed at k + 1
+  std::cout << "geometric round trip: chi_hat " << chiHat << ", commands " << command << " relative\n";
+  EXPECT_LT(chiHat, 1e-12);
+  EXPECT_LT(command, 1e-12);
+  EXPECT_LT(relativeDifference(open.chi, closed.chi, 4), 1e-12) << "the truth, from poses.csv";
+  EXPECT_EQ(open.status, "ok");
+}
+
+TEST(SequenceReplay, AnImageRunAt30HzReplaysItsImagesToTheSameEstimates)
+{
+  Scenario sc;
+  sc.duration = 1.5;
+  sc.cameraLatency = 0.033;
+  ImageSettings settings = imageSettings(30);
+  settings.faults.noiseSigma = 2;
+  settings.dropRate = 0.1; // a few frames lost: not in the recording
+  settings.faults.seed = 5; // (seed 1 drops none of the first 75 frames)
+  auto sensor = std::make_shared<ImageSensor>(settings, sc.points);
+  const fs::path dir = freshFolder("image");
+  auto recorder =
+      std::make_shared<SequenceRecorder>(dir.string(), headerOf(sc, 30), SequenceRecorder::Frames::Images);
+  CaseSimulation sim(sc, Case::Active, sensor, nullptr, recorder);
+  const CaseLog &closed = sim.run();
+  ASSERT_EQ(closed.status, "completed") << closed.message;
+  const Sequence sequence = recorder->sequence();
+  ASSERT_GT(sensor->frames(), sequence.frameCount()) << "the dropped frames are not recorded";
+  EXPECT_EQ(sequence.frameCount(), sensor->detections()) << "every frame recorded was detected";
+
+  SequenceReplay replay(sequence, sc);
+  const ReplayLog &open = replay.run();
+  ASSERT_EQ(open.size(), closed.size());
+  EXPECT_EQ(replay.tracker()->windowDetections(), sensor->windowDetections()) << "the same windows searched";
+  EXPECT_EQ(open.frame, closed.frame);
+  // 1e-9: the bound; the detector is deterministic and PNG lossless, so it is exact here
+  const double chiHat = relativeDifference(open.chiHat, closed.chiHat, 4),
+               command = relativeDifference(open.command, closed.u, 6, 1);
+  std::cout << "image round trip: chi_hat " << chiHat << ", commands " << command << " relative\n";
+  EXPECT_LT(chiHat, 1e-9);
+  EXPECT_LT(command, 1e-9);
+}
+
+TEST(SequenceReplay, AnArmsLogGivesItsEstimatesExactlyAndCommandsWithoutItsLimits)
+{
+  Scenario sc;
+  sc.duration = 1;
+  sc.robot.kind = RobotKind::Viper850;
+  const fs::path dir = freshFolder("viper850");
+  auto recorder = std::make_shared<SequenceRecorder>(dir.string(), headerOf(sc, 0));
+  CaseSimulation sim(sc, Case::Active, nullptr, nullptr, recorder);
+  const CaseLog &closed = sim.run();
+  ASSERT_EQ(closed.status, "completed") << closed.message;
+  SequenceReplay replay(recorder->sequence(), sc);
+  const ReplayLog &open = replay.run();
+  EXPECT_LT(relativeDifference(open.chiHat, closed.chiHat, 4), 1e-12) << "the observer sees the executed twists";
+  EXPECT_EQ(open.phase, closed.phase);
+}
+
+TEST(SequenceReplay, RefusesWhatTheSequenceCannotGive)
+{
+  Scenario sc;
+  Sequence q = headerOf(sc, 0);
+  q.periodStamp = vpColVector({0.0, 0.001});
+  q.period = vpColVector(2, 0.001);
+  q.twist = vpMatrix(2, 6, 0.0);
+  q.frameStamp = q.frameArrival = vpColVector(1, 0.0);
+  q.frameCorners = vpMatrix(1, 8, 320.0);
+  EXPECT_THROW(SequenceReplay(q, sc, ControlLaw::Classical, DepthSource::External), std::invalid_argument)
+      << "the truth needs poses.csv";
+  ServoSettings oracle = sc;
+  oracle.activation = ActivationCriterion::Mode::Oracle;
+  EXPECT_THROW(SequenceReplay(q, oracle), std::invalid_argument);
+  q.desiredDepths = vpColVector();
+  EXPECT_THROW(SequenceReplay(q, sc, ControlLaw::Classical, DepthSource::Constant), std::invalid_argument)
+      << "chi* needs desired.depths";
+  q.frameStamp[0] = 0.5; // exposed after the last period: pending at the end, never delivered
+  q.frameArrival[0] = 0.5;
+  q.desiredDepths = headerOf(sc, 0).desiredDepths;
+  SequenceReplay late(q, sc);
+  EXPECT_EQ(late.run().framesPending, 1u);
+  EXPECT_EQ(late.log().status, "braking") << "never measured";
+}
+
+TEST(CaseSimulation, RefusesARecorderMadeForAnotherRun)
+{
+  Scenario sc;
+  Sequence h = headerOf(sc, 0);
+  h.dt = 2e-3;
+  EXPECT_THROW(CaseSimulation(sc, Case::Active, nullptr, nullptr,
+                              std::make_shared<SequenceRecorder>(freshFolder("dt").string(), h)),
+               std::invalid_argument);
+  EXPECT_THROW(CaseSimulation(sc, Case::Active, nullptr, nullptr,
+                              std::make_shared<SequenceRecorder>(freshFolder("images").string(), headerOf(sc, 0),
+                                                                 SequenceRecorder::Frames::Images)),
+               std::invalid_argument)
+      << "a geometric sensor has no images";
+  auto used = std::make_shared<SequenceRecorder>(freshFolder("used").string(), headerOf(sc, 0));
+  used->period(0, 1e-3, vpColVector(6, 0.0));
+  EXPECT_THROW(CaseSimulation(sc, Case::Active, nullptr, nullptr, used), std::invalid_argument);
+}

@@ -1,0 +1,88 @@
+/*!
+  \file Sequence.h
+  \brief A recorded sequence in memory: what a loop saw (frames) and did (executed twists), with
+  the camera, the target and the desired features; the form of a recording folder.
+*/
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <visp3/core/vpColVector.h>
+#include <visp3/core/vpHomogeneousMatrix.h>
+#include <visp3/core/vpMatrix.h>
+
+namespace visp_active
+{
+/*!
+  \struct Sequence
+  \brief A recording (docs/recordings.md) in memory, in SI units (m, rad, s) and pixels: the
+  header of sequence.toml, then one row per frame (frames.csv), per control period (twists.csv)
+  and per ground-truth pose (poses.csv), held as columns.
+
+  SequenceRecorder writes one while a loop runs (and keeps it: SequenceRecorder::sequence());
+  visp_active.recording.Sequence.load() reads a folder into one; SequenceReplay runs it through
+  ActiveServo. The comment after each member names its file and key or column.
+
+  A frame is exposed at its stamp and reaches the controller at its arrival; it is either an
+  image file (frameImage, for the tag detector) or the 2N pixel coordinates of the points
+  (frameCorners), one kind for the whole sequence. twist row k is the twist given to
+  ActiveServo::update() at period k: the one the robot executed (see ActiveServo).
+*/
+struct Sequence {
+  double px = 800;            //!< sequence.toml camera.px: focal length in pixels, x
+  double py = 800;            //!< camera.py
+  double u0 = 320;            //!< camera.u0: principal point (pixels)
+  double v0 = 240;            //!< camera.v0
+  unsigned int width = 640;   //!< camera.width (pixels)
+  unsigned int height = 480;  //!< camera.height
+  double rate = 0;            //!< camera.rate: frames per second, 0 for one at every control period
+  double latency = 0;         //!< camera.latency (s): a frame's arrival when frames.csv gives none is stamp + this
+  double dt = 1e-3;           //!< control.dt: the nominal control period (s), ServoSettings::dt
+  vpMatrix points;            //!< target.points: N x 3, the target's points in its frame (m)
+  vpColVector desiredFeatures; //!< desired.features: s* (2N, normalized: x, y per point)
+  vpColVector desiredDepths;  //!< desired.depths: chi* (N, 1/m; inverse depths), empty when not known
+  std::string folder;         //!< the folder the image names are relative to
+  vpColVector frameStamp;     //!< frames.csv stamp: exposure times (s), one per frame
+  vpColVector frameArrival;   //!< frames.csv arrival: when each frame reached the controller (s)
+  std::vector<std::string> frameImage; //!< frames.csv image: file names relative to folder; empty for corner frames
+  vpMatrix frameCorners;      //!< frames.csv u_i, v_i: pixels, one frame a row (F x 2N); 0 rows for image frames
+  vpColVector periodStamp;    //!< twists.csv stamp: the time of each control period (s)
+  vpColVector period;         //!< twists.csv period: the time elapsed since the previous period (s; the first is ignored)
+  vpMatrix twist;             //!< twists.csv vx ... wz: the executed twist (m/s, rad/s), one period a row (K x 6)
+  vpColVector poseStamp;      //!< poses.csv stamp (s)
+  vpMatrix pose;              //!< poses.csv tx ... rz: the true cMo as (t, theta-u) in m and rad, one a row (P x 6)
+
+  /*! N, the number of points. */
+  unsigned int pointCount() const { return points.getRows(); }
+  /*! F, the number of frames. */
+  unsigned int frameCount() const { return frameStamp.size(); }
+  /*! K, the number of control periods. */
+  unsigned int periodCount() const { return periodStamp.size(); }
+  /*! P, the number of ground-truth poses. */
+  unsigned int poseCount() const { return poseStamp.size(); }
+  /*! True when the frames are image files (for the detector), false when they are corners. */
+  bool imageFrames() const { return !frameImage.empty(); }
+  /*! The normalized features of corner frame \p k, x = (u - u0) / px, y = (v - v0) / py, into \p s (2N). */
+  void frameFeatures(unsigned int k, vpColVector &s) const;
+  /*! The pose of row \p k of poses.csv as a matrix. */
+  vpHomogeneousMatrix poseAt(unsigned int k) const;
+
+  /*!
+    Throws std::invalid_argument naming the file, the row (1 for the first row under the header)
+    or the key, and what is wrong: a camera, target or period out of range; columns of different
+    lengths; a stamp not finite, or not after the previous row's (a duplicate said so); an arrival
+    before its exposure; a frame exposed before the first control period; a period not positive
+    or not the difference of its stamps (to 1e-9 of the time: ActiveServo's tolerance of stamps);
+    a value not finite; an image name that is absolute, leaves the folder or names no PNG or PGM
+    file of the camera's size (its header is read, not its pixels).
+  */
+  void validate() const;
+
+private:
+  void validateHeader() const;
+  void validateFrames() const;
+  void validatePeriods() const;
+  void validatePoses() const;
+};
+} // namespace visp_active

@@ -1,0 +1,108 @@
+/*!
+  \file SequenceRecorder.h
+  \brief Writes a recording folder (docs/recordings.md) from any loop, row by row.
+*/
+#pragma once
+
+#include <fstream>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <visp3/core/vpColVector.h>
+#include <visp3/core/vpHomogeneousMatrix.h>
+
+#include <visp_active/core/Sequence.h>
+
+namespace visp_active
+{
+/*!
+  \class SequenceRecorder
+  \brief Records what a loop saw and did in the format of docs/recordings.md: sequence.toml at
+  construction, then a row of frames.csv per frame, of twists.csv per control period and of
+  poses.csv per ground-truth pose, as they come. CaseSimulation records with one; so can any loop:
+  \code
+  visp_active::Sequence header;                // camera, target.points, desired features, dt, rate, latency
+  visp_active::SequenceRecorder recorder("run1", header);
+  // each control period, with the twist passed to servo.update() (the one the robot executed):
+  recorder.period(t, elapsed, u);
+  if (newFrame) recorder.frame(exposure, features);   // normalized features, written in pixels
+  recorder.close();
+  \endcode
+
+  Numbers are written as the shortest text that reads back as the same double (as Python's repr),
+  in m, rad, s and pixels ([units]); so a recording read back holds the values written, but for
+  the corners and desired features, which go through pixels (x = (u - u0) / px rounds once).
+  The rows are flushed by close() (or the destructor); a folder whose writing failed has
+  incomplete files, which the reader refuses (a row of the wrong width).
+*/
+class SequenceRecorder
+{
+public:
+  /*! What the frames are: corners (pixels, written in frames.csv) or image files. */
+  enum class Frames {
+    Corners, //!< the 2N pixel coordinates of the points in each row of frames.csv
+    Images   //!< an image file per frame (images/NNNNNN.EXT), its name in frames.csv
+  };
+
+  /*!
+    Creates \p folder (and folder/images for Frames::Images; their parent must exist) and writes
+    sequence.toml from the header members of \p header (camera, rate, latency, dt, target,
+    desired features and depths; its rows are not written), then the headers of frames.csv,
+    twists.csv and, when \p poses, poses.csv. \p imageFormat: "png" or "pgm", the images'.
+    Throws std::invalid_argument for a header Sequence::validate() refuses or another format,
+    std::system_error (its errno) naming the file when one cannot be written, as every row does.
+  */
+  SequenceRecorder(const std::string &folder, const Sequence &header, Frames frames = Frames::Corners,
+                   bool poses = true, const std::string &imageFormat = "png");
+  /*! Flushes and closes the files (errors ignored: call close() to hear of them). */
+  ~SequenceRecorder();
+  SequenceRecorder(const SequenceRecorder &) = delete;
+  SequenceRecorder &operator=(const SequenceRecorder &) = delete;
+
+  /*! A control period at time \p stamp, \p elapsed since the previous one, with the twist \p u
+      (6) given to ActiveServo::update() there. */
+  void period(double stamp, double elapsed, const vpColVector &u);
+  /*! A frame of normalized features \p s (2N), exposed at \p stamp, written in pixels; it reached
+      the controller at \p arrival (NaN: stamp + the header's latency). Frames::Corners only. */
+  void frame(double stamp, const vpColVector &s, double arrival = std::numeric_limits<double>::quiet_NaN());
+  /*! The name (relative to folder()) under which the next image frame is to be written, by the
+      caller: images/000000.png, images/000001.png, ... */
+  std::string nextImageName() const;
+  /*! An image frame written at folder() / nextImageName(), exposed at \p stamp, arrived at
+      \p arrival (NaN: stamp + latency). Frames::Images only. */
+  void imageFrame(double stamp, double arrival = std::numeric_limits<double>::quiet_NaN());
+  /*! The true pose cMo at \p stamp (when constructed with poses). */
+  void pose(double stamp, const vpHomogeneousMatrix &cMo);
+  /*! Flushes and closes the files; throws std::system_error naming the folder when one failed.
+      Later rows are refused (std::logic_error). */
+  void close();
+
+  /*! What was recorded so far, in memory: the header and every row (as read back, to the rounding
+      of the pixels). */
+  Sequence sequence() const;
+  /*! The folder it writes. */
+  const std::string &folder() const { return m_folder; }
+  /*! What its frames are. */
+  Frames frames() const { return m_frames; }
+  /*! True when it writes poses.csv. */
+  bool poses() const { return m_poses; }
+  /*! True while rows may be added (until close()). */
+  bool isOpen() const { return m_open; }
+
+private:
+  void require(Frames frames, const char *what) const;
+  void writeRow(std::ofstream &out, const char *file, const double *values, unsigned int count,
+                const std::string &last = std::string());
+  void frameRow(double stamp, double arrival, const double *pixels, const std::string &image);
+
+  std::string m_folder, m_imageFormat;
+  Frames m_frames;
+  Sequence m_header;
+  std::ofstream m_framesFile, m_twistsFile, m_posesFile;
+  bool m_poses, m_open = true;
+  // the rows kept for sequence(): columns growing by push_back (a vpMatrix would copy at each row)
+  std::vector<double> m_frameStamp, m_frameArrival, m_corners, m_periodStamp, m_period, m_twist, m_poseStamp, m_pose;
+  std::vector<std::string> m_images;
+};
+} // namespace visp_active

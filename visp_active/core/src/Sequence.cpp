@@ -1,0 +1,260 @@
+#include <visp_active/core/Checks.h>
+#include <visp_active/core/Sequence.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include <visp3/core/vpThetaUVector.h>
+#include <visp3/core/vpTranslationVector.h>
+
+namespace visp_active
+{
+namespace
+{
+// A stamp within this of another, relative to max(1 s, |t|), is the same time: ActiveServo's and
+// CaseSimulation's tolerance of stamps, the rounding of the sums of the periods.
+constexpr double kStampTolerance = 1e-9;
+
+[[noreturn]] void refuse(const char *file, unsigned int row, const std::string &what)
+{
+  throw std::invalid_argument(std::string(file) + " row " + std::to_string(row + 1) + ": " + what);
+}
+
+void requireFiniteRow(const vpMatrix &M, unsigned int r, const char *file, const char *const *columns)
+{
+  for (unsigned int c = 0; c < M.getCols(); ++c)
+    if (!std::isfinite(M[r][c]))
+      refuse(file, r, std::string(columns ? columns[c] : "a coordinate") + " = " + formatNumber(M[r][c]) +
+                          " is not finite");
+}
+
+// Stamps strictly increasing and finite; a duplicate is said so, with the row it repeats.
+void requireIncreasing(const vpColVector &stamps, const char *file, const char *column)
+{
+  for (unsigned int r = 0; r < stamps.size(); ++r) {
+    if (!std::isfinite(stamps[r]))
+      refuse(file, r, std::string(column) + " = " + formatNumber(stamps[r]) + " is not finite");
+    if (r == 0 || stamps[r] > stamps[r - 1])
+      continue;
+    std::ostringstream msg;
+    msg.precision(17);
+    if (stamps[r] == stamps[r - 1])
+      msg << column << " " << stamps[r] << " s is the same as row " << r << "'s: a duplicated row";
+    else
+      msg << column << " " << stamps[r] << " s is before row " << r << "'s " << stamps[r - 1]
+          << " s: the rows must be in time order";
+    refuse(file, r, msg.str());
+  }
+}
+
+// What leaves a relative name inside its folder: not absolute, no ".." component, not empty.
+bool insideFolder(const std::string &name)
+{
+  if (name.empty() || name[0] == '/')
+    return false;
+  std::istringstream parts(name);
+  for (std::string part; std::getline(parts, part, '/');)
+    if (part == "..")
+      return false;
+  return true;
+}
+
+unsigned int bigEndian(const unsigned char *b) { return (b[0] << 24) | (b[1] << 16) | (b[2] << 8) | b[3]; }
+
+// The width and height in a PNG (its IHDR chunk) or PGM (P2, P5) header; false when \p in is neither.
+bool imageSize(std::istream &in, unsigned int &width, unsigned int &height)
+{
+  unsigned char head[24] = {};
+  in.read(reinterpret_cast<char *>(head), 2);
+  if (in.gcount() == 2 && head[0] == 'P' && (head[1] == '5' || head[1] == '2')) {
+    unsigned long values[2];
+    for (unsigned long &value : values) { // whitespace and # comments, then the number
+      int c = in.get();
+      while (c != EOF && (std::isspace(c) || c == '#')) {
+        if (c == '#')
+          while (c != EOF && c != '\n')
+            c = in.get();
+        c = in.get();
+      }
+      if (c == EOF || !std::isdigit(c))
+        return false;
+      value = 0;
+      for (; c != EOF && std::isdigit(c) && value < 1000000; c = in.get())
+        value = 10 * value + static_cast<unsigned long>(c - '0');
+    }
+    width = static_cast<unsigned int>(values[0]);
+    height = static_cast<unsigned int>(values[1]);
+    return true;
+  }
+  in.read(reinterpret_cast<char *>(head) + 2, 22);
+  static const unsigned char png[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (in.gcount() != 22 || !std::equal(png, png + 8, head) || !std::equal(head + 12, head + 16, "IHDR"))
+    return false;
+  width = bigEndian(head + 16);
+  height = bigEndian(head + 20);
+  return true;
+}
+} // namespace
+
+void Sequence::frameFeatures(unsigned int k, vpColVector &s) const
+{
+  if (k >= frameCorners.getRows())
+    throw std::invalid_argument("Sequence::frameFeatures: frame " + std::to_string(k) + " of " +
+                                std::to_string(frameCorners.getRows()) + " corner frames");
+  s.resize(frameCorners.getCols(), false);
+  for (unsigned int i = 0; i + 1 < s.size(); i += 2) {
+    s[i] = (frameCorners[k][i] - u0) / px;
+    s[i + 1] = (frameCorners[k][i + 1] - v0) / py;
+  }
+}
+
+vpHomogeneousMatrix Sequence::poseAt(unsigned int k) const
+{
+  if (k >= pose.getRows())
+    throw std::invalid_argument("Sequence::poseAt: pose " + std::to_string(k) + " of " +
+                                std::to_string(pose.getRows()));
+  return vpHomogeneousMatrix(vpTranslationVector(pose[k][0], pose[k][1], pose[k][2]),
+                             vpThetaUVector(pose[k][3], pose[k][4], pose[k][5]));
+}
+
+void Sequence::validate() const
+{
+  validateHeader();
+  validatePeriods();
+  validateFrames();
+  validatePoses();
+}
+
+void Sequence::validateHeader() const
+{
+  requirePositive(px, "sequence.toml camera.px");
+  requirePositive(py, "sequence.toml camera.py");
+  if (!std::isfinite(u0) || !std::isfinite(v0))
+    throw std::invalid_argument("sequence.toml camera.u0 and camera.v0 must be finite");
+  if (width == 0 || height == 0)
+    throw std::invalid_argument("sequence.toml camera.width and camera.height must be at least 1 pixel");
+  if (!(rate >= 0) || !std::isfinite(rate))
+    throw std::invalid_argument("sequence.toml camera.rate must be >= 0 frames per second (0: one at every "
+                                "control period), got " + formatNumber(rate));
+  if (!(latency >= 0) || !std::isfinite(latency))
+    throw std::invalid_argument("sequence.toml camera.latency must be >= 0 s, got " + formatNumber(latency));
+  requirePositive(dt, "sequence.toml control.dt");
+  if (rate * dt > 1 + 1e-9)
+    throw std::invalid_argument("sequence.toml camera.rate = " + formatNumber(rate) + " frames/s is faster than "
+                                "the control loop (1 / control.dt = " + formatNumber(1 / dt) + "/s)");
+  const unsigned int n = pointCount();
+  if (n < 3 || points.getCols() != 3)
+    throw std::invalid_argument("sequence.toml target.points: at least 3 points of 3 coordinates, got " +
+                                std::to_string(n) + " x " + std::to_string(points.getCols()));
+  for (unsigned int i = 0; i < points.size(); ++i)
+    if (!std::isfinite(points.data[i]))
+      throw std::invalid_argument("sequence.toml target.points: point " + std::to_string(i / 3) + " is not finite");
+  if (desiredFeatures.size() != 2 * n)
+    throw std::invalid_argument("sequence.toml desired.features: " + std::to_string(n) + " points need " +
+                                std::to_string(2 * n) + " coordinates, got " + std::to_string(desiredFeatures.size()));
+  for (unsigned int i = 0; i < desiredFeatures.size(); ++i)
+    if (!std::isfinite(desiredFeatures[i]))
+      throw std::invalid_argument("sequence.toml desired.features: point " + std::to_string(i / 2) + " is not finite");
+  if (desiredDepths.size() != 0 && desiredDepths.size() != n)
+    throw std::invalid_argument("sequence.toml desired.depths: one per point (" + std::to_string(n) + "), got " +
+                                std::to_string(desiredDepths.size()));
+  for (unsigned int i = 0; i < desiredDepths.size(); ++i)
+    if (!(desiredDepths[i] > 0) || !std::isfinite(desiredDepths[i]))
+      throw std::invalid_argument("sequence.toml desired.depths: point " + std::to_string(i) +
+                                  " is not in front of the camera");
+}
+
+void Sequence::validatePeriods() const
+{
+  static const char *const columns[6] = {"vx", "vy", "vz", "wx", "wy", "wz"};
+  const unsigned int K = periodCount();
+  if (K == 0)
+    throw std::invalid_argument("twists.csv: no rows: a sequence has at least one control period");
+  if (period.size() != K || twist.getRows() != K || twist.getCols() != 6)
+    throw std::invalid_argument("twists.csv: " + std::to_string(K) + " stamps, " + std::to_string(period.size()) +
+                                " periods and " + std::to_string(twist.getRows()) + " x " +
+                                std::to_string(twist.getCols()) + " twists: one of each per row, 6 twist columns");
+  requireIncreasing(periodStamp, "twists.csv", "stamp");
+  for (unsigned int r = 0; r < K; ++r) {
+    if (!(period[r] > 0) || !std::isfinite(period[r]))
+      refuse("twists.csv", r, "period = " + formatNumber(period[r]) + " s is not a positive time");
+    const double elapsed = r ? periodStamp[r] - periodStamp[r - 1] : period[r];
+    if (std::abs(elapsed - period[r]) > kStampTolerance * std::max(1.0, std::abs(periodStamp[r]))) {
+      std::ostringstream msg;
+      msg.precision(17);
+      msg << "period = " << period[r] << " s, but the stamps are " << elapsed
+          << " s apart: the servo's clock is the sum of the periods";
+      refuse("twists.csv", r, msg.str());
+    }
+    requireFiniteRow(twist, r, "twists.csv", columns);
+  }
+}
+
+void Sequence::validateFrames() const
+{
+  const unsigned int F = frameCount(), n = pointCount();
+  if (F == 0)
+    throw std::invalid_argument("frames.csv: no rows: a sequence has at least one frame");
+  if (frameArrival.size() != F)
+    throw std::invalid_argument("frames.csv: " + std::to_string(F) + " stamps and " +
+                                std::to_string(frameArrival.size()) + " arrivals: one of each per row");
+  const bool images = imageFrames();
+  if (images && (frameImage.size() != F || frameCorners.getRows() != 0))
+    throw std::invalid_argument("frames.csv: " + std::to_string(F) + " frames, " + std::to_string(frameImage.size()) +
+                                " images and " + std::to_string(frameCorners.getRows()) +
+                                " rows of corners: every frame is an image or every frame is corners");
+  if (!images && (frameCorners.getRows() != F || frameCorners.getCols() != 2 * n))
+    throw std::invalid_argument("frames.csv: " + std::to_string(F) + " frames of " + std::to_string(n) +
+                                " points need " + std::to_string(F) + " x " + std::to_string(2 * n) + " corners, got " +
+                                std::to_string(frameCorners.getRows()) + " x " + std::to_string(frameCorners.getCols()));
+  requireIncreasing(frameStamp, "frames.csv", "stamp");
+  const double start = periodStamp[0];
+  for (unsigned int r = 0; r < F; ++r) {
+    std::ostringstream msg;
+    msg.precision(17);
+    if (frameStamp[r] < start - kStampTolerance * std::max(1.0, std::abs(start))) {
+      msg << "stamp " << frameStamp[r] << " s is before the first control period (twists.csv row 1, " << start
+          << " s): no controller was there to take it";
+      refuse("frames.csv", r, msg.str());
+    }
+    if (!std::isfinite(frameArrival[r]) || frameArrival[r] < frameStamp[r]) {
+      msg << "arrival " << frameArrival[r] << " s is before its exposure (stamp " << frameStamp[r] << " s)";
+      refuse("frames.csv", r, msg.str());
+    }
+    if (!images) {
+      requireFiniteRow(frameCorners, r, "frames.csv", nullptr);
+      continue;
+    }
+    const std::string &name = frameImage[r];
+    if (!insideFolder(name))
+      refuse("frames.csv", r, "image '" + name + "': not a name inside the recording's folder (absolute, or with '..')");
+    const std::string path = folder.empty() ? name : folder + "/" + name;
+    std::ifstream in(path, std::ios::binary);
+    if (!in.good())
+      refuse("frames.csv", r, "image '" + name + "': no such file (" + path + ")");
+    unsigned int w = 0, h = 0;
+    if (!imageSize(in, w, h))
+      refuse("frames.csv", r, "image '" + name + "': not a PNG or PGM file");
+    if (w != width || h != height)
+      refuse("frames.csv", r, "image '" + name + "' is " + std::to_string(w) + "x" + std::to_string(h) +
+                                  " pixels, the camera's are " + std::to_string(width) + "x" + std::to_string(height) +
+                                  " (sequence.toml camera.width, camera.height)");
+  }
+}
+
+void Sequence::validatePoses() const
+{
+  static const char *const columns[6] = {"tx", "ty", "tz", "rx", "ry", "rz"};
+  const unsigned int P = poseCount();
+  if (pose.getRows() != P || (P > 0 && pose.getCols() != 6))
+    throw std::invalid_argument("poses.csv: " + std::to_string(P) + " stamps and " + std::to_string(pose.getRows()) +
+                                " x " + std::to_string(pose.getCols()) + " poses: one per row, 6 columns");
+  requireIncreasing(poseStamp, "poses.csv", "stamp");
+  for (unsigned int r = 0; r < P; ++r)
+    requireFiniteRow(pose, r, "poses.csv", columns);
+}
+} // namespace visp_active

@@ -1,0 +1,286 @@
+#include <visp_active/core/SequenceRecorder.h>
+
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+#include <system_error>
+
+#include <visp3/core/vpRotationMatrix.h>
+#include <visp3/core/vpThetaUVector.h>
+
+namespace visp_active
+{
+namespace
+{
+const char *const kFramesFile = "frames.csv", *const kTwistsFile = "twists.csv", *const kPosesFile = "poses.csv";
+
+/*! The shortest text that reads back as the same double (std::to_chars; Python's repr). */
+std::string exact(double value)
+{
+  char text[32];
+  const auto end = std::to_chars(text, text + sizeof text, value).ptr;
+  return std::string(text, end);
+}
+
+/*! A TOML float: exact(), with ".0" where it would read as an integer. */
+std::string tomlFloat(double value)
+{
+  std::string text = exact(value);
+  if (text.find_first_of(".eEn") == std::string::npos) // n: inf and nan, which validate() has refused
+    text += ".0";
+  return text;
+}
+
+/*! The error of a write that failed, with the errno the failing call left (EIO when none). */
+[[noreturn]] void writeFailed(const std::string &path)
+{
+  throw std::system_error(errno ? errno : EIO, std::generic_category(), "SequenceRecorder: cannot write " + path);
+}
+
+void openFile(std::ofstream &out, const std::string &path)
+{
+  errno = 0;
+  out.open(path, std::ios::out | std::ios::trunc);
+  if (!out)
+    writeFailed(path);
+}
+
+template <typename Row> std::string tomlRows(unsigned int rows, Row row)
+{
+  std::string text = "[";
+  for (unsigned int r = 0; r < rows; ++r)
+    text += (r ? ", " : "") + row(r);
+  return text + "]";
+}
+
+void append(std::vector<double> &dst, const double *values, unsigned int count)
+{
+  dst.insert(dst.end(), values, values + count);
+}
+
+vpColVector column(const std::vector<double> &v)
+{
+  vpColVector c(static_cast<unsigned int>(v.size()));
+  std::copy(v.begin(), v.end(), c.data);
+  return c;
+}
+
+vpMatrix rows(const std::vector<double> &v, unsigned int cols)
+{
+  vpMatrix M(static_cast<unsigned int>(v.size() / cols), cols);
+  std::copy(v.begin(), v.end(), M.data);
+  return M;
+}
+} // namespace
+
+SequenceRecorder::SequenceRecorder(const std::string &folder, const Sequence &header, Frames frames, bool poses,
+                                   const std::string &imageFormat)
+  : m_folder(folder), m_imageFormat(imageFormat), m_frames(frames), m_header(header), m_poses(poses)
+{
+  if (imageFormat != "png" && imageFormat != "pgm")
+    throw std::invalid_argument("SequenceRecorder: the image format is \"png\" or \"pgm\", got \"" + imageFormat + "\"");
+  // the header as validate() sees it: one period and one frame of the right kind, stand-ins
+  Sequence check = header;
+  check.folder.clear();
+  check.periodStamp = vpColVector(1, 0.0);
+  check.period = vpColVector(1, header.dt);
+  check.twist = vpMatrix(1, 6, 0.0);
+  check.frameStamp = check.frameArrival = vpColVector(1, 0.0);
+  check.frameImage.clear();
+  check.frameCorners = vpMatrix(1, 2 * header.pointCount(), 0.0);
+  check.poseStamp = vpColVector();
+  check.pose = vpMatrix();
+  check.validate();
+  m_header.frameStamp = m_header.frameArrival = m_header.periodStamp = m_header.period = m_header.poseStamp =
+      vpColVector();
+  m_header.frameImage.clear();
+  m_header.frameCorners = m_header.twist = m_header.pose = vpMatrix();
+  m_header.folder = folder;
+
+  namespace fs = std::filesystem;
+  std::error_code err;
+  fs::create_directory(folder, err);
+  if (!err && frames == Frames::Images)
+    fs::create_directory(fs::path(folder) / "images", err);
+  if (err)
+    throw std::system_error(err, "SequenceRecorder: cannot make the folder " + folder);
+
+  const Sequence &h = header;
+  const unsigned int n = h.pointCount();
+  std::ofstream toml;
+  openFile(toml, folder + "/sequence.toml");
+  toml << "# A visp-active recording (docs/recordings.md), written by visp_active::SequenceRecorder\n"
+       << "version = 1\n\n[units]\nlength = \"m\"\nangle = \"rad\"\ntime = \"s\"\nimage = \"px\"\n\n"
+       << "[camera]\npx = " << tomlFloat(h.px) << "\npy = " << tomlFloat(h.py) << "\nu0 = " << tomlFloat(h.u0)
+       << "\nv0 = " << tomlFloat(h.v0) << "\nwidth = " << h.width << "\nheight = " << h.height
+       << "\nrate = " << tomlFloat(h.rate) << "  # frames per second; 0: one at every control period"
+       << "\nlatency = " << tomlFloat(h.latency) << "\n\n[target]\npoints = "
+       << tomlRows(n, [&](unsigned int i) {
+            return "[" + tomlFloat(h.points[i][0]) + ", " + tomlFloat(h.points[i][1]) + ", " +
+                   tomlFloat(h.points[i][2]) + "]";
+          })
+       << "\n\n[desired]\nfeatures = "
+       << tomlRows(n, [&](unsigned int i) {
+            return "[" + tomlFloat(h.px * h.desiredFeatures[2 * i] + h.u0) + ", " +
+                   tomlFloat(h.py * h.desiredFeatures[2 * i + 1] + h.v0) + "]";
+          })
+       << "  # pixels\n";
+  if (h.desiredDepths.size())
+    toml << "depths = " << tomlRows(n, [&](unsigned int i) { return tomlFloat(1 / h.desiredDepths[i]); }) << "\n";
+  toml << "\n[control]\ndt = " << tomlFloat(h.dt) << "\n";
+  toml.close();
+  if (!toml)
+    writeFailed(folder + "/sequence.toml");
+
+  openFile(m_framesFile, folder + "/" + kFramesFile);
+  m_framesFile << "stamp,arrival";
+  if (frames == Frames::Images)
+    m_framesFile << ",image";
+  else
+    for (unsigned int i = 0; i < n; ++i)
+      m_framesFile << ",u_" << i << ",v_" << i;
+  m_framesFile << "\n";
+  openFile(m_twistsFile, folder + "/" + kTwistsFile);
+  m_twistsFile << "stamp,period,vx,vy,vz,wx,wy,wz\n";
+  if (poses) {
+    openFile(m_posesFile, folder + "/" + kPosesFile);
+    m_posesFile << "stamp,tx,ty,tz,rx,ry,rz\n";
+  }
+}
+
+SequenceRecorder::~SequenceRecorder()
+{
+  try {
+    close();
+  } catch (const std::exception &) { // a destructor does not throw: close() reports it
+  }
+}
+
+void SequenceRecorder::require(Frames frames, const char *what) const
+{
+  if (!m_open)
+    throw std::logic_error(std::string("SequenceRecorder::") + what + ": the recording of " + m_folder +
+                           " is closed");
+  if (frames != m_frames)
+    throw std::invalid_argument(std::string("SequenceRecorder::") + what + ": this recording's frames are " +
+                                (m_frames == Frames::Images ? "images" : "corners"));
+}
+
+void SequenceRecorder::writeRow(std::ofstream &out, const char *file, const double *values, unsigned int count,
+                                const std::string &last)
+{
+  errno = 0;
+  for (unsigned int i = 0; i < count; ++i)
+    out << (i ? "," : "") << exact(values[i]);
+  if (!last.empty())
+    out << ',' << last;
+  out << '\n';
+  if (!out)
+    writeFailed(m_folder + "/" + file);
+}
+
+void SequenceRecorder::period(double stamp, double elapsed, const vpColVector &u)
+{
+  require(m_frames, "period");
+  if (u.size() != 6)
+    throw std::invalid_argument("SequenceRecorder::period: the twist has 6 entries, got " + std::to_string(u.size()));
+  const double row[8] = {stamp, elapsed, u[0], u[1], u[2], u[3], u[4], u[5]};
+  writeRow(m_twistsFile, kTwistsFile, row, 8);
+  m_periodStamp.push_back(stamp);
+  m_period.push_back(elapsed);
+  append(m_twist, u.data, 6);
+}
+
+void SequenceRecorder::frameRow(double stamp, double arrival, const double *pixels, const std::string &image)
+{
+  if (std::isnan(arrival))
+    arrival = stamp + m_header.latency;
+  std::vector<double> row = {stamp, arrival};
+  const unsigned int count = pixels ? 2 * m_header.pointCount() : 0;
+  row.insert(row.end(), pixels, pixels + count);
+  writeRow(m_framesFile, kFramesFile, row.data(), static_cast<unsigned int>(row.size()), image);
+  m_frameStamp.push_back(stamp);
+  m_frameArrival.push_back(arrival);
+  append(m_corners, pixels, count);
+  if (!image.empty())
+    m_images.push_back(image);
+}
+
+void SequenceRecorder::frame(double stamp, const vpColVector &s, double arrival)
+{
+  require(Frames::Corners, "frame");
+  const unsigned int n = m_header.pointCount();
+  if (s.size() != 2 * n)
+    throw std::invalid_argument("SequenceRecorder::frame: " + std::to_string(n) + " points need " +
+                                std::to_string(2 * n) + " features, got " + std::to_string(s.size()));
+  std::vector<double> pixels(2 * n);
+  for (unsigned int i = 0; i < n; ++i) {
+    pixels[2 * i] = m_header.px * s[2 * i] + m_header.u0;
+    pixels[2 * i + 1] = m_header.py * s[2 * i + 1] + m_header.v0;
+  }
+  frameRow(stamp, arrival, pixels.data(), std::string());
+}
+
+std::string SequenceRecorder::nextImageName() const
+{
+  char name[40];
+  std::snprintf(name, sizeof name, "images/%06zu.%s", m_frameStamp.size(), m_imageFormat.c_str());
+  return name;
+}
+
+void SequenceRecorder::imageFrame(double stamp, double arrival)
+{
+  require(Frames::Images, "imageFrame");
+  frameRow(stamp, arrival, nullptr, nextImageName());
+}
+
+void SequenceRecorder::pose(double stamp, const vpHomogeneousMatrix &cMo)
+{
+  require(m_frames, "pose");
+  if (!m_poses)
+    throw std::logic_error("SequenceRecorder::pose: this recording has no poses.csv (constructed without poses)");
+  vpRotationMatrix R;
+  cMo.extract(R);
+  const vpThetaUVector tu(R);
+  const double row[7] = {stamp, cMo[0][3], cMo[1][3], cMo[2][3], tu[0], tu[1], tu[2]};
+  writeRow(m_posesFile, kPosesFile, row, 7);
+  m_poseStamp.push_back(stamp);
+  append(m_pose, row + 1, 6);
+}
+
+void SequenceRecorder::close()
+{
+  if (!m_open)
+    return;
+  m_open = false;
+  const char *names[3] = {kFramesFile, kTwistsFile, kPosesFile};
+  std::ofstream *files[3] = {&m_framesFile, &m_twistsFile, &m_posesFile};
+  for (unsigned int f = 0; f < 3; ++f) {
+    if (!files[f]->is_open())
+      continue;
+    errno = 0;
+    files[f]->close();
+    if (!*files[f])
+      writeFailed(m_folder + "/" + names[f]);
+  }
+}
+
+Sequence SequenceRecorder::sequence() const
+{
+  Sequence s = m_header;
+  s.frameStamp = column(m_frameStamp);
+  s.frameArrival = column(m_frameArrival);
+  s.frameImage = m_images;
+  if (m_frames == Frames::Corners)
+    s.frameCorners = rows(m_corners, 2 * m_header.pointCount());
+  s.periodStamp = column(m_periodStamp);
+  s.period = column(m_period);
+  s.twist = rows(m_twist, 6);
+  s.poseStamp = column(m_poseStamp);
+  s.pose = rows(m_pose, 6);
+  return s;
+}
+} // namespace visp_active
