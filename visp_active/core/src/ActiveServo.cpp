@@ -644,8 +644,12 @@ void ActiveServo::replayFrom(const vpColVector &s, double stamp)
     return &m_history[static_cast<size_t>((m_historyHead + m_historySlots - m_historyCount + i) % m_historySlots) *
                       m_historyStride];
   };
+  // the period the stamp falls in; a stamp within kStampTolerance of a period's time is at that
+  // period, as checkStamp() has it (a caller's clock and the sums of the periods round differently:
+  // one ulp earlier must not take the period before, its twist and its state)
+  const double tolerance = kStampTolerance * std::max(1.0, std::abs(m_time));
   unsigned int j = m_historyCount - 1;
-  while (j > 0 && slot(j)[0] > stamp)
+  while (j > 0 && slot(j)[0] > stamp + tolerance)
     --j;
   double *at = slot(j);
   std::copy(at + 1, at + 7, m_uHistory.data);
