@@ -1,6 +1,8 @@
 // Sequence (the recording in memory, its validator) and SequenceRecorder (the folder it writes).
 #include <gtest/gtest.h>
 
+#include "TempFolder.h"
+
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -11,22 +13,16 @@
 #include <string>
 #include <vector>
 
+#include <visp_active/core/Checks.h>
 #include <visp_active/core/SequenceRecorder.h>
 #include <visp_active/core/TargetPoints.h>
 
 using namespace visp_active;
+using visp_active_test::freshFolder;
 namespace fs = std::filesystem;
 
 namespace
 {
-fs::path freshFolder(const std::string &name)
-{
-  const fs::path dir = fs::temp_directory_path() / ("visp_active_test_sequence_" + std::to_string(::getpid())) / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir.parent_path());
-  return dir;
-}
-
 Sequence header()
 {
   Sequence h;
@@ -83,7 +79,7 @@ Sequence cornerSequence()
 
 TEST(SequenceRecorder, WritesEveryNumberAsTheShortestTextThatReadsBackAsItself)
 {
-  const fs::path dir = freshFolder("exact");
+  const fs::path dir = freshFolder("test_sequence", "exact");
   const Sequence h = header();
   SequenceRecorder recorder(dir.string(), h);
   const double awkward[3] = {0.1 + 0.2, 1.0 / 3.0, 5e-324}; // a rounded sum, a repeating fraction, a subnormal
@@ -128,9 +124,19 @@ TEST(SequenceRecorder, WritesEveryNumberAsTheShortestTextThatReadsBackAsItself)
   EXPECT_TRUE(has("points = [[-0.05, -0.05, 0.0], [0.05, -0.05, 0.0], [0.05, 0.05, 0.0], [-0.05, 0.05, 0.0]]"));
 }
 
+TEST(SequenceRecorder, WritesNumbersAsPythonsReprDoes)
+{
+  // Python's repr of each, but for an integral value's ".0": fixed from 1e-4 to 1e16, scientific outside
+  const std::pair<double, const char *> cases[] = {{0.0005, "0.0005"}, {1e-05, "1e-05"}, {5e-324, "5e-324"},
+                                                   {1e16, "1e+16"}, {123456789012345.67, "123456789012345.67"},
+                                                   {0.1 + 0.2, "0.30000000000000004"}, {0.0, "0"}, {-2.5, "-2.5"}};
+  for (const auto &[value, text] : cases)
+    EXPECT_EQ(exactNumber(value), text);
+}
+
 TEST(SequenceRecorder, NamesItsImagesAndRefusesTheOtherKindOfFrame)
 {
-  const fs::path dir = freshFolder("images");
+  const fs::path dir = freshFolder("test_sequence", "images");
   SequenceRecorder recorder(dir.string(), header(), SequenceRecorder::Frames::Images, false, "pgm");
   EXPECT_TRUE(fs::is_directory(dir / "images"));
   EXPECT_EQ(recorder.nextImageName(), "images/000000.pgm");
@@ -142,7 +148,8 @@ TEST(SequenceRecorder, NamesItsImagesAndRefusesTheOtherKindOfFrame)
   EXPECT_FALSE(fs::exists(dir / "poses.csv"));
   EXPECT_EQ(lines(dir / "frames.csv")[1], "0,0.05,images/000000.pgm");
   EXPECT_EQ(recorder.sequence().frameImage, std::vector<std::string>{"images/000000.pgm"});
-  EXPECT_THROW(SequenceRecorder(freshFolder("jpeg").string(), header(), SequenceRecorder::Frames::Images, true, "jpg"),
+  EXPECT_THROW(SequenceRecorder(freshFolder("test_sequence", "jpeg").string(), header(),
+                                SequenceRecorder::Frames::Images, true, "jpg"),
                std::invalid_argument);
 }
 
@@ -150,9 +157,10 @@ TEST(SequenceRecorder, RefusesAHeaderTheValidatorRefuses)
 {
   Sequence h = header();
   h.dt = 0;
-  EXPECT_THROW(SequenceRecorder(freshFolder("bad").string(), h), std::invalid_argument);
-  EXPECT_FALSE(fs::exists(freshFolder("bad"))) << "nothing made for a refused header";
-  EXPECT_THROW(SequenceRecorder((freshFolder("x") / "no" / "parent").string(), header()), std::system_error);
+  EXPECT_THROW(SequenceRecorder(freshFolder("test_sequence", "bad").string(), h), std::invalid_argument);
+  EXPECT_FALSE(fs::exists(freshFolder("test_sequence", "bad"))) << "nothing made for a refused header";
+  EXPECT_THROW(SequenceRecorder((freshFolder("test_sequence", "x") / "no" / "parent").string(), header()),
+               std::system_error);
 }
 
 TEST(Sequence, ValidatesAGoodSequenceAndConvertsItsCorners)
@@ -169,7 +177,7 @@ TEST(Sequence, ValidatesAGoodSequenceAndConvertsItsCorners)
 // One row per kind of malformed content: what is changed, and what the message must say.
 TEST(Sequence, RefusesEachKindOfMalformedContentNamingTheFileAndRow)
 {
-  const fs::path dir = freshFolder("validate");
+  const fs::path dir = freshFolder("test_sequence", "validate");
   fs::create_directories(dir / "images");
   writePngHeader(dir / "images" / "good.png", 640, 480);
   writePngHeader(dir / "images" / "small.png", 320, 240);
@@ -192,7 +200,11 @@ TEST(Sequence, RefusesEachKindOfMalformedContentNamingTheFileAndRow)
       {"no period at all", [](Sequence &q) { q.periodStamp = q.period = vpColVector(); q.twist = vpMatrix(); },
        "twists.csv: no rows"},
       {"a frame stamp back in time", [](Sequence &q) { q.frameStamp[1] = -0.5; }, "frames.csv row 2: stamp"},
-      {"a frame before the first period", [](Sequence &q) { q.periodStamp += vpColVector(3, 0.01); q.frameArrival += vpColVector(2, 0.01); },
+      {"a frame before the first period",
+       [](Sequence &q) {
+         q.periodStamp += vpColVector(3, 0.01);
+         q.frameArrival += vpColVector(2, 0.01);
+       },
        "frames.csv row 1: stamp 0 s is before the first control period"},
       {"an arrival before its exposure", [](Sequence &q) { q.frameArrival[0] = -1; },
        "frames.csv row 1: arrival -1 s is before its exposure"},
@@ -208,7 +220,12 @@ TEST(Sequence, RefusesEachKindOfMalformedContentNamingTheFileAndRow)
        "frames.csv row 2: image 'images/small.png' is 320x240 pixels, the camera's are 640x480"},
       {"an image outside the folder", [](Sequence &q) { q.frameImage = {"../good.png", "images/good.png"}; },
        "frames.csv row 1: image '../good.png': not a name inside"},
-      {"a NaN pose", [nan](Sequence &q) { q.poseStamp = vpColVector(1, 0.0); q.pose = vpMatrix(1, 6, 0.0); q.pose[0][2] = nan; },
+      {"a NaN pose",
+       [nan](Sequence &q) {
+         q.poseStamp = vpColVector(1, 0.0);
+         q.pose = vpMatrix(1, 6, 0.0);
+         q.pose[0][2] = nan;
+       },
        "poses.csv row 1: tz = nan"},
       {"a pose of 5 columns", [](Sequence &q) { q.poseStamp = vpColVector(1, 0.0); q.pose = vpMatrix(1, 5, 0.0); },
        "poses.csv: 1 stamps and 1 x 5 poses"},

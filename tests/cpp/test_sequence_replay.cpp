@@ -2,6 +2,8 @@
 // gives the closed loop's estimates and commands.
 #include <gtest/gtest.h>
 
+#include "TempFolder.h"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -14,18 +16,11 @@
 #include <visp_active/vision/SequenceReplay.h>
 
 using namespace visp_active;
+using visp_active_test::freshFolder;
 namespace fs = std::filesystem;
 
 namespace
 {
-fs::path freshFolder(const std::string &name)
-{
-  const fs::path dir = fs::temp_directory_path() / ("visp_active_test_replay_" + std::to_string(::getpid())) / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir.parent_path());
-  return dir;
-}
-
 // The header of a run of \p sc whose sensor takes \p rate frames per second.
 Sequence headerOf(const Scenario &sc, double rate)
 {
@@ -72,7 +67,7 @@ TEST(SequenceReplay, AGeometricRunWithJitterAndLatencyReplaysToItsEstimatesAndCo
   sc.duration = 2;
   sc.periodJitter = 0.3;   // periods of 0.7 to 1.3 ms
   sc.cameraLatency = 0.033; // every frame 33 ms late
-  const fs::path dir = freshFolder("geometric");
+  const fs::path dir = freshFolder("test_replay", "geometric");
   auto recorder = std::make_shared<SequenceRecorder>(dir.string(), headerOf(sc, 0));
   CaseSimulation sim(sc, Case::Active, nullptr, nullptr, recorder);
   const CaseLog &closed = sim.run();
@@ -108,7 +103,7 @@ TEST(SequenceReplay, AnImageRunAt30HzReplaysItsImagesToTheSameEstimates)
   settings.dropRate = 0.1; // a few frames lost: not in the recording
   settings.faults.seed = 5; // (seed 1 drops none of the first 75 frames)
   auto sensor = std::make_shared<ImageSensor>(settings, sc.points);
-  const fs::path dir = freshFolder("image");
+  const fs::path dir = freshFolder("test_replay", "image");
   auto recorder =
       std::make_shared<SequenceRecorder>(dir.string(), headerOf(sc, 30), SequenceRecorder::Frames::Images);
   CaseSimulation sim(sc, Case::Active, sensor, nullptr, recorder);
@@ -136,7 +131,7 @@ TEST(SequenceReplay, AnArmsLogGivesItsEstimatesExactlyAndCommandsWithoutItsLimit
   Scenario sc;
   sc.duration = 1;
   sc.robot.kind = RobotKind::Viper850;
-  const fs::path dir = freshFolder("viper850");
+  const fs::path dir = freshFolder("test_replay", "viper850");
   auto recorder = std::make_shared<SequenceRecorder>(dir.string(), headerOf(sc, 0));
   CaseSimulation sim(sc, Case::Active, nullptr, nullptr, recorder);
   const CaseLog &closed = sim.run();
@@ -178,14 +173,15 @@ TEST(CaseSimulation, RefusesARecorderMadeForAnotherRun)
   Sequence h = headerOf(sc, 0);
   h.dt = 2e-3;
   EXPECT_THROW(CaseSimulation(sc, Case::Active, nullptr, nullptr,
-                              std::make_shared<SequenceRecorder>(freshFolder("dt").string(), h)),
+                              std::make_shared<SequenceRecorder>(freshFolder("test_replay", "dt").string(), h)),
                std::invalid_argument);
   EXPECT_THROW(CaseSimulation(sc, Case::Active, nullptr, nullptr,
-                              std::make_shared<SequenceRecorder>(freshFolder("images").string(), headerOf(sc, 0),
+                              std::make_shared<SequenceRecorder>(freshFolder("test_replay", "images").string(),
+                                                                 headerOf(sc, 0),
                                                                  SequenceRecorder::Frames::Images)),
                std::invalid_argument)
       << "a geometric sensor has no images";
-  auto used = std::make_shared<SequenceRecorder>(freshFolder("used").string(), headerOf(sc, 0));
+  auto used = std::make_shared<SequenceRecorder>(freshFolder("test_replay", "used").string(), headerOf(sc, 0));
   used->period(0, 1e-3, vpColVector(6, 0.0));
   EXPECT_THROW(CaseSimulation(sc, Case::Active, nullptr, nullptr, used), std::invalid_argument);
 }

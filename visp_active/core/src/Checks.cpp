@@ -1,5 +1,6 @@
 #include <visp_active/core/Checks.h>
 
+#include <charconv>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -13,6 +14,18 @@ std::string formatNumber(double value)
   std::ostringstream out;
   out << value;
   return out.str();
+}
+
+std::string exactNumber(double value)
+{
+  // the shortest digits, fixed where Python's repr writes them so (1e-4 <= |x| < 1e16), else scientific
+  const double magnitude = std::abs(value);
+  const bool fixed = magnitude == 0 || (magnitude >= 1e-4 && magnitude < 1e16);
+  char text[64];
+  const auto end =
+      std::to_chars(text, text + sizeof text, value, fixed ? std::chars_format::fixed : std::chars_format::scientific)
+          .ptr;
+  return std::string(text, end);
 }
 
 void requirePositive(double value, const char *what)

@@ -40,14 +40,11 @@ void requireIncreasing(const vpColVector &stamps, const char *file, const char *
       refuse(file, r, std::string(column) + " = " + formatNumber(stamps[r]) + " is not finite");
     if (r == 0 || stamps[r] > stamps[r - 1])
       continue;
-    std::ostringstream msg;
-    msg.precision(17);
+    const std::string at = std::string(column) + " " + exactNumber(stamps[r]) + " s";
     if (stamps[r] == stamps[r - 1])
-      msg << column << " " << stamps[r] << " s is the same as row " << r << "'s: a duplicated row";
-    else
-      msg << column << " " << stamps[r] << " s is before row " << r << "'s " << stamps[r - 1]
-          << " s: the rows must be in time order";
-    refuse(file, r, msg.str());
+      refuse(file, r, at + " is the same as row " + std::to_string(r) + "'s: a duplicated row");
+    refuse(file, r, at + " is before row " + std::to_string(r) + "'s " + exactNumber(stamps[r - 1]) +
+                        " s: the rows must be in time order");
   }
 }
 
@@ -183,13 +180,9 @@ void Sequence::validatePeriods() const
     if (!(period[r] > 0) || !std::isfinite(period[r]))
       refuse("twists.csv", r, "period = " + formatNumber(period[r]) + " s is not a positive time");
     const double elapsed = r ? periodStamp[r] - periodStamp[r - 1] : period[r];
-    if (std::abs(elapsed - period[r]) > kStampTolerance * std::max(1.0, std::abs(periodStamp[r]))) {
-      std::ostringstream msg;
-      msg.precision(17);
-      msg << "period = " << period[r] << " s, but the stamps are " << elapsed
-          << " s apart: the servo's clock is the sum of the periods";
-      refuse("twists.csv", r, msg.str());
-    }
+    if (std::abs(elapsed - period[r]) > kStampTolerance * std::max(1.0, std::abs(periodStamp[r])))
+      refuse("twists.csv", r, "period = " + exactNumber(period[r]) + " s, but the stamps are " + exactNumber(elapsed) +
+                                  " s apart: the servo's clock is the sum of the periods");
     requireFiniteRow(twist, r, "twists.csv", columns);
   }
 }
@@ -210,28 +203,25 @@ void Sequence::validateFrames() const
   if (!images && (frameCorners.getRows() != F || frameCorners.getCols() != 2 * n))
     throw std::invalid_argument("frames.csv: " + std::to_string(F) + " frames of " + std::to_string(n) +
                                 " points need " + std::to_string(F) + " x " + std::to_string(2 * n) + " corners, got " +
-                                std::to_string(frameCorners.getRows()) + " x " + std::to_string(frameCorners.getCols()));
+                                std::to_string(frameCorners.getRows()) + " x " +
+                                std::to_string(frameCorners.getCols()));
   requireIncreasing(frameStamp, "frames.csv", "stamp");
   const double start = periodStamp[0];
   for (unsigned int r = 0; r < F; ++r) {
-    std::ostringstream msg;
-    msg.precision(17);
-    if (frameStamp[r] < start - kStampTolerance * std::max(1.0, std::abs(start))) {
-      msg << "stamp " << frameStamp[r] << " s is before the first control period (twists.csv row 1, " << start
-          << " s): no controller was there to take it";
-      refuse("frames.csv", r, msg.str());
-    }
-    if (!std::isfinite(frameArrival[r]) || frameArrival[r] < frameStamp[r]) {
-      msg << "arrival " << frameArrival[r] << " s is before its exposure (stamp " << frameStamp[r] << " s)";
-      refuse("frames.csv", r, msg.str());
-    }
+    if (frameStamp[r] < start - kStampTolerance * std::max(1.0, std::abs(start)))
+      refuse("frames.csv", r, "stamp " + exactNumber(frameStamp[r]) + " s is before the first control period "
+                              "(twists.csv row 1, " + exactNumber(start) + " s): no controller was there to take it");
+    if (!std::isfinite(frameArrival[r]) || frameArrival[r] < frameStamp[r])
+      refuse("frames.csv", r, "arrival " + exactNumber(frameArrival[r]) + " s is before its exposure (stamp " +
+                                  exactNumber(frameStamp[r]) + " s)");
     if (!images) {
       requireFiniteRow(frameCorners, r, "frames.csv", nullptr);
       continue;
     }
     const std::string &name = frameImage[r];
     if (!insideFolder(name))
-      refuse("frames.csv", r, "image '" + name + "': not a name inside the recording's folder (absolute, or with '..')");
+      refuse("frames.csv", r,
+             "image '" + name + "': not a name inside the recording's folder (absolute, or with '..')");
     const std::string path = folder.empty() ? name : folder + "/" + name;
     std::ifstream in(path, std::ios::binary);
     if (!in.good())

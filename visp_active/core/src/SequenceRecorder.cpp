@@ -1,7 +1,7 @@
+#include <visp_active/core/Checks.h>
 #include <visp_active/core/SequenceRecorder.h>
 
 #include <cerrno>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -17,27 +17,20 @@ namespace
 {
 const char *const kFramesFile = "frames.csv", *const kTwistsFile = "twists.csv", *const kPosesFile = "poses.csv";
 
-/*! The shortest text that reads back as the same double (std::to_chars; Python's repr). */
-std::string exact(double value)
-{
-  char text[32];
-  const auto end = std::to_chars(text, text + sizeof text, value).ptr;
-  return std::string(text, end);
-}
-
-/*! A TOML float: exact(), with ".0" where it would read as an integer. */
+/*! A TOML float: exactNumber(), with ".0" where it would read as an integer. */
 std::string tomlFloat(double value)
 {
-  std::string text = exact(value);
+  std::string text = exactNumber(value);
   if (text.find_first_of(".eEn") == std::string::npos) // n: inf and nan, which validate() has refused
     text += ".0";
   return text;
 }
 
-/*! The error of a write that failed, with the errno the failing call left (EIO when none). */
+/*! The error of a write that failed: the errno the failing call left (EIO when none), and the
+    file's path as its what_arg (the bindings make it the OSError's filename). */
 [[noreturn]] void writeFailed(const std::string &path)
 {
-  throw std::system_error(errno ? errno : EIO, std::generic_category(), "SequenceRecorder: cannot write " + path);
+  throw std::system_error(errno ? errno : EIO, std::generic_category(), path);
 }
 
 void openFile(std::ofstream &out, const std::string &path)
@@ -81,7 +74,8 @@ SequenceRecorder::SequenceRecorder(const std::string &folder, const Sequence &he
   : m_folder(folder), m_imageFormat(imageFormat), m_frames(frames), m_header(header), m_poses(poses)
 {
   if (imageFormat != "png" && imageFormat != "pgm")
-    throw std::invalid_argument("SequenceRecorder: the image format is \"png\" or \"pgm\", got \"" + imageFormat + "\"");
+    throw std::invalid_argument("SequenceRecorder: the image format is \"png\" or \"pgm\", got \"" + imageFormat +
+                                "\"");
   // the header as validate() sees it: one period and one frame of the right kind, stand-ins
   Sequence check = header;
   check.folder.clear();
@@ -106,7 +100,7 @@ SequenceRecorder::SequenceRecorder(const std::string &folder, const Sequence &he
   if (!err && frames == Frames::Images)
     fs::create_directory(fs::path(folder) / "images", err);
   if (err)
-    throw std::system_error(err, "SequenceRecorder: cannot make the folder " + folder);
+    throw std::system_error(err, folder);
 
   const Sequence &h = header;
   const unsigned int n = h.pointCount();
@@ -174,7 +168,7 @@ void SequenceRecorder::writeRow(std::ofstream &out, const char *file, const doub
 {
   errno = 0;
   for (unsigned int i = 0; i < count; ++i)
-    out << (i ? "," : "") << exact(values[i]);
+    out << (i ? "," : "") << exactNumber(values[i]);
   if (!last.empty())
     out << ',' << last;
   out << '\n';

@@ -75,9 +75,8 @@ bool ImageSensor::writeFrame(const std::string &path) const
   errno = 0;
   try {
     vpImageIo::write(m_image, path);
-  } catch (const vpException &e) { // ViSP's message does not name the file; errno says what failed
-    throw std::system_error(errno ? errno : EIO, std::generic_category(),
-                            "ImageSensor: cannot write the frame " + path + " (" + e.getStringMessage() + ")");
+  } catch (const vpException &) { // ViSP's message does not name the file; errno says what failed
+    throw std::system_error(errno ? errno : EIO, std::generic_category(), path);
   }
   return true;
 }

@@ -55,11 +55,13 @@ SequenceReplay::SequenceReplay(const Sequence &sequence, const ServoSettings &se
                                                                               tolerance(sequence.periodStamp[0])))
     throw std::invalid_argument(std::string(depth == DepthSource::External ? "the true depths (DepthSource::External)"
                                                                            : "active.activation = \"oracle\"") +
-                                " need the true poses: poses.csv, from the first control period on");
+                                ": the truth is read from poses.csv, from the first control period on, and the "
+                                "recording has no pose there");
   if (sequence.imageFrames()) {
     if (!(squareSide(sequence.points) > 0))
       throw std::invalid_argument("sequence.toml target.points: image frames are searched for the AprilTag, so the "
-                                  "points must be the corners (-h,-h,0), (h,-h,0), (h,h,0), (-h,h,0) of its black square");
+                                  "points must be the corners (-h,-h,0), (h,-h,0), (h,h,0), (-h,h,0) of its black "
+                                  "square");
     m_tracker = std::make_unique<TagTracker>(vpCameraParameters(sequence.px, sequence.py, sequence.u0, sequence.v0),
                                              detector, searchWindow);
   }

@@ -21,6 +21,11 @@ constexpr double kMaxMagnitude = 1e12;
     std::to_string's fixed six decimals, which show 1e-9 as 0.000000. */
 std::string formatNumber(double value);
 
+/*! The shortest text that reads back as the same double, as Python's repr writes it (fixed for
+    1e-4 <= |x| < 1e16, else scientific: 0.0005, 1e-05), but an integral value without ".0" (2):
+    what a recording writes, and what its messages show of a stamp (not 0.00050000000000000001). */
+std::string exactNumber(double value);
+
 /*! Throws std::invalid_argument naming \p what unless \p value is a positive finite number. */
 void requirePositive(double value, const char *what);
 

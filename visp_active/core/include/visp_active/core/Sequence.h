@@ -48,7 +48,7 @@ struct Sequence {
   std::vector<std::string> frameImage; //!< frames.csv image: file names relative to folder; empty for corner frames
   vpMatrix frameCorners;      //!< frames.csv u_i, v_i: pixels, one frame a row (F x 2N); 0 rows for image frames
   vpColVector periodStamp;    //!< twists.csv stamp: the time of each control period (s)
-  vpColVector period;         //!< twists.csv period: the time elapsed since the previous period (s; the first is ignored)
+  vpColVector period;         //!< twists.csv period: the time since the previous period (s; the first is not used)
   vpMatrix twist;             //!< twists.csv vx ... wz: the executed twist (m/s, rad/s), one period a row (K x 6)
   vpColVector poseStamp;      //!< poses.csv stamp (s)
   vpMatrix pose;              //!< poses.csv tx ... rz: the true cMo as (t, theta-u) in m and rad, one a row (P x 6)

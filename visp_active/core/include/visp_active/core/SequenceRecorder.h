@@ -51,7 +51,8 @@ public:
     desired features and depths; its rows are not written), then the headers of frames.csv,
     twists.csv and, when \p poses, poses.csv. \p imageFormat: "png" or "pgm", the images'.
     Throws std::invalid_argument for a header Sequence::validate() refuses or another format,
-    std::system_error (its errno) naming the file when one cannot be written, as every row does.
+    std::system_error (its errno, the file's path as what_arg) when one cannot be written, as every
+    row does.
   */
   SequenceRecorder(const std::string &folder, const Sequence &header, Frames frames = Frames::Corners,
                    bool poses = true, const std::string &imageFormat = "png");
@@ -74,7 +75,7 @@ public:
   void imageFrame(double stamp, double arrival = std::numeric_limits<double>::quiet_NaN());
   /*! The true pose cMo at \p stamp (when constructed with poses). */
   void pose(double stamp, const vpHomogeneousMatrix &cMo);
-  /*! Flushes and closes the files; throws std::system_error naming the folder when one failed.
+  /*! Flushes and closes the files; throws std::system_error naming the file when one failed.
       Later rows are refused (std::logic_error). */
   void close();
 

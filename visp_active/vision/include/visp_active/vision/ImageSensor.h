@@ -59,7 +59,7 @@ public:
       normalized, scenario order; TagTracker::predict); throws std::invalid_argument for another size. */
   void predict(const vpColVector &s) override;
   /*! Writes the last frame to \p path (PNG or PGM by its extension); false for a dropped frame or
-      before the first. Throws std::system_error (its errno) naming the file when it cannot be written. */
+      before the first. Throws std::system_error (its errno, \p path its what_arg) when it cannot be written. */
   bool writeFrame(const std::string &path) const override;
   std::string mode() const override { return "image"; }
 

@@ -75,8 +75,9 @@ class SequenceReplay
 public:
   /*!
     \param sequence the recording (Sequence::validate), \param settings the controller's (its dt
-    replaced by the sequence's), \param law, \param depth as ActiveServo's, \param detector and
-    \param searchWindow the detection of image frames (TagTracker). Throws std::invalid_argument
+    replaced by the sequence's), \param law the control law and \param depth the depth source, as
+    ActiveServo's, \param detector the detector's settings and \param searchWindow whether to search
+    the predicted window first, for image frames (TagTracker). Throws std::invalid_argument
     for a sequence or settings that cannot be replayed: a depth source or activation that needs
     what the sequence lacks (desired.depths, poses.csv), image frames of a target that is not the
     tag's square.
