@@ -2,6 +2,7 @@
 // vpHomogeneousMatrix a 4x4 array. Wrong shapes raise ValueError naming the expected shape.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <sstream>
 #include <limits>
@@ -15,7 +16,9 @@
 #include <visp3/core/vpColVector.h>
 #include <visp3/core/vpHomogeneousMatrix.h>
 #include <visp3/core/vpImage.h>
+#include <visp3/core/vpImagePoint.h>
 #include <visp3/core/vpMatrix.h>
+#include <visp3/core/vpRect.h>
 #include <visp3/core/vpRowVector.h>
 
 namespace visp_active_py
@@ -143,6 +146,47 @@ template <typename T> py::array_t<T> samples(const std::vector<T> &v, size_t col
   std::copy(v.begin(), v.end(), out.mutable_data());
   return out;
 }
+/*! Image points as an array of their pixel coordinates, one a row (N x 2: u, v). */
+inline py::array_t<double> pixelArray(const std::vector<vpImagePoint> &points)
+{
+  py::array_t<double> px({static_cast<py::ssize_t>(points.size()), static_cast<py::ssize_t>(2)});
+  for (size_t k = 0; k < points.size(); ++k) {
+    px.mutable_at(k, 0) = points[k].get_u();
+    px.mutable_at(k, 1) = points[k].get_v();
+  }
+  return px;
+}
+
+/*! A window as (u_min, v_min, u_max, v_max) pixels, None when it is empty. */
+inline py::object windowBounds(const vpRect &w)
+{
+  if (w.getWidth() <= 0 || w.getHeight() <= 0)
+    return py::none();
+  return py::make_tuple(w.getLeft(), w.getTop(), w.getRight(), w.getBottom());
+}
+
+/*! A C++ loop's runSteps(k) (it returns how many steps ran, fewer once the loop has ended) for up to
+    \p n steps, in chunks of \p chunk with the GIL released, the interpreter's signals checked
+    between two: Ctrl-C (SIGTERM's handler) stops it there, resumable. Returns the steps run. */
+template <typename RunSteps> unsigned int runInChunks(unsigned int n, RunSteps runSteps, unsigned int chunk = 10000)
+{
+  unsigned int done = 0;
+  while (done < n) {
+    const unsigned int size = std::min(n - done, chunk);
+    unsigned int ran;
+    {
+      py::gil_scoped_release release;
+      ran = runSteps(size);
+    }
+    done += ran;
+    if (ran < size)
+      break;
+    if (PyErr_CheckSignals() != 0)
+      throw py::error_already_set();
+  }
+  return done;
+}
+
 /*! TypeError unless every C++ part of the pybind11 instance obj was constructed: an object made
     by Cls.__new__(Cls) alone has storage but no object in it, and C++ must never see it. */
 inline void requireConstructed(py::handle obj)

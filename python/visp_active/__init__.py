@@ -4,15 +4,18 @@ The compiled modules mirror the C++ library's, one class for one class:
 
 - ``visp_active._core`` (visp_active::core, the method): SfmModel (1), Observer (2),
   SecondOrderIbvs (3), NormTask (4), ActiveCost, ActivationCriterion, AlignmentTask,
-  SwitchingPhases, ActiveServo (the whole controller), ServoSettings, MotionLimits, FeatureSensor;
+  SwitchingPhases, ActiveServo (the whole controller), ServoSettings, MotionLimits, FeatureSensor,
+  Sequence and SequenceRecorder (recordings);
 - ``visp_active._robots`` (visp_active::robots): Robot, FreeCamera, Viper850Robot, RobotSettings;
-- ``visp_active._vision`` (visp_active::vision): TagScene, TagDetector, ImageSensor, ImageSettings;
+- ``visp_active._vision`` (visp_active::vision): TagScene, TagDetector, TagTracker, ImageSensor,
+  ImageSettings, SequenceReplay (a recording through the servo);
 - ``visp_active._simulation`` (visp_active::simulation): Scenario, GeometricSensor,
   CaseSimulation (sensor -> ActiveServo -> robot), CaseMetrics.
 
-Every name is importable from ``visp_active`` itself, and each module is loaded when one of its
-names is first used: ``import visp_active`` loads none of ViSP, a geometric run never loads its
-detection library.
+Every name is importable from ``visp_active`` itself (``visp_active.Sequence`` is
+visp_active.recording's, a subclass of the C++ one with load() and replay()), and each module is
+loaded when one of its names is first used: ``import visp_active`` loads none of ViSP, a geometric
+run never loads its detection library.
 
 The naming rule of the bindings, one for all: C++ ``camelCase`` members and functions are Python
 ``snake_case`` (``predictedFeatures()`` -> ``predicted_features``, a number with its unit apart:
@@ -37,25 +40,27 @@ _HOME = {
     "_core": (
         "ActivationCriterion", "ActiveCost", "ActiveServo", "AlignmentTask", "ControlLaw", "DepthSource",
         "FeatureSensor", "InteractionMatrix", "MotionLimits", "NormTask", "Observer", "Phase", "SecondOrderIbvs",
-        "ServoSettings", "ServoStatus", "SfmModel", "SwitchingPhases", "phase_name", "servo_status_name",
+        "SequenceRecorder", "ServoSettings", "ServoStatus", "SfmModel", "SwitchingPhases", "phase_name",
+        "servo_status_name",
         "square_corners", "square_side",
     ),
     "_robots": (
         "FreeCamera", "Robot", "RobotKind", "RobotSettings", "UnreachablePose", "Viper850Robot", "make_robot",
         "robot_kind_from_name", "robot_kind_name",
     ),
-    "_vision": ("CameraSettings", "DetectorSettings", "ImageFaults", "ImageSensor", "ImageSettings", "TagDetector",
-                "TagScene"),
+    "_vision": ("CameraSettings", "DetectorSettings", "ImageFaults", "ImageSensor", "ImageSettings", "ReplayLog",
+                "SequenceReplay", "TagDetector", "TagScene", "TagTracker"),
     "_simulation": ("Case", "CaseLog", "CaseMetrics", "CaseSimulation", "GeometricSensor", "Scenario",
                     "case_depth_source", "case_law", "case_name"),
     "config": ("Config", "ConfigError", "load_config", "load_scenario", "scenario_to_toml"),
     "experiment": ("PaperExperiment",),
+    "recording": ("ReplayResult", "Sequence"),
     "results": ("CaseResult",),
     "study": ("Study", "StudySpec"),
 }
 _MODULE_OF = {name: module for module, names in _HOME.items() for name in names}
 _SUBMODULES = ("_core", "_robots", "_vision", "_simulation", "_bench", "bench", "cli", "config", "experiment", "plots",
-               "results", "study", "sweep")
+               "recording", "results", "study", "sweep")
 
 __all__ = sorted(_MODULE_OF) + ["__version__"]
 

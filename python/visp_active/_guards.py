@@ -2,8 +2,9 @@
 kind of misuse a Python caller could make of a C++ object:
 
 - **threads**: CaseSimulation.run() and run_steps() release the GIL while they run, and take the
-  simulation, its log, servo (with its observer, switching and criterion), sensor and robot for
-  their thread (visp_active::ExclusiveUse). Every method and property of those classes (GUARDED)
+  simulation, its log, servo (with its observer, switching and criterion), sensor, robot and
+  recorder for their thread (visp_active::ExclusiveUse); so do SequenceReplay's, with its log,
+  servo and tracker. Every method and property of those classes (GUARDED)
   takes its object the same way for the whole call: a call from another thread while a run
   holds it raises RuntimeError instead of reading or writing what the run is changing, and a run
   started while a call holds it refuses to start. The other classes hold the GIL for the whole
@@ -22,7 +23,8 @@ import functools
 import sys
 
 GUARDED = ("CaseSimulation", "CaseLog", "ActiveServo", "Observer", "SwitchingPhases", "ActivationCriterion",
-           "FeatureSensor", "GeometricSensor", "ImageSensor", "Robot", "FreeCamera", "Viper850Robot")
+           "FeatureSensor", "GeometricSensor", "ImageSensor", "Robot", "FreeCamera", "Viper850Robot",
+           "SequenceRecorder", "SequenceReplay", "ReplayLog", "TagTracker")
 
 # Not wrapped: what makes, pickles or describes an object without touching its C++ part.
 _UNWRAPPED = {"_address", "__init__", "__new__", "__getstate__", "__setstate__", "__doc__", "__module__", "__dict__",

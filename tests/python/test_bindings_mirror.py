@@ -268,13 +268,14 @@ _STATE = "the observer's state as a flat vector is ActiveServo's history (late m
 _ACCUMULATE = "CaseSimulation accumulates the metrics at each step; Python reads the finished ones"
 _GUARD = "the one-thread-at-a-time guard behind every bound call (visp_active._guards); not a user object"
 LEFT_OUT = {
-    "formatNumber": _CHECKS, "requirePositive": _CHECKS, "checkTaskSizes": _CHECKS, "requireUsable": _CHECKS,
+    "formatNumber": _CHECKS, "exactNumber": _CHECKS, "requirePositive": _CHECKS, "checkTaskSizes": _CHECKS, "requireUsable": _CHECKS,
     "guardLinearAlgebra": _CHECKS, "SfmModel::checkSizes": _CHECKS,
     "Observer::stateSize": _STATE, "Observer::copyState": _STATE, "Observer::setState": _STATE,
     "CaseMetrics::add": _ACCUMULATE, "CaseMetrics::reserve": _ACCUMULATE, "CaseMetrics::finish": _ACCUMULATE,
     "ExclusiveUse": _GUARD, "ExclusiveUse::inUseElsewhere": _GUARD, "ExclusiveUse::kSlots": _GUARD,
     "CameraSettings::parameters": "ViSP's vpCameraParameters has no Python type here: px, py, u0, v0 are the fields",
     "CaseLog::size": "len(log), Python's spelling of a size",
+    "ReplayLog::size": "len(log), Python's spelling of a size",
 }
 
 

@@ -22,6 +22,9 @@ void bindFeatureSensor(py::module_ &m)
           },
           py::arg("cMo"), "the features seen from cMo (2N, normalized), None when there is no measurement")
       .def("predict", &FeatureSensor::predict, py::arg("s"), "where the controller expects the features next")
+      .def("write_frame", &FeatureSensor::writeFrame, py::arg("path"),
+           "writes the last frame's image to path; False when the sensor has none")
       .def_property_readonly("period", &FeatureSensor::period)
+      .def_property_readonly("rate", &FeatureSensor::rate, "frames per second; 0 for every control step")
       .def_property_readonly("mode", &FeatureSensor::mode);
 }

@@ -1,7 +1,5 @@
 #include "casters.h"
 
-#include <algorithm>
-
 #include <visp_active/simulation/CaseSimulation.h>
 
 namespace py = pybind11;
@@ -55,29 +53,18 @@ void bindCaseSimulation(py::module_ &m)
   py::class_<CaseSimulation>(m, "CaseSimulation",
                               "One case of the experiment as sensor -> ActiveServo -> robot, the loop in C++")
       .def(py::init<const visp_active::Scenario &, Case, std::shared_ptr<visp_active::FeatureSensor>,
-                    std::shared_ptr<visp_active::Robot>>(),
+                    std::shared_ptr<visp_active::Robot>, std::shared_ptr<visp_active::SequenceRecorder>>(),
            py::arg("scenario"), py::arg("case"), py::arg("sensor") = nullptr, py::arg("robot") = nullptr,
-           "sensor -> ActiveServo -> robot; defaults: exact projection, the scenario's robot")
+           py::arg("recorder") = nullptr,
+           "sensor -> ActiveServo -> robot; defaults: exact projection, the scenario's robot; a recorder "
+           "(SequenceRecorder) records the run")
       .def_property_readonly("_address", visp_active_py::address<CaseSimulation>())
       .def("step", &CaseSimulation::step, "one control step; False once ended")
       .def(
           "run_steps",
           [](CaseSimulation &sim, unsigned int n) {
-            unsigned int done = 0;
-            while (done < n) {
-              const unsigned int chunk = std::min(n - done, CaseSimulation::kStepsBetweenChecks);
-              unsigned int ran;
-              {
-                py::gil_scoped_release release;
-                ran = sim.runSteps(chunk);
-              }
-              done += ran;
-              if (ran < chunk)
-                return false;
-              if (PyErr_CheckSignals() != 0) // Ctrl-C, SIGTERM's handler: between chunks, resumable
-                throw py::error_already_set();
-            }
-            return true;
+            return visp_active_py::runInChunks(n, [&](unsigned int k) { return sim.runSteps(k); },
+                                               CaseSimulation::kStepsBetweenChecks) == n;
           },
           py::arg("n"),
           "up to n steps (GIL released; one thread at a time per simulation, sensor and robot); False once ended")
@@ -111,5 +98,6 @@ void bindCaseSimulation(py::module_ &m)
                                     "run() checks the interpreter's signals this often")
       .def_property_readonly("sensor", &CaseSimulation::sensor)
       .def_property_readonly("servo", &CaseSimulation::servo, py::return_value_policy::reference_internal)
-      .def_property_readonly("robot", &CaseSimulation::robot);
+      .def_property_readonly("robot", &CaseSimulation::robot)
+      .def_property_readonly("recorder", &CaseSimulation::recorder);
 }

@@ -27,27 +27,15 @@ void bindImageSensor(py::module_ &m)
       .def_property_readonly("image", &ImageSensor::image, "last rendered frame")
       .def_property_readonly("settings", &ImageSensor::settings)
       .def_property_readonly(
-          "corners",
-          [](const ImageSensor &sensor) {
-            const auto &corners = sensor.corners();
-            py::array_t<double> px({static_cast<py::ssize_t>(corners.size()), static_cast<py::ssize_t>(2)});
-            for (size_t k = 0; k < corners.size(); ++k) {
-              px.mutable_at(k, 0) = corners[k].get_u();
-              px.mutable_at(k, 1) = corners[k].get_v();
-            }
-            return px;
-          },
+          "corners", [](const ImageSensor &sensor) { return visp_active_py::pixelArray(sensor.corners()); },
           "the last frame's detected corners (N x 2, u v pixels); 0 rows when none")
       .def_property_readonly(
-          "window",
-          [](const ImageSensor &sensor) -> py::object {
-            const vpRect &w = sensor.window();
-            if (w.getWidth() <= 0 || w.getHeight() <= 0)
-              return py::none();
-            return py::make_tuple(w.getLeft(), w.getTop(), w.getRight(), w.getBottom());
-          },
+          "window", [](const ImageSensor &sensor) { return visp_active_py::windowBounds(sensor.window()); },
           "(u_min, v_min, u_max, v_max) pixels the next frame searches first, None when there is none")
       .def_property_readonly("window_decimation", &ImageSensor::windowDecimation)
+      .def_property_readonly("dropped", &ImageSensor::dropped, "the last frame was dropped")
+      .def_property_readonly("tracker", &ImageSensor::tracker, py::return_value_policy::reference_internal,
+                             "the detection step (TagTracker)")
       .def("scene", &ImageSensor::scene, py::return_value_policy::reference_internal, "the rendered scene")
       .def_property_readonly_static("WINDOW_MARGIN", [](py::object) { return ImageSensor::kWindowMargin; })
       .def_property_readonly("frames", &ImageSensor::frames)

@@ -39,12 +39,7 @@ void bindTagDetector(py::module_ &m)
             }
             if (!found)
               return py::none();
-            py::array_t<double> px({4, 2});
-            for (unsigned int k = 0; k < 4; ++k) {
-              px.mutable_at(k, 0) = corners[k].get_u();
-              px.mutable_at(k, 1) = corners[k].get_v();
-            }
-            return py::make_tuple(s, px);
+            return py::make_tuple(s, visp_active_py::pixelArray(corners));
           },
           py::arg("image"), py::arg("window") = py::none(), py::arg("decimation") = 1.0,
           "(s, corners (4 x 2, u v pixels)) or None when the tag is not found, or the image is too small for the "
