@@ -4,7 +4,8 @@
 status      meaning
 ==========  =====================================================================================
 0           done: for ``paper`` every case completed and converged; for ``batch`` and
-            ``summarize`` every scenario is recorded and summarised
+            ``summarize`` every scenario is recorded and summarised; for ``replay`` the
+            sequence is replayed
 1           a named outcome: a case ended early or did not converge (its files are written)
 2           bad input: a file, a key, a value or an argument is wrong (nothing is written)
 3           the environment failed: a disk full or read-only, a permission refused, a scheduler

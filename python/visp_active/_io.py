@@ -41,7 +41,32 @@ def write_text(path: str | Path, text: str) -> None:
         tmp.write_text(text)
 
 
-MARKER = ".visp-active"  # in every folder visp-active owns: {"kind": "paper" | "study", "files": [...]}
+def write_csv(path: str | Path, columns: dict) -> None:
+    """A CSV file of one row per index of ``columns`` (name -> float64 or int8 numpy array, all of
+    one length), its header the names; every value the shortest text that reads back as the same
+    double (pyarrow's CSV writer)."""
+    import numpy as np
+    import pyarrow as pa
+    import pyarrow.csv as pacsv
+
+    names = list(columns)
+    table = pa.Table.from_arrays([_arrow_array(np.asarray(columns[name])) for name in names], names=names)
+    with atomic_path(path) as tmp, pa.OSFile(str(tmp), "wb") as f:
+        f.write((",".join(names) + "\n").encode())  # unquoted, as pyarrow's own header is not
+        pacsv.write_csv(table, f, pacsv.WriteOptions(include_header=False))
+
+
+def _arrow_array(values):
+    """A pyarrow array over a numpy array's memory: pa.array(ndarray) would import pandas (0.25 s)."""
+    import numpy as np
+    import pyarrow as pa
+
+    values = np.ascontiguousarray(values)
+    kind = {np.dtype(np.float64): pa.float64(), np.dtype(np.int8): pa.int8()}[values.dtype]
+    return pa.Array.from_buffers(kind, len(values), [None, pa.py_buffer(values)])
+
+
+MARKER = ".visp-active"  # in every folder visp-active owns: {"kind": "paper", "study", ..., "files": [...]}
 TMP_MARKER = ".visp-active-tmp"  # inside a temporary folder visp-active made: only those are stale temporaries
 PATH_MAX, NAME_MAX = 4096, 255
 NAME_ROOM = len(".tmp-") + 8 + 2  # what a temporary or lock name adds to --out's last component
@@ -264,8 +289,8 @@ def foreign_files(out: Path) -> list[str]:
 def check_output_folder(out: Path, kind: str, what: str) -> None:
     """A folder may receive output of ``kind`` when it is new, empty, or holds that kind already:
     ValueError naming it otherwise (a folder of a user's files, or another kind of output); a
-    paper set whose folder holds files it did not write is refused, naming the first (a new set
-    replaces the folder whole)."""
+    set published whole (paper, recording, replay: OutputSet) whose folder holds files it did not
+    write is refused, naming the first (a new set replaces the folder whole)."""
     if out.is_symlink() and not out.exists():
         raise BadPath(f"{what} {out}: a dangling symbolic link")
     if out.exists() and not out.is_dir():
@@ -281,7 +306,7 @@ def check_output_folder(out: Path, kind: str, what: str) -> None:
                       f"or one visp-active wrote")
     if found != kind:
         raise BadPath(f"{what} {out}: holds visp-active's {found} output, not a {kind} set; give another folder")
-    if kind == "paper":
+    if kind != "study":  # a set published whole (OutputSet: paper, recording, replay) replaces the folder
         foreign = foreign_files(out)
         if foreign:
             raise BadPath(f"{what} {out}: holds {out / foreign[0]}, which visp-active did not write"

@@ -1,10 +1,12 @@
-"""Command line: ``visp-active paper|batch|summarize|bench``.
+"""Command line: ``visp-active paper|batch|summarize|bench|replay``.
 
 Exit statuses (visp_active._errors): 0 done (``paper``: every case completed and converged), 1 a
 named outcome (``paper``: a case ended early, "unreachable", "target_lost", "point_behind_camera",
 "diverged", "joint_limit", "singularity", or completed without converging; its files are still
-written and metrics.json says which and why), 2 bad input (nothing is written), 3 the environment
-failed (a disk, a permission, a scheduler), 4 an internal error, 130 / 143 interrupted.
+written and metrics.json says which and why; ``replay``: never, what the servo did is in its
+metrics.json), 2 bad input (nothing is written; ``replay``: a malformed recording, its file and
+row named), 3 the environment failed (a disk, a permission, a scheduler), 4 an internal error,
+130 / 143 interrupted.
 """
 from __future__ import annotations
 
@@ -12,6 +14,7 @@ import argparse
 import json
 import sys
 import time
+from contextlib import nullcontext
 
 from . import __version__, _errors, _io
 from ._errors import say
@@ -66,6 +69,8 @@ def _parser() -> argparse.ArgumentParser:
                        help="image mode: frames per second (default: the configuration's camera.rate)")
     paper.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
                        help="progress bar on stderr (default: when stderr is a terminal)")
+    paper.add_argument("--record", metavar="DIR",
+                       help="also record each case as a sequence, DIR/case1 ... DIR/case4 (docs/recordings.md)")
     batch = sub.add_parser("batch", help="a study over many scenarios: parallel, resumable (runs.jsonl)")
     batch.add_argument("--spec", required=True, help="study spec (TOML: [study], [base], [vary]; data/batch-example.toml)")
     batch.add_argument("--out", required=True, help="study folder: runs.jsonl, runs.parquet, summary.json, summary.png")
@@ -75,6 +80,12 @@ def _parser() -> argparse.ArgumentParser:
                        help="progress bar on stderr (default: when stderr is a terminal)")
     summarize = sub.add_parser("summarize", help="runs.parquet, summary.json and summary.png of a study folder")
     summarize.add_argument("out", metavar="DIR", help="the study folder (a partial batch works)")
+    replay = sub.add_parser("replay", help="a recorded sequence through the observer and the controller, offline")
+    replay.add_argument("sequence", metavar="DIR", help="the recording (sequence.toml, frames.csv, twists.csv, ...)")
+    replay.add_argument("--out", required=True, help="output folder: replay.csv, metrics.json, replay.png")
+    replay.add_argument("--config", help="TOML of the controller's and the detector's keys of data/paper.toml")
+    replay.add_argument("--case", type=int, choices=(1, 2, 3, 4), default=1,
+                        help="the law and depths of the paper's case (default 1: active, observer)")
     bench = sub.add_parser("bench", help="benchmarks (closed-loop image throughput, ...)")
     bench.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
     bench.add_argument("--repeats", type=int, default=5, help="repeats per figure (default 5)")
@@ -157,11 +168,20 @@ def _run_paper(args) -> int:
     except ValueError as err:
         say(f"visp-active: {err}")
         return 2
+    record = None
+    if args.record is not None:
+        try:
+            record = _io.OutputSet(args.record, "--record", kind="recording")
+        except ValueError as err:
+            target.discard()
+            say(f"visp-active: {err}")
+            return 2
     start = time.perf_counter()
-    with target:
-        exp.run(progress=args.progress)
+    with target, record or nullcontext():
+        exp.run(progress=args.progress, record=record)
         wall = time.perf_counter() - start
         paths = exp.save(target)
+        recorded = f"; recorded {record.publish()}/case1 ... case4" if record is not None else ""
     metrics = exp.metrics()["cases"]
     columns = [("case", 12, None), ("nu_final/nu0", 13, ".2e"), ("t_nu_1pct", 10, ".3f"), ("z_final", 10, ".2e"),
                ("t_z_10pct", 10, ".3f"), ("t_switch", 9, ".3f"), ("v_max", 9, ".3g"), ("w_max", 9, ".3g")]
@@ -173,8 +193,8 @@ def _run_paper(args) -> int:
         status = m["status"] + ("" if m["converged"] or m["status"] != "completed" else ", not converged")
         print(" ".join([f"{key + ' ' + m['name']:<12}"] + [cell(v, fmt, w) for v, (_, w, fmt) in zip(values, columns[1:])])
               + f"  {status}")
-    say(f"simulated {len(metrics)} cases in {wall:.2f} s; wrote {', '.join(str(p) for p in paths.values())}",
-        sys.stdout)
+    say(f"simulated {len(metrics)} cases in {wall:.2f} s; wrote {', '.join(str(p) for p in paths.values())}"
+        f"{recorded}", sys.stdout)
     failed = [k for k, m in metrics.items() if m["status"] != "completed"]
     for k in failed:
         say(f"visp-active: case {k} ended early: {metrics[k]['status']}: {metrics[k]['message']}")
@@ -260,7 +280,29 @@ def _run_summarize(args) -> int:
     return 0
 
 
-COMMANDS = {"paper": _run_paper, "batch": _run_batch, "summarize": _run_summarize, "bench": _run_bench}
+def _run_replay(args) -> int:
+    from .recording import Sequence
+
+    sequence = Sequence.load(args.sequence)  # ConfigError (status 2) naming the file and row
+    out = _io.check_output_path(args.out, "replay")  # before the replay: a refused input writes nothing
+    result = sequence.replay(args.config, case=args.case)
+    paths = result.save(_io.OutputSet(out, kind="replay"))
+    m = result.metrics()
+    f = m["frames"]
+    print(f"{m['periods']} periods ({m['duration']:.3f} s), frames: {f['recorded']} recorded, {f['delivered']} "
+          f"delivered, {f['missed']} without the tag, {f['skipped']} after the target was lost; servo "
+          f"{m['status']}{': ' + m['message'] if m['message'] else ''}, phase {m['phase_final']} at the end")
+    print(f"{'point':<7}{'chi_hat (1/m)':>15}" + (f"{'chi (1/m)':>12}{'Z_hat - Z (m)':>15}" if result.has_truth else ""))
+    for i, chi_hat in enumerate(result.chi_hat[-1]):
+        truth = f"{result.chi[-1, i]:>12.5g}{result.depth_error[-1, i]:>15.3e}" if result.has_truth else ""
+        print(f"{i:<7}{chi_hat:>15.5g}{truth}")
+    say(f"replayed case {args.case} in {result.seconds:.2f} s; wrote {', '.join(str(p) for p in paths.values())}",
+        sys.stdout)
+    return 0
+
+
+COMMANDS = {"paper": _run_paper, "batch": _run_batch, "summarize": _run_summarize, "bench": _run_bench,
+            "replay": _run_replay}
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -5,6 +5,7 @@ import json
 import math
 import threading
 from concurrent.futures import ThreadPoolExecutor, wait
+from contextlib import nullcontext
 from pathlib import Path
 from typing import Iterable, Sequence
 
@@ -79,13 +80,16 @@ class PaperExperiment:
         return None  # geometric: exact features at every step (late by camera.latency, CaseSimulation)
 
     def run(self, cases: Iterable[int] = CASES, progress: bool | None = None,
-            threads: int | None = None) -> "PaperExperiment":
+            threads: int | None = None, record: str | Path | _io.OutputSet | None = None) -> "PaperExperiment":
         """Simulates the cases, loops in C++; results land in ``self.results``.
 
         ``threads``: how many cases run at once, each on its own thread with the GIL released
         (default: all of them; 1 runs them one after the other on this thread, what a worker of a
         study does so that processes do not oversubscribe the cores). ``progress``: a progress bar on
-        stderr (default: when stderr is a terminal).
+        stderr (default: when stderr is a terminal). ``record``: a folder where each case is recorded
+        as a sequence, ``record/case<k>`` (docs/recordings.md: image mode's frames as PNG files,
+        geometric mode's as the corners in the pixels of the camera settings), published whole when
+        the run ends (_io.OutputSet of kind "recording"; an OutputSet is written, the caller publishes).
         """
         cases = tuple(cases)
         for c in cases:
@@ -94,8 +98,29 @@ class PaperExperiment:
         threads = len(cases) if threads is None else threads
         if isinstance(threads, bool) or not isinstance(threads, int) or threads < 1:
             raise ValueError(f"threads must be a positive integer, got {threads!r}")
+        owned = record is not None and not isinstance(record, _io.OutputSet)  # a folder: published here
+        target = _io.OutputSet(record, "record", kind="recording") if owned else record
+        with target if owned else nullcontext():
+            self._run(cases, progress, threads, target)
+            if owned:
+                target.publish()
+        return self
+
+    def _recorder(self, case: int, target: _io.OutputSet | None):
+        """The SequenceRecorder of a case into target/case<k>, None when the run is not recorded."""
+        if target is None:
+            return None
+        from ._core import SequenceRecorder
+        from .recording import recording_header
+
+        image = self.mode == "image"
+        header = recording_header(self.scenario, self.image.camera, self.image.rate if image else 0.0)
+        frames = SequenceRecorder.Frames.IMAGES if image else SequenceRecorder.Frames.CORNERS
+        return SequenceRecorder(str(target.tmp / f"case{case}"), header, frames)
+
+    def _run(self, cases: tuple[int, ...], progress: bool | None, threads: int, target: _io.OutputSet | None):
         sensors = {c: self._sensor() for c in cases}
-        sims = {c: CaseSimulation(self.scenario, Case(c), sensors[c]) for c in cases}
+        sims = {c: CaseSimulation(self.scenario, Case(c), sensors[c], None, self._recorder(c, target)) for c in cases}
         done = dict.fromkeys(cases, 0)
         stop = threading.Event()  # set when this thread is interrupted: the cases stop at their next chunk
 
@@ -129,7 +154,6 @@ class PaperExperiment:
         for c in cases:
             s = sensors[c]
             self.results[c] = CaseResult.from_log(c, sims[c].log, getattr(s, "frames", 0), getattr(s, "detections", 0))
-        return self
 
     def _require(self) -> None:
         if not self.results:
@@ -207,11 +231,8 @@ class PaperExperiment:
 
     def write_csv(self, path: str | Path) -> None:
         """One row per case and step: case,t,nu,z_norm,phase,active,nu_true,frame,vx,vy,vz,wx,wy,wz; every
-        value written as the shortest text that reads back as the same double (pyarrow's CSV writer)."""
+        value written as the shortest text that reads back as the same double (_io.write_csv)."""
         self._require()
-        import pyarrow as pa
-        import pyarrow.csv as pacsv
-
         names = CSV_COLUMNS.split(",")
         results = sorted(self.results.items())
         columns = {
@@ -220,10 +241,7 @@ class PaperExperiment:
             **{name: [getattr(r, name).astype(np.int8) for _, r in results] for name in ("phase", "active", "frame")},
             **{name: [r.u[:, i] for _, r in results] for i, name in enumerate(names[-6:])},
         }
-        table = pa.Table.from_arrays([_arrow_array(np.concatenate(columns[name])) for name in names], names=names)
-        with _io.atomic_path(path) as tmp, pa.OSFile(str(tmp), "wb") as f:
-            f.write((CSV_COLUMNS + "\n").encode())
-            pacsv.write_csv(table, f, pacsv.WriteOptions(include_header=False))
+        _io.write_csv(path, {name: np.concatenate(columns[name]) for name in names})
 
     def save(self, out_dir: str | Path | _io.OutputSet) -> dict[str, Path]:
         """Writes metrics.json, cases.csv, fig1.png and scenario.toml (the effective settings) to out_dir;
@@ -254,15 +272,6 @@ class PaperExperiment:
                 for path in self.save_frames(out):
                     paths[f"frames/{path.name}"] = path
         return paths
-
-
-def _arrow_array(values: np.ndarray):
-    """A pyarrow array over a numpy array's memory: pa.array(ndarray) would import pandas (0.25 s)."""
-    import pyarrow as pa
-
-    values = np.ascontiguousarray(values)
-    kind = {np.dtype(np.float64): pa.float64(), np.dtype(np.int8): pa.int8()}[values.dtype]
-    return pa.Array.from_buffers(kind, len(values), [None, pa.py_buffer(values)])
 
 
 def _check_image_mode(scenario: Scenario, image) -> None:

@@ -171,3 +171,48 @@ def annotated_frame(image: np.ndarray, detected: np.ndarray | None, desired: np.
     ax.legend(loc="lower right", fontsize=7)
     ax.set_axis_off()
     return _finish(fig, path, dpi=100)
+
+
+POINT_COLORS = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown", "tab:pink", "tab:gray")
+
+
+@drawing
+def replay(result, path=None):
+    """A replayed sequence (recording.ReplayResult): (a) chi_hat per point against the truth of
+    poses.csv (dashed), (b) the excitation sigma^2, shaded where the active term was on, (c) |v| and
+    (d) |w| of the commands against the executed twist. Lines decimated as in fig1."""
+    fig = _new_figure(path, figsize=(7, 8))
+    fig.subplots_adjust(left=0.13, right=0.97, bottom=0.06, top=0.96, hspace=0.3)
+    axes = fig.subplots(4, 1, sharex=True)
+    shown = (lambda t, y: decimated(t, y)) if path is not None else (lambda t, y: (t, y))
+    t = result.t
+    for i in range(result.chi_hat.shape[1]):
+        color = POINT_COLORS[i % len(POINT_COLORS)]
+        axes[0].plot(*shown(t, result.chi_hat[:, i]), color=color, lw=1.3, label=f"point {i}")
+        if result.has_truth:
+            axes[0].plot(*shown(t, result.chi[:, i]), color=color, lw=1, ls="--")
+    axes[0].set_ylabel(r"$\hat\chi_i$ (1/m)")
+    # y given: matplotlib then keeps the titles where they are instead of measuring every tick label to
+    # lift them clear of a top axis there is none of (a third of the figure's time)
+    axes[0].set_title(r"(a) estimated inverse depths" + (" (dashed: the truth, poses.csv)" if result.has_truth else ""),
+                      y=1)
+    axes[0].legend(loc="lower right", fontsize=7, ncol=2)
+    axes[1].plot(*shown(t, result.sigma_squared), color="black", lw=1.2)
+    axes[1].fill_between(t, 0, 1, where=result.active.astype(bool), transform=axes[1].get_xaxis_transform(),
+                         color="tab:blue", alpha=0.15, lw=0, label="active term on")
+    axes[1].set_ylabel(r"$\sigma^2$")
+    axes[1].set_title(r"(b) excitation $\sigma^2(t)$", y=1)
+    axes[1].legend(loc="upper right", fontsize=7)
+    for ax, cols, unit, name in ((axes[2], slice(0, 3), "m/s", "|v|"), (axes[3], slice(3, 6), "rad/s", "|ω|")):
+        ax.plot(*shown(t, np.linalg.norm(result.command[:, cols], axis=1)), color="tab:red", lw=1.2,
+                label="command (would have sent)")
+        ax.plot(*shown(t, np.linalg.norm(result.twist[:, cols], axis=1)), color="black", lw=1, ls="--",
+                label="executed (twists.csv)")
+        ax.set_ylabel(f"{name} ({unit})")
+        ax.legend(loc="upper right", fontsize=7)
+    axes[2].set_title("(c) linear speed: the command against the executed twist", y=1)
+    axes[3].set_title("(d) angular speed", y=1)
+    axes[3].set_xlabel("t (s)")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    return _finish(fig, path)
