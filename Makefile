@@ -11,7 +11,8 @@ APT_PACKAGES := build-essential cmake ninja-build pkg-config git libvisp-dev lib
 DOCS_PACKAGES := doxygen
 VERSION := $(shell sed -n 's/^project.visp_active VERSION \([0-9.]*\).*/\1/p' CMakeLists.txt)
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
-SOURCES := $(shell find CMakeLists.txt pyproject.toml visp_active python examples data benchmarks -type f \( -name '*.cpp' -o -name '*.h' -o -name '*.py' -o -name '*.txt' -o -name '*.toml' -o -name '*.png' \) 2>/dev/null)
+# (examples/replay-log is data the package does not hold: remaking it needs no reinstall)
+SOURCES := $(shell find CMakeLists.txt pyproject.toml visp_active python examples data benchmarks -type f \( -name '*.cpp' -o -name '*.h' -o -name '*.py' -o -name '*.txt' -o -name '*.toml' -o -name '*.png' \) -not -path 'examples/replay-log/*' 2>/dev/null)
 
 .PHONY: demo test system install cpp-test examples py-test sanitize bench bench-venv docs clean
 
@@ -55,7 +56,9 @@ cpp-test: system
 
 # The library installed as a C++ user installs it (shared), then each example built outside the tree
 # with find_package(visp_active 0.2 REQUIRED COMPONENTS ...) and run: it exits 0 only when it converged.
-examples: system
+# Then recordings replayed (docs/recordings.md): servo-camera's own loop recorded by SequenceRecorder,
+# and examples/replay-log, whose figure is build/examples/replay-log/replay.png.
+examples: install
 	cmake -S . -B $(LIB_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DBUILD_SHARED_LIBS=ON -DVISP_ACTIVE_BUILD_TESTS=OFF > /dev/null
 	cmake --build $(LIB_BUILD)
 	cmake --install $(LIB_BUILD) --prefix $(PREFIX) > /dev/null
@@ -63,6 +66,9 @@ examples: system
 	  cmake -S examples/$$ex -B build/examples/$$ex -G Ninja -DCMAKE_PREFIX_PATH=$(PREFIX) > /dev/null && \
 	  cmake --build build/examples/$$ex && build/examples/$$ex/$$ex || exit 1; \
 	done
+	build/examples/servo-camera/servo-camera --record build/examples/servo-camera-record > /dev/null
+	$(VENV)/bin/visp-active replay build/examples/servo-camera-record --out build/examples/servo-camera-replay
+	$(VENV)/bin/visp-active replay examples/replay-log --out build/examples/replay-log
 
 # The C++ tests under AddressSanitizer and UndefinedBehaviorSanitizer (float-cast-overflow included),
 # any report fatal (halt_on_error) but the suppressed ones; run by .ci/run after `make test`.

@@ -1,15 +1,19 @@
 // servo-camera: ViSP's simulated free camera (vpSimulatorCamera) and four point features
 // (vpFeaturePoint) servoed by visp_active::ActiveServo, the paper's case 1 on the default scenario.
 //
-//   servo-camera [--csv FILE]
+//   servo-camera [--csv FILE] [--record DIR]
 //
 // Prints its figures; --csv writes one row per control period: t, cMo (tx, ty, tz, theta-u), u (6),
-// nu, |z|. Exit status 0 when it converged (nu_final <= 1e-4 nu0), 1 otherwise.
+// nu, |z|; --record records the run as a sequence (visp_active::SequenceRecorder, docs/recordings.md)
+// that `visp-active replay DIR` replays. Exit status 0 when it converged (nu_final <= 1e-4 nu0), 1
+// otherwise, 2 for bad arguments.
 #include <cmath>
 #include <cstring>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include <visp3/core/vpPoint.h>
@@ -18,13 +22,18 @@
 #include <visp3/visual_features/vpFeatureBuilder.h>
 
 #include <visp_active/core/ActiveServo.h>
+#include <visp_active/core/SequenceRecorder.h>
 
 int main(int argc, char **argv)
 {
-  const char *csvPath = argc == 3 && std::strcmp(argv[1], "--csv") == 0 ? argv[2] : nullptr;
-  if (argc != 1 && !csvPath) {
-    std::cerr << "usage: servo-camera [--csv FILE]\n";
-    return 2;
+  const char *csvPath = nullptr, *recordPath = nullptr;
+  for (int a = 1; a < argc; a += 2) {
+    const char *&option = std::strcmp(argv[a], "--csv") == 0 ? csvPath : recordPath;
+    if ((std::strcmp(argv[a], "--csv") != 0 && std::strcmp(argv[a], "--record") != 0) || a + 1 == argc || option) {
+      std::cerr << "usage: servo-camera [--csv FILE] [--record DIR]\n";
+      return 2;
+    }
+    option = argv[a + 1];
   }
   // The target: a 0.10 m square; the desired pose 0.5 m in front, the initial one off and turned.
   std::vector<vpPoint> points = {vpPoint(-0.05, -0.05, 0), vpPoint(0.05, -0.05, 0), vpPoint(0.05, 0.05, 0),
@@ -47,6 +56,24 @@ int main(int argc, char **argv)
   robot.setMaxTranslationVelocity(vMax[0]);
   robot.setMaxRotationVelocity(vMax[3]);
 
+  std::unique_ptr<visp_active::SequenceRecorder> recorder;
+  vpColVector s(2 * static_cast<unsigned int>(points.size()));
+  if (recordPath) { // the header: ViSP's default camera for the pixels, the target, s* and Z*, the period
+    visp_active::Sequence header;
+    header.points.resize(static_cast<unsigned int>(points.size()), 3);
+    header.desiredFeatures.resize(2 * static_cast<unsigned int>(points.size()));
+    header.desiredDepths.resize(static_cast<unsigned int>(points.size()));
+    for (unsigned int i = 0; i < points.size(); ++i) {
+      header.points[i][0] = points[i].get_oX();
+      header.points[i][1] = points[i].get_oY();
+      header.points[i][2] = points[i].get_oZ();
+      header.desiredFeatures[2 * i] = desired[i].get_x();
+      header.desiredFeatures[2 * i + 1] = desired[i].get_y();
+      header.desiredDepths[i] = 1 / desired[i].get_Z();
+    }
+    header.dt = settings.dt;
+    recorder = std::make_unique<visp_active::SequenceRecorder>(recordPath, header);
+  }
   std::ofstream csv;
   if (csvPath) {
     csv.open(csvPath);
@@ -67,6 +94,15 @@ int main(int argc, char **argv)
     // a measurement every period, exposed now; u is the twist the camera executes (vpSimulatorCamera
     // has no getVelocity(): it executes the last command, after its saturation below)
     servo.update(current, t, u);
+    if (recorder) { // what the servo was given: the period, the twist, the frame; and the truth
+      for (unsigned int i = 0; i < points.size(); ++i) {
+        s[2 * i] = current[i].get_x();
+        s[2 * i + 1] = current[i].get_y();
+      }
+      recorder->period(t, settings.dt, u);
+      recorder->frame(t, s);
+      recorder->pose(t, cMo);
+    }
     if (servo.status() == visp_active::ServoStatus::Diverged) {
       std::cerr << "servo-camera: " << servo.message() << "\n";
       return 1;
@@ -88,6 +124,8 @@ int main(int argc, char **argv)
     u = vpRobot::saturateVelocities(servo.command(), vMax); // what vpSimulatorCamera will execute next
   }
   //! [loop]
+  if (recorder)
+    recorder->close(); // throws std::system_error naming the file if one could not be written
   const double nuFinal = servo.nu(), zFinal = (chi - servo.chiHat()).frobeniusNorm();
   const bool converged = nuFinal <= 1e-4 * nu0;
   std::cout << "servo-camera: nu " << nu0 << " -> " << nuFinal << " (" << nuFinal / nu0 << " nu0), |z| -> " << zFinal
