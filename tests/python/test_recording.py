@@ -270,3 +270,22 @@ def test_a_recorder_that_cannot_write_raises_oserror_with_its_errno_and_file(tmp
     with pytest.raises(OSError) as err:
         recorder.close()  # the rows were buffered: the full disk shows when they are flushed
     assert err.value.errno == errno.ENOSPC and err.value.filename == str(folder / "frames.csv")
+
+
+def test_a_tag_tracker_finds_what_the_image_sensor_finds():
+    """TagTracker, the detection step ImageSensor and the replay share, on a camera's own frames."""
+    from visp_active import ImageSensor, TagTracker
+
+    config = load_config(mode="image")
+    cam = config.image.camera
+    sensor = ImageSensor(config.image, config.scenario.points)
+    s = sensor.measure(config.scenario.cMo)
+    tracker = TagTracker(cam.px, cam.py, cam.u0, cam.v0)
+    np.testing.assert_array_equal(tracker.track(sensor.image), s)
+    np.testing.assert_array_equal(tracker.corners, sensor.corners)
+    tracker.predict(s)
+    assert tracker.window is not None
+    assert tracker.track(sensor.image) is not None and tracker.window_detections == 1 and tracker.window is None
+    tracker.predict(s)
+    tracker.drop()  # a lost frame consumes the prediction
+    assert tracker.window is None and tracker.track(np.full((480, 640), 128, np.uint8)) is None
