@@ -289,3 +289,20 @@ def test_a_tag_tracker_finds_what_the_image_sensor_finds():
     tracker.predict(s)
     tracker.drop()  # a lost frame consumes the prediction
     assert tracker.window is None and tracker.track(np.full((480, 640), 128, np.uint8)) is None
+
+
+def test_the_desired_pose_gives_the_desired_features_and_depths(geometric, tmp_path):
+    """desired.pose instead of desired.features and depths: the target projected there (in the
+    recording's units: mm and degrees here)."""
+    _, rec = geometric
+    out = shutil.copytree(rec / "case1", tmp_path / "pose")
+    toml = (out / "sequence.toml").read_text().replace('length = "m"', 'length = "mm"').replace(
+        'angle = "rad"', 'angle = "deg"')
+    toml = toml.replace("points = [[-0.05, -0.05, 0.0], [0.05, -0.05, 0.0], [0.05, 0.05, 0.0], [-0.05, 0.05, 0.0]]",
+                        "points = [[-50.0, -50.0, 0.0], [50.0, -50.0, 0.0], [50.0, 50.0, 0.0], [-50.0, 50.0, 0.0]]")
+    lines = [line for line in toml.splitlines() if not line.startswith(("features", "depths"))]
+    lines.insert(lines.index("[desired]") + 1, "pose = [0.0, 0.0, 500.0, 0.0, 0.0, 0.0]")
+    (out / "sequence.toml").write_text("\n".join(lines) + "\n")
+    full, posed = Sequence.load(rec / "case1"), Sequence.load(out)
+    np.testing.assert_allclose(posed.desired_features, full.desired_features, atol=1e-15)
+    np.testing.assert_allclose(posed.desired_depths, full.desired_depths, rtol=1e-15)
