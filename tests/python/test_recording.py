@@ -55,7 +55,7 @@ IMAGE = {"simulation": {"duration": 1.5},
 @pytest.fixture(scope="module")
 def geometric(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("geometric")
-    return _run(tmp, GEOMETRIC, "geometric", cases=(1, 2)), tmp / "rec"
+    return _run(tmp, GEOMETRIC, "geometric", cases=(1, 2, 3, 4)), tmp / "rec"
 
 
 @pytest.fixture(scope="module")
@@ -64,7 +64,7 @@ def image(tmp_path_factory):
     return _run(tmp, IMAGE, "image"), tmp / "rec"
 
 
-@pytest.mark.parametrize("case", [1, 2])
+@pytest.mark.parametrize("case", [1, 2, 3, 4])
 def test_a_geometric_recording_replays_to_the_closed_loops_estimates_and_commands(geometric, case):
     exp, rec = geometric
     closed = exp.results[case]
@@ -172,7 +172,7 @@ def test_replay_writes_its_files_and_the_figure(geometric, tmp_path, capsys):
 def test_the_recording_folder_is_an_output_set_of_its_own(geometric, tmp_path):
     exp, rec = geometric
     assert json.loads((rec / ".visp-active").read_text())["kind"] == "recording"
-    assert sorted(p.name for p in rec.iterdir() if p.is_dir()) == ["case1", "case2"]
+    assert sorted(p.name for p in rec.iterdir() if p.is_dir()) == ["case1", "case2", "case3", "case4"]
     assert main(["paper", "--out", str(tmp_path / "run"), "--record", str(tmp_path / "run")]) == 2, "one folder, two sets"
 
 
