@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 
 from . import _io
-from ._core import ActivationCriterion, ControlLaw, DepthSource, Sequence as _Sequence, ServoSettings
+from ._core import ControlLaw, DepthSource, Sequence as _Sequence, ServoSettings
 from .config import ConfigError, _number, _short, integer, load_config, read_toml
 
 __all__ = ["Sequence", "ReplayResult", "FILES", "REPLAY_KEYS"]
@@ -142,7 +142,7 @@ def _read_table(path: Path, required: tuple[str, ...], optional: tuple[str, ...]
     file and the row for a missing or unknown column, a row of the wrong width, a cell that is not a
     number; the values themselves are Sequence.validate()'s."""
     try:
-        with open(path, newline="", encoding="utf-8") as f:
+        with open(path, newline="", encoding="utf-8-sig") as f:  # -sig: a spreadsheet's byte-order mark
             rows = list(csv.reader(f))
     except FileNotFoundError:
         raise _file_error(path, "no such file") from None
@@ -274,7 +274,7 @@ class Sequence(_Sequence):
             raise ConfigError(f"{folder}/{err}") from None
         return seq
 
-    def replay(self, settings=None, *, case: int = 1, progress: bool | None = None) -> "ReplayResult":
+    def replay(self, settings=None, *, case: int = 1) -> "ReplayResult":
         """Runs the sequence through ActiveServo (SequenceReplay, in C++) and returns what it did.
 
         ``settings``: None (the defaults of data/paper.toml), a ServoSettings (a Scenario is one), or
@@ -288,15 +288,16 @@ class Sequence(_Sequence):
             raise ConfigError(f"case must be 1, 2, 3 or 4, got {case!r}")
         servo, detector, window = replay_settings(settings)
         law, depth = CASES[case]
+        where = self.folder or "sequence"  # a sequence filled in memory has no folder
         try:
             replay = SequenceReplay(self, servo, law, depth, detector or DetectorSettings(), window)
         except ValueError as err:
-            raise ConfigError(f"{self.folder}: {err}") from None
+            raise ConfigError(f"{where}: {err}") from None
         start = time.perf_counter()
         try:
             log = replay.run()
-        except ValueError as err:
-            raise ConfigError(f"{self.folder}/{err}") from None
+        except ValueError as err:  # frames.csv row N: ...
+            raise ConfigError(f"{where}/{err}") from None
         return ReplayResult(self, replay, log, case, time.perf_counter() - start)
 
 
