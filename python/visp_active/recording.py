@@ -148,6 +148,8 @@ def _read_table(path: Path, required: tuple[str, ...], optional: tuple[str, ...]
         raise _file_error(path, "no such file") from None
     except IsADirectoryError:
         raise _file_error(path, "is a folder, not a CSV file") from None
+    except PermissionError:  # as read_toml has it: the input, not the machine
+        raise _file_error(path, "not readable (permission denied)") from None
     except UnicodeDecodeError:
         raise _file_error(path, "not UTF-8 text: not a CSV file") from None
     except csv.Error as err:
