@@ -57,10 +57,11 @@ _HOME = {
     "recording": ("ReplayResult", "Sequence"),
     "results": ("CaseResult",),
     "study": ("Study", "StudySpec"),
+    "compare": ("Comparison",),
 }
 _MODULE_OF = {name: module for module, names in _HOME.items() for name in names}
-_SUBMODULES = ("_core", "_robots", "_vision", "_simulation", "_bench", "bench", "cli", "config", "experiment", "plots",
-               "recording", "results", "study", "sweep")
+_SUBMODULES = ("_core", "_robots", "_vision", "_simulation", "_bench", "bench", "cli", "compare", "config",
+               "experiment", "plots", "recording", "report", "results", "stats", "study", "summary", "sweep")
 
 __all__ = sorted(_MODULE_OF) + ["__version__"]
 

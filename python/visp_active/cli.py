@@ -1,4 +1,4 @@
-"""Command line: ``visp-active paper|batch|summarize|bench|replay``.
+"""Command line: ``visp-active paper|batch|summarize|compare|bench|replay``.
 
 Exit statuses (visp_active._errors): 0 done (``paper``: every case completed and converged), 1 a
 named outcome (``paper``: a case ended early, "unreachable", "target_lost", "point_behind_camera",
@@ -73,13 +73,29 @@ def _parser() -> argparse.ArgumentParser:
                        help="also record each case as a sequence, DIR/case1 ... DIR/case4 (docs/recordings.md)")
     batch = sub.add_parser("batch", help="a study over many scenarios: parallel, resumable (runs.jsonl)")
     batch.add_argument("--spec", required=True, help="study spec (TOML: [study], [base], [vary]; data/batch-example.toml)")
-    batch.add_argument("--out", required=True, help="study folder: runs.jsonl, runs.parquet, summary.json, summary.png")
+    batch.add_argument("--out", required=True, help="study folder: runs.jsonl, runs.parquet, summary.json, summary.png, "
+                                                    "report.html")
     batch.add_argument("--workers", type=int, help="local processes (default: the cores)")
     batch.add_argument("--scheduler", metavar="ADDRESS", help="a Dask scheduler, tcp://HOST:PORT, instead of local processes")
     batch.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
                        help="progress bar on stderr (default: when stderr is a terminal)")
-    summarize = sub.add_parser("summarize", help="runs.parquet, summary.json and summary.png of a study folder")
+    summarize = sub.add_parser("summarize", help="runs.parquet, summary.json, summary.png and report.html of a study folder")
     summarize.add_argument("out", metavar="DIR", help="the study folder (a partial batch works)")
+    summarize.add_argument("--claims", action="store_true",
+                           help="evaluate the claims (visp_active.sweep.CLAIMS) over the scenarios")
+    summarize.add_argument("--by", metavar="KEY",
+                           help="the figure per value of a varied key, or per quartile of a number ('poses.initial[2]')")
+    summarize.add_argument("--figure-format", default="png", metavar="FORMATS",
+                           help="summary.png and, comma-separated, summary.pdf and summary.svg (e.g. png,pdf,svg)")
+    compare = sub.add_parser("compare", help="study B against study A over the same draws, scenario by scenario")
+    compare.add_argument("a", metavar="DIR_A", help="study folder A (the reference; a partial batch works)")
+    compare.add_argument("b", metavar="DIR_B", help="study folder B: A's spec with a [base] setting changed")
+    compare.add_argument("--out", required=True,
+                         help="output folder (new, empty or an earlier comparison's, replaced whole): compare.json, "
+                              "compare.parquet, compare.png, report.html")
+    compare.add_argument("--by", metavar="KEY",
+                         help="compare.png: one line per value of a varied key (per quartile of a number; a vector's "
+                              "component as KEY[j])")
     replay = sub.add_parser("replay", help="a recorded sequence through the observer and the controller, offline")
     replay.add_argument("sequence", metavar="DIR", help="the recording (sequence.toml, frames.csv, twists.csv, ...)")
     replay.add_argument("--out", required=True, help="output folder: replay.csv, metrics.json, replay.png")
@@ -150,6 +166,11 @@ def _run_bench(args) -> int:
                b["runs_per_s"], 1, ".1f"))
     print(_row("    one case run alone (ms)", b["single_run_s"], 1e3))
     print(f"    efficiency (runs/s over cores / single-run time){figures['batch_efficiency']:>12.2f}")
+    sm = d["summarize"]
+    print(_row(f"(h) summarize, {sm['rows']} rows, a fresh process (s)", sm["wall_s"], 1, ".3f"))
+    print(_row("    with --claims --by observer.alpha (s)", sm["claims_by_s"], 1, ".3f"))
+    print(_row(f"    baseline: summarize, {sm['baseline_rows']} rows (s)", sm["baseline_s"], 1, ".3f"))
+    print(f"    ratio {sm['rows']} rows / {sm['baseline_rows']} rows{sm['ratio']:>34.2f}")
     if args.json:
         _io.write_text(args.json, json.dumps(figures, indent=2) + "\n")
         say(f"wrote {args.json}", sys.stdout)
@@ -212,15 +233,21 @@ def _run_paper(args) -> int:
 
 
 def _print_summary(doc: dict) -> None:
-    print(f"{'case':<12}{'runs':>6}{'completed':>11}{'converged':>11}{'to 1e-4':>9}{'t_nu_1pct':>11}{'t_z_10pct':>11}"
-          f"{'z_final':>11}   (medians; never = the duration)")
-    fmt = lambda x, spec: "-" if x is None else format(x, spec)  # noqa: E731
-    for key, c in doc["cases"].items():
-        print(f"{key + ' ' + c['name']:<12}{c['count']:>6}{c['status'].get('completed', 0) / c['count']:>11.1%}"
-              f"{c['converged']:>11.1%}{c['reached_1e-4']:>9.1%}{fmt(c['t_nu_1pct']['median'], '.3f'):>11}"
-              f"{fmt(c['t_z_10pct']['median'], '.3f'):>11}{fmt(c['z_final']['median'], '.2e'):>11}")
-    print("converged: nu_final <= simulation.converged_tolerance nu0, each run's own (runs.parquet 'converged'); "
-          "to 1e-4: nu_final <= 1e-4 nu0 ('reached_1e-4')")
+    """The outcome table (a column per case, [95 % intervals]), the paired ratios and the claims."""
+    from .summary import aligned, claim_lines, outcome_table, paired_lines
+
+    if doc["cases"]:
+        for line in aligned(*outcome_table(doc)):
+            print(line)
+        print("fractions [95 % Wilson interval], medians [95 % bootstrap interval]; never = the duration; converged: "
+              "nu_final <= simulation.converged_tolerance nu0 (runs.parquet 'converged'); reached 1e-4: nu_final <= "
+              "1e-4 nu0 ('reached_1e-4')")
+    for line in paired_lines(doc):
+        print(line)
+    if "claims" in doc:
+        print("claims: the fraction of scenarios meeting each [95 % Wilson interval]")
+        for line in claim_lines(doc["claims"]):
+            print("  " + line)
 
 
 def _run_batch(args) -> int:
@@ -248,7 +275,7 @@ def _run_batch(args) -> int:
     resumed = f"{last['found']} found done, " if last["found"] else ""
     say(f"{doc['done']} of {doc['scenarios']} scenarios ({resumed}{last['ran']} run in {last['seconds']:.1f} s; "
         f"{runs} case runs, {doc['failed']} with a case ended early); wrote {args.out}/runs.jsonl, runs.parquet, "
-        f"summary.json, summary.png", sys.stdout)
+        f"summary.json, summary.png, report.html", sys.stdout)
     return 0
 
 
@@ -267,16 +294,42 @@ def _done_in(out) -> int:
 def _run_summarize(args) -> int:
     from pathlib import Path
 
-    from .study import write_summary
+    from .summary import write_summary
 
+    formats = tuple(f.strip() for f in args.figure_format.split(","))
     try:
-        doc = write_summary(Path(args.out))
+        doc = write_summary(Path(args.out), claims=args.claims, by=args.by, formats=formats)
     except ConfigError as err:
         say(f"visp-active: {err}")
         return 2
     _print_summary(doc)
-    say(f"{doc['done']} of {doc['scenarios']} scenarios; wrote {args.out}/runs.parquet, summary.json, summary.png",
-        sys.stdout)
+    figures = ", ".join(f"summary.{f}" for f in dict.fromkeys(("png", *formats)))
+    say(f"{doc['done']} of {doc['scenarios']} scenarios; wrote {args.out}/runs.parquet, summary.json, {figures}, "
+        f"report.html", sys.stdout)
+    return 0
+
+
+def _run_compare(args) -> int:
+    from .compare import HEADLINE, Comparison, _fraction, _interval, _p
+
+    comparison = Comparison.from_folders(args.a, args.b)  # refusals: ConfigError, exit 2 (main)
+    paths = comparison.write(args.out, by=args.by, what="--out")
+    s = comparison.summary
+    changed = ", ".join(f"{k} {v['a']} -> {v['b']}" for k, v in s["differences"].items())
+    print(f"B against A: {changed}; {s['matched']} of {s['scenarios']} scenarios matched "
+          f"(done: A {s['a']['done']}, B {s['b']['done']})")
+    print(f"{'case':<12}{'metric':<14}{'pairs':>6}  {'median B/A [95 %]':<28}{'B lower':>8}{'B higher':>9}"
+          f"{'equal':>6}{'sign p':>9}")
+    for case, d in s["per_case"].items():
+        for m in (m for m in HEADLINE if m in d["metrics"]):
+            doc = d["metrics"][m]
+            print(f"{case + ' ' + d['name']:<12}{m:<14}{doc['pairs']:>6}  {_interval(doc['ratio']):<28}"
+                  f"{doc['b_lower']:>8}{doc['b_higher']:>9}{doc['equal']:>6}{_p(doc['sign_test_p']):>9}")
+        c = d["converged"]
+        print(f"{'':<12}{'converged':<14}A {_fraction(c, 'a')}, B {_fraction(c, 'b')}; A only {c['a_only']}, "
+              f"B only {c['b_only']}; p {_p(c['sign_test_p'])}")
+    say(f"times never reached count as the duration; every metric in compare.json; wrote "
+        f"{', '.join(str(p) for p in paths.values())}", sys.stdout)
     return 0
 
 
@@ -301,13 +354,22 @@ def _run_replay(args) -> int:
     return 0
 
 
-COMMANDS = {"paper": _run_paper, "batch": _run_batch, "summarize": _run_summarize, "bench": _run_bench,
-            "replay": _run_replay}
+COMMANDS = {"paper": _run_paper, "batch": _run_batch, "summarize": _run_summarize, "compare": _run_compare,
+            "bench": _run_bench, "replay": _run_replay}
 
 
 def main(argv: list[str] | None = None) -> int:
     """Runs a command and returns its exit status (see the module docstring): whatever goes wrong
     ends in one line on stderr and a status that says what kind of thing it was."""
+    restore_output = _errors.tolerate_leaving_readers() if argv is None else None  # `visp-active ... | head`
+    try:
+        return _main(argv)
+    finally:
+        if restore_output is not None:
+            restore_output()
+
+
+def _main(argv: list[str] | None) -> int:
     args = _parser().parse_args(argv)  # a wrong argument: the usage line and one line through say(), status 2
     restore = None
     import threading

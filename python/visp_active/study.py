@@ -20,7 +20,9 @@ from numpy's generator seeded with (seed, draw), so any scenario can be run agai
 
 >>> study = Study.from_spec("data/batch-example.toml").run(workers=2)
 >>> study.results          # pandas DataFrame, one row per scenario and case
->>> study.plot_summary("summary.png")
+>>> study.plot_summary("summary.png", by="observer.chi_hat0")
+
+The summary (summary.json, the figures, report.html, the claims over a study) is visp_active.summary.
 """
 from __future__ import annotations
 
@@ -50,9 +52,10 @@ from ._errors import _ENVIRONMENT_ERRNOS
 from ._progress import ProgressBar
 from .config import KEYS, ConfigError, _number, config_items, integer, load_config, read_toml
 from .experiment import MODES, PaperExperiment
-from .results import CASE_COLORS, CASE_NAMES
+from .results import CASE_NAMES
+from .sweep import CONVERGED_TOLERANCE as STRICT_TOLERANCE
 
-__all__ = ["Study", "StudySpec", "run_scenario", "summarize"]
+__all__ = ["Study", "StudySpec", "failed_record", "results_frame", "run_scenario"]
 
 STUDY_KEYS = {"scenarios", "seed", "mode", "cases", "series", "series_every", "early_stop", "max_scenarios"}
 MAX_SCENARIOS = 1_000_000  # study.max_scenarios' default: a study's size (draws times the grid) at most this
@@ -60,8 +63,7 @@ TABLES = {"study", "base", "vary"}
 METRICS = ("t_nu_1pct", "t_z_10pct", "nu_final_rel", "z_final")
 # "converged" means one thing in every output: nu_final <= simulation.converged_tolerance nu0, the
 # record's own flag. The paper's stricter figure is a field of its own name.
-STRICT_TOLERANCE = 1e-4
-STRICT = "reached_1e-4"  # nu_final <= 1e-4 nu0
+STRICT = "reached_1e-4"  # nu_final <= STRICT_TOLERANCE nu0: the claims' own threshold (visp_active.sweep)
 
 
 def _json_safe(obj):
@@ -299,7 +301,7 @@ def _spec_from_canonical(text: str) -> StudySpec:
 
 def run_scenario(spec: str | dict, index: int) -> dict:
     """Runs scenario ``index`` of a study (its canonical spec as JSON text or dict): the record of
-    runs.jsonl, {"index", "parameters" (every setting), "cases": {case: metrics}}, and, for the
+    runs.jsonl, {"scenario" (the index), "spec", "parameters" (every setting), "cases": {case: metrics}}, and, for the
     scenarios of study.series, "series": {case: {name: list}} every series_every steps.
 
     Deterministic: the same spec and index give the same record, on any machine running this build.
@@ -308,14 +310,11 @@ def run_scenario(spec: str | dict, index: int) -> dict:
     try:
         config = spec.config(index)
     except ConfigError as err:  # a draw inside a box the checks of its corners did not foresee
-        record = {"index": index, "spec": spec.hash()[:16], "parameters": spec.parameters(index),
-                  "cases": {str(c): {**dict.fromkeys(RECORD_FIELDS), "name": CASE_NAMES[c], "status": "invalid",
-                                     "message": str(err), "converged": False} for c in spec.cases}}
-        return _json_safe(record)
+        return failed_record(spec, index, "invalid", str(err))
     image = config.image if spec.mode == "image" else None
     exp = PaperExperiment(config.scenario, mode=spec.mode, image=image)
     exp.run(cases=spec.cases, progress=False, threads=1)
-    record = {"index": index, "spec": spec.hash()[:16], "parameters": config_items(config.scenario, image),
+    record = {"scenario": index, "spec": spec.hash()[:16], "parameters": config_items(config.scenario, image),
               "cases": {str(c): r.metrics() for c, r in sorted(exp.results.items())}}
     if index in spec.series:
         record["series"] = {str(c): {"t": r.t, "nu": r.nu, "z_norm": r.z_norm, "phase": r.phase, "u": r.u}
@@ -323,8 +322,19 @@ def run_scenario(spec: str | dict, index: int) -> dict:
     return _json_safe(record)
 
 
+def failed_record(spec: StudySpec, index: int, status: str, message: str) -> dict:
+    """The record of scenario ``index`` when its cases could not run: every case with ``status``
+    and ``message``, its metrics null, not converged (nor monotone); the parameters the spec gives it."""
+    cases = {str(c): {**dict.fromkeys(RECORD_FIELDS), "name": CASE_NAMES[c], "status": status, "message": message,
+                      "converged": False, "nu_monotone_after_norm": False} for c in spec.cases}
+    return _json_safe({"scenario": index, "spec": spec.hash()[:16], "parameters": spec.parameters(index),
+                       "cases": cases})
+
+
 RECORD_FIELDS = ("status", "message", "nu0", "nu_final", "t_nu_1pct", "z0", "z_final", "t_z_10pct", "converged")
-RECORD_KEYS = {"index", "spec", "parameters", "cases"}  # a journal line's keys (series go to series/)
+RECORD_KEYS = {"scenario", "spec", "parameters", "cases"}  # a journal line's keys (series go to series/)
+# The scenario's field was "index" in the journals of visp-active 0.2 up to issue 18; those still read.
+LEGACY_SCENARIO = "index"
 MAX_MESSAGE = 4096  # a case's message, in characters: the C++ messages are one line
 
 
@@ -354,7 +364,7 @@ _word = lambda v: isinstance(v, str) and 0 < len(v) <= 64 and v.replace("_", "")
 # every field a case's metrics may have, with its type and bounds (RECORD_FIELDS and name required)
 METRIC_FIELDS: dict[str, Callable[[Any], bool]] = {
     "name": _word, "status": _word, "message": lambda v: isinstance(v, str) and len(v) <= MAX_MESSAGE,
-    "converged": _flag, "early_stop": _flag, "alignment_forced": _flag,
+    "converged": _flag, "early_stop": _flag, "alignment_forced": _flag, "nu_monotone_after_norm": _flag,
     **{k: _real(0.0) for k in ("nu0", "nu_final", "nu_true_final", "z0", "z_final", "z_3s", "v_max", "w_max",
                                "t_nu_1pct", "t_z_10pct", "t_z_20pct", "t_switch", "t_classical", "t_active_end",
                                "t_end", "t_lost")},
@@ -364,7 +374,8 @@ METRIC_FIELDS: dict[str, Callable[[Any], bool]] = {
 }
 FIELD_KINDS = {"name": "a name", "status": "a name", "message": f"a string of at most {MAX_MESSAGE} characters",
                "robot": "a name", "joint_margin_joint": "a joint index 0 to 5 or null", "frames": "a count",
-               "detections": "a count", **dict.fromkeys(("converged", "early_stop", "alignment_forced"), "a boolean")}
+               "detections": "a count",
+               **dict.fromkeys(("converged", "early_stop", "alignment_forced", "nu_monotone_after_norm"), "a boolean")}
 
 
 def _numeric(value) -> bool:
@@ -449,9 +460,9 @@ def _check_record(record: Any, spec: StudySpec, where: str, spec_hash: str, choo
     extra = set(record) - RECORD_KEYS
     if extra:
         bad(f"unknown field {sorted(extra)[0]!r}")
-    index = record.get("index")
+    index = record.get("scenario")
     if isinstance(index, bool) or not isinstance(index, int) or not 0 <= index < spec.total:
-        bad(f"index {_short(index)} is not a scenario of this study (0 to {spec.total - 1})")
+        bad(f"scenario {_short(index)} is not a scenario of this study (0 to {spec.total - 1})")
     if record.get("spec") != spec_hash:
         bad(f"made by another spec (hash {_short(record.get('spec'))}, this study's {spec_hash})")
     parameters = record.get("parameters")
@@ -527,6 +538,8 @@ def read_journal(path: Path, spec: StudySpec, cut: bool = False) -> dict[int, di
             reason = f" ({err})" if isinstance(err, ValueError) and "JSON number" in str(err) else ""
             raise ConfigError(f"{where}: not JSON{reason}; not a record of this study (move the folder away to start "
                               f"again)") from None
+        if isinstance(record, dict) and LEGACY_SCENARIO in record and "scenario" not in record:
+            record["scenario"] = record.pop(LEGACY_SCENARIO)  # a line of an earlier version: the same record
         index = _check_record(record, spec, where, spec_hash, choosers)
         if index in records and records[index] != record:
             raise ConfigError(f"{where}: scenario {index} recorded differently at line {lines[index]}")
@@ -553,7 +566,7 @@ class _Journal:
         if written != len(line):  # a full disk can write part of it: the line is cut on reopening
             raise OSError(28, os.strerror(28), str(self.path))
         os.fsync(self.fd)
-        self.records[record["index"]] = record
+        self.records[record["scenario"]] = record
 
     def close(self) -> None:
         os.close(self.fd)
@@ -584,7 +597,7 @@ class Study:
         """Runs every scenario not done yet.
 
         ``out``: a folder for runs.jsonl (appended as scenarios finish, resumed on the next call,
-        refused if it holds another spec), series/, runs.parquet, summary.json and summary.png.
+        refused if it holds another spec), series/, and the summary files (summary.write_summary).
         ``workers``: processes of the local pool (default: the cores; 1 runs here, in this process).
         ``client``: a ``distributed.Client`` (or a scheduler address, "tcp://host:port") to run on
         a Dask cluster instead. ``progress``: tqdm bar (default: when stderr is a terminal).
@@ -613,9 +626,9 @@ class Study:
                 series = record.pop("series", None)
                 if journal:
                     if series is not None:
-                        _write_series(Path(out), record["index"], series)
+                        _write_series(Path(out), record["scenario"], series)
                     journal.append(record)
-                done[record["index"]] = record
+                done[record["scenario"]] = record
                 self.last_run["ran"] += 1
                 self.last_run["seconds"] = time.perf_counter() - start
                 failures += _failed(record)
@@ -629,22 +642,44 @@ class Study:
             if own_client is not None:
                 own_client.close()
         if out is not None:
+            from .summary import write_summary
+
             write_summary(Path(out), self.spec, self.records)
         return self
 
     @property
     def results(self):
-        """One row per scenario and case: index, case, name, the varied settings (vectors as one
+        """One row per scenario and case: scenario, case, name, the varied settings (vectors as one
         column per component) and the metrics."""
         return results_frame(self.spec, self.records)
 
-    def summary(self) -> dict:
-        """The summary.json document (see summarize)."""
-        return summarize(self.spec, self.records)
+    def summary(self, claims: bool = False) -> dict:
+        """The summary.json document (summary.summarize), with the claims (summary.study_claims)
+        when ``claims``."""
+        from .summary import study_claims, summarize
 
-    def plot_summary(self, path: str | Path | None = None):
-        """ECDFs of t_nu_1pct and of z_final per case, and the success rates; returns the Figure."""
-        return plot_summary(self.results, self.spec, path)
+        return summarize(self.spec, self.records, claims=study_claims(self.spec, self.records) if claims else None)
+
+    def claims(self) -> dict:
+        """Each claim of visp_active.sweep.CLAIMS over the scenarios done (summary.study_claims)."""
+        from .summary import study_claims
+
+        return study_claims(self.spec, self.records)
+
+    def plot_summary(self, path: str | Path | None = None, by: str | None = None):
+        """ECDFs of t_nu_1pct and of z_final and the success rates, per case or, with ``by`` (a
+        varied key; a vector's component as "poses.initial[2]"), per value or quartile of it
+        (summary.plot_summary); returns the Figure."""
+        from .summary import plot_summary
+
+        return plot_summary(self.results, self.spec, path, by=by)
+
+    def compare(self, other: "Study"):
+        """``other`` (B) against this study (A) over the scenarios done in both, matched scenario
+        by scenario: a visp_active.compare.Comparison (ConfigError when their draws differ)."""
+        from .compare import Comparison
+
+        return Comparison(self, other)
 
 
 WORKERS_PER_CORE = 4  # the most local workers: this many per core (and never more than the scenarios left)
@@ -1019,128 +1054,3 @@ def results_frame(spec: StudySpec, records: dict[int, dict]):
     if "converged" in frame:  # one meaning: simulation.converged_tolerance (a record's "converged")
         frame["converged"] = frame["converged"].fillna(False).astype(bool)
     return frame
-
-
-def _percentiles(values: np.ndarray) -> dict:
-    if values.size == 0:
-        return {"median": None, "p5": None, "p95": None}
-    return {"median": float(np.median(values)), "p5": float(np.percentile(values, 5)),
-            "p95": float(np.percentile(values, 95))}
-
-
-def summarize(spec: StudySpec, records: dict[int, dict]) -> dict:
-    """summary.json: per case the count, the outcomes by status, the converged fraction (the
-    records' "converged": nu_final <= simulation.converged_tolerance nu0) and the fraction that
-    reached 1e-4 nu0 ("reached_1e-4"), median / p5 / p95 of t_nu_1pct and t_z_10pct (a run that never gets
-    there counts as the duration) and of the final errors; for each varied key its effect on them:
-    the Spearman rank correlation for numbers (per component for vectors), the medians per value
-    for a choice or a grid."""
-    df = results_frame(spec, records)
-    duration = float(spec.config(0).scenario.duration)
-    doc = {"spec_hash": spec.hash(), "scenarios": spec.total, "done": len(records),
-           "converged_means": "nu_final <= simulation.converged_tolerance nu0 (each record's 'converged'); "
-                              f"{STRICT}: nu_final <= {STRICT_TOLERANCE:g} nu0",
-           "failed": sum(_failed(r) for r in records.values()), "duration": duration, "cases": {}, "effects": {}}
-    if df.empty:
-        return doc
-    for case, g in df.groupby("case"):
-        times = {k: g[k].fillna(duration).to_numpy(float) for k in ("t_nu_1pct", "t_z_10pct")}
-        doc["cases"][str(case)] = {
-            "name": CASE_NAMES[case], "count": int(len(g)),
-            "status": {k: int(v) for k, v in g["status"].value_counts().items()},
-            "converged": float(g["converged"].mean()),
-            STRICT: float(g[STRICT].mean()),
-            **{k: _percentiles(v) for k, v in times.items()},
-            "nu_final_rel": _percentiles(g["nu_final_rel"].dropna().to_numpy(float)),
-            "z_final": _percentiles(g["z_final"].dropna().to_numpy(float)),
-        }
-    for key, dist in sorted(spec.vary.items()):
-        columns = [c for c in df.columns if c == key or c.startswith(key + "[")]
-        effects = {}
-        if "low" not in dist:
-            choose = _chooser(dist)
-            choice = {i: choose(r["parameters"].get(key)) for i, r in records.items()}
-        for case, g in df.groupby("case"):
-            g = g.assign(t_nu_1pct=g["t_nu_1pct"].fillna(duration), t_z_10pct=g["t_z_10pct"].fillna(duration))
-            if "low" in dist:
-                effects[str(case)] = {col: {m: _spearman(g[col], g[m]) for m in METRICS} for col in columns}
-            else:  # which value each scenario had, from its record (scalars, vectors, points alike); one pass
-                which = g["scenario"].map(choice)
-                medians = {m: g.groupby(which)[m].median() for m in METRICS}
-                effects[str(case)] = {json.dumps(v): {m: _none_if_nan(medians[m].get(j)) for m in METRICS}
-                                      for j, v in enumerate(dist.get("values") or dist.get("grid"))}
-        doc["effects"][key] = effects
-    return _json_safe(doc)
-
-
-def _spearman(a, b) -> float | None:
-    ok = a.notna() & b.notna()
-    if ok.sum() < 3 or a[ok].nunique() < 2 or b[ok].nunique() < 2:
-        return None
-    return float(a[ok].rank().corr(b[ok].rank()))
-
-
-def _none_if_nan(value) -> float | None:
-    return None if value is None or not math.isfinite(float(value)) else float(value)
-
-
-def _median(values) -> float | None:
-    values = values.dropna()
-    return float(values.median()) if len(values) else None
-
-
-def plot_summary(df, spec: StudySpec, path: str | Path | None = None):
-    from .plots import FIGURE_LOCK
-
-    with FIGURE_LOCK:  # the one lock of every figure: matplotlib is not thread-safe
-        return _plot_summary(df, spec, path)
-
-
-def _plot_summary(df, spec: StudySpec, path: str | Path | None = None):
-    from .plots import _finish, _new_figure
-
-    fig = _new_figure(path, figsize=(14, 4.2))
-    axes = fig.subplots(1, 3)
-    duration = float(spec.config(0).scenario.duration)
-    for case in spec.cases:
-        g = df[df["case"] == case] if not df.empty else df
-        if g.empty:
-            continue
-        color, label = CASE_COLORS[case], f"{case}: {CASE_NAMES[case]}"
-        t = np.sort(g["t_nu_1pct"].fillna(np.inf).to_numpy(float))
-        axes[0].step(np.minimum(t, duration), np.arange(1, t.size + 1) / t.size, where="post", color=color, label=label)
-        z = np.sort(g["z_final"].dropna().to_numpy(float))
-        if z.size and z.max() > 0:  # case 4 uses the truth: z = 0, nothing to draw on a log axis
-            axes[1].step(np.maximum(z, 1e-12), np.arange(1, z.size + 1) / z.size, where="post", color=color,
-                         label=label)
-        converged = g["converged"].mean()
-        completed = (g["status"] == "completed").mean()
-        axes[2].bar(case - 0.2, completed, width=0.38, color=color, edgecolor="black")
-        axes[2].bar(case + 0.2, converged, width=0.38, color=color, edgecolor="black", hatch="//", alpha=0.6)
-    axes[0].set(xlabel="t_nu_1pct (s)", ylabel="fraction of scenarios", title="time to 1 % of nu0 (ECDF)")
-    axes[1].set(xlabel="final |z| (1/m)", title="final depth error (ECDF)")
-    if axes[1].has_data():  # a log axis with nothing on it warns
-        axes[1].set_xscale("log")
-    axes[2].set(xticks=list(spec.cases), xticklabels=[f"{c}: {CASE_NAMES[c]}" for c in spec.cases], ylim=(0, 1.05),
-                ylabel="fraction", title="completed (solid), converged (hatched)")
-    axes[2].set_xlabel("converged: nu_final <= simulation.converged_tolerance nu0")
-    for ax in axes[:2]:
-        ax.grid(alpha=0.3)
-        if ax.get_legend_handles_labels()[0]:
-            ax.legend(fontsize=8)
-    fig.suptitle(f"{len(df['scenario'].unique()) if not df.empty else 0} of {spec.total} scenarios")
-    fig.tight_layout()
-    return _finish(fig, path)
-
-
-def write_summary(out: Path, spec: StudySpec | None = None, records: dict[int, dict] | None = None) -> dict:
-    """runs.parquet, summary.json and summary.png in ``out``, from its runs.jsonl (a partial batch works)."""
-    if spec is None or records is None:
-        spec, records = _load_records(out)
-    df = results_frame(spec, records)
-    with _io.atomic_path(out / "runs.parquet") as tmp:
-        df.to_parquet(tmp, index=False)
-    doc = summarize(spec, records)
-    _io.write_text(out / "summary.json", json.dumps(doc, indent=1) + "\n")
-    plot_summary(df, spec, out / "summary.png")
-    return doc

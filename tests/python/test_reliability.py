@@ -170,6 +170,35 @@ def test_an_interrupted_batch_exits_130_or_143_with_one_line_and_no_worker_left(
     assert not alive, f"workers left: {alive}"
 
 
+@pytest.mark.parametrize("command", ["--help", "batch", "summarize", "batch, stderr closed too"])
+def test_a_reader_that_leaves_costs_no_output_file_and_no_error(tmp_path, command):
+    """`visp-active ... | head`: the reader of stdout (and stderr) gone before the command prints,
+    every write is dropped, never an internal error (BrokenPipeError); the command completes,
+    writes its files and exits with its own status."""
+    spec = tmp_path / "s.toml"
+    spec.write_text("[study]\nscenarios = 2\ncases = [4]\n[base]\n\"simulation.duration\" = 0.3\n")
+    out = tmp_path / "study"
+    if command == "summarize":
+        assert main(["batch", "--spec", str(spec), "--out", str(out), "--no-progress"]) == 0
+        (out / "summary.json").unlink()
+    argv = {"--help": ["--help"], "summarize": ["summarize", str(out)]}.get(
+        command, ["batch", "--spec", str(spec), "--out", str(out), "--no-progress"])
+    closed_err = command.endswith("stderr closed too")
+    proc = subprocess.Popen([sys.executable, "-m", "visp_active.cli", *argv], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    proc.stdout.close()  # the reader leaves at once: the first flush meets a closed pipe
+    if closed_err:
+        proc.stderr.close()
+        err = ""
+    assert proc.wait(timeout=120) == 0
+    if not closed_err:
+        err = proc.stderr.read()
+        proc.stderr.close()
+    assert "internal error" not in err and "Broken" not in err and "Exception ignored" not in err, err
+    if command != "--help":
+        assert (out / "summary.json").is_file() and (out / "runs.parquet").is_file()
+
+
 # --- the file system: symlinks, kinds of folders, patterns ---------------------------------------
 def _victim(tmp_path) -> Path:
     victim = tmp_path / "victim.txt"
@@ -243,13 +272,13 @@ def _study(tmp_path, capsys) -> tuple[Path, Path]:
 def _edit_line(line: str, edit: str) -> str:
     record = json.loads(line)
     if edit == "no index":
-        del record["index"]
+        del record["scenario"]
     elif edit == "index as text":
-        record["index"] = "1"
+        record["scenario"] = "1"
     elif edit == "index out of range":
-        record["index"] = 99
+        record["scenario"] = 99
     elif edit == "index negative":
-        record["index"] = -1
+        record["scenario"] = -1
     elif edit == "another spec":
         record["spec"] = "0" * 16
     elif edit == "a case missing":
@@ -284,7 +313,8 @@ DELETE = object()
 JOURNAL_FIELD_EDITS = {
     "nu0 an integer of 400 digits": ("cases/1/nu0", 10**400),
     "nu_final an integer of 400 digits": ("cases/1/nu_final", -(10**400)),
-    "index an integer of 400 digits": ("index", 10**400),
+    "index an integer of 400 digits": ("scenario", 10**400),
+    "both the index and its earlier name": ("index", 1),
     "nu0 NaN": ("cases/1/nu0", float("nan")),
     "z_final Infinity": ("cases/1/z_final", float("inf")),
     "t_nu_1pct -Infinity": ("cases/4/t_nu_1pct", float("-inf")),
@@ -1409,7 +1439,8 @@ def test_any_edit_of_a_journal_line_is_read_or_refused_never_a_crash(journal_stu
     """A line with any field replaced by any JSON value (huge integers, NaN, nested tables) is either
     a record every reader and the summary take, or refused with ConfigError naming the line."""
     from visp_active.config import ConfigError
-    from visp_active.study import read_journal, results_frame, summarize
+    from visp_active.study import read_journal, results_frame
+    from visp_active.summary import summarize
 
     spec, lines = journal_study
     record = json.loads(lines[0])

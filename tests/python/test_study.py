@@ -1,7 +1,9 @@
 """Studies (issue 9): the spec, the resumable parallel batch, the Dask cluster, the summary."""
 import json
 import os
+import re
 import pickle
+import shutil
 import signal
 import subprocess
 import sys
@@ -15,7 +17,8 @@ import pytest
 from visp_active import ConfigError, Scenario, Study, StudySpec, load_config
 from visp_active.cli import main
 from visp_active import study as study_module
-from visp_active.study import run_scenario
+from visp_active import summary
+from visp_active.study import read_journal, run_scenario
 
 BOX = {"low": [-0.05, -0.05, 0.55, -20, -20, -45], "high": [0.05, 0.05, 0.8, 20, 20, 45]}
 
@@ -48,7 +51,7 @@ def _toml(value):
 
 
 def _records(path):
-    return {r["index"]: r for r in map(json.loads, path.read_text().splitlines())}
+    return {r["scenario"]: r for r in map(json.loads, path.read_text().splitlines())}
 
 
 def test_scenario_parameters_depend_only_on_seed_and_index():
@@ -97,7 +100,7 @@ def _batch_in_background(spec, out, records):
 
 
 def _indices(journal):
-    return sorted(json.loads(line)["index"] for line in journal.read_text().splitlines())
+    return sorted(json.loads(line)["scenario"] for line in journal.read_text().splitlines())
 
 
 @pytest.mark.parametrize("signum, status", [(signal.SIGKILL, -9), (signal.SIGINT, 130), (signal.SIGTERM, 143)],
@@ -147,8 +150,13 @@ def test_a_batch_killed_alone_takes_its_workers_with_it_and_frees_its_folder(tmp
 
 def test_forked_workers_and_fork_server_workers_give_the_same_records(tmp_path, monkeypatch):
     methods = []
-    get_context = study_module.get_context
-    monkeypatch.setattr(study_module, "get_context", lambda method: methods.append(method) or get_context(method))
+    pool = study_module.ProcessPoolExecutor
+
+    def recording(*args, mp_context, **kwargs):  # the start method of each pool the batch makes
+        methods.append(mp_context.get_start_method())
+        return pool(*args, mp_context=mp_context, **kwargs)
+
+    monkeypatch.setattr(study_module, "ProcessPoolExecutor", recording)
     spec = _spec(6, duration=1.0)
     assert threading.active_count() == 1, "the test process runs no other thread, so the pool forks"
     forked = Study.from_spec(spec).run(out=tmp_path / "forked", workers=2)
@@ -278,7 +286,7 @@ def test_converged_means_one_thing_in_the_console_summary_table_and_figure(tmp_p
     console = capsys.readouterr().out
     table = pd.read_parquet(out / "runs.parquet")
     doc = json.loads((out / "summary.json").read_text())
-    fig = study_module.plot_summary(table, StudySpec.from_dict(spec), tmp_path / "s.png")
+    fig = summary.plot_summary(table, StudySpec.from_dict(spec), tmp_path / "s.png")
     hatched = {round(p.get_x() + p.get_width() / 2 - 0.2): p.get_height() for p in fig.axes[2].patches
                if p.get_hatch()}
     differ = False
@@ -288,8 +296,9 @@ def test_converged_means_one_thing_in_the_console_summary_table_and_figure(tmp_p
         assert doc["cases"][str(case)]["converged"] == fraction
         assert doc["cases"][str(case)]["reached_1e-4"] == rows["reached_1e-4"].mean()
         assert hatched[case] == fraction
-        line = next(x for x in console.splitlines() if x.startswith(f"{case} "))
-        assert f"{fraction:.1%}" == line.split()[4], line  # case, name, runs, completed, converged
+        line = next(x for x in console.splitlines() if x.startswith("converged "))
+        cells = re.split(r"\s{2,}", line.strip())  # converged, then a column per case: "93.3% [70.2, 98.8]"
+        assert f"{fraction:.1%}" == cells[case].split()[0], line
         differ |= rows["converged"].mean() != rows["reached_1e-4"].mean()
     assert differ, "the test needs runs converged to the tolerance but not to 1e-4"
     assert "simulation.converged_tolerance" in doc["converged_means"]
@@ -307,6 +316,41 @@ def test_a_resumed_batch_says_what_it_found_and_what_it_ran_and_writes_the_same_
     again = pd.read_parquet(out / "runs.parquet")
     assert list(again.columns) == list(first.columns) and list(first.columns[:2]) == ["scenario", "case"]
     pd.testing.assert_frame_equal(again, first)
+
+
+def _as_before(journal):
+    """The journal as visp-active wrote it before issue 18: the scenario's field named "index"."""
+    lines = []
+    for line in journal.read_text().splitlines():
+        record = json.loads(line)
+        record["index"] = record.pop("scenario")
+        lines.append(json.dumps(record, sort_keys=True, separators=(",", ":")))
+    journal.write_text("\n".join(lines) + "\n")
+
+
+def test_the_scenario_has_one_name_and_journals_of_the_previous_version_still_read(tmp_path):
+    spec = {"study": {"scenarios": 4, "seed": 2, "cases": [1, 4]}, "base": {"simulation.duration": 0.5},
+            "vary": {"poses.initial": BOX}}
+    Study.from_spec(spec).run(out=tmp_path / "new", workers=1)
+    journal = (tmp_path / "new" / "runs.jsonl").read_text()
+    assert all(set(json.loads(line)) == {"scenario", "spec", "parameters", "cases"} for line in journal.splitlines())
+    assert list(pd.read_parquet(tmp_path / "new" / "runs.parquet").columns[:2]) == ["scenario", "case"]
+    # summarize reads an old journal as the same records
+    shutil.copytree(tmp_path / "new", tmp_path / "old")
+    _as_before(tmp_path / "old" / "runs.jsonl")
+    assert main(["summarize", str(tmp_path / "old")]) == 0
+    for name in ("summary.json", "runs.parquet"):
+        assert (tmp_path / "old" / name).read_bytes() == (tmp_path / "new" / name).read_bytes(), name
+    # a batch resumes an old journal cut after two scenarios: old lines and new ones, the same records
+    shutil.copytree(tmp_path / "new", tmp_path / "cut")
+    _as_before(tmp_path / "cut" / "runs.jsonl")
+    lines = (tmp_path / "cut" / "runs.jsonl").read_text().splitlines()
+    (tmp_path / "cut" / "runs.jsonl").write_text("\n".join(lines[:2]) + "\n")
+    resumed = Study.from_spec(spec).run(out=tmp_path / "cut", workers=1)
+    assert resumed.last_run["found"] == 2 and resumed.last_run["ran"] == 2
+    s = StudySpec.from_dict(spec)
+    assert read_journal(tmp_path / "cut" / "runs.jsonl", s) == read_journal(tmp_path / "new" / "runs.jsonl", s)
+    assert (tmp_path / "cut" / "summary.json").read_bytes() == (tmp_path / "new" / "summary.json").read_bytes()
 
 
 _UNGUARDED = """
@@ -363,3 +407,5 @@ def test_a_robot_study_records_the_poses_the_arm_cannot_reach_and_counts_them(tm
     for case in ("1", "4"):
         assert summary["cases"][case]["status"] == {"completed": 1, "unreachable": 2}
     assert set(pd.read_parquet(tmp_path / "s" / "runs.parquet").query("scenario > 0")["status"]) == {"unreachable"}
+    table = capsys.readouterr().out.splitlines()
+    assert [line.split()[:2] for line in table if line.startswith("unreachable")] == [["unreachable", "66.7%"]]
