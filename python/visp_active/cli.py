@@ -229,7 +229,15 @@ def _run_batch(args) -> int:
     say(f"{doc['done']} of {doc['scenarios']} scenarios ({resumed}{last['ran']} run in {last['seconds']:.1f} s; "
         f"{runs} case runs, {doc['failed']} with a case ended early); wrote {args.out}/runs.jsonl, runs.parquet, "
         f"summary.json, summary.png", sys.stdout)
+    if args.scheduler:
+        died = sum(any(m["status"] == "worker_died" for m in r["cases"].values()) for r in study.records.values())
+        say(f"Dask: {_count(last['workers_lost'], 'worker')} lost, {_count(last['retried'], 'task')} retried, "
+            f"{_count(died, 'scenario')} recorded worker_died (killing its worker each time it ran)", sys.stdout)
     return 0
+
+
+def _count(n: int, noun: str) -> str:
+    return f"{n} {noun}" + ("" if n == 1 else "s")
 
 
 def _done_in(out) -> int:

@@ -31,6 +31,7 @@ import json
 import math
 import os
 import signal
+import statistics
 import threading
 import time
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
@@ -305,10 +306,7 @@ def run_scenario(spec: str | dict, index: int) -> dict:
     try:
         config = spec.config(index)
     except ConfigError as err:  # a draw inside a box the checks of its corners did not foresee
-        record = {"index": index, "spec": spec.hash()[:16], "parameters": spec.parameters(index),
-                  "cases": {str(c): {**dict.fromkeys(RECORD_FIELDS), "name": CASE_NAMES[c], "status": "invalid",
-                                     "message": str(err), "converged": False} for c in spec.cases}}
-        return _json_safe(record)
+        return _unrun_record(spec, index, "invalid", str(err))
     image = config.image if spec.mode == "image" else None
     exp = PaperExperiment(config.scenario, mode=spec.mode, image=image)
     exp.run(cases=spec.cases, progress=False, threads=1)
@@ -317,6 +315,15 @@ def run_scenario(spec: str | dict, index: int) -> dict:
     if index in spec.series:
         record["series"] = {str(c): {"t": r.t, "nu": r.nu, "z_norm": r.z_norm, "phase": r.phase, "u": r.u}
                             for c, r in exp.results.items()}
+    return _json_safe(record)
+
+
+def _unrun_record(spec: StudySpec, index: int, status: str, message: str) -> dict:
+    """The record of scenario ``index`` when it could not run: the study's settings of it, and every
+    case with ``status`` and ``message``, its metrics null."""
+    record = {"index": index, "spec": spec.hash()[:16], "parameters": spec.parameters(index),
+              "cases": {str(c): {**dict.fromkeys(RECORD_FIELDS), "name": CASE_NAMES[c], "status": status,
+                                 "message": message, "converged": False} for c in spec.cases}}
     return _json_safe(record)
 
 
@@ -568,8 +575,9 @@ class Study:
     def __init__(self, spec: StudySpec):
         self.spec = spec
         self.records: dict[int, dict] = {}
-        #: of the last run(): scenarios found done (resumed), scenarios run, seconds running them
-        self.last_run = {"found": 0, "ran": 0, "seconds": 0.0}
+        #: of the last run(): scenarios found done (resumed), scenarios run, seconds running them; on
+        #: a Dask cluster also the workers lost and the tasks retried (_DaskBatch)
+        self.last_run = {"found": 0, "ran": 0, "seconds": 0.0, "workers_lost": 0, "retried": 0}
 
     @classmethod
     def from_spec(cls, spec: str | Path | dict) -> "Study":
@@ -604,9 +612,9 @@ class Study:
                               disable=None if progress is None else not progress)
             bar.set_postfix(failed=failures)
             inherited = (journal.fd, journal.lock.fileno()) if journal else ()
-            self.last_run = {"found": len(done), "ran": 0, "seconds": 0.0}
+            self.last_run = {"found": len(done), "ran": 0, "seconds": 0.0, "workers_lost": 0, "retried": 0}
             start = time.perf_counter()
-            for record in _execute(self.spec, todo, remaining, workers, client, inherited):
+            for record in _execute(self.spec, todo, remaining, workers, client, inherited, self.last_run):
                 series = record.pop("series", None)
                 if journal:
                     if series is not None:
@@ -659,16 +667,16 @@ def workers_for(workers: int | None, remaining: int) -> int:
 
 
 def _execute(spec: StudySpec, todo: Iterable[int], remaining: int, workers: int | None, client,
-             inherited: tuple[int, ...] = ()) -> Iterator[dict]:
+             inherited: tuple[int, ...] = (), stats: dict | None = None) -> Iterator[dict]:
     """Records of the scenarios ``todo`` (``remaining`` of them), as they finish; ``inherited``:
     this process's file descriptors that the workers must not keep open (the study folder's lock
-    and journal)."""
+    and journal); ``stats``: on a Dask ``client``, gets what the cluster lost (_DaskBatch)."""
     workers = workers_for(workers, max(1, remaining))
     if remaining == 0:
         return
     text = json.dumps(spec.canonical(), sort_keys=True)
     if client is not None:
-        yield from _on_dask(text, todo, client)
+        yield from _DaskBatch(spec, text, todo, remaining, client, {} if stats is None else stats)
         return
     if workers == 1:
         for i in todo:
@@ -768,19 +776,149 @@ def connect_scheduler(address: str):
         raise EnvironmentFailure(f"--scheduler {address}: cannot reach the Dask scheduler ({err})") from None
 
 
-def _on_dask(text: str, todo: list[int], client) -> Iterator[dict]:
-    from distributed import wait as dask_wait
+# A Dask task is a chunk of scenarios, sized from their measured time (docs/performance.md: a task
+# of one scenario spent a third of the cores on Dask's own work).
+DASK_TASK_S = 0.5  # a chunk's target time: a task costs ~10 ms of CPU (scheduler, client, worker), 2 % of it
+DASK_TAIL = 4  # scenarios not sent yet go in at least this many tasks per worker thread: the workers end together
+DASK_QUEUED = 2  # tasks in flight per worker thread: the one it runs and the next, already on the worker
+DASK_TIMINGS = 256  # the latest scenarios' times, whose median sizes the chunks (a worker's first, which loads
+# ViSP's libraries, is not typical)
+MAX_DEATHS = 2  # a scenario run alone whose worker died under it this many times is recorded "worker_died"
 
-    own = isinstance(client, str)
-    if own:
-        client = connect_scheduler(client)
-    try:
-        width = max(1, 4 * sum(client.nthreads().values()))
-        yield from _bounded(lambda i: client.submit(run_scenario, text, i, pure=False), todo, width,
-                            lambda pending: dask_wait(list(pending), return_when="FIRST_COMPLETED").done)
-    finally:
-        if own:
-            client.close()
+
+def _run_chunk(text: str, indices: list[int], topic: str) -> tuple[list[dict], list[float]]:
+    """A Dask task: the records of scenarios ``indices`` of the study ``text`` (canonical JSON) and
+    the seconds each took. It first logs its start under ``topic`` on the scheduler and waits for
+    the answer, so that a worker dying at once still leaves the start behind: from these the batch
+    counts each task's attempts, which tells a scenario that kills its worker from one that was only
+    queued on a worker that died."""
+    from distributed import get_client, get_worker
+
+    worker = get_worker()
+    get_client().log_event(topic, {"key": worker.get_current_task(), "worker": worker.address})
+    records, seconds = [], []
+    for i in indices:
+        start = time.perf_counter()
+        records.append(run_scenario(text, i))
+        seconds.append(time.perf_counter() - start)
+    return records, seconds
+
+
+class _DaskBatch:
+    """Scenarios ``todo`` (``remaining`` of them) of ``spec`` on a Dask cluster: chunks in flight
+    (DASK_QUEUED per worker thread), their records yielded as each chunk finishes. A task whose
+    worker dies is run again by the scheduler (its distributed.scheduler.allowed-failures); once it
+    gives up (KilledWorker), a chunk that had started is split and its scenarios run alone, one
+    that never started is sent again, and a scenario alone that had MAX_DEATHS workers die under it
+    is recorded with status "worker_died".
+
+    ``stats`` gets "workers_lost" (workers that died under a task of this batch, or that left the
+    cluster unannounced after running one) and "retried" (task attempts started again after their
+    worker died, and tasks sent again in place of one the scheduler gave up on)."""
+
+    def __init__(self, spec: StudySpec, text: str, todo: Iterable[int], remaining: int, client, stats: dict):
+        import uuid
+        from collections import Counter, deque
+
+        self.spec, self.text, self.todo, self.unsent, self.client = spec, text, iter(todo), remaining, client
+        self.stats = stats
+        # one topic per batch: the scheduler keeps at most distributed.admin.low-level-log-length events of it
+        self.topic = f"visp-active-{uuid.uuid4().hex}"
+        self.keys = itertools.count()
+        self.tasks: dict[str, tuple[Any, list[int]]] = {}  # in flight: key -> (future, scenarios)
+        self.starts: dict[str, list[str]] = {}  # key -> the workers its attempts started on
+        self.seen: set[str] = set()  # every worker an attempt started on
+        self.lost: set[str] = set()
+        self.again: deque[list[int]] = deque()  # chunks to send before new ones
+        self.deaths: Counter[int] = Counter()  # scenario run alone -> attempts whose worker died under it
+        self.timings: deque[float] = deque(maxlen=DASK_TIMINGS)
+
+    def _started(self, event) -> None:
+        """In the client's event loop, before the task's result: an attempt began on a worker."""
+        message = event[1]
+        self.starts.setdefault(message["key"], []).append(message["worker"])
+        self.seen.add(message["worker"])
+
+    def _next_chunk(self, threads: int) -> list[int]:
+        if self.again:
+            return self.again.popleft()
+        size = 1  # until a scenario's time is measured
+        if self.timings:
+            size = min(max(1, round(DASK_TASK_S / max(statistics.median(self.timings), 1e-6))),
+                       math.ceil(self.unsent / (DASK_TAIL * threads)))
+        chunk = list(itertools.islice(self.todo, max(1, size)))
+        self.unsent -= len(chunk)
+        return chunk
+
+    def _fill(self, done) -> None:
+        threads = max(1, sum(self.client.nthreads().values()))  # the cluster may grow or shrink
+        while len(self.tasks) < DASK_QUEUED * threads:
+            chunk = self._next_chunk(threads)
+            if not chunk:
+                return
+            key = f"{self.topic}-{next(self.keys)}"
+            future = self.client.submit(_run_chunk, self.text, chunk, self.topic, key=key)
+            self.tasks[key] = (future, chunk)
+            done.add(future)
+
+    def _died_under(self, workers: list[str]) -> None:
+        self.lost.update(workers)
+        self.stats["workers_lost"] = len(self.lost)
+
+    def _finished(self, future) -> Iterator[dict]:
+        from distributed import KilledWorker
+
+        chunk = self.tasks.pop(future.key)[1]
+        ran = self.starts.pop(future.key, [])
+        self.stats["retried"] += max(0, len(ran) - 1)
+        if future.status == "finished":
+            records, seconds = future.result()
+            self.timings.extend(seconds)
+            self._died_under(ran[:-1])  # every attempt before the last
+            yield from records
+            return
+        if not isinstance(future.exception(), KilledWorker):
+            future.result()  # the task's own error, raised as the local pool raises it
+        self._died_under(ran)
+        if len(chunk) > 1:  # split, to find the scenario that kills; or the same, if it never ran
+            self.again.extend([[i] for i in chunk] if ran else [chunk])
+            self.stats["retried"] += len(chunk) if ran else 1
+            return
+        i = chunk[0]
+        self.deaths[i] += len(ran)
+        if self.deaths[i] < MAX_DEATHS:
+            self.again.append(chunk)
+            self.stats["retried"] += 1
+            return
+        yield _unrun_record(self.spec, i, "worker_died",
+                            f"scenario {i}, run alone, killed its Dask worker {self.deaths[i]} times (the worker "
+                            f"died while running it); not run again")
+
+    def _count_gone(self) -> None:
+        """Workers that ran a task of this batch and have left the cluster, without the scheduler
+        retiring them, though none died under a task (killed between two): lost too."""
+        for worker in self.seen - self.lost - set(self.client.nthreads()):
+            retired = any(isinstance(m, dict) and m.get("action") == "remove-worker" and m.get("expected")
+                          for _, m in self.client.get_events(worker))
+            if not retired:
+                self._died_under([worker])
+
+    def __iter__(self) -> Iterator[dict]:
+        from distributed import as_completed
+
+        self.stats.update(workers_lost=0, retried=0)
+        self.client.subscribe_topic(self.topic, self._started)
+        try:
+            done = as_completed()
+            self._fill(done)
+            for future in done:
+                yield from self._finished(future)
+                self._fill(done)
+            self._count_gone()
+        finally:
+            self.client.unsubscribe_topic(self.topic)
+            if self.tasks:  # interrupted, or a task failed: the rest is not wanted
+                self.client.cancel([f for f, _ in self.tasks.values()])
 
 
 def _bounded(submit: Callable, todo: Iterable[int], width: int, first_done: Callable) -> Iterator[dict]:
