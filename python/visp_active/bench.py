@@ -6,6 +6,8 @@ in the tests.
 from __future__ import annotations
 
 import json
+import os
+import signal
 import statistics
 import subprocess
 import sys
@@ -86,9 +88,6 @@ def _bounded_run(cmd: list[str], stdin: str, timeout: float) -> subprocess.Compl
     """subprocess.run with a timeout that holds: the command runs in a session of its own and, past
     ``timeout``, the whole session is killed (a shell script's children too, which would keep
     the pipes open and make run() wait for them forever)."""
-    import os
-    import signal
-
     proc = subprocess.Popen(cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             start_new_session=True)
     try:
@@ -185,21 +184,36 @@ def scaling(points=(4, 16, 64, 256), repeats: int = 3, steps: int = 1000) -> dic
     return {n: _summary(kernels.active_step_seconds(kernels.grid_scenario(n), steps, repeats)) for n in points}
 
 
+def _example_spec(scenarios: int, mode: str = "geometric", base: dict | None = None) -> dict:
+    """The example study (data/batch-example.toml) cut to its first ``scenarios``, metrics only, in
+    ``mode`` with ``base`` added to its [base]: the canonical spec the batch figures run."""
+    from importlib import resources
+
+    from .study import StudySpec
+
+    spec = StudySpec.from_file(resources.files("visp_active") / "data" / "batch-example.toml").canonical()
+    spec["study"].update({"scenarios": scenarios, "series": [], "mode": mode})
+    spec["base"].update(base or {})
+    return StudySpec.from_dict(spec).canonical()
+
+
+def _study_rate(spec: dict, workers: int) -> float:
+    """Case runs per second of wall time of one Study.run of ``spec`` on ``workers`` processes."""
+    from .study import Study
+
+    start = time.perf_counter()
+    Study.from_spec(spec).run(workers=workers, progress=False)
+    return spec["study"]["scenarios"] * len(spec["study"]["cases"]) / (time.perf_counter() - start)
+
+
 def batch(repeats: int = 5, scenarios: int = 100, workers: int | None = None) -> dict:
     """The example study's first ``scenarios`` scenarios (data/batch-example.toml, four cases each,
     early stop, metrics only): case runs per second of wall time on ``workers`` processes (default:
     the cores), and the efficiency, that rate over what the cores would give running the same case
     runs one after the other in one process (cores / time per case run)."""
-    import os
+    from .study import run_scenario
 
-    from importlib import resources
-
-    from .study import Study, StudySpec, run_scenario
-
-    path = resources.files("visp_active") / "data" / "batch-example.toml"
-    spec = StudySpec.from_file(path).canonical()
-    spec["study"].update({"scenarios": scenarios, "series": []})
-    spec = StudySpec.from_dict(spec).canonical()
+    spec = _example_spec(scenarios)
     cores = workers or os.cpu_count() or 1
     runs = scenarios * len(spec["study"]["cases"])
     rates, singles = [], []
@@ -208,19 +222,178 @@ def batch(repeats: int = 5, scenarios: int = 100, workers: int | None = None) ->
         for i in range(scenarios):
             run_scenario(spec, i)
         singles.append((time.perf_counter() - start) / runs)
-        start = time.perf_counter()
-        Study.from_spec(spec).run(workers=cores, progress=False)
-        rates.append(runs / (time.perf_counter() - start))
+        rates.append(_study_rate(spec, cores))
     single = statistics.median(singles)
     return {"runs_per_s": _summary(rates), "single_run_s": _summary(singles), "workers": cores, "scenarios": scenarios,
             "efficiency": statistics.median(rates) / (cores / single)}
+
+
+IMAGE_SCENARIOS = 10  # batch_image's study: 40 case runs of 12 s at 30 Hz, about 5 s on two cores
+
+
+def batch_image(repeats: int = 3, scenarios: int = IMAGE_SCENARIOS, rate: float = 30.0,
+                workers: int | None = None) -> dict:
+    """The example study's first ``scenarios`` scenarios in image mode, frames rendered and detected at
+    ``rate`` per second (camera.rate), four cases each: case runs per second of wall time on
+    ``workers`` processes (default: the cores)."""
+    spec = _example_spec(scenarios, "image", {"camera.rate": rate})
+    cores = workers or os.cpu_count() or 1
+    rates = [_study_rate(spec, cores) for _ in range(repeats)]
+    return {"runs_per_s": _summary(rates), "workers": cores, "scenarios": scenarios, "camera_rate": rate}
+
+
+DASK_START_S = 120.0  # seconds for a local scheduler and its workers to come up: only a hang guard
+
+
+class LocalDaskProcesses:
+    """A real Dask cluster on this machine, as a user starts one: a ``dask scheduler`` and
+    ``workers`` ``dask worker`` processes of ``threads`` threads each (this interpreter's ``python -m
+    dask``, so they import this visp_active), the scheduler on 127.0.0.1 at a free port
+    (``--port 0``, read back from its ``--scheduler-file``). Each process runs in a session of its
+    own, so that a kill of its group takes what it started (the nanny's worker process,
+    multiprocessing's resource tracker). ``env``: variables added to every process's environment;
+    ``worker_args``: more arguments of ``dask worker``.
+
+    A context manager: entering waits until every worker has joined and imported visp_active's
+    study module and extension (a warm cluster); leaving kills every process group and waits for them. BenchError when
+    the cluster does not come up within DASK_START_S, with the end of its logs."""
+
+    def __init__(self, workers: int = 2, threads: int = 1, env: dict | None = None, worker_args: tuple = ()):
+        self.count, self.threads, self.worker_args = workers, threads, tuple(worker_args)
+        self.env = {**os.environ, **(env or {})}
+        self.scheduler = None
+        self.workers: list[subprocess.Popen] = []
+        self.address = ""
+
+    def _start(self, args: list[str], log: str) -> subprocess.Popen:
+        with open(Path(self.folder.name) / log, "wb") as out:
+            return subprocess.Popen([sys.executable, "-m", "dask", *args], stdout=out, stderr=subprocess.STDOUT,
+                                    stdin=subprocess.DEVNULL, env=self.env, cwd=self.folder.name,
+                                    start_new_session=True)
+
+    def logs(self) -> str:
+        """The end of every process's log, for a failure's message."""
+        return "\n".join(f"{p.name}: {p.read_text(errors='replace')[-1500:]}"
+                         for p in sorted(Path(self.folder.name).glob("*.log")))
+
+    def __enter__(self) -> "LocalDaskProcesses":
+        self.folder = tempfile.TemporaryDirectory(prefix="visp-active-dask-")
+        try:
+            info = Path(self.folder.name) / "scheduler.json"
+            self.scheduler = self._start(["scheduler", "--host", "127.0.0.1", "--port", "0", "--no-dashboard",
+                                          "--scheduler-file", str(info)], "scheduler.log")
+            deadline = time.monotonic() + DASK_START_S
+            while not self.address:
+                if self.scheduler.poll() is not None or time.monotonic() > deadline:
+                    raise BenchError(f"the Dask scheduler did not start:\n{self.logs()}")
+                try:
+                    self.address = json.loads(info.read_text())["address"]
+                except (FileNotFoundError, ValueError, KeyError):
+                    time.sleep(0.05)
+            for k in range(self.count):
+                self.workers.append(self._start(["worker", "--scheduler-file", str(info), "--nthreads",
+                                                 str(self.threads), "--no-dashboard", *self.worker_args],
+                                                f"worker{k}.log"))
+            join = ("import sys\nfrom distributed import Client\n"
+                    "with Client(sys.argv[1], timeout=sys.argv[3]) as c:\n"
+                    "    c.wait_for_workers(int(sys.argv[2]), timeout=float(sys.argv[3]))\n"
+                    "    c.run(lambda: __import__('visp_active.study') and __import__('visp_active._simulation'))\n")
+            try:
+                subprocess.run([sys.executable, "-c", join, self.address, str(self.count), str(DASK_START_S)],
+                               check=True, capture_output=True, timeout=2 * DASK_START_S, env=self.env)
+            except (subprocess.CalledProcessError, subprocess.TimeoutExpired) as err:
+                raise BenchError(f"the Dask workers did not join ({err}):\n{self.logs()}") from None
+        except BaseException:
+            self.__exit__()
+            raise
+        return self
+
+    def groups(self) -> list[int]:
+        """The process groups of the scheduler and the workers (each its leader's pid)."""
+        return [p.pid for p in [self.scheduler, *self.workers] if p is not None]
+
+    def alive(self) -> list[int]:
+        """The processes of those groups still running, from /proc (a zombie, dead and waiting for
+        init to reap it, is not)."""
+        groups, pids = set(self.groups()), []
+        for entry in os.scandir("/proc"):
+            try:
+                fields = Path(entry.path, "stat").read_text().rsplit(")", 1)[1].split()  # after the name
+            except (OSError, IndexError):  # not a process, or one that just ended
+                continue
+            if fields[0] != "Z" and int(fields[2]) in groups:
+                pids.append(int(entry.name))
+        return pids
+
+    def kill(self, worker: int) -> None:
+        """kill -9 of worker ``worker``'s process group: the nanny and its worker process, gone for good."""
+        os.killpg(self.workers[worker].pid, signal.SIGKILL)
+
+    def __exit__(self, *exc) -> None:
+        for pgid in self.groups():
+            try:
+                os.killpg(pgid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+        for p in [self.scheduler, *self.workers]:
+            if p is not None:
+                p.wait()
+        deadline = time.monotonic() + DASK_START_S  # their children, killed with them, end at once
+        while self.alive() and time.monotonic() < deadline:
+            time.sleep(0.05)
+        self.folder.cleanup()
+
+
+_TIMED_STUDY = """
+import json, sys, time
+from visp_active.study import Study
+spec, workers, client = json.loads(sys.argv[1]), int(sys.argv[2]), sys.argv[3] or None
+if client:
+    import distributed  # noqa: F401  (0.6 to 1 s, once a process, as the interpreter's start: not timed)
+start = time.perf_counter()
+Study.from_spec(spec).run(workers=workers, client=client, progress=False)
+print(time.perf_counter() - start)
+"""
+
+
+def _timed_study(spec: dict, workers: int, client: str | None = None) -> float:
+    """Seconds of one Study.run of ``spec`` in a fresh process (on ``workers`` local processes, or on
+    the Dask scheduler at ``client``), as a script running it waits: the pool's start or the
+    client's connection included; the interpreter's start and the import of distributed not."""
+    proc = subprocess.run([sys.executable, "-c", _TIMED_STUDY, json.dumps(spec), str(workers), client or ""],
+                          capture_output=True, text=True)
+    if proc.returncode != 0:
+        raise BenchError(f"a timed study failed (exit {proc.returncode}): {proc.stderr.strip()[-800:]}")
+    return float(proc.stdout.split()[-1])
+
+
+def dask_efficiency(repeats: int = 3, scenarios: int = 100, workers: int = 2) -> dict:
+    """The example study's first ``scenarios`` scenarios (four cases each, metrics only) on a real
+    local Dask cluster (LocalDaskProcesses: a ``dask scheduler`` and ``workers`` ``dask worker``
+    processes of one thread each, started once, warm) and on the local pool of as many processes,
+    each run a fresh process (_timed_study), the two alternately so that a load on the machine falls
+    on both: case runs per second of each, and the efficiency, the median over the pairs of Dask's
+    rate over the pool's beside it."""
+    spec = _example_spec(scenarios)
+    runs = scenarios * len(spec["study"]["cases"])
+    pool, dask = [], []
+    with LocalDaskProcesses(workers) as cluster:
+        for _ in range(repeats):
+            pool.append(runs / _timed_study(spec, workers))
+            dask.append(runs / _timed_study(spec, workers, cluster.address))
+    return {"pool_runs_per_s": _summary(pool), "dask_runs_per_s": _summary(dask), "workers": workers,
+            "scenarios": scenarios, "efficiency": statistics.median(d / p for d, p in zip(dask, pool))}
 
 
 def run_all(repeats: int = 5, batch_scenarios: int = 100, mvtb_python: str | None = None) -> dict:
     """Every figure, with the summary keys of the issue: step_ratio_vs_visp, step_speedup_vs_mvtb,
     image_fps (whole-image search), image_fps_roi (predicted-window search), paper_wall_s (the
     simulation from Python), paper_cli_wall_s (the command, files and figure included), import_s
-    (import visp_active, beside import_numpy_s), scaling (N -> seconds per step); the toolbox's step only with ``mvtb_python``, its interpreter."""
+    (import visp_active, beside import_numpy_s), scaling (N -> seconds per step), batch_runs_per_s
+    and batch_efficiency, dask_efficiency (the same study on two local Dask workers over the local
+    pool of two processes) and batch_runs_per_s_image (image mode at 30 Hz, at most IMAGE_SCENARIOS
+    scenarios), these two over at most 3 repeats; the toolbox's step only with ``mvtb_python``, its
+    interpreter."""
     mvtb = mvtb_step_seconds(mvtb_python, repeats)  # first: a wrong interpreter fails before the long figures
     step = step_vs_visp(repeats)
     loop = image_loop(repeats)
@@ -230,6 +403,8 @@ def run_all(repeats: int = 5, batch_scenarios: int = 100, mvtb_python: str | Non
     imports = import_time(repeats)
     scale = scaling(repeats=max(3, repeats // 2))
     study = batch(repeats, batch_scenarios)
+    dask = dask_efficiency(min(repeats, 3), batch_scenarios)
+    image = batch_image(min(repeats, 3), min(batch_scenarios, IMAGE_SCENARIOS))
     return {
         "step_ratio_vs_visp": step["ratio"],
         "step_speedup_vs_mvtb": None if mvtb is None else mvtb["median"] / step["ours_s"]["median"],
@@ -242,7 +417,10 @@ def run_all(repeats: int = 5, batch_scenarios: int = 100, mvtb_python: str | Non
         "scaling": {str(n): v["median"] for n, v in scale.items()},
         "batch_runs_per_s": study["runs_per_s"]["median"],
         "batch_efficiency": study["efficiency"],
+        "dask_efficiency": dask["efficiency"],
+        "batch_runs_per_s_image": image["runs_per_s"]["median"],
         "details": {"step": step, "mvtb_step_s": mvtb, "image_loop": loop, "image_loop_roi": loop_roi,
                     "paper_wall_s": wall, "paper_cli_wall_s": cli_wall, "import": imports,
-                    "scaling_s": {str(n): v for n, v in scale.items()}, "batch": study},
+                    "scaling_s": {str(n): v for n, v in scale.items()}, "batch": study, "dask": dask,
+                    "batch_image": image},
     }

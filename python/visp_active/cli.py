@@ -139,6 +139,15 @@ def _run_bench(args) -> int:
                b["runs_per_s"], 1, ".1f"))
     print(_row("    one case run alone (ms)", b["single_run_s"], 1e3))
     print(f"    efficiency (runs/s over cores / single-run time){figures['batch_efficiency']:>12.2f}")
+    k = d["dask"]
+    print(_row(f"(h) the same on Dask, {k['workers']} local workers of 1 thread, case runs/s", k["dask_runs_per_s"],
+               1, ".1f"))
+    print(_row(f"    the local pool beside it, {k['workers']} processes, case runs/s", k["pool_runs_per_s"], 1, ".1f"))
+    print(f"    dask_efficiency (Dask / pool, median of {k['dask_runs_per_s']['repeats']} pairs)"
+          f"{figures['dask_efficiency']:>21.2f}")
+    i = d["batch_image"]
+    print(_row(f"(i) batch, image mode at {i['camera_rate']:g} Hz, {i['scenarios']} scenarios x 4 cases on "
+               f"{i['workers']} processes, case runs/s", i["runs_per_s"], 1, ".1f"))
     if args.json:
         _io.write_text(args.json, json.dumps(figures, indent=2) + "\n")
         say(f"wrote {args.json}", sys.stdout)

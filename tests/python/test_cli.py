@@ -53,9 +53,11 @@ def test_bench_prints_and_writes_json(tmp_path, capsys):
     assert "frames/s" in capsys.readouterr().out
     doc = json.loads(out.read_text())
     for key in ("step_ratio_vs_visp", "step_speedup_vs_mvtb", "image_fps", "paper_wall_s", "scaling",
-                "batch_runs_per_s", "batch_efficiency", "paper_cli_wall_s", "import_s", "import_numpy_s"):
+                "batch_runs_per_s", "batch_efficiency", "paper_cli_wall_s", "import_s", "import_numpy_s",
+                "dask_efficiency", "batch_runs_per_s_image"):
         assert key in doc
     assert doc["image_fps"] > 0 and doc["step_ratio_vs_visp"] > 0 and doc["batch_runs_per_s"] > 0
+    assert doc["dask_efficiency"] > 0 and doc["batch_runs_per_s_image"] > 0
     assert doc["paper_cli_wall_s"] > doc["paper_wall_s"] > 0, "the command includes the simulation"
     assert doc["import_s"] > 0 and doc["import_numpy_s"] > 0
     assert set(doc["scaling"]) == {"4", "16", "64", "256"}
