@@ -249,9 +249,11 @@ class LocalDaskProcesses:
     """A real Dask cluster on this machine, as a user starts one: a ``dask scheduler`` and
     ``workers`` ``dask worker`` processes of ``threads`` threads each (this interpreter's ``python -m
     dask``, so they import this visp_active), the scheduler on 127.0.0.1 at a free port
-    (``--port 0``, read back from its ``--scheduler-file``). Each process runs in a session of its
-    own, so that a kill of its group takes what it started (the nanny's worker process,
-    multiprocessing's resource tracker). ``env``: variables added to every process's environment;
+    (``--port 0``, read back from its ``--scheduler-file``). Each process leads a process group of
+    its own, so that a kill of its group takes what it started (the nanny's worker process,
+    multiprocessing's resource tracker); they stay in this session, whose share of the cores Linux's
+    autogroup scheduling gives them under a load, as it gives the local pool's processes (in a
+    session of their own, each would get a share as large as this whole session's). ``env``: variables added to every process's environment;
     ``worker_args``: more arguments of ``dask worker``.
 
     A context manager: entering waits until every worker has joined and imported visp_active's
@@ -268,8 +270,7 @@ class LocalDaskProcesses:
     def _start(self, args: list[str], log: str) -> subprocess.Popen:
         with open(Path(self.folder.name) / log, "wb") as out:
             return subprocess.Popen([sys.executable, "-m", "dask", *args], stdout=out, stderr=subprocess.STDOUT,
-                                    stdin=subprocess.DEVNULL, env=self.env, cwd=self.folder.name,
-                                    start_new_session=True)
+                                    stdin=subprocess.DEVNULL, env=self.env, cwd=self.folder.name, process_group=0)
 
     def logs(self) -> str:
         """The end of every process's log, for a failure's message."""

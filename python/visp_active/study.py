@@ -592,7 +592,9 @@ class Study:
         refused if it holds another spec), series/, runs.parquet, summary.json and summary.png.
         ``workers``: processes of the local pool (default: the cores; 1 runs here, in this process).
         ``client``: a ``distributed.Client`` (or a scheduler address, "tcp://host:port") to run on
-        a Dask cluster instead. ``progress``: tqdm bar (default: when stderr is a terminal).
+        a Dask cluster instead, in chunks of scenarios; ``last_run`` then counts the workers lost and
+        the tasks retried, and a scenario that kills its worker is recorded "worker_died"
+        (_DaskBatch). ``progress``: tqdm bar (default: when stderr is a terminal).
         """
         own_client = None
         if isinstance(client, str):  # checked (2) and reached (3) before the folder is touched
