@@ -867,7 +867,8 @@ class _DaskBatch:
         self.lost.update(workers)
         self.stats["workers_lost"] = len(self.lost)
 
-    def _finished(self, future) -> Iterator[dict]:
+    def _finished(self, future) -> list[dict]:
+        """The records a finished task gives (none when its scenarios are sent again)."""
         from distributed import KilledWorker
 
         chunk = self.tasks.pop(future.key)[1]
@@ -877,24 +878,23 @@ class _DaskBatch:
             records, seconds = future.result()
             self.timings.extend(seconds)
             self._died_under(ran[:-1])  # every attempt before the last
-            yield from records
-            return
+            return records
         if not isinstance(future.exception(), KilledWorker):
             future.result()  # the task's own error, raised as the local pool raises it
         self._died_under(ran)
         if len(chunk) > 1:  # split, to find the scenario that kills; or the same, if it never ran
             self.again.extend([[i] for i in chunk] if ran else [chunk])
             self.stats["retried"] += len(chunk) if ran else 1
-            return
+            return []
         i = chunk[0]
         self.deaths[i] += len(ran)
         if self.deaths[i] < MAX_DEATHS:
             self.again.append(chunk)
             self.stats["retried"] += 1
-            return
-        yield _unrun_record(self.spec, i, "worker_died",
-                            f"scenario {i}, run alone, killed its Dask worker {self.deaths[i]} times (the worker "
-                            f"died while running it); not run again")
+            return []
+        return [_unrun_record(self.spec, i, "worker_died",
+                              f"scenario {i}, run alone, killed its Dask worker {self.deaths[i]} times (the worker "
+                              f"died while running it); not run again")]
 
     def _count_gone(self) -> None:
         """Workers that ran a task of this batch and have left the cluster, without the scheduler
@@ -914,8 +914,9 @@ class _DaskBatch:
             done = as_completed()
             self._fill(done)
             for future in done:
-                yield from self._finished(future)
-                self._fill(done)
+                records = self._finished(future)
+                self._fill(done)  # before the records are journaled: the workers are not kept waiting
+                yield from records
             self._count_gone()
         finally:
             self.client.unsubscribe_topic(self.topic)
