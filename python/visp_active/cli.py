@@ -171,6 +171,15 @@ def _run_bench(args) -> int:
     print(_row("    with --claims --by observer.alpha (s)", sm["claims_by_s"], 1, ".3f"))
     print(_row(f"    baseline: summarize, {sm['baseline_rows']} rows (s)", sm["baseline_s"], 1, ".3f"))
     print(f"    ratio {sm['rows']} rows / {sm['baseline_rows']} rows{sm['ratio']:>34.2f}")
+    k = d["dask"]
+    print(_row(f"(i) the same on Dask, {k['workers']} local workers of 1 thread, case runs/s", k["dask_runs_per_s"],
+               1, ".1f"))
+    print(_row(f"    the local pool beside it, {k['workers']} processes, case runs/s", k["pool_runs_per_s"], 1, ".1f"))
+    print(f"    dask_efficiency (Dask / pool, median of {k['dask_runs_per_s']['repeats']} pairs)"
+          f"{figures['dask_efficiency']:>21.2f}")
+    i = d["batch_image"]
+    print(_row(f"(j) batch, image mode at {i['camera_rate']:g} Hz, {i['scenarios']} scenarios x 4 cases on "
+               f"{i['workers']} processes, case runs/s", i["runs_per_s"], 1, ".1f"))
     if args.json:
         _io.write_text(args.json, json.dumps(figures, indent=2) + "\n")
         say(f"wrote {args.json}", sys.stdout)
@@ -276,7 +285,15 @@ def _run_batch(args) -> int:
     say(f"{doc['done']} of {doc['scenarios']} scenarios ({resumed}{last['ran']} run in {last['seconds']:.1f} s; "
         f"{runs} case runs, {doc['failed']} with a case ended early); wrote {args.out}/runs.jsonl, runs.parquet, "
         f"summary.json, summary.png, report.html", sys.stdout)
+    if args.scheduler:
+        died = sum(any(m["status"] == "worker_died" for m in r["cases"].values()) for r in study.records.values())
+        say(f"Dask: {_count(last['workers_lost'], 'worker')} lost, {_count(last['retried'], 'task')} retried, "
+            f"{_count(died, 'scenario')} recorded worker_died (killing its worker each time it ran)", sys.stdout)
     return 0
+
+
+def _count(n: int, noun: str) -> str:
+    return f"{n} {noun}" + ("" if n == 1 else "s")
 
 
 def _done_in(out) -> int:
