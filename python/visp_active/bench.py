@@ -412,7 +412,7 @@ import json, sys, time
 from visp_active.study import Study
 spec, workers, client = json.loads(sys.argv[1]), int(sys.argv[2]), sys.argv[3] or None
 if client:
-    import distributed  # noqa: F401  (0.6 to 1 s, once a process, as the interpreter's start: not timed)
+    import distributed  # noqa: F401  (0.4 to 1 s, once a process, as the interpreter's start: not timed)
 start = time.perf_counter()
 Study.from_spec(spec).run(workers=workers, client=client, progress=False)
 print(time.perf_counter() - start)

@@ -845,8 +845,8 @@ def connect_scheduler(address: str):
         raise EnvironmentFailure(f"--scheduler {address}: cannot reach the Dask scheduler ({err})") from None
 
 
-# A Dask task is a chunk of scenarios, sized from their measured time (docs/performance.md: a task
-# of one scenario spent a third of the cores on Dask's own work).
+# A Dask task is a chunk of scenarios, sized from their measured time (docs/performance.md: with a
+# task per scenario, Dask's own work took 20 to 30 % of two cores).
 DASK_TASK_S = 0.5  # a chunk's target time: a task costs ~10 ms of CPU (scheduler, client, worker), 2 % of it
 DASK_TAIL = 4  # scenarios not sent yet go in at least this many tasks per worker thread: the workers end together
 DASK_QUEUED = 2  # tasks in flight per worker thread: the one it runs and the next, already on the worker
