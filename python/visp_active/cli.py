@@ -172,8 +172,8 @@ def _run_bench(args) -> int:
     print(_row(f"    baseline: summarize, {sm['baseline_rows']} rows (s)", sm["baseline_s"], 1, ".3f"))
     print(f"    ratio {sm['rows']} rows / {sm['baseline_rows']} rows{sm['ratio']:>34.2f}")
     k = d["dask"]
-    print(_row(f"(i) the same on Dask, {k['workers']} local workers of 1 thread, case runs/s", k["dask_runs_per_s"],
-               1, ".1f"))
+    print(_row(f"(i) the batch of (f) on Dask, {k['workers']} local workers of 1 thread, case runs/s",
+               k["dask_runs_per_s"], 1, ".1f"))
     print(_row(f"    the local pool beside it, {k['workers']} processes, case runs/s", k["pool_runs_per_s"], 1, ".1f"))
     print(f"    dask_efficiency (Dask / pool, median of {k['dask_runs_per_s']['repeats']} pairs)"
           f"{figures['dask_efficiency']:>21.2f}")
