@@ -1,4 +1,4 @@
-"""Where a Dask batch's time goes (issue 18; docs/performance.md, figure (h)).
+"""Where a Dask batch's time goes (issue 18; docs/performance.md, figure (i)).
 
     python benchmarks/dask_overhead.py [--scenarios 150] [--cases 1 2 3 4] [--repeats 3] [--threads 1]
 
