@@ -718,8 +718,7 @@ def _execute(spec: StudySpec, todo: Iterable[int], remaining: int, workers: int 
         return
     pool = _pool(workers, inherited)
     try:
-        yield from _bounded(lambda i: pool.submit(run_scenario, text, i), todo, 4 * workers,
-                            lambda pending: wait(pending, return_when=FIRST_COMPLETED).done)
+        yield from _bounded(pool, text, todo, 4 * workers)
     except BaseException:  # interrupted or failed: the workers are stopped, not waited for
         for process in list(getattr(pool, "_processes", {}).values()):
             process.kill()
@@ -991,16 +990,17 @@ class _DaskBatch:
                 self.client.cancel([f for f, _ in self.tasks.values()])
 
 
-def _bounded(submit: Callable, todo: Iterable[int], width: int, first_done: Callable) -> Iterator[dict]:
-    """At most ``width`` scenarios in flight; yields records as they finish."""
+def _bounded(pool: ProcessPoolExecutor, text: str, todo: Iterable[int], width: int) -> Iterator[dict]:
+    """The scenarios ``todo`` of the study ``text`` on the local pool, at most ``width`` in flight;
+    yields records as they finish."""
     todo = iter(todo)
-    pending = {submit(i) for i in itertools.islice(todo, width)}
+    pending = {pool.submit(run_scenario, text, i) for i in itertools.islice(todo, width)}
     while pending:
-        finished = first_done(pending)
-        pending -= set(finished)
+        finished = wait(pending, return_when=FIRST_COMPLETED).done
+        pending -= finished
         for future in finished:
             yield future.result()
-        pending |= {submit(i) for i in itertools.islice(todo, len(finished))}
+        pending |= {pool.submit(run_scenario, text, i) for i in itertools.islice(todo, len(finished))}
 
 
 def _open_study_dir(out: Path, spec: StudySpec) -> _Journal:
