@@ -341,8 +341,10 @@ def _label(value: Any) -> str:
 
 
 def _fraction(doc: dict, side: str) -> str:
-    low, high = doc[f"{side}_ci"]
-    return f"{doc[side]:.1%} [{low:.1%}, {high:.1%}]"
+    """One side's converged fraction as summarize writes every fraction: 96.0% [92.3, 98.0]."""
+    from .summary import _fraction as fraction
+
+    return fraction(doc[side], doc[f"{side}_ci"])
 
 
 def _interval(doc: dict) -> str:
