@@ -35,10 +35,11 @@ set(config_dir ${CMAKE_INSTALL_LIBDIR}/cmake/visp_active)
 
 visp_active_add_module(core
   SOURCES
-    core/src/ActivationCriterion.cpp core/src/ActiveCost.cpp core/src/ActiveServo.cpp core/src/AlignmentTask.cpp
+    core/src/ActivationCriterion.cpp core/src/ActiveCost.cpp core/src/ActiveServo.cpp core/src/AlignmentTask.cpp core/src/CameraSettings.cpp
     core/src/Checks.cpp core/src/ExclusiveUse.cpp core/src/FeatureSensor.cpp core/src/InteractionMatrix.cpp
     core/src/MotionLimits.cpp core/src/NormTask.cpp core/src/Observer.cpp core/src/SecondOrderIbvs.cpp
     core/src/Sequence.cpp core/src/SequenceRecorder.cpp core/src/ServoSettings.cpp core/src/SfmModel.cpp core/src/SwitchingPhases.cpp core/src/TargetPoints.cpp
+    core/src/TwistProjection.cpp core/src/OrbitExcitation.cpp
   PUBLIC visp_core visp_visual_features
   # GSL: its error handler (ViSP's SVD may run on GSL, which aborts by default). Eigen is header-only
   # and used in the .cpp files only: nothing of it reaches the installed interface.

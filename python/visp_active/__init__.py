@@ -38,9 +38,10 @@ import importlib
 # name -> the module that defines it, loaded on first use
 _HOME = {
     "_core": (
-        "ActivationCriterion", "ActiveCost", "ActiveServo", "AlignmentTask", "ControlLaw", "DepthSource",
-        "FeatureSensor", "InteractionMatrix", "MotionLimits", "NormTask", "Observer", "Phase", "SecondOrderIbvs",
-        "SequenceRecorder", "ServoSettings", "ServoStatus", "SfmModel", "SwitchingPhases", "phase_name",
+        "ActivationCriterion", "ActiveCost", "ActiveServo", "AlignmentTask", "CameraSettings", "ControlLaw",
+        "DepthSource", "ExcitationMode", "FeatureSensor", "InteractionMatrix", "MotionLimits", "NormTask", "Observer",
+        "OrbitExcitation", "Phase", "SecondOrderIbvs", "SequenceRecorder", "ServoSettings", "ServoStatus", "SfmModel",
+        "SwitchingPhases", "TwistProjection", "excitation_mode_from_name", "excitation_mode_name", "phase_name",
         "servo_status_name",
         "square_corners", "square_side",
     ),
@@ -48,7 +49,7 @@ _HOME = {
         "FreeCamera", "Robot", "RobotKind", "RobotSettings", "UnreachablePose", "Viper850Robot", "make_robot",
         "robot_kind_from_name", "robot_kind_name",
     ),
-    "_vision": ("CameraSettings", "DetectorSettings", "ImageFaults", "ImageSensor", "ImageSettings", "ReplayLog",
+    "_vision": ("DetectorSettings", "ImageFaults", "ImageSensor", "ImageSettings", "ReplayLog",
                 "SequenceReplay", "TagDetector", "TagScene", "TagTracker"),
     "_simulation": ("Case", "CaseLog", "CaseMetrics", "CaseSimulation", "GeometricSensor", "Scenario",
                     "case_depth_source", "case_law", "case_name"),

@@ -19,7 +19,7 @@ import numpy as np
 from importlib import resources
 
 from . import _io
-from ._core import ActivationCriterion
+from ._core import ActivationCriterion, excitation_mode_from_name, excitation_mode_name
 from ._robots import robot_kind_from_name, robot_kind_name
 from ._simulation import Scenario
 
@@ -153,6 +153,12 @@ def _robot_kind(value: Any):
     return robot_kind_from_name(value)
 
 
+def _excitation(value: Any):
+    if not isinstance(value, str):
+        raise ValueError(f"expected 'gradient' or 'bounded', got {_short(value)}")
+    return excitation_mode_from_name(value)
+
+
 def _activation(value: Any) -> ActivationCriterion.Mode:
     if not isinstance(value, str):
         raise ValueError(f"expected one of 'excitation', 'oracle', 'always', got {value!r}")
@@ -186,6 +192,9 @@ KEYS: dict[str, tuple[str, str, Callable[[Any], Any], Callable[[Any], Any]]] = {
     "active.seed": ("scenario", "seed", _number, float),
     "active.limit_rate": ("scenario", "limit_rate", _number, float),
     "active.orbit_speed": ("scenario", "orbit_speed", _number, float),
+    "active.excitation": ("scenario", "excitation", _excitation, excitation_mode_name),
+    "active.turn_rate": ("scenario", "turn_rate", _number, float),
+    "active.fov_margin": ("scenario", "fov_margin", _number, float),
     "switching.nu_switch": ("scenario", "nu_switch", _number, float),
     "switching.align_ratio": ("scenario", "align_ratio", _number, float),
     "switching.nu_floor": ("scenario", "nu_floor", _number, float),

@@ -74,6 +74,12 @@ void bindActiveServo(py::module_ &m)
       .def_property_readonly("last_measurement_time", &ActiveServo::lastMeasurementTime)
       .def_property_readonly("switching", &ActiveServo::switching, py::return_value_policy::reference_internal)
       .def_property_readonly("observer", &ActiveServo::observer, py::return_value_policy::reference_internal)
+      .def_property_readonly("bounded_periods", &ActiveServo::boundedPeriods,
+                             "periods whose command the bounded excitation projected within the bounds")
+      .def_property_readonly("excitation_fallbacks", &ActiveServo::excitationFallbacks,
+                             "periods of the bounded excitation that fell back on the gradient law")
+      .def_property_readonly("orbit", &ActiveServo::orbit, py::return_value_policy::reference_internal)
+      .def_property_readonly("projection", &ActiveServo::projection, py::return_value_policy::reference_internal)
       .def_property_readonly("law", &ActiveServo::law)
       .def_property_readonly("depth_source", &ActiveServo::depthSource)
       .def_property_readonly("settings", &ActiveServo::settings);

@@ -7,6 +7,12 @@ using visp_active::ServoSettings;
 
 void bindServoSettings(py::module_ &m)
 {
+  py::enum_<visp_active::ExcitationMode>(m, "ExcitationMode", "how the active term spends the null space (active.excitation)")
+      .value("GRADIENT", visp_active::ExcitationMode::Gradient, "the paper's r = k grad V, then the bounds")
+      .value("BOUNDED", visp_active::ExcitationMode::Bounded,
+             "the orbit of OrbitExcitation projected within the bounds and the main task (TwistProjection)");
+  m.def("excitation_mode_name", &visp_active::excitationModeName, py::arg("mode"));
+  m.def("excitation_mode_from_name", &visp_active::excitationModeFromName, py::arg("name"));
   auto servo = py::class_<ServoSettings>(m, "ServoSettings",
                             "Gains and switches of ActiveServo (the paper gives the laws; the defaults are ours). "
                             "Each field's TOML key is in data/paper.toml.")
@@ -21,6 +27,12 @@ void bindServoSettings(py::module_ &m)
       .def_readwrite("k_sigma", &ServoSettings::kSigma, "active.k_sigma: weight of the excitation reward of V")
       .def_readwrite("k_d", &ServoSettings::kD, "active.k_d: damping of the whole twist in V")
       .def_readwrite("k_e", &ServoSettings::kE, "active.k_e: weight of the swirl penalty in V; 0: none")
+      .def_readwrite("excitation", &ServoSettings::excitation, "active.excitation: gradient or bounded")
+      .def_readwrite("turn_rate", &ServoSettings::turnRate,
+                     "active.turn_rate (rad/s): the fastest the bounded excitation's direction turns")
+      .def_readwrite("fov_margin", &ServoSettings::fovMargin,
+                     "active.fov_margin (pixels): the bounded excitation keeps the features this far inside the image")
+      .def_readwrite("camera", &ServoSettings::camera, "camera.*: the image the features must stay in")
       .def_readwrite("activation", &ServoSettings::activation, "active.activation")
       .def_readwrite("threshold_on", &ServoSettings::thresholdOn,
                      "active.threshold_on: the optimisation turns on again above this")

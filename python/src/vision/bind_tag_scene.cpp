@@ -9,17 +9,6 @@ using visp_active::TagScene;
 
 void bindTagScene(py::module_ &m)
 {
-  auto camera = py::class_<CameraSettings>(m, "CameraSettings", "Image size and intrinsics (pixels), no distortion")
-      .def(py::init<>())
-      .def_readwrite("width", &CameraSettings::width)
-      .def_readwrite("height", &CameraSettings::height)
-      .def_readwrite("px", &CameraSettings::px)
-      .def_readwrite("py", &CameraSettings::py)
-      .def_readwrite("u0", &CameraSettings::u0)
-      .def_readwrite("v0", &CameraSettings::v0)
-      .def("validate", &CameraSettings::validate)
-      .def_property_readonly_static("MAX_PIXELS", [](py::object) { return CameraSettings::kMaxPixels; });
-  visp_active_py::definePickle<CameraSettings>(camera);
   auto faults = py::class_<ImageFaults>(m, "ImageFaults", "Gaussian noise (grey levels) and blur (pixels), seeded")
       .def(py::init<>())
       .def_readwrite("noise_sigma", &ImageFaults::noiseSigma)

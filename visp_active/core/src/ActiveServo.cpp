@@ -51,6 +51,18 @@ constexpr double kStampTolerance = 1e-9;
 // The directions of L that law (3) leaves to the optimisation below nu_switch: the two orbits about
 // the target, L's weakest by a factor 15 at the default desired pose (SecondOrderIbvs).
 constexpr unsigned int kFreedDirections = 2;
+// Rate (1/s) at which the bounded excitation brings the null-space twist to its orbit: the orbit's
+// speed within 0.3 s, a few of the observer's time constants at the orbit's excitation.
+constexpr double kOrbitRate = 10;
+// Weights of the orbit's lateral acceleration and of the damping of the null-space twist against
+// the alignment's |L n - t|^2 (AlignmentTask::Secondary): the orbit moves the features at L's
+// weakest singular values (0.01 to 0.1), so a weight of 1 gives it the lateral directions; the
+// damping only settles what neither moves.
+constexpr double kLateralWeight = 1, kDampingWeight = 1e-2;
+// The projection's weights (TwistProjection::setWeights): where the bounds bind, the lateral
+// translation, the excitation of every point, is given up last, the rotation and v_z that keep the
+// features still first (the features then move within their image bounds, which are bounds too).
+constexpr double kProjectionWeights[6] = {100, 100, 1, 1, 1, 1};
 // The most memory the history of late measurements may take.
 constexpr double kMaxHistoryBytes = 1e9;
 
@@ -83,7 +95,7 @@ ActiveServo::ActiveServo(const vpColVector &sStar, const vpColVector &chiStar, C
     m_norm(settings.kp, settings.kv), m_align(settings.kAlign),
     m_cost(settings.k, settings.kSigma, settings.gamma, settings.kD, settings.kE),
     m_criterion(settings.activation, settings.thresholdOn, settings.thresholdOff, settings.alpha),
-    m_phases(settings), m_sStar(sStar), m_chiStar(chiStar),
+    m_phases(settings), m_orbit(settings.turnRate), m_sStar(sStar), m_chiStar(chiStar),
     m_uDot(6, 0.0), m_command(6, 0.0), m_lastCorrection(-settings.dt),
     m_lostTime(std::numeric_limits<double>::quiet_NaN())
 {
@@ -127,9 +139,12 @@ ActiveServo::ActiveServo(const vpColVector &sStar, const vpColVector &chiStar, C
   m_xiFrame.resize(2 * n);
   m_r.resize(6);
   m_alignAcc.resize(6);
+  m_mainAcc.resize(6);
+  m_mainTwist.resize(6);
   m_historySlots = static_cast<unsigned int>(slots);
   m_historyStride = static_cast<unsigned int>(stride);
   m_history.assign(static_cast<size_t>(slots * stride), 0.0);
+  m_projection.setWeights(kProjectionWeights);
 }
 
 ActiveServo::ActiveServo(const std::vector<vpFeaturePoint> &desired, ControlLaw law, DepthSource depth,
@@ -263,8 +278,10 @@ const vpColVector &ActiveServo::period(const vpColVector *s, double stamp, const
                                : std::string("the target was never detected");
   }
 
+  m_wasActive = m_active;
   m_active = false;
-  m_nullSpace = false;
+  m_nullSpace = NullSpace::None;
+  m_projecting = false;
   if (!braking()) {
     m_e.resize(m_s.size(), false);
     for (unsigned int r = 0; r < m_s.size(); ++r)
@@ -286,7 +303,7 @@ const vpColVector &ActiveServo::period(const vpColVector *s, double stamp, const
       m_uDot[k] = u[k] * -m_settings.brakeRate;
       m_command[k] = u[k] + dt * m_uDot[k];
     }
-  bound();
+  bound(u);
   if (m_measuredOnce && !braking()) {
     m_sPredicted.resize(m_s.size(), false);
     for (unsigned int r = 0; r < m_s.size(); ++r)
@@ -397,34 +414,18 @@ void ActiveServo::lawAcceleration(const vpColVector &u, bool fresh)
   if (m_law == ControlLaw::Classical)
     return m_ibvs.acceleration(m_e, m_L, m_Ldot, u, m_uDot); // eq. (3)
 
-  switch (m_phases.update(m_time, m_e, m_eDot, m_L, wantActive)) {
-  case Phase::Norm: {
+  m_phase = m_phases.update(m_time, m_e, m_eDot, m_L, wantActive);
+  switch (m_phase) {
+  case Phase::Norm:
     m_active = wantActive;
     m_norm.update(m_e, m_L, m_Ldot, u);
-    m_nullSpace = true;
-    m_cost.term(m_s, u, m_active, m_r);
-    m_cost.addSwirlPenalty(m_e, m_eDot, m_L, m_r);
-    if (m_active)
-      addSeed(u, m_r);
-    else
-      m_seeding = false;
-    addLimitAvoidance(m_r);
-    m_norm.acceleration(m_r, m_uDot); // eq. (4)
-    // The swirl limiter: e turning about s* at w = |e_perp| / nu faster than swirl_limit is taken
-    // over by the alignment law, fully at twice the limit (see ServoSettings::swirlLimit).
-    const double limit = m_settings.swirlLimit;
-    const double w = limit > 0 ? AlignmentTask::perpendicularErrorNorm(m_e, m_eDot) / m_norm.nu() : 0;
-    const double beta = limit > 0 ? std::clamp((w - limit) / limit, 0.0, 1.0) : 0;
-    if (beta > 0) {
-      m_align.acceleration(m_norm, m_e, m_L, m_Ldot, u, m_alignAcc);
-      for (unsigned int k = 0; k < 6; ++k)
-        m_uDot[k] = m_uDot[k] * (1 - beta) + m_alignAcc[k] * beta;
-    }
-    return;
-  }
+    m_nullSpace = NullSpace::Norm;
+    if (m_settings.excitation == ExcitationMode::Bounded)
+      return m_active ? boundedAcceleration(u) : dampedAlignment(u);
+    return gradientAcceleration(u);
   case Phase::Align:
     m_norm.update(m_e, m_L, m_Ldot, u);
-    m_nullSpace = true;
+    m_nullSpace = NullSpace::Norm;
     return m_align.acceleration(m_norm, m_e, m_L, m_Ldot, u, m_uDot);
   case Phase::Classical:
     if (!wantActive)
@@ -432,11 +433,170 @@ void ActiveServo::lawAcceleration(const vpColVector &u, bool fresh)
     // the estimate is poor below nu_switch (a target that moved, a slow robot): law (3) on the
     // dominant directions of L, the optimisation in the weakest, the orbits about the target
     m_active = true;
+    m_nullSpace = NullSpace::Freed;
+    if (m_settings.excitation == ExcitationMode::Bounded)
+      return boundedAcceleration(u);
+    return gradientAcceleration(u);
+  }
+  m_ibvs.acceleration(m_e, m_L, m_Ldot, u, m_uDot); // eq. (3)
+}
+
+void ActiveServo::gradientAcceleration(const vpColVector &u)
+{
+  if (m_phase == Phase::Classical) { // the orbit at orbit_speed in the freed directions
     orbitExcitation(u, m_r);
     addLimitAvoidance(m_r);
     return m_ibvs.acceleration(m_e, m_L, m_Ldot, u, m_r, kFreedDirections, m_uDot);
   }
-  m_ibvs.acceleration(m_e, m_L, m_Ldot, u, m_uDot); // eq. (3)
+  m_cost.term(m_s, u, m_active, m_r);
+  m_cost.addSwirlPenalty(m_e, m_eDot, m_L, m_r);
+  if (m_active)
+    addSeed(u, m_r);
+  else
+    m_seeding = false;
+  addLimitAvoidance(m_r);
+  m_norm.acceleration(m_r, m_uDot); // eq. (4)
+  swirlLimiter(u);
+}
+
+void ActiveServo::swirlLimiter(const vpColVector &u)
+{
+  // e turning about s* at w = |e_perp| / nu faster than swirl_limit is taken over by the alignment
+  // law, fully at twice the limit (see ServoSettings::swirlLimit).
+  const double limit = m_settings.swirlLimit;
+  const double w = limit > 0 ? AlignmentTask::perpendicularErrorNorm(m_e, m_eDot) / m_norm.nu() : 0;
+  const double beta = limit > 0 ? std::clamp((w - limit) / limit, 0.0, 1.0) : 0;
+  if (beta > 0) {
+    m_align.acceleration(m_norm, m_e, m_L, m_Ldot, u, m_alignAcc);
+    for (unsigned int k = 0; k < 6; ++k)
+      m_uDot[k] = m_uDot[k] * (1 - beta) + m_alignAcc[k] * beta;
+  }
+}
+
+void ActiveServo::dampedAlignment(const vpColVector &u)
+{
+  // The bounded excitation's idle norm law and alignment phase: the alignment, the null-space twist
+  // damped at kOrbitRate where the alignment does not act (the orbit left over, which moves the
+  // features least: the plain alignment would turn it at the rate of L's weakest directions).
+  m_norm.projector(m_P);
+  for (unsigned int k = 0; k < 6; ++k) {
+    double null = 0;
+    for (unsigned int j = 0; j < 6; ++j)
+      null += m_P[k][j] * u[j];
+    m_r[k] = -kOrbitRate * null;
+  }
+  addLimitAvoidance(m_r);
+  AlignmentTask::Secondary damping;
+  damping.damped = m_r;
+  damping.dampingWeight = kDampingWeight;
+  m_align.acceleration(m_norm, m_e, m_L, m_Ldot, u, damping, m_uDot);
+}
+
+void ActiveServo::boundedAcceleration(const vpColVector &u)
+{
+  // The main task's rows M, orthonormal (J_nu in the norm phase, below nu_switch the dominant
+  // directions of L), and
+  // P the projector on their null space; the main task's twist at the next period, x_main; the
+  // bounds of this period around it; the orbit the bounds let go fastest; then the null-space twist
+  // is brought to that orbit, and the command is projected within the bounds (bound()).
+  const double dt = m_settings.dt;
+  if (m_phase == Phase::Norm) {
+    m_mainRows.resize(1, 6, false);
+    const double norm = std::sqrt(m_norm.jacobian().sumSquare());
+    for (unsigned int k = 0; k < 6; ++k)
+      m_mainRows[0][k] = m_norm.jacobian()[k] / norm;
+    m_mainAcc = m_norm.mainAcceleration();
+  } else {
+    SecondOrderIbvs::freedProjector(m_L, kFreedDirections, m_P, m_mainRows); // m_P rebuilt from the rows below
+    m_r = 0;
+    m_ibvs.acceleration(m_e, m_L, m_Ldot, u, m_r, kFreedDirections, m_mainAcc); // the dominant directions alone
+  }
+  m_P.eye(6);
+  for (unsigned int r = 0; r < m_mainRows.getRows(); ++r)
+    for (unsigned int i = 0; i < 6; ++i)
+      for (unsigned int j = 0; j < 6; ++j)
+        m_P[i][j] -= m_mainRows[r][i] * m_mainRows[r][j];
+  mainTwist(u, m_mainAcc);
+  if (!m_wasActive)
+    m_orbit.reset(); // a new excitation: the direction the bounds favour now
+  setBounds();
+  m_orbit.update(m_L, m_mainRows, m_projection, m_mainTwist, m_settings.orbitSpeed, dt);
+  const vpColVector &q = m_orbit.twist();
+  const double lateral = std::hypot(q[0], q[1]);
+  // the orbit asked at orbit_speed: where the bounds do not let it go so fast, the projection keeps
+  // the fastest lateral speed they let (its weights), as a linear programme on that speed would
+  const double along = lateral > 0 ? m_settings.orbitSpeed / lateral : 0;
+  // the null-space twist brought to the orbit at kOrbitRate: its lateral part first (the orbit's
+  // excitation), the rest weakly (the alignment decides what moves the features)
+  for (unsigned int k = 0; k < 6; ++k) {
+    double null = 0;
+    for (unsigned int j = 0; j < 6; ++j)
+      null += m_P[k][j] * u[j];
+    m_r[k] = kOrbitRate * (along * q[k] - (m_phase == Phase::Norm ? null : u[k]));
+  }
+  addLimitAvoidance(m_r);
+  if (m_phase == Phase::Norm) {
+    AlignmentTask::Secondary orbit;
+    orbit.lateral[0] = m_r[0];
+    orbit.lateral[1] = m_r[1];
+    orbit.lateralWeight = kLateralWeight;
+    orbit.damped = m_r;
+    orbit.dampingWeight = kDampingWeight;
+    m_align.acceleration(m_norm, m_e, m_L, m_Ldot, u, orbit, m_uDot); // eq. (4), e' held along e
+  } else {
+    m_ibvs.acceleration(m_e, m_L, m_Ldot, u, m_r, kFreedDirections, m_uDot);
+  }
+  mainTwist(u, m_uDot); // the main part of the command itself: the projection's feasible point
+  setBounds();
+  m_projecting = true;
+}
+
+void ActiveServo::mainTwist(const vpColVector &u, const vpColVector &acceleration)
+{
+  for (unsigned int k = 0; k < 6; ++k) {
+    double null = 0;
+    for (unsigned int j = 0; j < 6; ++j)
+      null += m_P[k][j] * (u[j] + m_settings.dt * acceleration[j]);
+    m_mainTwist[k] = u[k] + m_settings.dt * acceleration[k] - null;
+  }
+}
+
+void ActiveServo::setBounds()
+{
+  // The rows of C x <= c for the twist x of the next period: the robot's rates, its margins, which
+  // fall at most limit_rate times themselves, and the features' distances to the image's borders
+  // (fov_margin inside them) likewise. A feature the main task alone takes closer than that keeps
+  // the rate the main task gives it: the main task comes first.
+  m_projection.clearBounds();
+  const MotionLimits &lim = m_limits;
+  double row[6];
+  for (unsigned int j = 0; j < lim.rateBound.size(); ++j) {
+    for (unsigned int k = 0; k < 6; ++k)
+      row[k] = lim.rates[j][k];
+    m_projection.addBound(row, lim.rateBound[j]);
+    for (unsigned int k = 0; k < 6; ++k)
+      row[k] = -row[k];
+    m_projection.addBound(row, lim.rateBound[j]);
+  }
+  for (unsigned int j = 0; j < lim.margins.size(); ++j) {
+    for (unsigned int k = 0; k < 6; ++k)
+      row[k] = -lim.marginRates[j][k];
+    m_projection.addBound(row, m_settings.limitRate * std::max(0.0, lim.margins[j]));
+  }
+  const CameraSettings &cam = m_settings.camera;
+  const double margin = m_settings.fovMargin;
+  const double lo[2] = {(margin - cam.u0) / cam.px, (margin - cam.v0) / cam.py};
+  const double hi[2] = {(cam.width - margin - cam.u0) / cam.px, (cam.height - margin - cam.v0) / cam.py};
+  for (unsigned int r = 0; r < m_s.size(); ++r) {
+    const double *L = m_L[r];
+    const double mainRate = L[0] * m_mainTwist[0] + L[1] * m_mainTwist[1] + L[2] * m_mainTwist[2] +
+                            L[3] * m_mainTwist[3] + L[4] * m_mainTwist[4] + L[5] * m_mainTwist[5];
+    const unsigned int axis = r % 2;
+    m_projection.addBound(L, std::max(m_settings.limitRate * std::max(0.0, hi[axis] - m_s[r]), mainRate));
+    for (unsigned int k = 0; k < 6; ++k)
+      row[k] = -L[k];
+    m_projection.addBound(row, std::max(m_settings.limitRate * std::max(0.0, m_s[r] - lo[axis]), -mainRate));
+  }
 }
 
 void ActiveServo::addSeed(const vpColVector &u, vpColVector &r)
@@ -527,16 +687,35 @@ double rowScale(double a, double lo, double hi)
 }
 } // namespace
 
-void ActiveServo::bound()
+void ActiveServo::bound(const vpColVector &u)
 {
+  if (m_projecting) {
+    // the bounded excitation: the command projected within the bounds, the main task kept; when
+    // the main task alone breaks a bound or the solver fails, this period is the gradient law's
+    // under the bounds below, and it is counted
+    bool projected = m_projection.boundCount() == 0;
+    if (!projected && m_projection.satisfied(m_mainTwist.data))
+      projected = m_projection.project(m_mainRows, m_command, m_mainTwist, m_command) !=
+                  TwistProjection::Outcome::Failed;
+    if (projected) {
+      ++m_boundedPeriods;
+    } else {
+      ++m_fallbacks;
+      m_projecting = false;
+      gradientAcceleration(u);
+      for (unsigned int k = 0; k < 6; ++k)
+        m_command[k] = u[k] + m_settings.dt * m_uDot[k];
+    }
+  }
   const double vMax = m_settings.maxTranslationSpeed, wMax = m_settings.maxRotationSpeed;
   if (vMax == 0 && wMax == 0 && m_limits.empty())
     return;
-  // c = main + null: the part in the null space of J_nu (norm and alignment phases) gives way first
+  // c = main + null: the part in the null space of the main task (J_nu in the norm and alignment
+  // phases, L's freed directions in the classical phase's orbit) gives way first
   double main[6], null[6] = {0, 0, 0, 0, 0, 0};
   for (unsigned int k = 0; k < 6; ++k)
     main[k] = m_command[k];
-  if (m_nullSpace && !braking()) {
+  if (m_nullSpace == NullSpace::Norm && !braking()) {
     const vpRowVector &J = m_norm.jacobian();
     const vpColVector &Jp = m_norm.jacobianPseudoInverse();
     const double along = J[0] * main[0] + J[1] * main[1] + J[2] * main[2] + J[3] * main[3] + J[4] * main[4] +
@@ -545,6 +724,12 @@ void ActiveServo::bound()
       null[k] = main[k] - Jp[k] * along;
       main[k] -= null[k];
     }
+  } else if (m_nullSpace == NullSpace::Freed && !braking()) {
+    for (unsigned int k = 0; k < 6; ++k)
+      for (unsigned int j = 0; j < 6; ++j)
+        null[k] += m_P[k][j] * m_command[j];
+    for (unsigned int k = 0; k < 6; ++k)
+      main[k] -= null[k];
   }
   const MotionLimits &lim = m_limits;
   auto rowDot = [](const double *row, const double *x) {

@@ -57,6 +57,21 @@ vpColVector AlignmentTask::acceleration(const NormTask &task, const vpColVector 
 void AlignmentTask::acceleration(const NormTask &task, const vpColVector &e, const vpMatrix &L, const vpMatrix &Ldot,
                                  const vpColVector &u, vpColVector &out) const
 {
+  solve(task, e, L, Ldot, u, nullptr, out);
+}
+
+void AlignmentTask::acceleration(const NormTask &task, const vpColVector &e, const vpMatrix &L, const vpMatrix &Ldot,
+                                 const vpColVector &u, const Secondary &secondary, vpColVector &out) const
+{
+  if (secondary.damped.size() != 6 || !(secondary.lateralWeight >= 0) || !(secondary.dampingWeight > 0))
+    throw std::invalid_argument("AlignmentTask::acceleration: the secondary terms need a damped acceleration of 6 "
+                                "entries, a lateral weight >= 0 and a damping weight > 0");
+  solve(task, e, L, Ldot, u, &secondary, out);
+}
+
+void AlignmentTask::solve(const NormTask &task, const vpColVector &e, const vpMatrix &L, const vpMatrix &Ldot,
+                          const vpColVector &u, const Secondary *secondary, vpColVector &out) const
+{
   checkTaskSizes(e, L, Ldot, u, "AlignmentTask::acceleration");
   requireUsable(L, "AlignmentTask::acceleration: L");
   requireUsable(Ldot, "AlignmentTask::acceleration: Ldot");
@@ -91,11 +106,22 @@ void AlignmentTask::acceleration(const NormTask &task, const vpColVector &e, con
   w[0] += j[0] >= 0 ? 1 : -1;
   const Matrix6 H = Matrix6::Identity() - (2 / w.squaredNorm()) * w * w.transpose();
   const Eigen::Matrix<double, 6, 5> B = H.rightCols<5>();
+  if (secondary) { // + w_o |(n_x, n_y) - a_lat|^2 + w_d |n - a_d|^2 on the null-space acceleration n = B x
+    const double wo = secondary->lateralWeight, wd = secondary->dampingWeight;
+    for (unsigned int i = 0; i < 2; ++i) {
+      G(i, i) += wo;
+      g[i] += wo * secondary->lateral[i];
+    }
+    G += wd * Matrix6::Identity();
+    g += wd * map6(secondary->damped);
+  }
   Eigen::Matrix<double, 5, 1> x;
   if (detail::solveSymmetric<5>(B.transpose() * G * B, B.transpose() * g, x)) {
     detail::assign6(out, map6(a) + B * x);
     return;
   }
+  if (secondary) // regularised by w_d > 0: B^T G B is positive definite unless it is not finite
+    throw std::domain_error("AlignmentTask::acceleration: the secondary terms made the system singular");
   guardLinearAlgebra(); // L P (nearly) of rank below 5: ViSP's SVD pseudo-inverse, least norm
   const vpMatrix LP = L - (L * task.jacobianPseudoInverse()) * task.jacobian();
   out = a + LP.pseudoInverse() * detail::stackRows(m, target);

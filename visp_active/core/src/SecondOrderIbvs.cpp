@@ -87,13 +87,19 @@ namespace visp_active
 {
 void SecondOrderIbvs::freedProjector(const vpMatrix &L, unsigned int freed, vpMatrix &P)
 {
+  vpMatrix dominant;
+  freedProjector(L, freed, P, dominant);
+}
+
+void SecondOrderIbvs::freedProjector(const vpMatrix &L, unsigned int freed, vpMatrix &P, vpMatrix &dominant)
+{
   if (freed > 6 || L.getCols() != 6)
     throw std::invalid_argument("SecondOrderIbvs::freedProjector: L must have 6 columns and freed be at most 6");
   requireUsable(L, "SecondOrderIbvs::freedProjector: L");
   Matrix6 G;
   Vector6 g;
   detail::normalEquations(L, [](unsigned int) { return 0.0; }, G, g);
-  const Eigen::SelfAdjointEigenSolver<Matrix6> eig(G);
+  const Eigen::SelfAdjointEigenSolver<Matrix6> eig(G); // eigenvalues ascending: the freed ones first
   if (eig.info() != Eigen::Success)
     throw std::domain_error("SecondOrderIbvs::freedProjector: no eigen-decomposition of L^T L");
   Matrix6 M = Matrix6::Zero();
@@ -103,5 +109,9 @@ void SecondOrderIbvs::freedProjector(const vpMatrix &L, unsigned int freed, vpMa
   for (unsigned int i = 0; i < 6; ++i)
     for (unsigned int j = 0; j < 6; ++j)
       P[i][j] = M(i, j);
+  dominant.resize(6 - freed, 6, false);
+  for (unsigned int i = freed; i < 6; ++i)
+    for (unsigned int j = 0; j < 6; ++j)
+      dominant[i - freed][j] = eig.eigenvectors()(j, i);
 }
 } // namespace visp_active

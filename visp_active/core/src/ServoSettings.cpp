@@ -2,6 +2,7 @@
 #include <visp_active/core/Checks.h>
 #include <visp_active/core/ServoSettings.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -10,6 +11,25 @@
 
 namespace visp_active
 {
+std::string excitationModeName(ExcitationMode mode)
+{
+  switch (mode) {
+  case ExcitationMode::Gradient:
+    return "gradient";
+  case ExcitationMode::Bounded:
+    return "bounded";
+  }
+  return "";
+}
+
+ExcitationMode excitationModeFromName(const std::string &name)
+{
+  for (ExcitationMode m : {ExcitationMode::Gradient, ExcitationMode::Bounded})
+    if (excitationModeName(m) == name)
+      return m;
+  throw std::invalid_argument("unknown excitation '" + name + "': expected gradient or bounded");
+}
+
 void ServoSettings::validate() const
 {
   const std::pair<double, const char *> positives[] = {
@@ -19,7 +39,7 @@ void ServoSettings::validate() const
       {nuSwitch, "switching.nu_switch"}, {kAlign, "switching.k_align"}, {dt, "simulation.dt"},
       {lostTimeout, "tracking.lost_timeout"}, {brakeRate, "tracking.brake_rate"}, {limitRate, "active.limit_rate"},
       {divergenceSpeed, "limits.max_speed"}, {divergenceRotationSpeed, "limits.max_rotation_speed"},
-      {maxInverseDepth, "limits.max_inverse_depth"}, {orbitSpeed, "active.orbit_speed"}};
+      {maxInverseDepth, "limits.max_inverse_depth"}, {orbitSpeed, "active.orbit_speed"}, {turnRate, "active.turn_rate"}};
   for (const auto &[value, key] : positives)
     requirePositive(value, key);
   if (!(dt >= 1e-6 && dt <= 0.1))
@@ -57,6 +77,10 @@ void ServoSettings::validate() const
       throw std::invalid_argument(std::string(key) + " must be >= 0 (0: none), got " + formatNumber(value));
   if (!(swirlLimit >= 0) || !std::isfinite(swirlLimit))
     throw std::invalid_argument("switching.swirl_limit must be >= 0 (0: none), got " + formatNumber(swirlLimit));
+  camera.validate();
+  if (!(fovMargin >= 0) || !(2 * fovMargin < std::min(camera.width, camera.height)))
+    throw std::invalid_argument("active.fov_margin must lie in [0, half the image's smaller side) pixels, got " +
+                                formatNumber(fovMargin));
   if (!(alignRatio > 0 && alignRatio < 1))
     throw std::invalid_argument("switching.align_ratio must lie in (0, 1), got " + formatNumber(alignRatio));
   if (!(nuFloor > 0 && nuFloor < nuSwitch))

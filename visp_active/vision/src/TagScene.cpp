@@ -19,13 +19,6 @@ namespace visp_active
 {
 namespace
 {
-void requireSide(unsigned int side, const char *key)
-{
-  if (side < 16 || side > TagDetector::kMaxImageSide)
-    throw std::invalid_argument(std::string(key) + " must lie in [16, " + std::to_string(TagDetector::kMaxImageSide) +
-                                "] pixels (the AprilTag detector's limit), got " + std::to_string(side));
-}
-
 /*! Half-width of the blur kernel: +-3 sigma, in whole pixels (double: no overflow for absurd sigmas). */
 double blurHalfWidth(double sigma) { return std::ceil(3 * sigma); }
 
@@ -40,20 +33,6 @@ void keepNonNegative(double a, double b, double &lo, double &hi)
     hi = -std::numeric_limits<double>::infinity();
 }
 } // namespace
-
-void CameraSettings::validate() const
-{
-  requireSide(width, "camera.width");
-  requireSide(height, "camera.height");
-  if (static_cast<double>(width) * height > kMaxPixels)
-    throw std::invalid_argument("camera.width x camera.height = " + std::to_string(width) + " x " +
-                                std::to_string(height) + " is more than the " + formatNumber(kMaxPixels / 1048576) +
-                                " Mpx a frame may have");
-  requirePositive(px, "camera.px");
-  requirePositive(py, "camera.py");
-  if (!std::isfinite(u0) || !std::isfinite(v0))
-    throw std::invalid_argument("camera.u0 and camera.v0 must be finite");
-}
 
 void ImageFaults::validate() const
 {

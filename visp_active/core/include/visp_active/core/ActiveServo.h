@@ -19,9 +19,11 @@
 #include <visp_active/core/MotionLimits.h>
 #include <visp_active/core/NormTask.h>
 #include <visp_active/core/Observer.h>
+#include <visp_active/core/OrbitExcitation.h>
 #include <visp_active/core/SecondOrderIbvs.h>
 #include <visp_active/core/ServoSettings.h>
 #include <visp_active/core/SwitchingPhases.h>
+#include <visp_active/core/TwistProjection.h>
 
 namespace visp_active
 {
@@ -201,6 +203,17 @@ public:
   /*! The activation criterion (ControlLaw::Active). */
   const ActivationCriterion &criterion() const { return m_criterion; }
 
+  /*! Periods whose command the bounded excitation (ExcitationMode::Bounded) projected within the
+      bounds (TwistProjection). */
+  unsigned int boundedPeriods() const { return m_boundedPeriods; }
+  /*! Periods of the bounded excitation that fell back on the gradient law under the bounds: the
+      main task alone broke a bound, or the projection failed. */
+  unsigned int excitationFallbacks() const { return m_fallbacks; }
+  /*! The bounded excitation's orbit (its direction, the speed the bounds let it reach). */
+  const OrbitExcitation &orbit() const { return m_orbit; }
+  /*! The bounded excitation's projection and the bounds of its last period. */
+  const TwistProjection &projection() const { return m_projection; }
+
   /*! The control law it was built with. */
   ControlLaw law() const { return m_law; }
   /*! Where the inverse depths of the laws come from. */
@@ -217,10 +230,16 @@ private:
   void correctObserver(const vpColVector &s, const vpColVector &u, double stamp);
   void remember(const vpColVector &u);                           // the history for late measurements
   void lawAcceleration(const vpColVector &u, bool fresh);        // into m_uDot; fresh: a measurement came in
+  void gradientAcceleration(const vpColVector &u);               // the active term of ExcitationMode::Gradient
+  void boundedAcceleration(const vpColVector &u);                // of ExcitationMode::Bounded
+  void dampedAlignment(const vpColVector &u);                    // its idle norm law and alignment phase
+  void swirlLimiter(const vpColVector &u);
+  void setBounds();                                              // the projection's rows of this period
+  void mainTwist(const vpColVector &u, const vpColVector &acceleration); // m_mainTwist: (I - P)(u + dt a)
   void addSeed(const vpColVector &u, vpColVector &r);
   void addLimitAvoidance(vpColVector &r) const;
   void orbitExcitation(const vpColVector &u, vpColVector &r);
-  void bound();                                                  // m_command within the bounds
+  void bound(const vpColVector &u);                              // m_command within the bounds
   bool checkDivergence();                                        // sets Diverged; true if so
   void diverge(const std::string &message);
 
@@ -235,18 +254,24 @@ private:
   SwitchingPhases m_phases;
   std::unique_ptr<Observer> m_observer;
   MotionLimits m_limits;
+  OrbitExcitation m_orbit;
+  TwistProjection m_projection;
+  // which null space gives way first in bound(): J_nu's (norm, alignment) or L's freed directions
+  enum class NullSpace { None, Norm, Freed } m_nullSpace = NullSpace::None;
+  Phase m_phase = Phase::Norm;
   vpColVector m_sStar, m_chiStar, m_chiTrue, m_s, m_sMeasured, m_sPredicted, m_e, m_eDot, m_chiLaw, m_uDot,
       m_command, m_xiFrame;
   // the step's storage, sized in the constructor and at the first measurement
-  vpMatrix m_L, m_Ldot, m_P;
-  vpColVector m_chiDot, m_innovationRate, m_frameInnovationRate, m_r, m_alignAcc, m_uHistory;
+  vpMatrix m_L, m_Ldot, m_P, m_mainRows;
+  vpColVector m_chiDot, m_innovationRate, m_frameInnovationRate, m_r, m_alignAcc, m_uHistory, m_mainAcc,
+      m_mainTwist;
   // the history of the last max_latency seconds, a ring of periods: time, twist, observer state
   std::vector<double> m_history;
   unsigned int m_historySlots = 0, m_historyCount = 0, m_historyHead = 0, m_historyStride = 0;
   double m_measurementPeriod = 0, m_time = 0, m_timeOffset = 0, m_lastMeasurement = 0, m_lastCorrection, m_lostTime;
   bool m_measuredOnce = false, m_lost = false, m_diverged = false, m_active = false, m_seeding = false,
-       m_nullSpace = false;
+       m_projecting = false, m_wasActive = false;
   std::string m_message;
-  unsigned int m_k = 0;
+  unsigned int m_k = 0, m_boundedPeriods = 0, m_fallbacks = 0;
 };
 } // namespace visp_active

@@ -43,10 +43,33 @@ public:
   void acceleration(const NormTask &task, const vpColVector &e, const vpMatrix &L, const vpMatrix &Ldot,
                     const vpColVector &u, vpColVector &out) const;
 
+  /*! Secondary terms of the null-space acceleration \f$ \mathbf{n} \f$, beside the alignment: the bounded
+      excitation's orbit (ours). */
+  struct Secondary {
+    double lateral[2] = {0, 0}; //!< \f$ \mathbf{a}_{lat} \f$: the lateral acceleration \f$ (n_x, n_y) \f$ asked (m/s^2)
+    double lateralWeight = 0;   //!< \f$ w_o \geq 0 \f$
+    vpColVector damped;         //!< \f$ \mathbf{a}_d \f$ (6): the acceleration that damps the null-space twist
+    double dampingWeight = 0;   //!< \f$ w_d > 0 \f$
+  };
+  /*!
+    The alignment with the secondary terms in the same null space: the null-space acceleration
+    \f$ \mathbf{n} = \mathbf{P}\dot{\mathbf{u}} \f$ minimises
+    \f[ \|\mathbf{L}\mathbf{n} - \mathbf{t}\|^2 + w_o\|(n_x, n_y) - \mathbf{a}_{lat}\|^2 + w_d\|\mathbf{n} - \mathbf{a}_d\|^2, \f]
+    t the alignment's target above. The orbit about the target moves the features little (L's
+    weakest directions), so it takes the lateral term while the alignment holds e' along e with the
+    directions that move the features: e does not turn towards the left null space of L, where
+    \f$ \mathbf{J}_\nu \f$ vanishes and the norm law (4) with it. nu's dynamics are untouched.
+  */
+  void acceleration(const NormTask &task, const vpColVector &e, const vpMatrix &L, const vpMatrix &Ldot,
+                    const vpColVector &u, const Secondary &secondary, vpColVector &out) const;
+
   /*! Rate \f$ k_a \f$ (1/s) at which \f$ \mathbf{e}_\perp \f$ decays. */
   double kAlign() const { return m_kAlign; }
 
 private:
+  void solve(const NormTask &task, const vpColVector &e, const vpMatrix &L, const vpMatrix &Ldot, const vpColVector &u,
+             const Secondary *secondary, vpColVector &out) const;
+
   double m_kAlign;
 };
 } // namespace visp_active

@@ -60,6 +60,10 @@ public:
       directions of L (6x6), into \p P. */
   static void freedProjector(const vpMatrix &L, unsigned int freed, vpMatrix &P);
 
+  /*! The same projector into \p P, and the 6 - \p freed dominant directions \f$ \mathbf{v}_i^T \f$ as the rows
+      of \p dominant ((6 - freed) x 6): the main task of law (3) with its weakest directions freed. */
+  static void freedProjector(const vpMatrix &L, unsigned int freed, vpMatrix &P, vpMatrix &dominant);
+
   /*! Proportional gain \f$ k_p \f$ of (3). */
   double kp() const { return m_kp; }
   /*! Derivative gain \f$ k_v \f$ of (3). */

@@ -4,10 +4,29 @@
 */
 #pragma once
 
+#include <string>
+
 #include <visp_active/core/ActivationCriterion.h>
+#include <visp_active/core/CameraSettings.h>
 
 namespace visp_active
 {
+/*! How the active term spends the null space of the main task (active.excitation). */
+enum class ExcitationMode {
+  /*! The paper's: r = k grad V, the gradient of the cost of ActiveCost (mean sigma^2, log reward),
+      the command then bounded (the null-space part scaled first). */
+  Gradient,
+  /*! Ours: the orbit of OrbitExcitation (the weakest point's excitation, along a direction that
+      turns slowly) at active.orbit_speed, and the command projected within the robot's bounds, the
+      features' image bounds and the main task (TwistProjection, one small QP a period). */
+  Bounded
+};
+
+/*! "gradient" or "bounded". */
+std::string excitationModeName(ExcitationMode mode);
+/*! Inverse of excitationModeName; throws std::invalid_argument listing the valid names. */
+ExcitationMode excitationModeFromName(const std::string &name);
+
 /*!
   \struct ServoSettings
   \brief Everything ActiveServo needs besides the desired features: the gains of laws (3) and (4),
@@ -45,6 +64,15 @@ struct ServoSettings {
       dominant directions of L and the camera orbits the target along the weakest at this lateral
       speed (SecondOrderIbvs, the freed directions). */
   double orbitSpeed = 0.8;
+  ExcitationMode excitation = ExcitationMode::Gradient; //!< active.excitation
+  /*! active.turn_rate (rad/s): the fastest the bounded excitation's direction turns in the camera
+      frame (OrbitExcitation): the observer follows an excitation whose direction holds still. */
+  double turnRate = 1;
+  /*! active.fov_margin (pixels): the bounded excitation keeps the features this far inside the
+      image of \ref camera, none of them nearing its border faster than active.limit_rate times its
+      distance to it. */
+  double fovMargin = 20;
+  CameraSettings camera;           //!< camera.*: the image the features must stay in
   ActivationCriterion::Mode activation = ActivationCriterion::Mode::Excitation; //!< active.activation
   double thresholdOn = 0.1;        //!< active.threshold_on: on again when the estimated depth error exceeds this (ActivationCriterion)
   double thresholdOff = 0.01;      //!< active.threshold_off: off when the predicted fraction left falls below this

@@ -14,6 +14,8 @@
 #include <visp3/core/vpRect.h>
 #include <visp3/detection/vpDetectorAprilTag.h>
 
+#include <visp_active/core/CameraSettings.h>
+
 namespace visp_active
 {
 /*! Options of vpDetectorAprilTag. */
@@ -49,8 +51,8 @@ class TagDetector
 public:
   /*! Detector corner k is scenario point kCornerOrder[k]. */
   static constexpr unsigned int kCornerOrder[4] = {1, 0, 3, 2};
-  /*! Largest image side the AprilTag library takes (apriltag_quad_thresh asserts side < 32768). */
-  static constexpr unsigned int kMaxImageSide = 32767;
+  /*! Largest image side the AprilTag library takes (CameraSettings::kMaxSide). */
+  static constexpr unsigned int kMaxImageSide = CameraSettings::kMaxSide;
 
   /*! Throws std::invalid_argument for bad settings (see DetectorSettings::validate). */
   explicit TagDetector(const vpCameraParameters &camera, const DetectorSettings &settings = DetectorSettings());

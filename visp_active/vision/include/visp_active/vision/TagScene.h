@@ -12,26 +12,10 @@
 #include <visp3/core/vpImage.h>
 #include <visp3/core/vpMatrix.h>
 
+#include <visp_active/core/CameraSettings.h>
+
 namespace visp_active
 {
-/*! Camera intrinsics and image size of image mode (no distortion). */
-struct CameraSettings {
-  unsigned int width = 640;  //!< camera.width (pixels)
-  unsigned int height = 480; //!< camera.height
-  double px = 800;           //!< camera.px: focal length in pixels, x
-  double py = 800;           //!< camera.py
-  double u0 = 320;           //!< camera.u0: principal point (pixels)
-  double v0 = 240;           //!< camera.v0
-  /*! The intrinsics as ViSP's camera model. */
-  vpCameraParameters parameters() const { return vpCameraParameters(px, py, u0, v0); }
-  /*! Throws std::invalid_argument naming the key ("camera.px", ...); width and height must lie in
-      [16, TagDetector::kMaxImageSide], and at most kMaxPixels in all. */
-  void validate() const;
-  /*! The most pixels a frame may have (64 Mpx): a frame and the renderer's buffers take about 9
-      bytes a pixel, so the detector's largest side squared (1 Gpx) would need 9 GB. */
-  static constexpr double kMaxPixels = 67108864;
-};
-
 /*! Image faults applied to each rendered frame; all off by default. */
 struct ImageFaults {
   /*! The smallest blur taken (pixels): below it the kernel's side taps weigh under e^-200. */
