@@ -9,6 +9,7 @@
 #include <visp3/visual_features/vpFeaturePoint.h>
 #include <visp3/vs/vpServo.h>
 
+#include <visp_active/core/ActiveServo.h>
 #include <visp_active/simulation/CaseSimulation.h>
 
 namespace visp_active
@@ -70,6 +71,37 @@ std::vector<double> vispIbvsStepSeconds(const Scenario &scenario, unsigned int s
       robot.setVelocity(vpRobot::CAMERA_FRAME, task.computeControlLaw());
     }
     out.push_back(since(t0) / steps);
+  }
+  return out;
+}
+
+std::vector<double> boundedPeriodSeconds(const Scenario &scenario, unsigned int steps, unsigned int repeats)
+{
+  std::vector<double> out;
+  vpColVector sStar, chiStar, s, chi;
+  scenario.project(scenario.cdMo, sStar, chiStar);
+  for (unsigned int r = 0; r < repeats; ++r) {
+    ActiveServo servo(sStar, chiStar, ControlLaw::Active, DepthSource::Observer, scenario);
+    const std::shared_ptr<Robot> robot = makeRobot(scenario.robot, scenario.cMo);
+    MotionLimits limits;
+    double seconds = 0;
+    unsigned int bounded = 0;
+    for (unsigned int k = 0; k < steps && !robot->stopped(); ++k) {
+      scenario.project(robot->cMo(), s, chi);
+      if (robot->motionLimits(limits))
+        servo.setMotionLimits(limits);
+      const unsigned int before = servo.boundedPeriods();
+      const auto t0 = Clock::now();
+      servo.update(s, k * scenario.dt, robot->velocity());
+      const double spent = since(t0);
+      if (servo.boundedPeriods() > before) {
+        seconds += spent;
+        ++bounded;
+      }
+      robot->move(scenario.dt);
+      robot->setVelocity(servo.command());
+    }
+    out.push_back(bounded ? seconds / bounded : NAN);
   }
   return out;
 }

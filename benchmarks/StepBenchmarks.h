@@ -17,6 +17,11 @@ std::vector<double> activeStepSeconds(const Scenario &scenario, unsigned int ste
     (eye-in-hand, current interaction matrix) with vpFeaturePoint, moved by vpSimulatorCamera. */
 std::vector<double> vispIbvsStepSeconds(const Scenario &scenario, unsigned int steps, unsigned int repeats);
 
+/*! Seconds of ActiveServo::update alone per bounded period (ExcitationMode::Bounded: the orbit,
+    the bounds of the arm and the projection), one value per repeat: case 1 of \p scenario (an
+    arm's) over its first \p steps steps, the periods whose command was projected counted. */
+std::vector<double> boundedPeriodSeconds(const Scenario &scenario, unsigned int steps, unsigned int repeats);
+
 /*! The paper's scenario with N points on a regular grid filling the 0.10 m square. */
 Scenario gridScenario(unsigned int n);
 } // namespace bench

@@ -3,8 +3,8 @@ each loop, and the figures of the issue's "Done when".
 
     python benchmarks/loops.py geometric --poses 300 --seed 1515
     python benchmarks/loops.py image --rate 30 --poses 300 --seed 1516
-    python benchmarks/loops.py viper --poses 300 --seed 1517
-    python benchmarks/loops.py displacement
+    python benchmarks/loops.py viper --poses 300 --seed 1517     # or afma6
+    python benchmarks/loops.py displacement [--moves 30 --seed 4646]   # the six moves, or 30 random ones
     python benchmarks/loops.py latency --latency 0.033 --rate 60   # exact features, 33 ms late
     python benchmarks/loops.py jitter --jitter 0.2
     python benchmarks/loops.py orbit [--pose TX TY TZ RX RY RZ]   # case 1's active twist, sampled
@@ -37,6 +37,16 @@ def random_poses(count: int, seed: int) -> list[list[float]]:
     return [[round(float(x), 4) for x in rng.uniform(BOX_LO, BOX_HI)] for _ in range(count)]
 
 
+def random_moves(count: int, seed: int) -> list[list[float]]:
+    """Target moves of 2 to 10 cm (uniform length) in uniformly random directions."""
+    rng = np.random.default_rng(seed)
+    moves = []
+    for _ in range(count):
+        d = rng.normal(size=3)
+        moves.append([round(float(x), 4) for x in d / np.linalg.norm(d) * rng.uniform(0.02, 0.10)])
+    return moves
+
+
 def _overrides(items: list[str]) -> dict:
     table = {}
     for item in items:
@@ -59,6 +69,7 @@ def _experiment(job: dict):
     if job.get("displacement") is not None:
         sc.displacement = np.array(job["displacement"], dtype=float)
         sc.displacement_time = 6.0
+        sc.duration = job.get("duration", sc.duration)
     exp = PaperExperiment(sc, mode="image" if job["loop"] == "image" else "geometric", image=config.image)
     cases = job.get("cases", (1, 2, 3, 4))
     if job["loop"] == "exact":  # exact features at the camera rate
@@ -95,6 +106,8 @@ def run_job(job: dict) -> dict:
         peak = int(np.argmax(z))
         below = np.nonzero(z[peak:] < 0.1 * z[peak])[0]
         out["t_recover"] = float(r1.t[after][peak + below[0]] - 6.0) if below.size else None
+        speed = np.linalg.norm(r1.u[:, :3], axis=1)
+        out["speed_before_after"] = [float(speed[~after].max()), float(speed[after].max())]
     return out
 
 
@@ -172,7 +185,7 @@ def report_rate(results: list[dict], claims_count: int) -> dict:
     return figures
 
 
-def report_viper(results: list[dict]) -> dict:
+def report_arm(results: list[dict]) -> dict:
     unreachable = [r for r in results if "unreachable" in r or (r.get("cases") and r["cases"]["1"]["status"] == "unreachable")]
     reach = [r for r in results if "cases" in r and r not in unreachable]
     errors = [r for r in results if "error" in r]
@@ -194,16 +207,21 @@ def report_displacement(results: list[dict]) -> dict:
     rows = []
     for r in results:
         m = r["cases"]
-        conv = {c: bool(m[c]["converged"]) for c in "134"}  # nu_final <= simulation.converged_tolerance nu0
-        ratio = m["2"]["z_final"] / m["1"]["z_final"] if m["1"]["z_final"] else math.inf
+        conv = {c: _rel(m[c]) <= 1e-4 for c in "134"}  # the claims' tolerance
+        ratio = m["2"]["z_final"] / m["1"]["z_final"] if "2" in m and m["1"]["z_final"] else math.inf
         rec = r["t_recover"]
-        ok = rec is not None and rec <= 1.5 and ratio >= 5
-        print(f"{str(r['displacement']):22s} t_recover {rec if rec is None else round(rec, 3)!s:6s} s, "
-              f"z2/z1 {ratio:9.3g}, converge again 1/3/4 {conv['1']}/{conv['3']}/{conv['4']}, "
-              f"case 1 nu_final/nu0 {_rel(m['1']):.2g}  {'ok' if ok else 'FAIL'}")
+        before, after = r["speed_before_after"]
+        ok = rec is not None and rec <= 1.5 and all(conv.values()) and after <= 1.5 * before
+        print(f"{str(r['displacement']):26s} t_recover {rec if rec is None else round(rec, 3)!s:6s} s, "
+              f"z2/z1 {ratio:9.3g}, under 1e-4 nu0 1/3/4 {conv['1']}/{conv['3']}/{conv['4']}, "
+              f"case 1 nu_final/nu0 {_rel(m['1']):.2g}, peak speed {before:.2f} -> {after:.2f} m/s  "
+              f"{'ok' if ok else 'FAIL'}")
         rows.append({"displacement": r["displacement"], "t_recover": rec, "z2_over_z1": ratio, "converge": conv,
-                     "ok": ok})
-    print(f"recovered within 1.5 s with z2 >= 5 z1: {sum(r['ok'] for r in rows)} of {len(rows)}")
+                     "speeds": [before, after], "ok": ok})
+    print(f"cases 1, 3, 4 under 1e-4 nu0: {sum(all(r['converge'].values()) for r in rows)} of {len(rows)}; "
+          f"case 1 |z| under 10 % of its peak within 1.5 s: "
+          f"{sum(r['t_recover'] is not None and r['t_recover'] <= 1.5 for r in rows)}; "
+          f"peak speed after at most 1.5 x before: {sum(r['speeds'][1] <= 1.5 * r['speeds'][0] for r in rows)}")
     return {"rows": rows}
 
 
@@ -230,8 +248,8 @@ def main(argv=None) -> int:
     from visp_active.sweep import claim_poses
 
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("loop", choices=["geometric", "exact", "image", "viper", "displacement", "latency", "jitter",
-                                    "orbit"])
+    p.add_argument("loop", choices=["geometric", "exact", "image", "viper", "afma6", "displacement", "latency",
+                                    "jitter", "orbit"])
     p.add_argument("--pose", type=float, nargs=6, default=[0.05, -0.03, 0.65, 10.0, -15.0, 30.0],
                    help="orbit: the initial pose (the default scenario's)")
     p.add_argument("--poses", type=int, default=300)
@@ -240,6 +258,9 @@ def main(argv=None) -> int:
     p.add_argument("--rate", type=float, default=30.0, help="camera rate (exact, image, latency)")
     p.add_argument("--latency", type=float, default=0.033)
     p.add_argument("--jitter", type=float, default=0.2)
+    p.add_argument("--moves", type=int, default=0,
+                   help="displacement: this many random moves of 2 to 10 cm (from --seed), runs of 16 s, "
+                        "instead of the six fixed ones")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     p.add_argument("--workers", type=int, default=os.cpu_count() or 1)
     p.add_argument("--json", type=Path)
@@ -256,11 +277,14 @@ def main(argv=None) -> int:
         jobs = [{**base, "pose": q} for q in poses]
     elif loop in ("exact", "image"):
         jobs = [{**base, "loop": loop, "rate": args.rate, "pose": q, "cases": (1, 3, 4)} for q in poses]
-    elif loop == "viper":
-        jobs = [{**base, "set": {**table, "robot.kind": "viper850"}, "pose": q} for q in poses]
+    elif loop in ("viper", "afma6"):
+        kind = "viper850" if loop == "viper" else "afma6"
+        jobs = [{**base, "set": {**table, "robot.kind": kind}, "pose": q} for q in poses]
     elif loop == "displacement":
         default = [0.05, -0.03, 0.65, 10.0, -15.0, 30.0]
-        jobs = [{**base, "pose": default, "displacement": d} for d in DISPLACEMENTS]
+        moves = random_moves(args.moves, args.seed) if args.moves else DISPLACEMENTS
+        jobs = [{**base, "pose": default, "displacement": d, "duration": 16.0 if args.moves else 12.0,
+                 "cases": (1, 3, 4) if args.moves else (1, 2, 3, 4)} for d in moves]
     elif loop == "latency":  # exact features at the camera rate, late: the claims are geometric mode's
         jobs = [{**base, "loop": "exact", "rate": args.rate, "pose": q,
                  "set": {**table, "camera.latency": args.latency}} for q in poses]
@@ -272,8 +296,8 @@ def main(argv=None) -> int:
         figures = report_geometric(results, count)
     elif loop in ("exact", "image"):
         figures = report_rate(results, count)
-    elif loop == "viper":
-        figures = report_viper(results)
+    elif loop in ("viper", "afma6"):
+        figures = report_arm(results)
     else:
         figures = report_displacement(results)
     if args.json:

@@ -46,7 +46,7 @@ visp_active_add_module(core
   PRIVATE GSL::gsl $<BUILD_INTERFACE:Eigen3::Eigen>)
 
 visp_active_add_module(robots
-  SOURCES robots/src/Robot.cpp robots/src/FreeCamera.cpp robots/src/Viper850Robot.cpp
+  SOURCES robots/src/Robot.cpp robots/src/FreeCamera.cpp robots/src/ArmRobot.cpp robots/src/Viper850Robot.cpp robots/src/Afma6Robot.cpp
   PUBLIC visp_active_core visp_robot)
 
 visp_active_add_module(vision

@@ -249,13 +249,13 @@ int main(int argc, char **argv)
   settings.rate = opt.rate;
 
   bool display = opt.display && std::getenv("DISPLAY") && *std::getenv("DISPLAY");
-  vpImage<vpRGBa> view(settings.camera.height, settings.camera.width);
+  vpImage<vpRGBa> view(sc.camera.height, sc.camera.width);
   std::unique_ptr<vpDisplayX> window;
   std::unique_ptr<vpPlot> plot;
   if (display) {
     try {
       window = std::make_unique<vpDisplayX>(view, 0, 0, "visp-active: camera");
-      plot = std::make_unique<vpPlot>(2, 500, 500, static_cast<int>(settings.camera.width) + 20, 0, "visp-active");
+      plot = std::make_unique<vpPlot>(2, 500, 500, static_cast<int>(sc.camera.width) + 20, 0, "visp-active");
       plot->initGraph(0, 4);
       plot->initGraph(1, 4);
       plot->setTitle(0, "nu = |s - s*|");
@@ -277,7 +277,7 @@ int main(int argc, char **argv)
     std::shared_ptr<ImageSensor> sensor;
     std::unique_ptr<CaseSimulation> sim;
     try {
-      sensor = std::make_shared<ImageSensor>(settings, sc.points);
+      sensor = std::make_shared<ImageSensor>(settings, sc.camera, sc.points);
       sim = std::make_unique<CaseSimulation>(sc, c, sensor);
     } catch (const std::exception &e) {
       usage(e.what());
@@ -285,7 +285,7 @@ int main(int argc, char **argv)
     std::vector<vpImagePoint> desired;
     for (unsigned int i = 0; i < 4; ++i) {
       vpImagePoint p;
-      vpMeterPixelConversion::convertPoint(settings.camera.parameters(), sim->desiredFeatures()[2 * i],
+      vpMeterPixelConversion::convertPoint(sc.camera.parameters(), sim->desiredFeatures()[2 * i],
                                            sim->desiredFeatures()[2 * i + 1], p);
       desired.push_back(p);
     }

@@ -44,11 +44,15 @@ int main()
 
   // The arm, its joints solved for cMo0 with the target where visp-active puts it by default.
   const visp_active::RobotSettings arm;
+  const vpHomogeneousMatrix fMo = visp_active::Viper850Robot::defaultTarget();
   visp_active::Viper850Robot robot(
-      visp_active::Viper850Robot::solveJoints(arm.fMo, cMo0, visp_active::Viper850Robot::homeJoints()), arm.fMo,
+      visp_active::Viper850Robot::solveJoints(fMo, cMo0, visp_active::Viper850Robot::homeJoints()), fMo,
       arm.maxJointSpeed);
 
-  const visp_active::ServoSettings settings;
+  // The bounded excitation (the default, said here for the reader): the orbit that excites the
+  // observer, planned within the joint speeds, joint limits and singularities the arm reports.
+  visp_active::ServoSettings settings;
+  settings.excitation = visp_active::ExcitationMode::Bounded;
   visp_active::ActiveServo servo(desired, visp_active::ControlLaw::Active, visp_active::DepthSource::Observer,
                                  settings);
   double nu0 = 0, margin = 1e9;
@@ -69,10 +73,12 @@ int main()
     robot.move(settings.dt);
     robot.setVelocity(servo.command());
   }
-  const bool converged = !robot.stopped() && servo.nu() <= 1e-4 * nu0;
+  // converged, and the excitation was planned within the arm's bounds (its periods projected)
+  const bool converged = !robot.stopped() && servo.nu() <= 1e-4 * nu0 && servo.boundedPeriods() > 0;
   std::cout << "servo-viper850: nu " << nu0 << " -> " << servo.nu() << " (" << servo.nu() / nu0
             << " nu0), |z| -> " << (chiTrue(points, robot.cMo()) - servo.chiHat()).frobeniusNorm()
-            << ", smallest joint margin " << margin << " deg, robot " << robot.status()
+            << ", bounded excitation over " << servo.boundedPeriods() << " periods (" << servo.excitationFallbacks()
+            << " fell back), smallest joint margin " << margin << " deg, robot " << robot.status()
             << (robot.stopped() ? " (" + robot.message() + ")" : "") << ": "
             << (converged ? "converged" : "NOT converged") << "\n";
   return converged ? 0 : 1;

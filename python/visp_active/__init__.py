@@ -46,7 +46,8 @@ _HOME = {
         "square_corners", "square_side",
     ),
     "_robots": (
-        "FreeCamera", "Robot", "RobotKind", "RobotSettings", "UnreachablePose", "Viper850Robot", "make_robot",
+        "Afma6Robot", "ArmRobot", "FreeCamera", "Robot", "RobotKind", "RobotSettings", "UnreachablePose",
+        "Viper850Robot", "make_robot",
         "robot_kind_from_name", "robot_kind_name",
     ),
     "_vision": ("DetectorSettings", "ImageFaults", "ImageSensor", "ImageSettings", "ReplayLog",

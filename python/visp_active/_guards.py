@@ -23,8 +23,9 @@ import functools
 import sys
 
 GUARDED = ("CaseSimulation", "CaseLog", "ActiveServo", "Observer", "SwitchingPhases", "ActivationCriterion",
-           "FeatureSensor", "GeometricSensor", "ImageSensor", "Robot", "FreeCamera", "Viper850Robot",
-           "SequenceRecorder", "SequenceReplay", "ReplayLog", "TagTracker")
+           "TwistProjection", "OrbitExcitation", "FeatureSensor", "GeometricSensor", "ImageSensor", "Robot",
+           "FreeCamera", "ArmRobot", "Viper850Robot", "Afma6Robot", "SequenceRecorder", "SequenceReplay", "ReplayLog",
+           "TagTracker")
 
 # Not wrapped: what makes, pickles or describes an object without touching its C++ part.
 _UNWRAPPED = {"_address", "__init__", "__new__", "__getstate__", "__setstate__", "__doc__", "__module__", "__dict__",

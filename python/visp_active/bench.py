@@ -42,7 +42,7 @@ def image_loop(repeats: int = 5, duration: float = 3.0, rate: float = 60.0, sear
     config.image.search_window = search_window
     fps, in_window, shares = [], [], {"render": [], "detect": [], "control": []}
     for _ in range(repeats):
-        sensor = ImageSensor(config.image, config.scenario.points)
+        sensor = ImageSensor(config.image, config.scenario.camera, config.scenario.points)
         sim = CaseSimulation(config.scenario, Case.ACTIVE, sensor)
         start = time.perf_counter()
         sim.run()
@@ -56,7 +56,7 @@ def image_loop(repeats: int = 5, duration: float = 3.0, rate: float = 60.0, sear
         "fps": _summary(fps),
         "share": {k: statistics.median(v) for k, v in shares.items()},
         "found_in_window": statistics.median(in_window),
-        "resolution": [config.image.camera.width, config.image.camera.height],
+        "resolution": [config.scenario.camera.width, config.scenario.camera.height],
         "camera_rate": rate,
         "control_rate": 1 / config.scenario.dt,
     }
@@ -74,6 +74,26 @@ def step_vs_visp(repeats: int = 5) -> dict:
         visp += kernels.visp_ibvs_step_seconds(sc, STEPS, 1)
     return {"ours_s": _summary(ours), "visp_s": _summary(visp),
             "ratio": statistics.median(ours) / statistics.median(visp)}
+
+
+BOUNDED_STEPS = 1000  # the first second of the Viper's default run: the orbit within the joint box
+REFERENCE_VISP_STEP_S = 8.93e-6  # ViSP's vpServo step on the reference machine (docs/performance.md)
+
+
+def bounded_step(repeats: int = 5) -> dict:
+    """ActiveServo::update alone per bounded period (the orbit, the arm's bounds and the projection)
+    on the Viper 850's default scenario, beside ViSP's vpServo step in the same run (interleaved
+    repeats), and scaled to the reference machine by that step."""
+    from . import _bench as kernels
+
+    sc = load_config({"robot.kind": "viper850"}).scenario
+    bounded, visp = [], []
+    for _ in range(repeats):
+        bounded += kernels.bounded_period_seconds(sc, BOUNDED_STEPS, 1)
+        visp += kernels.visp_ibvs_step_seconds(Scenario(), STEPS, 1)
+    median, visp_median = statistics.median(bounded), statistics.median(visp)
+    return {"bounded_s": _summary(bounded), "visp_s": _summary(visp), "ratio": median / visp_median,
+            "at_reference_s": median * REFERENCE_VISP_STEP_S / visp_median}
 
 
 class BenchError(RuntimeError):
@@ -459,6 +479,7 @@ def run_all(repeats: int = 5, batch_scenarios: int = 100, mvtb_python: str | Non
     step only with ``mvtb_python``, its interpreter."""
     mvtb = mvtb_step_seconds(mvtb_python, repeats)  # first: a wrong interpreter fails before the long figures
     step = step_vs_visp(repeats)
+    bounded = bounded_step(repeats)
     loop = image_loop(repeats)
     loop_roi = image_loop(repeats, search_window=True)
     wall = paper_wall(repeats)
@@ -471,6 +492,7 @@ def run_all(repeats: int = 5, batch_scenarios: int = 100, mvtb_python: str | Non
     image = batch_image(min(repeats, 3), min(batch_scenarios, IMAGE_SCENARIOS))
     return {
         "step_ratio_vs_visp": step["ratio"],
+        "bounded_step_us": bounded["at_reference_s"] * 1e6,
         "step_speedup_vs_mvtb": None if mvtb is None else mvtb["median"] / step["ours_s"]["median"],
         "image_fps": loop["fps"]["median"],
         "image_fps_roi": loop_roi["fps"]["median"],
@@ -484,7 +506,7 @@ def run_all(repeats: int = 5, batch_scenarios: int = 100, mvtb_python: str | Non
         "summarize_4000_s": summary["wall_s"]["median"],
         "dask_efficiency": dask["efficiency"],
         "batch_runs_per_s_image": image["runs_per_s"]["median"],
-        "details": {"step": step, "mvtb_step_s": mvtb, "image_loop": loop, "image_loop_roi": loop_roi,
+        "details": {"step": step, "bounded_step": bounded, "mvtb_step_s": mvtb, "image_loop": loop, "image_loop_roi": loop_roi,
                     "paper_wall_s": wall, "paper_cli_wall_s": cli_wall, "import": imports,
                     "scaling_s": {str(n): v for n, v in scale.items()}, "batch": study,
                     "summarize": summary, "dask": dask, "batch_image": image},

@@ -21,7 +21,7 @@ from ._errors import say
 from .config import ConfigError
 from .experiment import MODES, PaperExperiment
 
-ROBOTS = ("free_camera", "viper850")
+ROBOTS = ("free_camera", "viper850", "afma6")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -140,6 +140,8 @@ def _run_bench(args) -> int:
     print(_row("(a) our case-1 step (us)", d["step"]["ours_s"], 1e6))
     print(_row("    ViSP vpServo 4-point IBVS step (us)", d["step"]["visp_s"], 1e6))
     print(f"    ratio ours / ViSP{figures['step_ratio_vs_visp']:>43.2f}")
+    print(_row("    a bounded period on the Viper 850, the servo alone (us)", d["bounded_step"]["bounded_s"], 1e6))
+    print(f"    at the reference machine's speed (x 8.93 us / ViSP's step){figures['bounded_step_us']:>4.1f}")
     print(_row("(b) machinevision-toolbox IBVS step (us)", d["mvtb_step_s"], 1e6))
     if figures["step_speedup_vs_mvtb"] is not None:
         print(f"    speed-up of ours{figures['step_speedup_vs_mvtb']:>44.0f}x")

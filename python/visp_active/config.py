@@ -132,6 +132,13 @@ def _joints(value: Any) -> np.ndarray:
     return np.radians(np.array([_number(v) for v in value], dtype=float))
 
 
+def _target(value: Any):
+    """[] for the arm's own target, else a pose [tx, ty, tz, rx, ry, rz]."""
+    if isinstance(value, list) and not value:
+        return None
+    return pose_from_list(value)
+
+
 def _degrees_per_second(value: Any) -> float:
     return math.radians(_number(value))
 
@@ -149,7 +156,7 @@ def _unless_nan(value: float) -> float | None:
 
 def _robot_kind(value: Any):
     if not isinstance(value, str):
-        raise ValueError(f"expected 'free_camera' or 'viper850', got {value!r}")
+        raise ValueError(f"expected 'free_camera', 'viper850' or 'afma6', got {_short(value)}")
     return robot_kind_from_name(value)
 
 
@@ -204,9 +211,10 @@ KEYS: dict[str, tuple[str, str, Callable[[Any], Any], Callable[[Any], Any]]] = {
     "robot.kind": ("scenario", "robot.kind", _robot_kind, robot_kind_name),
     "robot.max_translation_speed": ("scenario", "robot.max_translation_speed", _number, float),
     "robot.max_rotation_speed": ("scenario", "robot.max_rotation_speed", _number, float),
-    "robot.target": ("scenario", "robot.fMo", pose_from_list, _pose_to_list),
+    "robot.target": ("scenario", "robot.target", _target, lambda v: [] if v is None else _pose_to_list(v)),
     "robot.joints_deg": ("scenario", "robot.joints", _joints, lambda v: [float(x) for x in np.degrees(v)]),
     "robot.max_joint_speed_deg": ("scenario", "robot.max_joint_speed", _degrees_per_second, math.degrees),
+    "robot.max_prismatic_speed": ("scenario", "robot.max_prismatic_speed", _number, float),
     "tracking.lost_timeout": ("scenario", "lost_timeout", _number, float),
     "tracking.brake_rate": ("scenario", "brake_rate", _number, float),
     "tracking.max_latency": ("scenario", "max_latency", _number, float),
@@ -223,12 +231,12 @@ KEYS: dict[str, tuple[str, str, Callable[[Any], Any], Callable[[Any], Any]]] = {
     "limits.max_speed": ("scenario", "divergence_speed", _number, float),
     "limits.max_rotation_speed": ("scenario", "divergence_rotation_speed", _number, float),
     "limits.max_inverse_depth": ("scenario", "max_inverse_depth", _number, float),
-    "camera.width": ("image", "camera.width", _count, int),
-    "camera.height": ("image", "camera.height", _count, int),
-    "camera.px": ("image", "camera.px", _number, float),
-    "camera.py": ("image", "camera.py", _number, float),
-    "camera.u0": ("image", "camera.u0", _number, float),
-    "camera.v0": ("image", "camera.v0", _number, float),
+    "camera.width": ("scenario", "camera.width", _count, int),
+    "camera.height": ("scenario", "camera.height", _count, int),
+    "camera.px": ("scenario", "camera.px", _number, float),
+    "camera.py": ("scenario", "camera.py", _number, float),
+    "camera.u0": ("scenario", "camera.u0", _number, float),
+    "camera.v0": ("scenario", "camera.v0", _number, float),
     "camera.rate": ("image", "rate", _number, float),
     "camera.latency": ("scenario", "camera_latency", _number, float),
     "faults.noise_sigma": ("image", "faults.noise_sigma", _number, float),
@@ -280,7 +288,7 @@ class Config:
                 target, name = _path(image, KEYS[key][1])
                 setattr(target, name, value)
             try:
-                image.validate()
+                image.validate(self.scenario.camera)
             except ValueError as err:
                 raise ConfigError(f"{self.source}: {err}") from None
             if image.rate * self.scenario.dt > 1 + 1e-9:

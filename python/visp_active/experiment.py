@@ -76,7 +76,7 @@ class PaperExperiment:
         if self.mode == "image":
             from ._vision import ImageSensor
 
-            return ImageSensor(self.image, self.scenario.points)
+            return ImageSensor(self.image, self.scenario.camera, self.scenario.points)
         return None  # geometric: exact features at every step (late by camera.latency, CaseSimulation)
 
     def run(self, cases: Iterable[int] = CASES, progress: bool | None = None,
@@ -114,7 +114,7 @@ class PaperExperiment:
         from .recording import recording_header
 
         image = self.mode == "image"
-        header = recording_header(self.scenario, self.image.camera, self.image.rate if image else 0.0)
+        header = recording_header(self.scenario, self.scenario.camera, self.image.rate if image else 0.0)
         frames = SequenceRecorder.Frames.IMAGES if image else SequenceRecorder.Frames.CORNERS
         return SequenceRecorder(str(target.tmp / f"case{case}"), header, frames)
 
@@ -190,7 +190,7 @@ class PaperExperiment:
         """Camera paths of the cases around the target, and image paths of the four corners."""
         self._require()
         s_star, _ = self.scenario.project(self.scenario.cdMo)
-        return plots.trajectories(self.results, np.asarray(self.scenario.points), s_star, self.image.camera, path)
+        return plots.trajectories(self.results, np.asarray(self.scenario.points), s_star, self.scenario.camera, path)
 
     def frames(self, case: int = 1) -> dict[str, tuple[float, np.ndarray, np.ndarray | None]]:
         """The views of ``case`` at its first step, at the switch (case 1) and at its last step:
@@ -199,8 +199,8 @@ class PaperExperiment:
         r = self.results[case]
         from ._vision import TagScene
 
-        scene = TagScene(self.image.texture, float(2 * self.scenario.points[1][0]), self.image.camera)
-        cam = self.image.camera
+        scene = TagScene(self.image.texture, float(2 * self.scenario.points[1][0]), self.scenario.camera)
+        cam = self.scenario.camera
         picks = {"first": 0, "last": len(r.t) - 1}
         if r.t_switch is not None:  # the first sample at or after the switch (the last one, when the series stop before)
             picks["switch"] = min(int(np.searchsorted(r.t, r.t_switch)), len(r.t) - 1)
@@ -219,7 +219,7 @@ class PaperExperiment:
         """Writes frames/case<case>_<first|switch|last>.png with detected and desired corners drawn."""
         out = Path(out_dir) / "frames"
         out.mkdir(parents=True, exist_ok=True)
-        cam = self.image.camera
+        cam = self.scenario.camera
         s_star, _ = self.scenario.project(self.scenario.cdMo)
         desired = np.column_stack([cam.px * s_star[0::2] + cam.u0, cam.py * s_star[1::2] + cam.v0])
         paths = []
@@ -285,13 +285,13 @@ def _check_image_mode(scenario: Scenario, image) -> None:
     from ._vision import ImageSensor
 
     try:
-        ImageSensor(image, scenario.points)
+        ImageSensor(image, scenario.camera, scenario.points)
     except (RuntimeError, ValueError) as err:
         text = str(err)
         key = "target.points" if "target.points" in text else "target.texture"
         raise ValueError(text if text.startswith(key) else f"{key}: {text}") from None
     s_star, _ = scenario.project(scenario.cdMo)
-    cam = image.camera
+    cam = scenario.camera
     u, v = cam.px * s_star[0::2] + cam.u0, cam.py * s_star[1::2] + cam.v0
     if np.any(u < 0) or np.any(v < 0) or np.any(u > cam.width - 1) or np.any(v > cam.height - 1):
         raise ValueError(f"poses.desired: the tag is not inside the {cam.width}x{cam.height} image at the desired "

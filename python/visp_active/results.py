@@ -97,6 +97,8 @@ class CaseResult:
             "early_stop": m.early_stop,
             "converged": m.converged,
             "nu_monotone_after_norm": m.nu_monotone_after_norm,
+            "bounded_periods": m.bounded_periods,
+            "excitation_fallbacks": m.excitation_fallbacks,
             "robot": self.robot,
             "joint_margin_min_deg": None if self.min_joint_margin is None else math.degrees(self.min_joint_margin),
             "joint_margin_joint": self.min_margin_joint,

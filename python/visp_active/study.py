@@ -372,10 +372,11 @@ METRIC_FIELDS: dict[str, Callable[[Any], bool]] = {
     "nu_decay_rate": _real(), "joint_margin_min_deg": _real(),
     "joint_margin_joint": _whole(0, 5, optional=True), "frames": _whole(0, 2**63 - 1),
     "detections": _whole(0, 2**63 - 1), "robot": lambda v: v is None or _word(v),
+    "bounded_periods": _whole(0, 2**63 - 1), "excitation_fallbacks": _whole(0, 2**63 - 1),
 }
 FIELD_KINDS = {"name": "a name", "status": "a name", "message": f"a string of at most {MAX_MESSAGE} characters",
                "robot": "a name", "joint_margin_joint": "a joint index 0 to 5 or null", "frames": "a count",
-               "detections": "a count",
+               "detections": "a count", "bounded_periods": "a count", "excitation_fallbacks": "a count",
                **dict.fromkeys(("converged", "early_stop", "alignment_forced", "nu_monotone_after_norm"), "a boolean")}
 
 

@@ -2,11 +2,11 @@ find_package(GTest REQUIRED)
 
 # One test per class, linked with the modules it uses (TrueMotion.h, the exact camera motion of
 # the tests of the method, is a Scenario's).
-set(core_tests switching_phases)
+set(core_tests switching_phases twist_projection)
 set(simulation_tests
   sfm_model interaction_matrix observer second_order_ibvs norm_task alignment_task active_cost
-  activation_criterion active_servo scenario case_simulation case_metrics allocation_free free_camera
-  viper850_robot sequence)
+  activation_criterion orbit_excitation active_servo scenario case_simulation case_metrics allocation_free free_camera
+  viper850_robot afma6_robot sequence)
 set(vision_tests tag_scene tag_detector feature_sensor exclusive_use sequence_replay) # with simulation: the sensors compared
 
 function(visp_active_add_tests)

@@ -435,3 +435,160 @@ TEST(ActiveServo, MotionLimitsBoundTheRatesAndKeepMarginsFromFallingFast)
   bad.rates.resize(2, 6);
   EXPECT_THROW(servo.setMotionLimits(bad), std::invalid_argument);
 }
+
+namespace
+{
+/*! A box on the camera twist, |u_j| <= bound_j, as MotionLimits rates. */
+MotionLimits box(const double (&bound)[6])
+{
+  MotionLimits limits;
+  limits.rates.eye(6);
+  limits.rateBound.resize(6);
+  for (unsigned int j = 0; j < 6; ++j)
+    limits.rateBound[j] = bound[j];
+  return limits;
+}
+
+/*! J_nu at the servo's last period, from its features, estimates and error. */
+vpRowVector normJacobian(const ActiveServo &servo)
+{
+  const vpMatrix L = InteractionMatrix::compute(servo.features(), servo.chiHat());
+  return servo.error().t() * L / servo.nu();
+}
+} // namespace
+
+TEST(ActiveServo, TheBoundedExcitationKeepsTheMainTaskAndEveryBound)
+{
+  // ExcitationMode::Bounded (the default) on a camera whose twist is boxed tighter than the orbit
+  // asks: every command keeps the box, and while the main task alone fits in it, nu's commanded
+  // rate J_nu c is the unbounded law's, J_nu (u + dt u'): the excitation gives way, never the main
+  // task (TwistProjection's equality). Tolerance: the rounding of the 6 x 6 solves (1e-12 relative).
+  Scenario sc;
+  ASSERT_EQ(sc.excitation, ExcitationMode::Bounded) << "the default";
+  const double bound[6] = {0.15, 0.15, 0.3, 0.4, 0.4, 1.0};
+  vpColVector sStar, chiStar, s, chi;
+  desired(sc, sStar, chiStar);
+  ActiveServo servo(sStar, chiStar, ControlLaw::Active, DepthSource::Observer, sc);
+  FreeCamera camera(sc.cMo);
+  unsigned int projected = 0;
+  for (unsigned int k = 0; k < 1500; ++k) {
+    servo.setMotionLimits(box(bound));
+    sc.project(camera.cMo(), s, chi);
+    servo.update(s, k * sc.dt, camera.velocity());
+    const vpColVector &c = servo.command();
+    for (unsigned int j = 0; j < 6; ++j)
+      ASSERT_LE(std::abs(c[j]), bound[j] * (1 + 1e-12)) << "step " << k << ", component " << j;
+    if (servo.phase() == Phase::Norm && servo.active()) {
+      const vpRowVector J = normJacobian(servo);
+      const vpColVector unbounded = camera.velocity() + servo.acceleration() * sc.dt;
+      EXPECT_NEAR(J * c, J * unbounded, 1e-12 * (1 + std::abs(J * unbounded))) << "step " << k;
+      if ((unbounded - c).frobeniusNorm() > 1e-9)
+        ++projected;
+    }
+    camera.move(sc.dt);
+    camera.setVelocity(c);
+  }
+  EXPECT_GT(projected, 100u) << "the box bound the orbit";
+  EXPECT_EQ(servo.excitationFallbacks(), 0u);
+  EXPECT_GT(servo.boundedPeriods(), 100u);
+}
+
+TEST(ActiveServo, TheBoundedExcitationRunsAtTheLateralSpeedTheBoundsAllow)
+{
+  // Where the box binds, the excitation is bought where it excites: the projection gives up the
+  // rotation and v_z before the lateral speed (its weights), so the lateral speed reaches what the
+  // box lets an orbit along its direction reach (OrbitExcitation::reachableSpeed, within 10 %),
+  // where scaling the whole twist would leave it a fraction of that.
+  Scenario sc;
+  const double bound[6] = {0.15, 0.15, 0.3, 0.4, 0.4, 1.0};
+  vpColVector sStar, chiStar, s, chi;
+  desired(sc, sStar, chiStar);
+  ActiveServo servo(sStar, chiStar, ControlLaw::Active, DepthSource::Observer, sc);
+  FreeCamera camera(sc.cMo);
+  unsigned int checked = 0;
+  for (unsigned int k = 0; k < 400; ++k) {
+    servo.setMotionLimits(box(bound));
+    sc.project(camera.cMo(), s, chi);
+    servo.update(s, k * sc.dt, camera.velocity());
+    const vpColVector &c = servo.command();
+    if (k >= 300 && servo.active()) { // the orbit's speed reached (kOrbitRate 10 /s: 0.3 s)
+      EXPECT_GE(std::hypot(c[0], c[1]), 0.9 * servo.orbit().reachableSpeed()) << "step " << k;
+      ++checked;
+    }
+    camera.move(sc.dt);
+    camera.setVelocity(c);
+  }
+  EXPECT_GT(checked, 50u);
+}
+
+TEST(ActiveServo, WhenTheMainTaskAloneBreaksABoundThePeriodFallsBackAndIsCounted)
+{
+  // A box too tight for the main task itself (v_z within 1 mm/s while the servo must approach):
+  // the projection has no feasible point, so those periods are the gradient law's under the
+  // bounds of bound() (the whole twist scaled), the status stays ok, and they are counted.
+  Scenario sc;
+  const double bound[6] = {0.2, 0.2, 1e-3, 1, 1, 1};
+  vpColVector sStar, chiStar, s, chi;
+  desired(sc, sStar, chiStar);
+  ActiveServo servo(sStar, chiStar, ControlLaw::Active, DepthSource::Observer, sc);
+  FreeCamera camera(sc.cMo);
+  for (unsigned int k = 0; k < 600; ++k) {
+    servo.setMotionLimits(box(bound));
+    sc.project(camera.cMo(), s, chi);
+    servo.update(s, k * sc.dt, camera.velocity());
+    const vpColVector &c = servo.command();
+    for (unsigned int j = 0; j < 6; ++j)
+      ASSERT_LE(std::abs(c[j]), bound[j] * (1 + 1e-12)) << "step " << k << ", component " << j;
+    ASSERT_EQ(servo.status(), ServoStatus::Ok);
+    camera.move(sc.dt);
+    camera.setVelocity(c);
+  }
+  EXPECT_GT(servo.excitationFallbacks(), 100u);
+}
+
+TEST(ActiveServo, BelowNuSwitchTheFreedDirectionsGiveWayFirst)
+{
+  // The target moved by 1 cm after convergence: nu stays below nu_switch, the estimate is poor
+  // again, and law (3) regulates L's four dominant directions while the camera orbits in the two
+  // weakest. With the twist boxed tighter than the orbit, in either excitation, the command's
+  // part in the dominant directions is the unbounded law's: the orbit gives way, not the main
+  // task (the whole twist scaled would slow it). Tolerance: the rounding of the eigenvectors
+  // (1e-9 relative).
+  for (ExcitationMode mode : {ExcitationMode::Bounded, ExcitationMode::Gradient}) {
+    Scenario sc;
+    sc.excitation = mode;
+    sc.displacement[0] = 0.01;
+    sc.displacementTime = 6;
+    const double bound[6] = {0.05, 0.05, 0.2, 0.3, 0.3, 0.3};
+    vpColVector sStar, chiStar, s, chi;
+    desired(sc, sStar, chiStar);
+    ActiveServo servo(sStar, chiStar, ControlLaw::Active, DepthSource::Observer, sc);
+    FreeCamera camera(sc.cMo);
+    unsigned int orbiting = 0, bounded = 0;
+    vpMatrix P, dominant;
+    vpHomogeneousMatrix seen;
+    for (unsigned int k = 0; k < 7500; ++k) {
+      if (k >= 6000)
+        servo.setMotionLimits(box(bound));
+      sc.seenFrom(camera.cMo(), k * sc.dt, seen);
+      sc.project(seen, s, chi);
+      servo.update(s, k * sc.dt, camera.velocity());
+      const vpColVector &c = servo.command();
+      if (k >= 6000 && servo.phase() == Phase::Classical && servo.active()) {
+        ++orbiting;
+        const vpMatrix L = InteractionMatrix::compute(servo.features(), servo.chiHat());
+        SecondOrderIbvs::freedProjector(L, 2, P, dominant);
+        const vpColVector unbounded = camera.velocity() + servo.acceleration() * sc.dt;
+        const vpColVector mainC = dominant * c, mainU = dominant * unbounded;
+        for (unsigned int i = 0; i < 4; ++i)
+          EXPECT_NEAR(mainC[i], mainU[i], 1e-9 * (1 + mainU.frobeniusNorm())) << excitationModeName(mode) << " step " << k;
+        if ((unbounded - c).frobeniusNorm() > 1e-9)
+          ++bounded;
+      }
+      camera.move(sc.dt);
+      camera.setVelocity(c);
+    }
+    EXPECT_GT(orbiting, 50u) << excitationModeName(mode) << ": the orbit ran below nu_switch";
+    EXPECT_GT(bounded, 20u) << excitationModeName(mode) << ": the box bound it";
+  }
+}

@@ -73,6 +73,7 @@ TEST(CaseSimulation, SwirlOutrunningExplicitEulerIsWhatTheLimiterStops)
   // completes. The limiter hands the swirl to the alignment law and the 1 ms run completes; so
   // does the swirl penalty of the cost alone (active.k_e), which keeps e from turning that fast.
   Scenario sc;
+  sc.excitation = ExcitationMode::Gradient; // the limiter is the gradient law's stabiliser
   sc.cMo = Scenario::poseFromDegrees(0.02, 0.05, 0.8, -20, 5, -30);
   sc.alignWhenInactive = false;
   sc.swirlLimit = 0;
@@ -94,9 +95,12 @@ TEST(CaseSimulation, SwirlOutrunningExplicitEulerIsWhatTheLimiterStops)
 
 TEST(CaseSimulation, AlignmentPhaseRunsAndEndsOnItsBetaTest)
 {
-  // The default scenario: law (4) is left when the optimisation ends, the alignment phase runs,
-  // and law (3) takes over on |e_perp| <= (rho + beta) |e'|, which failed the step before.
+  // The default scenario with the gradient excitation, whose null space leaves e' free to turn:
+  // law (4) is left when the optimisation ends, the alignment phase runs, and law (3) takes over
+  // on |e_perp| <= (rho + beta) |e'|, which failed the step before. (The bounded excitation holds
+  // e' along e in the norm phase already: its alignment phase is short.)
   Scenario sc;
+  sc.excitation = ExcitationMode::Gradient;
   CaseSimulation sim(sc, Case::Active);
   const CaseLog &log = sim.run();
   ASSERT_EQ(log.status, "completed");
@@ -120,10 +124,11 @@ TEST(CaseSimulation, AlignmentPhaseRunsAndEndsOnItsBetaTest)
 
 TEST(CaseSimulation, PureRotationAboutTheOpticalAxisIsSeeded)
 {
-  // Symmetric pose: without the seed the ascent never leaves v_lateral = 0 and the estimate barely
-  // moves while law (4) runs (the orbits of law (3) then excite it, below nu_switch); with it the
-  // observer converges within the norm phase.
+  // Symmetric pose: without the seed the gradient ascent never leaves v_lateral = 0 and the
+  // estimate barely moves while law (4) runs (the orbits of law (3) then excite it, below
+  // nu_switch); with it the observer converges within the norm phase.
   Scenario sc;
+  sc.excitation = ExcitationMode::Gradient;
   sc.cMo = Scenario::poseFromDegrees(0, 0, 0.6, 0, 0, 45);
   sc.seed = 0;
   CaseSimulation stuck(sc, Case::Active);

@@ -41,14 +41,14 @@ TEST(ExclusiveUse, FourThreadsRunTheirOwnSimulationsAsSequentialRunsWould)
   std::vector<std::vector<double>> alone(4), together(4);
   for (unsigned int i = 0; i < 4; ++i) {
     const Scenario sc = shortScenario(i);
-    CaseSimulation sim(sc, Case::Active, std::make_shared<ImageSensor>(imageSettings(), sc.points));
+    CaseSimulation sim(sc, Case::Active, std::make_shared<ImageSensor>(imageSettings(), sc.camera, sc.points));
     alone[i] = sim.run().u;
   }
   std::vector<std::thread> threads;
   for (unsigned int i = 0; i < 4; ++i)
     threads.emplace_back([i, &together] {
       const Scenario sc = shortScenario(i);
-      CaseSimulation sim(sc, Case::Active, std::make_shared<ImageSensor>(imageSettings(), sc.points));
+      CaseSimulation sim(sc, Case::Active, std::make_shared<ImageSensor>(imageSettings(), sc.camera, sc.points));
       together[i] = sim.run().u;
     });
   for (std::thread &t : threads)
@@ -60,7 +60,7 @@ TEST(ExclusiveUse, FourThreadsRunTheirOwnSimulationsAsSequentialRunsWould)
 TEST(ExclusiveUse, TwoSimulationsSharingASensorRefuseEachOther)
 {
   const Scenario sc = shortScenario(0);
-  auto sensor = std::make_shared<ImageSensor>(imageSettings(), sc.points);
+  auto sensor = std::make_shared<ImageSensor>(imageSettings(), sc.camera, sc.points);
   std::atomic<int> refused{0}, completed{0};
   std::vector<std::thread> threads;
   for (unsigned int i = 0; i < 4; ++i)

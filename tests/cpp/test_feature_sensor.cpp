@@ -112,7 +112,7 @@ TEST(ImageSensor, SearchesThePredictedWindowFirst)
 {
   Scenario sc;
   sc.duration = 0.5;
-  auto windowed = std::make_shared<ImageSensor>(imageSettings(), sc.points);
+  auto windowed = std::make_shared<ImageSensor>(imageSettings(), sc.camera, sc.points);
   CaseSimulation(sc, Case::Active, windowed).run();
   // every frame but the first, which has no prediction, is found in its window
   EXPECT_EQ(windowed->detections(), windowed->frames());
@@ -120,7 +120,7 @@ TEST(ImageSensor, SearchesThePredictedWindowFirst)
 
   ImageSettings settings = imageSettings();
   settings.searchWindow = false;
-  auto whole = std::make_shared<ImageSensor>(settings, sc.points);
+  auto whole = std::make_shared<ImageSensor>(settings, sc.camera, sc.points);
   CaseSimulation(sc, Case::Active, whole).run();
   EXPECT_EQ(whole->detections(), whole->frames());
   EXPECT_EQ(whole->windowDetections(), 0u);
@@ -129,7 +129,7 @@ TEST(ImageSensor, SearchesThePredictedWindowFirst)
 TEST(ImageSensor, WrongPredictionFallsBackToTheWholeImage)
 {
   const Scenario sc;
-  ImageSensor sensor(imageSettings(), sc.points);
+  ImageSensor sensor(imageSettings(), sc.camera, sc.points);
   vpColVector s, chi;
   sc.project(sc.cMo, s, chi);
   vpColVector elsewhere = s;
@@ -153,7 +153,7 @@ TEST(ImageSensor, WindowDecimationFollowsThePredictedCells)
 {
   const Scenario sc;
   ImageSettings settings = imageSettings();
-  ImageSensor sensor(settings, sc.points);
+  ImageSensor sensor(settings, sc.camera, sc.points);
   vpColVector s, chi;
   sc.project(Scenario::poseFromDegrees(0, 0, 0.3, 0, 0, 0), s, chi); // 267-px square, 33-px cells
   sensor.predict(s);
@@ -164,7 +164,7 @@ TEST(ImageSensor, WindowDecimationFollowsThePredictedCells)
   sensor.predict(s);
   EXPECT_EQ(sensor.windowDecimation(), 1.0);
   settings.detector.decimation = 2;
-  ImageSensor coarse(settings, sc.points);
+  ImageSensor coarse(settings, sc.camera, sc.points);
   coarse.predict(s);
   EXPECT_EQ(coarse.windowDecimation(), 2.0) << "never finer than detector.decimation";
 }
@@ -174,7 +174,7 @@ TEST(ImageSensor, BlurWiderThanTheImageIsRefused)
   ImageSettings settings = imageSettings();
   settings.faults.blurSigma = 85;
   try {
-    settings.validate();
+    settings.validate(CameraSettings());
     FAIL() << "blur_sigma 85 accepted at 640x480";
   } catch (const std::invalid_argument &err) {
     EXPECT_NE(std::string(err.what()).find("faults.blur_sigma"), std::string::npos) << err.what();

@@ -102,7 +102,7 @@ TEST(SequenceReplay, AnImageRunAt30HzReplaysItsImagesToTheSameEstimates)
   settings.faults.noiseSigma = 2;
   settings.dropRate = 0.1; // a few frames lost: not in the recording
   settings.faults.seed = 5; // (seed 1 drops none of the first 75 frames)
-  auto sensor = std::make_shared<ImageSensor>(settings, sc.points);
+  auto sensor = std::make_shared<ImageSensor>(settings, sc.camera, sc.points);
   const fs::path dir = freshFolder("test_replay", "image");
   auto recorder =
       std::make_shared<SequenceRecorder>(dir.string(), headerOf(sc, 30), SequenceRecorder::Frames::Images);

@@ -4,6 +4,7 @@
 
 #include <visp3/core/vpExponentialMap.h>
 #include <visp3/core/vpMath.h>
+#include <visp3/robot/vpRobot.h>
 
 #include <visp_active/simulation/Scenario.h>
 #include <visp_active/robots/Viper850Robot.h>
@@ -15,8 +16,8 @@ namespace
 Viper850Robot atDefaultInitialPose(double maxJointSpeed = vpMath::rad(40))
 {
   const Scenario sc;
-  return Viper850Robot(Viper850Robot::solveJoints(sc.robot.fMo, sc.cMo, Viper850Robot::homeJoints()),
-                       sc.robot.fMo, maxJointSpeed);
+  return Viper850Robot(Viper850Robot::solveJoints(Viper850Robot::defaultTarget(), sc.cMo, Viper850Robot::homeJoints()),
+                       Viper850Robot::defaultTarget(), maxJointSpeed);
 }
 
 /*! The camera twist that moves a pose A to B in time h: log(A B^-1) / h in the camera frame at A. */
@@ -79,7 +80,7 @@ TEST(Viper850Robot, StopsAtAJointLimitNamingTheJoint)
   const Scenario sc;
   vpColVector q = Viper850Robot::homeJoints();
   q[4] = vpMath::rad(119.9); // joint 5, 0.1 deg below its 120 deg limit
-  Viper850Robot robot(q, sc.robot.fMo, vpMath::rad(40));
+  Viper850Robot robot(q, Viper850Robot::defaultTarget(), vpMath::rad(40));
   EXPECT_NEAR(vpMath::deg(robot.jointMargins()[4]), 0.1, 1e-9);
   vpColVector u(6, 0.0);
   u[3] = 0.3; // a rotation of the camera; its sign chosen so that joint 5 turns towards its limit
@@ -100,10 +101,10 @@ TEST(Viper850Robot, RejectsSingularAndOutOfRangeConfigurations)
   const Scenario sc;
   vpColVector q = Viper850Robot::homeJoints();
   q[4] = vpMath::rad(3); // |sin q5| < 0.1: the wrist singularity
-  EXPECT_THROW(Viper850Robot(q, sc.robot.fMo, 1), std::invalid_argument);
+  EXPECT_THROW(Viper850Robot(q, Viper850Robot::defaultTarget(), 1), std::invalid_argument);
   q[4] = vpMath::rad(130); // beyond joint 5's 120 deg
-  EXPECT_THROW(Viper850Robot(q, sc.robot.fMo, 1), std::invalid_argument);
-  EXPECT_THROW(Viper850Robot::solveJoints(sc.robot.fMo, Scenario::poseFromDegrees(0, 0, 3, 0, 0, 0),
+  EXPECT_THROW(Viper850Robot(q, Viper850Robot::defaultTarget(), 1), std::invalid_argument);
+  EXPECT_THROW(Viper850Robot::solveJoints(Viper850Robot::defaultTarget(), Scenario::poseFromDegrees(0, 0, 3, 0, 0, 0),
                                           Viper850Robot::homeJoints()),
                std::invalid_argument)
       << "3 m away is out of reach";
@@ -124,7 +125,7 @@ TEST(Viper850Robot, MotionLimitsAreTheJointRatesAndTheMarginsWithTheirDerivative
   q[4] = 0.5;
   q[5] = 0.7;
   const double speed = vpMath::rad(40);
-  Viper850Robot robot(q, sc.robot.fMo, speed);
+  Viper850Robot robot(q, Viper850Robot::defaultTarget(), speed);
   MotionLimits limits;
   ASSERT_TRUE(robot.motionLimits(limits));
   ASSERT_NO_THROW(limits.validate());
@@ -141,8 +142,8 @@ TEST(Viper850Robot, MotionLimitsAreTheJointRatesAndTheMarginsWithTheirDerivative
   }
   const double h = 1e-6;
   MotionLimits ahead, behind;
-  Viper850Robot(q + qDot * h, sc.robot.fMo, speed).motionLimits(ahead);
-  Viper850Robot(q - qDot * h, sc.robot.fMo, speed).motionLimits(behind);
+  Viper850Robot(q + qDot * h, Viper850Robot::defaultTarget(), speed).motionLimits(ahead);
+  Viper850Robot(q - qDot * h, Viper850Robot::defaultTarget(), speed).motionLimits(behind);
   const vpColVector rates = limits.marginRates * u;
   for (unsigned int k = 0; k < 9; ++k) {
     EXPECT_NEAR(rates[k], (ahead.margins[k] - behind.margins[k]) / (2 * h), 1e-7) << "margin " << k;
@@ -152,4 +153,36 @@ TEST(Viper850Robot, MotionLimitsAreTheJointRatesAndTheMarginsWithTheirDerivative
   for (unsigned int j = 0; j < 6; ++j)
     EXPECT_NEAR(limits.margins[j], robot.jointMargins()[j], 1e-12);
   EXPECT_NEAR(limits.margins[6], std::sin(0.5) - 0.1, 1e-12);
+}
+
+TEST(Viper850Robot, PerAxisBoundsComeBeforeTheJointsAsInViSP)
+{
+  // vpSimulatorViper850: the camera twist saturated per axis (vpRobot::saturateVelocities, ViSP's
+  // 0.2 m/s and 0.7 rad/s), then the joint speeds; and the servo sees both in MotionLimits.
+  const Scenario sc;
+  Viper850Robot robot(Viper850Robot::solveJoints(Viper850Robot::defaultTarget(), sc.cMo, Viper850Robot::homeJoints()),
+                      Viper850Robot::defaultTarget(), vpMath::rad(40), 0.2, 0.7);
+  vpColVector u(6);
+  const double v[6] = {0.4, -0.1, 0.05, 0.2, 0.1, -0.3};
+  for (unsigned int j = 0; j < 6; ++j)
+    u[j] = v[j];
+  robot.setVelocity(u);
+  vpColVector vMax(6, 0.2);
+  for (unsigned int j = 3; j < 6; ++j)
+    vMax[j] = 0.7;
+  const vpColVector axes = vpRobot::saturateVelocities(u, vMax);
+  double scale = 1; // then the joints, one scale for all
+  for (unsigned int j = 0; j < 6; ++j)
+    EXPECT_LE(std::abs(robot.jointVelocities()[j]), vpMath::rad(40) * (1 + 1e-12));
+  scale = robot.velocity()[0] / axes[0];
+  EXPECT_LE(scale, 1 + 1e-12);
+  for (unsigned int j = 0; j < 6; ++j)
+    EXPECT_NEAR(robot.velocity()[j], scale * axes[j], 1e-12) << j;
+  MotionLimits limits;
+  ASSERT_TRUE(robot.motionLimits(limits));
+  ASSERT_EQ(limits.rates.getRows(), 12u);
+  for (unsigned int j = 0; j < 6; ++j) {
+    EXPECT_EQ(limits.rates[6 + j][j], 1);
+    EXPECT_EQ(limits.rateBound[6 + j], vMax[j]);
+  }
 }

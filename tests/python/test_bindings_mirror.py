@@ -311,10 +311,10 @@ def test_an_image_sensor_shows_its_corners_and_window():
     from visp_active.config import load_config
 
     config = load_config(mode="image")
-    sensor = va.ImageSensor(config.image, config.scenario.points)
+    sensor = va.ImageSensor(config.image, config.scenario.camera, config.scenario.points)
     s = sensor.measure(config.scenario.cMo)
     assert s is not None and sensor.corners.shape == (4, 2)
-    cam = config.image.camera
+    cam = config.scenario.camera
     np.testing.assert_allclose(sensor.corners[:, 0], cam.px * s[0::2] + cam.u0)  # the same corners, in pixels
     assert sensor.window is None
     sensor.predict(s)

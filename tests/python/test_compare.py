@@ -13,22 +13,22 @@ from visp_active import _io
 from visp_active.cli import main
 
 BOX = {"low": [-0.05, -0.05, 0.55, -20, -20, -45], "high": [0.05, 0.05, 0.8, 20, 20, 45]}
-CASES = [1, 2]  # case 1 uses active.k_d (the setting changed), case 2 does not: its pairs are all equal
+CASES = [1, 2]  # case 1 uses active.orbit_speed (the setting changed), case 2 does not: its pairs are all equal
 
 
-def _spec(k_d=4.0, **study):
+def _spec(orbit=0.8, **study):
     """2 draws crossed with a grid of 2 (4 scenarios), 2.5 s each: a second of running in all."""
     return {"study": {"scenarios": 2, "seed": 5, "cases": CASES, **study},
-            "base": {"simulation.duration": 2.5, "active.k_d": k_d},
+            "base": {"simulation.duration": 2.5, "active.orbit_speed": orbit},
             "vary": {"poses.initial": BOX, "observer.chi_hat0": {"grid": [0.8, 1.5]}}}
 
 
 @pytest.fixture(scope="module")
 def studies(tmp_path_factory):
-    """Study A (active.k_d 4) and study B (k_d 3) over the same draws, run once for the module."""
+    """Study A (active.orbit_speed 0.8) and study B (0.6) over the same draws, run once for the module."""
     root = tmp_path_factory.mktemp("compare")
-    a = Study.from_spec(_spec(4.0)).run(out=root / "a", workers=1)
-    b = Study.from_spec(_spec(3.0)).run(out=root / "b", workers=1)
+    a = Study.from_spec(_spec(0.8)).run(out=root / "a", workers=1)
+    b = Study.from_spec(_spec(0.6)).run(out=root / "b", workers=1)
     return root, a, b
 
 
@@ -64,7 +64,7 @@ def test_a_scenarios_pair_is_the_ratio_of_its_two_records(studies, compared):
                 checked += 1
     assert checked >= 4 * len(CASES), "the pairs checked must include every row of one metric"
     case2 = table[table["case"] == 2]
-    assert (case2["z_final_ratio"] == 1.0).all(), "case 2 does not use active.k_d: B equals A"
+    assert (case2["z_final_ratio"] == 1.0).all(), "case 2 does not use active.orbit_speed: B equals A"
     assert (table[table["case"] == 1]["z_final_ratio"] != 1.0).any(), "case 1 does: the setting changed something"
 
 
@@ -73,7 +73,7 @@ def test_compare_json_summarises_the_table(studies, compared):
     doc = json.loads((compared / "compare.json").read_text())
     table = pd.read_parquet(compared / "compare.parquet")
     assert doc["a"]["spec_hash"] == a.spec.hash() and doc["b"]["spec_hash"] == b.spec.hash()
-    assert doc["differences"] == {"active.k_d": {"a": 4.0, "b": 3.0}}
+    assert doc["differences"] == {"active.orbit_speed": {"a": 0.8, "b": 0.6}}
     assert doc["matched"] == 4 and doc["scenarios"] == 4 and doc["cases"] == CASES and doc["by"] == "observer.chi_hat0"
     for case in CASES:
         g = table[table["case"] == case]
@@ -137,7 +137,7 @@ def test_a_partial_side_is_matched_on_the_scenarios_done_in_both(studies, tmp_pa
 
 def test_the_cases_of_both_are_compared(studies):
     _, a, _ = studies
-    b = Study.from_spec(_spec(3.0, cases=[1])).run(workers=1)  # in memory, case 1 alone
+    b = Study.from_spec(_spec(0.6, cases=[1])).run(workers=1)  # in memory, case 1 alone
     comparison = a.compare(b)
     assert comparison.cases == [1] and list(comparison.summary["per_case"]) == ["1"]
     assert set(comparison.table["case"]) == {1} and len(comparison.table) == 4
@@ -153,19 +153,19 @@ def _study_folder(path, spec: dict):
 
 
 @pytest.mark.parametrize("other, message", [
-    (_spec(3.0, seed=6), "not the same scenario draws: study.seed is 5 in"),
-    (_spec(3.0, scenarios=3), "not the same scenario draws: study.scenarios is 2 in"),
-    (_spec(3.0, mode="image"), "not the same scenario draws: study.mode is 'geometric' in"),
-    ({**_spec(3.0), "vary": {"poses.initial": BOX, "observer.chi_hat0": {"grid": [0.8, 1.6]}}},
+    (_spec(0.6, seed=6), "not the same scenario draws: study.seed is 5 in"),
+    (_spec(0.6, scenarios=3), "not the same scenario draws: study.scenarios is 2 in"),
+    (_spec(0.6, mode="image"), "not the same scenario draws: study.mode is 'geometric' in"),
+    ({**_spec(0.6), "vary": {"poses.initial": BOX, "observer.chi_hat0": {"grid": [0.8, 1.6]}}},
      "[vary] 'observer.chi_hat0' is {'grid': [0.8, 1.5]} in"),
-    ({**_spec(3.0), "vary": {"poses.initial": BOX, "observer.chi_hat0": {"grid": [0.8, 1.5]},
+    ({**_spec(0.6), "vary": {"poses.initial": BOX, "observer.chi_hat0": {"grid": [0.8, 1.5]},
                              "observer.alpha": {"values": [300.0, 500.0]}}},
      "[vary] 'observer.alpha' is 'not varied' in"),
-    (_spec(4.0, series=[0]), "the same settings"),  # the series kept do not change a run
-    ({**_spec(3.0), "base": {"active.k_d": 4.0, "simulation.duration": 2.5, "observer.d": 1.0}},
+    (_spec(0.8, series=[0]), "the same settings"),  # the series kept do not change a run
+    ({**_spec(0.6), "base": {"active.orbit_speed": 0.8, "simulation.duration": 2.5, "observer.d": 1.0}},
      "the same settings"),  # observer.d = 1.0 is data/paper.toml's value: not a change
-    (_spec(3.0, cases=[3]), "no case in common"),
-    (_spec(3.0), "no scenario is done in both (4 and 0 of 4 done)"),
+    (_spec(0.6, cases=[3]), "no case in common"),
+    (_spec(0.6), "no scenario is done in both (4 and 0 of 4 done)"),
 ])
 def test_studies_that_cannot_be_paired_are_refused_in_one_line(studies, tmp_path, capsys, other, message):
     root, _, _ = studies
@@ -232,7 +232,7 @@ def test_the_figure_has_no_clipped_text(studies, tmp_path, by):
         assert [t.get_text() for t in fig.legends[0].get_texts()] == ["0.8: 2", "1.5: 2"]
     row = 2 * CASES.index(2)
     texts = [t.get_text() for ax in axes[row:row + 2] for t in ax.texts]
-    assert texts == ["B = A in all 4"] * 2, "case 2 does not use active.k_d: said on its panels"
+    assert texts == ["B = A in all 4"] * 2, "case 2 does not use active.orbit_speed: said on its panels"
 
 
 def test_the_report_is_well_formed_and_self_contained_and_opens_in_a_browser(compared, tmp_path):
@@ -242,4 +242,4 @@ def test_the_report_is_well_formed_and_self_contained_and_opens_in_a_browser(com
     assert dom.sections == page.sections and [len(t) for t in dom.tables] == [len(t) for t in page.tables]
     assert shows(screenshot, page.images[0]), "the browser drew the figure"
     text = (compared / "report.html").read_text()
-    assert "active.k_d" in text and "median B / A [95 %]" in text
+    assert "active.orbit_speed" in text and "median B / A [95 %]" in text

@@ -53,6 +53,23 @@ def test_the_estimate_recovers_within_1_5_s_for_at_least_5_of_the_6_displacement
     assert sum(t is not None and t <= 1.5 for t in times.values()) >= 5, times
 
 
+def test_the_held_out_move_converges_again_without_a_speed_burst():
+    """The move of the arm issue's review that the gradient excitation never recovered from (nu
+    0.8 nu0 at 16 s, speeds of 4.9 m/s after it): with the bounded excitation the main task is a
+    constraint of the projection and the orbit's speed is bounded, so case 1 converges again
+    (under the claims' 1e-4 nu0), its estimate recovers within 1.5 s and its peak speed after the
+    move is at most 1.5 times its peak before (the issue's bounds)."""
+    config = load_config({"target.displacement": [0.0, -0.03, -0.04], "target.displacement_time": 6.0,
+                          "simulation.duration": 16.0})
+    exp = PaperExperiment(config.scenario).run(cases=[1], progress=False)
+    r = exp.results[1]
+    assert r.status == "completed" and r.nu[-1] <= 1e-4 * r.nu[0], r.nu[-1] / r.nu[0]
+    _, t_fall = _after_the_jump(r)
+    assert t_fall is not None and t_fall <= 1.5, t_fall
+    speed, after = np.linalg.norm(r.u[:, :3], axis=1), r.t >= 6.0
+    assert speed[after].max() <= 1.5 * speed[~after].max(), (speed[~after].max(), speed[after].max())
+
+
 def test_displacement_keys(tmp_path):
     path = tmp_path / "moved.toml"
     path.write_text("[target]\ndisplacement = [0.0, 0.0, 0.1]\ndisplacement_time = 6.0\n")

@@ -12,10 +12,7 @@ POSES = claim_poses()
 # Measured, not hidden: at poses that start near the goal (nu0 about 0.1) with a 40 % depth
 # error the active motion, made while the estimate is still poor, leaks into nu through
 # J_nu(chi) - J_nu(chi_hat) and delays its decrease (see docs/method.md). strict: a fix shows up.
-KNOWN_FAILURES = {
-    (10, "fast_servo"): "nu0 = 0.106 with a 40 % depth error: the active motion leaks into nu, t1 / t4 = 1.29",
-    (14, "fast_servo"): "nu0 = 0.106 with a 40 % depth error: the active motion leaks into nu, t1 / t4 = 1.26",
-}
+KNOWN_FAILURES: dict[tuple[int, str], str] = {}  # (pose, claim) -> why it fails: a strict xfail, so a fix shows
 
 
 def test_default_scenario_meets_every_claim(paper):

@@ -151,12 +151,12 @@ def test_bad_image_settings_are_rejected(tmp_path):
     settings = ImageSettings()
     settings.texture = str(tmp_path / "missing.png")
     with pytest.raises(RuntimeError, match="missing.png"):
-        ImageSensor(settings, Scenario().points)
+        ImageSensor(settings, Scenario().camera, Scenario().points)
     square = Scenario()
     square.points = np.array([[0, 0, 0], [0.1, 0, 0], [0, 0.1, 0], [0.1, 0.1, 0.0]])
     settings.texture = default_texture()
     with pytest.raises(ValueError, match="target.points"):
-        ImageSensor(settings, square.points)
+        ImageSensor(settings, square.camera, square.points)
 
 
 def test_benchmark_loops_take_each_search_path():

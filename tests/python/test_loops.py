@@ -16,7 +16,8 @@ POSES = claim_poses()
 def _late_camera_loop(pose, honest: bool, latency=0.033, rate=60.0, duration=5.0):
     """Case 1 in a Python loop: exact features exposed at 60 Hz, given to the servo `latency` later,
     stamped with their exposure time (honest) or with their arrival (the stamp ignored). Returns
-    the final nu / nu0 and the servo's status (NaN when a point went behind the camera)."""
+    the final nu / nu0 (NaN when a point went behind the camera), the final depth error
+    |chi - chi_hat| / |chi| and the servo's status."""
     sc = load_config(initial_pose=pose).scenario
     s_star, chi_star = sc.project(sc.cdMo)
     servo = ActiveServo(s_star, chi_star, ControlLaw.ACTIVE, DepthSource.OBSERVER, sc)
@@ -26,9 +27,9 @@ def _late_camera_loop(pose, honest: bool, latency=0.033, rate=60.0, duration=5.0
     for k in range(round(duration / sc.dt) + 1):
         t = k * sc.dt
         try:
-            s, _ = sc.project(camera.cMo)
+            s, chi = sc.project(camera.cMo)
         except ValueError:  # behind the camera: the run left physics
-            return float("nan"), servo.status
+            return float("nan"), float("nan"), servo.status
         nu0 = nu0 or float(np.linalg.norm(s - s_star))
         if k == 0 or np.floor(t * rate + 1e-9) > np.floor((t - sc.dt) * rate + 1e-9):
             pending.append((t, s))
@@ -39,18 +40,20 @@ def _late_camera_loop(pose, honest: bool, latency=0.033, rate=60.0, duration=5.0
             servo.update(camera.velocity)
         camera.move(sc.dt)
         camera.set_velocity(servo.command)
-    return float(np.linalg.norm(s - s_star)) / nu0, servo.status
+    z = float(np.linalg.norm(chi - servo.chi_hat) / np.linalg.norm(chi))
+    return float(np.linalg.norm(s - s_star)) / nu0, z, servo.status
 
 
 @pytest.mark.parametrize("index", [0, 2, 5])
 def test_a_late_frame_is_used_at_its_stamp_and_ignoring_the_stamp_does_worse(index):
-    """33 ms late at 60 Hz: used at its exposure time the servo converges; taken as current (the
-    stamp ignored) the innovation is compared with the wrong prediction and case 1 diverges (measured
-    at the first 8 claim poses: every one, a point behind the camera or the servo's own divergence)."""
-    honest, status = _late_camera_loop(POSES[index], honest=True)
+    """33 ms late at 60 Hz: used at its exposure time the servo converges and so does the estimate;
+    taken as current (the stamp ignored) the innovation is compared with the wrong prediction and
+    the estimate ends biased: measured 20 to 130 times the honest final depth error at the first 8
+    claim poses (with the gradient excitation, case 1 diverged at each of them)."""
+    honest, z_honest, status = _late_camera_loop(POSES[index], honest=True)
     assert status == ServoStatus.OK and honest < 1e-2, honest  # 1 % of nu0 within the 5 s run (case 4: 3.3 s)
-    ignored, status = _late_camera_loop(POSES[index], honest=False)
-    assert not ignored < 1e-2 or status == ServoStatus.DIVERGED, ignored
+    ignored, z_ignored, status = _late_camera_loop(POSES[index], honest=False)
+    assert status == ServoStatus.DIVERGED or not ignored < 1e-2 or z_ignored > 10 * z_honest, (z_ignored, z_honest)
 
 
 @pytest.fixture(scope="module")
@@ -97,7 +100,9 @@ def test_on_the_viper_the_criterion_sees_the_error_the_observer_has():
     Phi = integral of sqrt(alpha) sigma_i, the criterion before, predicts 1 % left at 2.22 s while
     12.7 % is: the indicator then says 12.3 %. Tolerance: the linearisation (f_u's curvature and
     chi's own motion over a 40 % initial error), measured 0.017 at most while the norm law runs."""
-    config = load_config({"robot.kind": "viper850"}, initial_pose=[-0.0251, 0.04, 0.7199, -7.3298, -1.944, 8.7201])
+    # the gradient excitation, whose direction the joint speed limits turn (the bounded one holds it)
+    config = load_config({"robot.kind": "viper850", "active.excitation": "gradient"},
+                         initial_pose=[-0.0251, 0.04, 0.7199, -7.3298, -1.944, 8.7201])
     r = PaperExperiment(config.scenario).run(cases=[1], progress=False).results[1]
     actual = (np.abs(r.chi - r.chi_hat) / np.abs(r.chi - r.chi_hat)[0]).max(axis=1)
     norm = r.phase == 0

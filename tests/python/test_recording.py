@@ -264,7 +264,7 @@ def test_a_recorder_that_cannot_write_raises_oserror_with_its_errno_and_file(tmp
     folder = tmp_path / "rec"
     folder.mkdir()
     (folder / "frames.csv").symlink_to("/dev/full")
-    recorder = SequenceRecorder(str(folder), recording_header(config.scenario, config.image.camera, 0.0))
+    recorder = SequenceRecorder(str(folder), recording_header(config.scenario, config.scenario.camera, 0.0))
     s, _ = config.scenario.project(config.scenario.cMo)
     recorder.frame(0.0, s)
     with pytest.raises(OSError) as err:
@@ -277,8 +277,8 @@ def test_a_tag_tracker_finds_what_the_image_sensor_finds():
     from visp_active import ImageSensor, TagTracker
 
     config = load_config(mode="image")
-    cam = config.image.camera
-    sensor = ImageSensor(config.image, config.scenario.points)
+    cam = config.scenario.camera
+    sensor = ImageSensor(config.image, config.scenario.camera, config.scenario.points)
     s = sensor.measure(config.scenario.cMo)
     tracker = TagTracker(cam.px, cam.py, cam.u0, cam.v0)
     np.testing.assert_array_equal(tracker.track(sensor.image), s)

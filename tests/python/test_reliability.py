@@ -524,7 +524,7 @@ def test_ten_thousand_points_validate_in_linear_time():
 # --- threads: one at a time per simulation -------------------------------------------------------
 def _image_simulation(case=va.Case.ACTIVE, sensor=None, duration=0.5):
     config = va.load_config({"simulation": {"duration": duration}})
-    sensor = sensor or va.ImageSensor(config.image, config.scenario.points)
+    sensor = sensor or va.ImageSensor(config.image, config.scenario.camera, config.scenario.points)
     return va.CaseSimulation(config.scenario, case, sensor), sensor
 
 

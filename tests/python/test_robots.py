@@ -4,8 +4,8 @@ import json
 import numpy as np
 import pytest
 
-from visp_active import (Case, CaseSimulation, FreeCamera, RobotKind, Scenario, Viper850Robot, load_config,
-                         make_robot)
+from visp_active import (ActiveServo, Afma6Robot, Case, CaseSimulation, ControlLaw, DepthSource, FreeCamera,
+                         RobotKind, Scenario, Viper850Robot, load_config, make_robot)
 from visp_active.cli import main
 from visp_active.config import config_items
 
@@ -87,7 +87,11 @@ def test_viper850_from_python():
 
 def test_robot_keys_are_checked(tmp_path):
     for text, key in [('[robot]\nkind = "hexapod"\n', "robot.kind"), ("[robot]\njoints_deg = [1, 2]\n", "robot.joints_deg"),
-                      ("[robot]\nmax_joint_speed_deg = -1\n", "robot.max_joint_speed_deg")]:
+                      ("[robot]\nmax_joint_speed_deg = -1\n", "robot.max_joint_speed_deg"),
+                      ("[robot]\nmax_prismatic_speed = 0\n", "robot.max_prismatic_speed"),
+                      ("[robot]\nmax_translation_speed = -0.2\n", "robot.max_translation_speed"),
+                      ('[robot]\nkind = "afma6"\njoints_deg = [0, 0, 0, 0, 45, 0]\n', "robot.joints_deg"),
+                      ("[robot]\ntarget = [1, 2]\n", "robot.target")]:
         path = tmp_path / "bad.toml"
         path.write_text(text)
         with pytest.raises(ValueError, match=key.replace(".", r"\.")):
@@ -104,3 +108,58 @@ def test_degrees_in_the_file_are_radians_in_robot_settings():
     for old, new in (("joints", "joints_deg"), ("max_joint_speed", "max_joint_speed_deg")):
         with pytest.raises(ValueError, match=f"'robot.{old}' is now 'robot.{new}'"):
             load_config({"robot": {old: 1.0}})
+
+
+def test_afma6_from_the_default_scenario_converges():
+    """ViSP's Afma6 gantry: its default target puts the default desired pose at Afma6Robot's home
+    joints; every case converges from the default initial pose, case 1 with the bounded excitation
+    planned within its joint speeds (prismatic in m/s, revolute in rad/s) and singularity."""
+    config = load_config({"robot.kind": "afma6"})
+    robot = make_robot(config.scenario.robot, config.scenario.cMo)
+    assert isinstance(robot, Afma6Robot) and robot.name == "afma6"
+    np.testing.assert_allclose(robot.cMo, config.scenario.cMo, atol=1e-9)
+    np.testing.assert_array_equal(robot.joint_speed_limits, [0.2, 0.2, 0.2] + [config.scenario.robot.max_joint_speed] * 3)
+    np.testing.assert_allclose(config.scenario.robot.target_pose, Afma6Robot.default_target())
+    for case in (Case.ACTIVE, Case.TRUTH):
+        log = CaseSimulation(config.scenario, case).run()
+        m = log.metrics
+        assert log.status == "completed" and m.nu_final <= 1e-4 * m.nu0, (case, log.message)
+        if case == Case.ACTIVE:
+            assert m.bounded_periods > 0 and m.excitation_fallbacks == 0, (m.bounded_periods, m.excitation_fallbacks)
+
+
+def test_the_target_is_the_arms_own_unless_given():
+    """robot.target = [] (the default): the arm's own, Viper850Robot.default_target() or
+    Afma6Robot.default_target(); a pose given is taken as it is, and written back."""
+    config = load_config({"robot.kind": "viper850"})
+    assert config.scenario.robot.target is None
+    np.testing.assert_array_equal(config.scenario.robot.target_pose, Viper850Robot.default_target())
+    given = [0.85, 0.1, 0.06, -107.9, 107.9, -33.0]
+    moved = load_config({"robot.kind": "viper850", "robot.target": given})
+    np.testing.assert_allclose(config_items(moved.scenario)["robot.target"], given, atol=1e-9)
+    assert config_items(config.scenario)["robot.target"] == []
+
+
+def test_visps_per_axis_bounds_bound_the_arms_twist_and_the_servo_plans_within_them():
+    """robot.max_translation_speed 0.2 and max_rotation_speed 0.7, ViSP's own: they reach the servo
+    through the arm's motion limits, so its commands keep every |v_i| <= 0.2 m/s and |w_i| <= 0.7
+    rad/s (the arm does not have to cut them), and the twist the Viper executes does too; the run
+    converges. Tolerance: the rounding of the projection (1e-12 relative)."""
+    config = load_config({"robot.kind": "viper850", "robot.max_translation_speed": 0.2, "robot.max_rotation_speed": 0.7})
+    sc = config.scenario
+    s_star, chi_star = sc.project(sc.cdMo)
+    servo = ActiveServo(s_star, chi_star, ControlLaw.ACTIVE, DepthSource.OBSERVER, sc)
+    robot = make_robot(sc.robot, sc.cMo)
+    fastest = 0.0
+    for k in range(3000):
+        s, _ = sc.project(robot.cMo)
+        servo.set_motion_limits(robot.motion_limits())
+        command = servo.update(s, k * sc.dt, robot.velocity)
+        assert np.abs(command[:3]).max() <= 0.2 * (1 + 1e-12) and np.abs(command[3:]).max() <= 0.7 * (1 + 1e-12), k
+        fastest = max(fastest, np.abs(command[:3]).max())
+        robot.move(sc.dt)
+        robot.set_velocity(command)
+        assert np.abs(robot.velocity[:3]).max() <= 0.2 * (1 + 1e-12)
+    assert fastest > 0.19 and servo.bounded_periods > 1000, "the bound was reached, the excitation planned within it"
+    log = CaseSimulation(sc, Case.ACTIVE).run()
+    assert log.status == "completed" and log.metrics.nu_final <= 1e-4 * log.metrics.nu0, log.message

@@ -241,7 +241,7 @@ def test_scenarios_and_configs_pickle():
     np.testing.assert_array_equal(copy.displacement, sc.displacement)
     np.testing.assert_array_equal(copy.cMo, sc.cMo)
     config = pickle.loads(pickle.dumps(load_config({"camera": {"width": 320}})))
-    assert config.image.camera.width == 320
+    assert config.scenario.camera.width == 320
 
 
 def test_load_config_takes_a_dict():

@@ -15,5 +15,7 @@ PYBIND11_MODULE(_bench, m)
         py::arg("repeats"), py::call_guard<py::gil_scoped_release>());
   m.def("visp_ibvs_step_seconds", &visp_active::bench::vispIbvsStepSeconds, py::arg("scenario"), py::arg("steps"),
         py::arg("repeats"), py::call_guard<py::gil_scoped_release>());
+  m.def("bounded_period_seconds", &visp_active::bench::boundedPeriodSeconds, py::arg("scenario"), py::arg("steps"),
+        py::arg("repeats"), py::call_guard<py::gil_scoped_release>());
   m.def("grid_scenario", &visp_active::bench::gridScenario, py::arg("n"));
 }

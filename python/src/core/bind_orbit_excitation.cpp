@@ -21,5 +21,7 @@ void bindOrbitExcitation(py::module_ &m)
       .def_property_readonly("reachable_speed", &OrbitExcitation::reachableSpeed,
                              "the lateral speed the bounds let the orbit reach (m/s)")
       .def_property_readonly("turn_rate", &OrbitExcitation::turnRate)
-      .def_property_readonly_static("CANDIDATES", [](py::object) { return OrbitExcitation::kCandidates; });
+      .def_property_readonly_static("CANDIDATES", [](py::object) { return OrbitExcitation::kCandidates; })
+      .def_property_readonly_static("LATERAL_WEIGHT", [](py::object) { return OrbitExcitation::kLateralWeight; })
+      .def_property_readonly_static("REGULARISATION", [](py::object) { return OrbitExcitation::kRegularisation; });
 }

@@ -62,5 +62,6 @@ void bindTwistProjection(py::module_ &m)
           },
           py::arg("w"), "the diagonal of W: what a departure from the desired twist costs, per component")
       .def_property_readonly("solver_calls", &TwistProjection::solverCalls)
-      .def_property_readonly_static("TOLERANCE", [](py::object) { return TwistProjection::kTolerance; });
+      .def_property_readonly_static("TOLERANCE", [](py::object) { return TwistProjection::kTolerance; })
+      .def_property_readonly_static("MAX_ITERATIONS", [](py::object) { return TwistProjection::kMaxIterations; });
 }

@@ -26,6 +26,10 @@ void bindCaseMetrics(py::module_ &m)
       .def_readonly("early_stop", &CaseMetrics::earlyStop)
       .def_readonly("converged", &CaseMetrics::converged)
       .def_readonly("nu_monotone_after_norm", &CaseMetrics::nuMonotoneAfterNorm)
+      .def_readonly("bounded_periods", &CaseMetrics::boundedPeriods,
+                    "periods whose command the bounded excitation projected within the bounds")
+      .def_readonly("excitation_fallbacks", &CaseMetrics::excitationFallbacks,
+                    "periods of the bounded excitation that fell back on the gradient law")
       .def_readonly("samples", &CaseMetrics::samples)
       .def_property_readonly_static("DECAY_WINDOW", [](py::object) { return CaseMetrics::kDecayWindow; },
                                     "seconds over which nu_decay_rate is fitted");

@@ -9,23 +9,26 @@ using visp_active::ImageSettings;
 
 void bindImageSensor(py::module_ &m)
 {
-  auto image = py::class_<ImageSettings>(m, "ImageSettings", "Camera, faults and detector of image mode")
+  auto image = py::class_<ImageSettings>(m, "ImageSettings", "Faults, detector, rate and texture of image mode (the camera is the scenario's)")
       .def(py::init<>())
       .def_readwrite("texture", &ImageSettings::texture)
-      .def_readwrite("camera", &ImageSettings::camera)
       .def_readwrite("rate", &ImageSettings::rate)
       .def_readwrite("faults", &ImageSettings::faults)
       .def_readwrite("drop_rate", &ImageSettings::dropRate)
       .def_readwrite("detector", &ImageSettings::detector)
       .def_readwrite("search_window", &ImageSettings::searchWindow,
                      "search first around the corners the controller predicts; False: always the whole image")
-      .def("validate", &ImageSettings::validate);
+      .def("validate", py::overload_cast<>(&ImageSettings::validate, py::const_))
+      .def("validate", py::overload_cast<const visp_active::CameraSettings &>(&ImageSettings::validate, py::const_),
+           py::arg("camera"), "also the camera and the faults' blur against its image");
   visp_active_py::definePickle<ImageSettings>(image);
   py::class_<ImageSensor, FeatureSensor, std::shared_ptr<ImageSensor>>(m, "ImageSensor",
                                                                        "Rendered AprilTag detected by ViSP")
-      .def(py::init<const ImageSettings &, const vpMatrix &>(), py::arg("settings"), py::arg("points"))
+      .def(py::init<const ImageSettings &, const visp_active::CameraSettings &, const vpMatrix &>(),
+           py::arg("settings"), py::arg("camera"), py::arg("points"))
       .def_property_readonly("image", &ImageSensor::image, "last rendered frame")
       .def_property_readonly("settings", &ImageSensor::settings)
+      .def_property_readonly("camera", &ImageSensor::camera, "the camera it renders and detects with")
       .def_property_readonly(
           "corners", [](const ImageSensor &sensor) { return visp_active_py::pixelArray(sensor.corners()); },
           "the last frame's detected corners (N x 2, u v pixels); 0 rows when none")

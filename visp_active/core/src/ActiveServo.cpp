@@ -139,8 +139,10 @@ ActiveServo::ActiveServo(const vpColVector &sStar, const vpColVector &chiStar, C
   m_xiFrame.resize(2 * n);
   m_r.resize(6);
   m_alignAcc.resize(6);
+  m_secondary.damped.resize(6);
   m_mainAcc.resize(6);
   m_mainTwist.resize(6);
+  m_feasible.resize(6);
   m_historySlots = static_cast<unsigned int>(slots);
   m_historyStride = static_cast<unsigned int>(stride);
   m_history.assign(static_cast<size_t>(slots * stride), 0.0);
@@ -486,7 +488,8 @@ void ActiveServo::dampedAlignment(const vpColVector &u)
     m_r[k] = -kOrbitRate * null;
   }
   addLimitAvoidance(m_r);
-  AlignmentTask::Secondary damping;
+  AlignmentTask::Secondary &damping = m_secondary; // a member: its vector sized once
+  damping.lateral[0] = damping.lateral[1] = damping.lateralWeight = 0;
   damping.damped = m_r;
   damping.dampingWeight = kDampingWeight;
   m_align.acceleration(m_norm, m_e, m_L, m_Ldot, u, damping, m_uDot);
@@ -536,7 +539,7 @@ void ActiveServo::boundedAcceleration(const vpColVector &u)
   }
   addLimitAvoidance(m_r);
   if (m_phase == Phase::Norm) {
-    AlignmentTask::Secondary orbit;
+    AlignmentTask::Secondary &orbit = m_secondary; // a member: its vector sized once
     orbit.lateral[0] = m_r[0];
     orbit.lateral[1] = m_r[1];
     orbit.lateralWeight = kLateralWeight;
@@ -694,8 +697,8 @@ void ActiveServo::bound(const vpColVector &u)
     // the main task alone breaks a bound or the solver fails, this period is the gradient law's
     // under the bounds below, and it is counted
     bool projected = m_projection.boundCount() == 0;
-    if (!projected && m_projection.satisfied(m_mainTwist.data))
-      projected = m_projection.project(m_mainRows, m_command, m_mainTwist, m_command) !=
+    if (!projected && feasibleStart(u))
+      projected = m_projection.project(m_mainRows, m_command, m_feasible, m_command) !=
                   TwistProjection::Outcome::Failed;
     if (projected) {
       ++m_boundedPeriods;
@@ -764,6 +767,28 @@ void ActiveServo::bound(const vpColVector &u)
   }
   for (unsigned int k = 0; k < 6; ++k)
     m_command[k] = scale * (main[k] + mu * null[k]);
+}
+
+bool ActiveServo::feasibleStart(const vpColVector &u)
+{
+  // A twist within the bounds that keeps the main task, M x = M c: the main task's part of the
+  // command alone, or else the executed twist moved along M's rows to the main task (a step of
+  // dt u' at most; the twist was within the bounds of the previous period, and near a vertex the
+  // main part alone may not be).
+  if (m_projection.satisfied(m_mainTwist.data)) {
+    m_feasible = m_mainTwist;
+    return true;
+  }
+  m_feasible = u;
+  for (unsigned int r = 0; r < m_mainRows.getRows(); ++r) {
+    const double *row = m_mainRows[r];
+    double gap = 0;
+    for (unsigned int k = 0; k < 6; ++k)
+      gap += row[k] * (m_command[k] - u[k]);
+    for (unsigned int k = 0; k < 6; ++k)
+      m_feasible[k] += gap * row[k];
+  }
+  return m_projection.satisfied(m_feasible.data);
 }
 
 void ActiveServo::diverge(const std::string &message)

@@ -4,18 +4,15 @@
 #include <cmath>
 #include <stdexcept>
 
-#include <visp3/robot/vpRobot.h>
 
 namespace visp_active
 {
 FreeCamera::FreeCamera(const vpHomogeneousMatrix &cMo0, double maxTranslationSpeed, double maxRotationSpeed)
-  : m_cMo(cMo0), m_maxTranslation(maxTranslationSpeed), m_maxRotation(maxRotationSpeed)
+  : m_cMo(cMo0)
 {
   if (!cMo0.isAnHomogeneousMatrix())
     throw std::invalid_argument("FreeCamera: the initial pose is not a valid homogeneous transformation");
-  if (!(maxTranslationSpeed >= 0) || !(maxRotationSpeed >= 0) || !std::isfinite(maxTranslationSpeed) ||
-      !std::isfinite(maxRotationSpeed))
-    throw std::invalid_argument("FreeCamera: the speed limits must be >= 0 (0: no limit)");
+  setAxisBounds(maxTranslationSpeed, maxRotationSpeed);
 }
 
 void FreeCamera::setVelocity(const vpColVector &v)
@@ -23,39 +20,18 @@ void FreeCamera::setVelocity(const vpColVector &v)
   checkTwist(v, "FreeCamera::setVelocity");
   if (stopped())
     return;
-  if (m_maxTranslation <= 0 && m_maxRotation <= 0) {
-    m_velocity = v;
-    return;
-  }
-  vpColVector vMax(6, INFINITY);
-  for (unsigned int i = 0; i < 3; ++i) {
-    if (m_maxTranslation > 0)
-      vMax[i] = m_maxTranslation;
-    if (m_maxRotation > 0)
-      vMax[i + 3] = m_maxRotation;
-  }
-  m_velocity = vpRobot::saturateVelocities(v, vMax);
+  saturateAxes(v, m_velocity);
 }
 
 bool FreeCamera::motionLimits(MotionLimits &out) const
 {
-  const unsigned int rows = (m_maxTranslation > 0 ? 3 : 0) + (m_maxRotation > 0 ? 3 : 0);
-  if (rows == 0)
-    return false;
-  out.rates.resize(rows, 6, true);
-  out.rateBound.resize(rows, false);
-  unsigned int r = 0;
-  for (unsigned int i = 0; i < 6; ++i) {
-    const double bound = i < 3 ? m_maxTranslation : m_maxRotation;
-    if (bound <= 0)
-      continue;
-    out.rates[r][i] = 1;
-    out.rateBound[r++] = bound;
-  }
+  out.rates.resize(0, 0);
+  out.rateBound.resize(0);
+  appendAxisRates(out);
   out.marginRates.resize(0, 0);
   out.margins.resize(0);
   out.bands.resize(0);
-  return true;
+  return out.rates.getRows() > 0;
 }
 
 void FreeCamera::move(double dt)

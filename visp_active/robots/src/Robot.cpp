@@ -1,12 +1,15 @@
+#include <visp_active/robots/Afma6Robot.h>
 #include <visp_active/robots/FreeCamera.h>
 #include <visp_active/robots/Robot.h>
-#include <visp_active/core/SecondOrderIbvs.h>
 #include <visp_active/robots/Viper850Robot.h>
 
 #include <cmath>
 #include <stdexcept>
 
 #include <visp3/core/vpMath.h>
+#include <visp3/robot/vpRobot.h>
+
+#include <visp_active/core/Checks.h>
 
 namespace visp_active
 {
@@ -17,44 +20,102 @@ std::string robotKindName(RobotKind kind)
     return "free_camera";
   case RobotKind::Viper850:
     return "viper850";
+  case RobotKind::Afma6:
+    return "afma6";
   }
   return "";
 }
 
 RobotKind robotKindFromName(const std::string &name)
 {
-  for (RobotKind k : {RobotKind::FreeCamera, RobotKind::Viper850})
+  for (RobotKind k : {RobotKind::FreeCamera, RobotKind::Viper850, RobotKind::Afma6})
     if (robotKindName(k) == name)
       return k;
-  throw std::invalid_argument("unknown robot '" + name + "': expected free_camera or viper850");
+  throw std::invalid_argument("unknown robot '" + name + "': expected free_camera, viper850 or afma6");
 }
 
-RobotSettings::RobotSettings()
+vpHomogeneousMatrix RobotSettings::targetPose() const
 {
-  // The target 0.80 m in front of the base, 6 cm above it, facing the robot and tilted 34 deg: the
-  // default desired pose is then reached near Viper850Robot::homeJoints(), and the poses users try
-  // stay at least 20 deg away from the joint limits and the wrist singularity.
-  const double tilt = vpMath::rad(34), c = std::cos(tilt), s = std::sin(tilt);
-  const double R[3][3] = {{0, -c, s}, {-1, 0, 0}, {0, -s, -c}}; // columns: x_o = -y_f, y_o, z_o
-  for (unsigned int i = 0; i < 3; ++i)
-    for (unsigned int j = 0; j < 3; ++j)
-      fMo[i][j] = R[i][j];
-  fMo[0][3] = 0.80;
-  fMo[2][3] = 0.06;
+  if (target)
+    return *target;
+  switch (kind) {
+  case RobotKind::Viper850:
+    return Viper850Robot::defaultTarget();
+  case RobotKind::Afma6:
+    return Afma6Robot::defaultTarget();
+  case RobotKind::FreeCamera:
+    break;
+  }
+  return vpHomogeneousMatrix();
 }
 
 void RobotSettings::validate() const
 {
   if (!(maxTranslationSpeed >= 0) || !std::isfinite(maxTranslationSpeed))
-    throw std::invalid_argument("robot.max_translation_speed must be >= 0 (0: no limit)");
+    throw std::invalid_argument("robot.max_translation_speed must be >= 0 m/s (0: no limit), got " +
+                                formatNumber(maxTranslationSpeed));
   if (!(maxRotationSpeed >= 0) || !std::isfinite(maxRotationSpeed))
-    throw std::invalid_argument("robot.max_rotation_speed must be >= 0 (0: no limit)");
+    throw std::invalid_argument("robot.max_rotation_speed must be >= 0 rad/s (0: no limit), got " +
+                                formatNumber(maxRotationSpeed));
   requirePositive(maxJointSpeed, "robot.max_joint_speed_deg");
-  if (!fMo.isAnHomogeneousMatrix())
+  requirePositive(maxPrismaticSpeed, "robot.max_prismatic_speed");
+  if (target && !target->isAnHomogeneousMatrix())
     throw std::invalid_argument("robot.target: not a valid homogeneous transformation");
+  if (kind == RobotKind::Afma6 && joints.size() != 0)
+    throw std::invalid_argument("robot.joints_deg: the Afma6's first three joints are prismatic (metres, not "
+                                "degrees): give its camera pose, poses.initial, and leave robot.joints_deg empty");
   if (joints.size() != 0 && joints.size() != 6)
     throw std::invalid_argument("robot.joints_deg: expected the 6 joint positions of the Viper 850, got " +
                                 std::to_string(joints.size()));
+}
+
+void Robot::setAxisBounds(double maxTranslationSpeed, double maxRotationSpeed)
+{
+  if (!(maxTranslationSpeed >= 0) || !std::isfinite(maxTranslationSpeed))
+    throw std::invalid_argument("robot.max_translation_speed must be >= 0 m/s (0: no limit), got " +
+                                formatNumber(maxTranslationSpeed));
+  if (!(maxRotationSpeed >= 0) || !std::isfinite(maxRotationSpeed))
+    throw std::invalid_argument("robot.max_rotation_speed must be >= 0 rad/s (0: no limit), got " +
+                                formatNumber(maxRotationSpeed));
+  m_maxTranslation = maxTranslationSpeed;
+  m_maxRotation = maxRotationSpeed;
+}
+
+void Robot::saturateAxes(const vpColVector &v, vpColVector &out) const
+{
+  if (m_maxTranslation <= 0 && m_maxRotation <= 0) {
+    out = v;
+    return;
+  }
+  vpColVector vMax(6, INFINITY);
+  for (unsigned int i = 0; i < 3; ++i) {
+    if (m_maxTranslation > 0)
+      vMax[i] = m_maxTranslation;
+    if (m_maxRotation > 0)
+      vMax[i + 3] = m_maxRotation;
+  }
+  out = vpRobot::saturateVelocities(v, vMax);
+}
+
+void Robot::appendAxisRates(MotionLimits &out) const
+{
+  const unsigned int rows = (m_maxTranslation > 0 ? 3 : 0) + (m_maxRotation > 0 ? 3 : 0), first = out.rates.getRows();
+  if (rows == 0)
+    return;
+  vpMatrix rates(first + rows, 6, 0.0);
+  vpColVector bounds(first + rows);
+  std::copy(out.rates.data, out.rates.data + out.rates.size(), rates.data);
+  std::copy(out.rateBound.data, out.rateBound.data + first, bounds.data);
+  unsigned int r = first;
+  for (unsigned int i = 0; i < 6; ++i) {
+    const double bound = i < 3 ? m_maxTranslation : m_maxRotation;
+    if (bound <= 0)
+      continue;
+    rates[r][i] = 1;
+    bounds[r++] = bound;
+  }
+  out.rates = rates;
+  out.rateBound = bounds;
 }
 
 void Robot::stop(const std::string &status, const std::string &message)
@@ -76,28 +137,39 @@ void Robot::checkTwist(const vpColVector &v, const char *where)
 std::shared_ptr<Robot> makeRobot(const RobotSettings &settings, const vpHomogeneousMatrix &cMo0)
 {
   settings.validate();
+  const double vMax = settings.maxTranslationSpeed, wMax = settings.maxRotationSpeed;
+  const vpHomogeneousMatrix fMo = settings.targetPose();
+  // an initial pose out of reach, or reached only at a singularity, is an outcome, not an error
+  auto solved = [&](auto make) -> std::shared_ptr<Robot> {
+    try {
+      return make();
+    } catch (const std::invalid_argument &err) {
+      throw UnreachablePose(std::string("poses.initial: ") + err.what());
+    }
+  };
   switch (settings.kind) {
   case RobotKind::FreeCamera:
-    return std::make_shared<FreeCamera>(cMo0, settings.maxTranslationSpeed, settings.maxRotationSpeed);
+    return std::make_shared<FreeCamera>(cMo0, vMax, wMax);
   case RobotKind::Viper850: {
     const double speed = settings.maxJointSpeed;
-    if (settings.joints.size() == 0) {
-      vpColVector q0;
-      try {
-        q0 = Viper850Robot::solveJoints(settings.fMo, cMo0, Viper850Robot::homeJoints());
-        return std::make_shared<Viper850Robot>(q0, settings.fMo, speed);
-      } catch (const std::invalid_argument &err) { // out of reach, or reached only at a singularity
-        throw UnreachablePose(std::string("poses.initial: ") + err.what());
-      }
-    }
+    if (settings.joints.size() == 0)
+      return solved([&] {
+        const vpColVector q0 = Viper850Robot::solveJoints(fMo, cMo0, Viper850Robot::homeJoints());
+        return std::make_shared<Viper850Robot>(q0, fMo, speed, vMax, wMax);
+      });
     // joints given: the target is where poses.initial puts it from the camera they place
     const vpColVector &q0 = settings.joints;
     try {
-      return std::make_shared<Viper850Robot>(q0, Viper850Robot::cameraPoseAt(q0) * cMo0, speed);
+      return std::make_shared<Viper850Robot>(q0, Viper850Robot::cameraPoseAt(q0) * cMo0, speed, vMax, wMax);
     } catch (const std::invalid_argument &err) {
       throw std::invalid_argument(std::string("robot.joints_deg: ") + err.what());
     }
   }
+  case RobotKind::Afma6:
+    return solved([&] {
+      const vpColVector q0 = Afma6Robot::solveJoints(fMo, cMo0, Afma6Robot::homeJoints());
+      return std::make_shared<Afma6Robot>(q0, fMo, settings.maxPrismaticSpeed, settings.maxJointSpeed, vMax, wMax);
+    });
   }
   throw std::invalid_argument("robot.kind: unknown robot");
 }

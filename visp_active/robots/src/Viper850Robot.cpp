@@ -1,9 +1,6 @@
-#include <visp_active/core/SecondOrderIbvs.h>
-#include <visp_active/core/Checks.h>
 #include <visp_active/robots/Viper850Robot.h>
 
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 
 #include <visp3/core/vpMath.h>
@@ -32,42 +29,23 @@ struct Viper850Geometry : vpViper850 {
 };
 // the bands of the singularities' margins: |sin q5| and metres
 constexpr double kWristBand = 0.15, kLengthBand = 0.1;
-
 // vpSimulatorViper850's distances to the singularities (singularityTest): |sin q5|, and metres for the others
 constexpr double kSingularityDistance = 0.1;
 
-std::string jointName(unsigned int j) { return "joint " + std::to_string(j + 1); }
-
-void checkJoints(const vpColVector &q, const vpViper850 &model)
+vpHomogeneousMatrix cameraOf(const vpViper850 &model)
 {
-  if (q.size() != 6)
-    throw std::invalid_argument("the Viper 850 has 6 joints, got " + std::to_string(q.size()) + " positions");
-  const vpColVector qMin = model.getJointMin(), qMax = model.getJointMax();
-  for (unsigned int j = 0; j < 6; ++j)
-    if (!(q[j] >= qMin[j] && q[j] <= qMax[j])) {
-      std::ostringstream msg;
-      msg << jointName(j) << " at " << vpMath::deg(q[j]) << " deg is outside its limits [" << vpMath::deg(qMin[j])
-          << ", " << vpMath::deg(qMax[j]) << "] deg";
-      throw std::invalid_argument(msg.str());
-    }
+  vpHomogeneousMatrix eMc;
+  model.get_eMc(eMc);
+  return eMc;
 }
 } // namespace
 
-Viper850Robot::Viper850Robot(const vpColVector &q0, const vpHomogeneousMatrix &fMo, double maxJointSpeed)
-  : m_fMo(fMo), m_q(q0), m_qDot(6, 0.0), m_maxJointSpeed(maxJointSpeed)
+Viper850Robot::Viper850Robot(const vpColVector &q0, const vpHomogeneousMatrix &fMo, double maxJointSpeed,
+                             double maxTranslationSpeed, double maxRotationSpeed)
+  : ArmRobot(fMo, cameraOf(vpViper850()), vpViper850().getJointMin(), vpViper850().getJointMax(),
+             vpColVector(6, maxJointSpeed), maxTranslationSpeed, maxRotationSpeed)
 {
-  checkJoints(q0, m_model);
-  requirePositive(maxJointSpeed, "Viper850Robot: maxJointSpeed");
-  if (!fMo.isAnHomogeneousMatrix())
-    throw std::invalid_argument("Viper850Robot: fMo is not a valid homogeneous transformation");
-  vpHomogeneousMatrix eMc;
-  m_model.get_eMc(eMc);
-  m_eVc.buildFrom(eMc);
-  m_cVe.buildFrom(eMc.inverse());
-  const std::string singular = nearSingularity(q0);
-  if (!singular.empty())
-    throw std::invalid_argument("the initial configuration is at the " + singular);
-  updatePose();
+  initialise(q0);
 }
 
 vpColVector Viper850Robot::homeJoints()
@@ -77,6 +55,22 @@ vpColVector Viper850Robot::homeJoints()
   q[2] = vpMath::rad(220);
   q[4] = vpMath::rad(30);
   return q;
+}
+
+vpHomogeneousMatrix Viper850Robot::defaultTarget()
+{
+  // 0.80 m in front of the base, 6 cm above it, facing the robot and tilted 34 deg: the default
+  // desired pose is then reached near homeJoints(), and the poses users try stay at least 20 deg
+  // away from the joint limits and the wrist singularity.
+  const double tilt = vpMath::rad(34), c = std::cos(tilt), s = std::sin(tilt);
+  const double R[3][3] = {{0, -c, s}, {-1, 0, 0}, {0, -s, -c}}; // columns: x_o = -y_f, y_o, z_o
+  vpHomogeneousMatrix fMo;
+  for (unsigned int i = 0; i < 3; ++i)
+    for (unsigned int j = 0; j < 3; ++j)
+      fMo[i][j] = R[i][j];
+  fMo[0][3] = 0.80;
+  fMo[2][3] = 0.06;
+  return fMo;
 }
 
 vpHomogeneousMatrix Viper850Robot::cameraPoseAt(const vpColVector &q)
@@ -97,118 +91,21 @@ vpColVector Viper850Robot::solveJoints(const vpHomogeneousMatrix &fMo, const vpH
   return q;
 }
 
-void Viper850Robot::updatePose() { m_cMo = m_model.get_fMc(m_q).inverse() * m_fMo; }
+void Viper850Robot::jacobian(const vpColVector &q, vpMatrix &eJe) const { m_model.get_eJe(q, eJe); }
 
-std::string Viper850Robot::nearSingularity(const vpColVector &q) const
+vpHomogeneousMatrix Viper850Robot::cameraPose(const vpColVector &q) const { return m_model.get_fMc(q); }
+
+unsigned int Viper850Robot::singularities(const vpColVector &q, Singularity *out) const
 {
   static const Viper850Geometry geometry;
-  if (std::abs(std::sin(q[4])) < kSingularityDistance)
-    return "wrist singularity (joint 5 near 0 deg)";
-  if (std::abs(geometry.elbow(q)) < kSingularityDistance)
-    return "elbow singularity (joint 3, arm stretched)";
-  if (std::abs(geometry.shoulder(q)) < kSingularityDistance)
-    return "shoulder singularity (wrist centre on the axis of joint 1)";
-  return "";
-}
-
-void Viper850Robot::setVelocity(const vpColVector &v)
-{
-  checkTwist(v, "Viper850Robot::setVelocity");
-  if (stopped())
-    return;
-  vpMatrix eJe;
-  m_model.get_eJe(m_q, eJe);
-  m_qDot = eJe.inverseByLU() * (m_eVc * v);
-  double scale = 1;
-  for (unsigned int j = 0; j < 6; ++j)
-    if (std::abs(m_qDot[j]) * scale > m_maxJointSpeed)
-      scale = m_maxJointSpeed / std::abs(m_qDot[j]);
-  m_qDot *= scale;
-  m_velocity = m_cVe * (eJe * m_qDot);
-}
-
-void Viper850Robot::move(double dt)
-{
-  if (!(dt > 0) || !std::isfinite(dt))
-    throw std::invalid_argument("Viper850Robot::move: dt must be positive, got " + formatNumber(dt));
-  if (stopped())
-    return;
-  const vpColVector qMin = m_model.getJointMin(), qMax = m_model.getJointMax();
-  m_q += dt * m_qDot;
-  updatePose();
-  for (unsigned int j = 0; j < 6; ++j) {
-    if (m_q[j] >= qMin[j] && m_q[j] <= qMax[j])
-      continue;
-    const bool upper = m_q[j] > qMax[j];
-    m_q[j] = upper ? qMax[j] : qMin[j]; // held at the limit
-    updatePose();
-    std::ostringstream msg;
-    msg << jointName(j) << " reached its " << (upper ? "upper" : "lower") << " limit (" << vpMath::deg(m_q[j])
-        << " deg)";
-    stop("joint_limit", msg.str());
-    m_qDot = 0;
-    return;
-  }
-  const std::string singular = nearSingularity(m_q);
-  if (!singular.empty()) {
-    stop("singularity", "reached the " + singular);
-    m_qDot = 0;
-  }
-}
-
-bool Viper850Robot::motionLimits(MotionLimits &out) const
-{
-  static const Viper850Geometry geometry;
-  vpMatrix eJe;
-  m_model.get_eJe(m_q, eJe);
-  const vpMatrix A = eJe.inverseByLU() * vpMatrix(m_eVc); // q' = A u
-  out.rates = A;
-  out.rateBound.resize(6, false);
-  out.rateBound = m_maxJointSpeed;
-  out.marginRates.resize(9, 6, false);
-  out.margins.resize(9, false);
-  out.bands.resize(9, false);
-  const vpColVector qMin = m_model.getJointMin(), qMax = m_model.getJointMax();
-  auto margin = [&](unsigned int k, double m, double band, const double *gradient) { // gradient: d m / d q
-    out.margins[k] = m;
-    out.bands[k] = band;
-    for (unsigned int c = 0; c < 6; ++c) {
-      double g = 0;
-      for (unsigned int j = 0; j < 6; ++j)
-        g += gradient[j] * A[j][c];
-      out.marginRates[k][c] = g;
-    }
-  };
-  for (unsigned int j = 0; j < 6; ++j) {
-    double gradient[6] = {0, 0, 0, 0, 0, 0};
-    const bool upper = qMax[j] - m_q[j] < m_q[j] - qMin[j];
-    gradient[j] = upper ? -1 : 1;
-    margin(j, upper ? qMax[j] - m_q[j] : m_q[j] - qMin[j], kJointBand * (qMax[j] - qMin[j]), gradient);
-  }
-  {
-    const double s5 = std::sin(m_q[4]);
-    double gradient[6] = {0, 0, 0, 0, (s5 >= 0 ? 1 : -1) * std::cos(m_q[4]), 0};
-    margin(6, std::abs(s5) - kSingularityDistance, kWristBand, gradient);
-  }
-  {
-    const double f = geometry.elbow(m_q), sign = f >= 0 ? 1 : -1;
-    double gradient[6] = {0, 0, sign * geometry.elbowDq3(m_q), 0, 0, 0};
-    margin(7, std::abs(f) - kSingularityDistance, kLengthBand, gradient);
-  }
-  {
-    const double f = geometry.shoulder(m_q), sign = f >= 0 ? 1 : -1;
-    double gradient[6] = {0, sign * geometry.shoulderDq2(m_q), sign * geometry.shoulderDq3(m_q), 0, 0, 0};
-    margin(8, std::abs(f) - kSingularityDistance, kLengthBand, gradient);
-  }
-  return true;
-}
-
-vpColVector Viper850Robot::jointMargins() const
-{
-  const vpColVector qMin = m_model.getJointMin(), qMax = m_model.getJointMax();
-  vpColVector margin(6);
-  for (unsigned int j = 0; j < 6; ++j)
-    margin[j] = std::min(m_q[j] - qMin[j], qMax[j] - m_q[j]);
-  return margin;
+  const double s5 = std::sin(q[4]), elbow = geometry.elbow(q), shoulder = geometry.shoulder(q);
+  const double elbowSign = elbow >= 0 ? 1 : -1, shoulderSign = shoulder >= 0 ? 1 : -1;
+  out[0] = {"wrist singularity (joint 5 near 0 deg)", std::abs(s5) - kSingularityDistance, kWristBand,
+            {0, 0, 0, 0, (s5 >= 0 ? 1 : -1) * std::cos(q[4]), 0}};
+  out[1] = {"elbow singularity (joint 3, arm stretched)", std::abs(elbow) - kSingularityDistance, kLengthBand,
+            {0, 0, elbowSign * geometry.elbowDq3(q), 0, 0, 0}};
+  out[2] = {"shoulder singularity (wrist centre on the axis of joint 1)", std::abs(shoulder) - kSingularityDistance,
+            kLengthBand, {0, shoulderSign * geometry.shoulderDq2(q), shoulderSign * geometry.shoulderDq3(q), 0, 0, 0}};
+  return 3;
 }
 } // namespace visp_active

@@ -322,6 +322,7 @@ bool CaseSimulation::step()
 ExclusiveUse CaseSimulation::takeForThisThread()
 {
   return ExclusiveUse({this, &m_log, &m_servo, m_servo.observer(), &m_servo.switching(), &m_servo.criterion(),
+                       &m_servo.projection(), &m_servo.orbit(),
                        m_sensor.get(), m_robot.get(), m_recorder.get()},
                       "this CaseSimulation");
 }
@@ -408,6 +409,8 @@ void CaseSimulation::finish(const std::string &status, const std::string &messag
   m_log.tClassical = m_servo.switching().classicalTime();
   m_log.alignmentForced = m_servo.switching().alignmentForced();
   m_log.tLost = m_servo.lostTime();
+  m_metrics.boundedPeriods = m_servo.boundedPeriods();
+  m_metrics.excitationFallbacks = m_servo.excitationFallbacks();
   m_metrics.finish();
   if (m_recorder)
     m_recorder->close();

@@ -17,14 +17,20 @@ namespace visp_active
 {
 void ImageSettings::validate() const
 {
-  camera.validate();
-  faults.validate(camera);
+  faults.validate();
   detector.validate();
   requirePositive(rate, "camera.rate");
   if (!(dropRate >= 0 && dropRate < 1))
     throw std::invalid_argument("faults.drop_rate must lie in [0, 1), got " + formatNumber(dropRate));
   if (texture.empty())
     throw std::invalid_argument("target.texture: no tag texture given");
+}
+
+void ImageSettings::validate(const CameraSettings &camera) const
+{
+  validate();
+  camera.validate();
+  faults.validate(camera);
 }
 
 namespace
@@ -39,10 +45,10 @@ double tagSizeOf(const vpMatrix &points)
 }
 } // namespace
 
-ImageSensor::ImageSensor(const ImageSettings &settings, const vpMatrix &points)
-  : FeatureSensor((settings.validate(), settings.rate)), m_settings(settings),
-    m_scene(settings.texture, tagSizeOf(points), settings.camera, settings.faults),
-    m_tracker(settings.camera.parameters(), settings.detector, settings.searchWindow), m_dropRng(settings.faults.seed + 1)
+ImageSensor::ImageSensor(const ImageSettings &settings, const CameraSettings &camera, const vpMatrix &points)
+  : FeatureSensor((settings.validate(camera), settings.rate)), m_settings(settings),
+    m_scene(settings.texture, tagSizeOf(points), camera, settings.faults),
+    m_tracker(camera.parameters(), settings.detector, settings.searchWindow), m_dropRng(settings.faults.seed + 1)
 {
 }
 

@@ -27,9 +27,16 @@ const Sequence &validated(const Sequence &sequence)
   return sequence;
 }
 
-ServoSettings withPeriod(ServoSettings settings, double dt)
+// the servo's settings with the recording's period and camera: the image its features must stay in
+ServoSettings ofRecording(ServoSettings settings, const Sequence &sequence)
 {
-  settings.dt = dt;
+  settings.dt = sequence.dt;
+  settings.camera.width = sequence.width;
+  settings.camera.height = sequence.height;
+  settings.camera.px = sequence.px;
+  settings.camera.py = sequence.py;
+  settings.camera.u0 = sequence.u0;
+  settings.camera.v0 = sequence.v0;
   return settings;
 }
 
@@ -48,7 +55,7 @@ SequenceReplay::SequenceReplay(const Sequence &sequence, const ServoSettings &se
                                DepthSource depth, const DetectorSettings &detector, bool searchWindow)
   : m_sequence(validated(sequence)),
     m_needsTruth(depth == DepthSource::External || settings.activation == ActivationCriterion::Mode::Oracle),
-    m_servo(sequence.desiredFeatures, sequence.desiredDepths, law, depth, withPeriod(settings, sequence.dt)),
+    m_servo(sequence.desiredFeatures, sequence.desiredDepths, law, depth, ofRecording(settings, sequence)),
     m_chi(sequence.pointCount(), kNaN), m_u(6)
 {
   if (m_needsTruth && (sequence.poseCount() == 0 || sequence.poseStamp[0] > sequence.periodStamp[0] +
@@ -199,6 +206,7 @@ const ReplayLog &SequenceReplay::run()
 unsigned int SequenceReplay::runSteps(unsigned int n)
 {
   const ExclusiveUse use({this, &m_log, &m_servo, m_servo.observer(), &m_servo.switching(), &m_servo.criterion(),
+                          &m_servo.projection(), &m_servo.orbit(),
                           m_tracker.get()},
                          "this SequenceReplay");
   unsigned int done = 0;

@@ -236,6 +236,7 @@ private:
   void swirlLimiter(const vpColVector &u);
   void setBounds();                                              // the projection's rows of this period
   void mainTwist(const vpColVector &u, const vpColVector &acceleration); // m_mainTwist: (I - P)(u + dt a)
+  bool feasibleStart(const vpColVector &u);                      // m_feasible for the projection; false: none
   void addSeed(const vpColVector &u, vpColVector &r);
   void addLimitAvoidance(vpColVector &r) const;
   void orbitExcitation(const vpColVector &u, vpColVector &r);
@@ -256,6 +257,7 @@ private:
   MotionLimits m_limits;
   OrbitExcitation m_orbit;
   TwistProjection m_projection;
+  AlignmentTask::Secondary m_secondary; // the bounded excitation's terms beside the alignment
   // which null space gives way first in bound(): J_nu's (norm, alignment) or L's freed directions
   enum class NullSpace { None, Norm, Freed } m_nullSpace = NullSpace::None;
   Phase m_phase = Phase::Norm;
@@ -264,7 +266,7 @@ private:
   // the step's storage, sized in the constructor and at the first measurement
   vpMatrix m_L, m_Ldot, m_P, m_mainRows;
   vpColVector m_chiDot, m_innovationRate, m_frameInnovationRate, m_r, m_alignAcc, m_uHistory, m_mainAcc,
-      m_mainTwist;
+      m_mainTwist, m_feasible;
   // the history of the last max_latency seconds, a ring of periods: time, twist, observer state
   std::vector<double> m_history;
   unsigned int m_historySlots = 0, m_historyCount = 0, m_historyHead = 0, m_historyStride = 0;

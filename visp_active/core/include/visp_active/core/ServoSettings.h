@@ -59,12 +59,13 @@ struct ServoSettings {
     0.1 m/s is a tenth of the speeds the ascent reaches elsewhere; 0 disables it.
   */
   double seed = 0.1;
-  /*! active.orbit_speed (m/s): below switching.nu_switch, while the estimate is poor (a target that
-      moved, a robot too slow to finish the estimate within the norm law), law (3) regulates the
-      dominant directions of L and the camera orbits the target along the weakest at this lateral
-      speed (SecondOrderIbvs, the freed directions). */
-  double orbitSpeed = 0.8;
-  ExcitationMode excitation = ExcitationMode::Gradient; //!< active.excitation
+  /*! active.orbit_speed (m/s): the lateral speed of the bounded excitation's orbit about the
+      target (OrbitExcitation), as far as the bounds let it; and with either excitation, below
+      switching.nu_switch while the estimate is poor (a target that moved), where law (3) regulates
+      the dominant directions of L and the camera orbits along the weakest (SecondOrderIbvs, the
+      freed directions). */
+  double orbitSpeed = 0.7;
+  ExcitationMode excitation = ExcitationMode::Bounded; //!< active.excitation (docs/loops.md compares the two)
   /*! active.turn_rate (rad/s): the fastest the bounded excitation's direction turns in the camera
       frame (OrbitExcitation): the observer follows an excitation whose direction holds still. */
   double turnRate = 1;

@@ -35,6 +35,5 @@ public:
 
 private:
   vpHomogeneousMatrix m_cMo;
-  double m_maxTranslation, m_maxRotation;
 };
 } // namespace visp_active

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <stdexcept>
@@ -19,10 +20,11 @@ namespace visp_active
 /*! Which robot carries the camera (TOML key robot.kind). */
 enum class RobotKind {
   FreeCamera, //!< "free_camera": a camera moved by its twist (FreeCamera)
-  Viper850    //!< "viper850": ViSP's Viper 850 arm with the camera eye-in-hand (Viper850Robot)
+  Viper850,   //!< "viper850": ViSP's Viper 850 arm with the camera eye-in-hand (Viper850Robot)
+  Afma6       //!< "afma6": ViSP's Afma6 gantry with the camera eye-in-hand (Afma6Robot)
 };
 
-/*! "free_camera" or "viper850". */
+/*! "free_camera", "viper850" or "afma6". */
 std::string robotKindName(RobotKind kind);
 /*! Inverse of robotKindName; throws std::invalid_argument listing the valid names. */
 RobotKind robotKindFromName(const std::string &name);
@@ -37,18 +39,28 @@ public:
 /*! Settings of the robot (TOML section [robot]). */
 struct RobotSettings {
   RobotKind kind = RobotKind::FreeCamera; //!< robot.kind
-  double maxTranslationSpeed = 0; //!< robot.max_translation_speed: free camera, largest |v_i| (m/s); 0: none
-  double maxRotationSpeed = 0;    //!< robot.max_rotation_speed: free camera, largest |w_i| (rad/s); 0: none
-  /*! robot.target: pose of the target in the Viper's base frame; default: 0.80 m in front of the
-      base, 6 cm above it, tilted 34 deg towards the robot. */
-  vpHomogeneousMatrix fMo;
+  /*! robot.max_translation_speed: the largest |v_i| of the camera twist (m/s), as vpRobot applies
+      it (vpRobot::saturateVelocities: the twist scaled whole); on the arms on top of their joint
+      speeds, as vpSimulatorViper850 does. 0: none (ViSP's vpRobot classes run with 0.2). */
+  double maxTranslationSpeed = 0;
+  double maxRotationSpeed = 0;    //!< robot.max_rotation_speed: the same for |w_i| (rad/s); 0: none (ViSP's: 0.7)
+  /*! robot.target: the target's pose in the arm's base frame, as given; unset (the default, [] in
+      TOML): the arm's own, Viper850Robot::defaultTarget() or Afma6Robot::defaultTarget()
+      (targetPose()). */
+  std::optional<vpHomogeneousMatrix> target;
   /*! robot.joints_deg (in degrees there): the Viper's initial joint positions (rad). Empty: solved from poses.initial
-      by inverse kinematics, the solution nearest to Viper850Robot::homeJoints(). */
+      by inverse kinematics, the solution nearest to the arm's homeJoints(). The Afma6 takes none
+      (its prismatic joints have no degrees): its initial joints are solved from poses.initial. */
   vpColVector joints;
-  /*! robot.max_joint_speed_deg (in deg/s there): the Viper's joint speed limit (rad/s), vpRobot's
-      default, as vpSimulatorViper850's. */
+  /*! robot.max_joint_speed_deg (in deg/s there): the arm's revolute joint speed limit (rad/s),
+      vpRobot's default, as vpSimulatorViper850's. */
   double maxJointSpeed = 0.7;
-  RobotSettings();
+  /*! robot.max_prismatic_speed: the Afma6's prismatic joint speed limit (m/s), vpRobot's default
+      translation speed, by which vpRobotAfma6 bounds them. */
+  double maxPrismaticSpeed = 0.2;
+  /*! The target's pose in the base frame of the arm of \ref kind: \ref target, or the arm's own
+      (the identity for the free camera, which has no base). */
+  vpHomogeneousMatrix targetPose() const;
   /*! Throws std::invalid_argument naming the key. */
   void validate() const;
 };
@@ -96,7 +108,20 @@ public:
   /*! True once the robot has stopped at one of its limits (status() is not "ok"): for good. */
   bool stopped() const { return m_status != "ok"; }
 
+  /*! The per-axis bounds of the camera twist (m/s, rad/s; 0: none): RobotSettings::maxTranslationSpeed. */
+  double maxTranslationSpeed() const { return m_maxTranslation; }
+  /*! The same for the rotation (RobotSettings::maxRotationSpeed). */
+  double maxRotationSpeed() const { return m_maxRotation; }
+
 protected:
+  /*! Sets the per-axis bounds of the camera twist (>= 0 and finite; 0: none); throws
+      std::invalid_argument naming the key otherwise. */
+  void setAxisBounds(double maxTranslationSpeed, double maxRotationSpeed);
+  /*! \p v within the per-axis bounds as vpRobot::saturateVelocities scales it, or \p v itself,
+      into \p out (6). */
+  void saturateAxes(const vpColVector &v, vpColVector &out) const;
+  /*! Appends the per-axis bounds to \p out's rates, one row per bounded component. */
+  void appendAxisRates(MotionLimits &out) const;
   /*! Stops the robot: velocity() becomes 0 and status() the reason. */
   void stop(const std::string &status, const std::string &message);
   /*! Throws std::invalid_argument unless v holds 6 finite numbers. */
@@ -108,6 +133,7 @@ protected:
 
 private:
   std::string m_status = "ok", m_message;
+  double m_maxTranslation = 0, m_maxRotation = 0;
 };
 
 /*! The robot of \p settings with the camera at pose cMo0 from the target (poses.initial); throws

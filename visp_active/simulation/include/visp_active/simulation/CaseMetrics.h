@@ -41,6 +41,12 @@ struct CaseMetrics {
       of the paper keeps, over every step, not only the recorded ones. */
   bool nuMonotoneAfterNorm = false;
   unsigned int samples = 0; //!< control steps added
+  /*! Periods whose command the bounded excitation projected within the bounds
+      (ActiveServo::boundedPeriods, ExcitationMode::Bounded). */
+  unsigned int boundedPeriods = 0;
+  /*! Periods of the bounded excitation that fell back on the gradient law under the bounds
+      (ActiveServo::excitationFallbacks): the main task alone broke a bound, or the projection failed. */
+  unsigned int excitationFallbacks = 0;
 
   static constexpr double kDecayWindow = 4; //!< seconds of nuDecayRate
 

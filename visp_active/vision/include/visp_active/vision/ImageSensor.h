@@ -22,10 +22,11 @@
 
 namespace visp_active
 {
-/*! Settings of image mode (TOML sections camera, faults, detector; target.texture). */
+/*! Settings of image mode (TOML sections faults, detector; target.texture, camera.rate). The
+    camera's intrinsics and image, [camera], are the scenario's (ServoSettings::camera): the servo
+    keeps the features in that image in both modes. */
 struct ImageSettings {
   std::string texture;          //!< target.texture: the tag PNG (data/tag36h11_0.png)
-  CameraSettings camera;        //!< camera.*
   double rate = 60;             //!< camera.rate: frames per second
   ImageFaults faults;           //!< faults.noise_sigma, faults.blur_sigma, faults.seed
   double dropRate = 0;          //!< faults.drop_rate: probability that a frame is lost
@@ -36,6 +37,8 @@ struct ImageSettings {
   bool searchWindow = true;
   /*! Throws std::invalid_argument naming the key. */
   void validate() const;
+  /*! validate(), and the camera (CameraSettings::validate) and the faults' blur against its image. */
+  void validate(const CameraSettings &camera) const;
 };
 
 /*!
@@ -49,10 +52,11 @@ struct ImageSettings {
 class ImageSensor : public FeatureSensor
 {
 public:
-  /*! \param settings the camera, its faults and the detector (ImageSettings::validate),
-      \param points the target's points (Scenario::points, one a row). Throws
-      std::invalid_argument unless they are the squareCorners() of a square, the tag's black square. */
-  ImageSensor(const ImageSettings &settings, const vpMatrix &points);
+  /*! \param settings the faults and the detector (ImageSettings::validate), \param camera the
+      camera's intrinsics and image (the scenario's, ServoSettings::camera), \param points the
+      target's points (Scenario::points, one a row). Throws std::invalid_argument unless they are
+      the squareCorners() of a square, the tag's black square. */
+  ImageSensor(const ImageSettings &settings, const CameraSettings &camera, const vpMatrix &points);
   /*! Renders the view from cMo, then detects the tag (TagTracker::track); false for a dropped frame. */
   bool measure(const vpHomogeneousMatrix &cMo, vpColVector &s) override;
   /*! Sets the window searched first at the next frame from the predicted features s (8,
@@ -65,6 +69,8 @@ public:
 
   /*! The settings it was built with. */
   const ImageSettings &settings() const { return m_settings; }
+  /*! The camera it renders and detects with. */
+  const CameraSettings &camera() const { return m_scene.camera(); }
   /*! The last rendered frame. */
   const vpImage<unsigned char> &image() const { return m_image; }
   /*! Detected corners of the last frame in pixels (empty when not detected or dropped). */
