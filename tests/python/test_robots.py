@@ -163,3 +163,38 @@ def test_visps_per_axis_bounds_bound_the_arms_twist_and_the_servo_plans_within_t
     assert fastest > 0.19 and servo.bounded_periods > 1000, "the bound was reached, the excitation planned within it"
     log = CaseSimulation(sc, Case.ACTIVE).run()
     assert log.status == "completed" and log.metrics.nu_final <= 1e-4 * log.metrics.nu0, log.message
+
+
+def _viper_excitation(excitation: str):
+    """Case 1 on the Viper's default scenario for 0.8 s: the largest share of a joint speed bound
+    any command used, the periods at the bound, and the median lateral speed from 0.3 s (the
+    orbit's speed reached) while the optimisation is on."""
+    sc = load_config({"robot.kind": "viper850", "active.excitation": excitation}).scenario
+    s_star, chi_star = sc.project(sc.cdMo)
+    servo = ActiveServo(s_star, chi_star, ControlLaw.ACTIVE, DepthSource.OBSERVER, sc)
+    robot = make_robot(sc.robot, sc.cMo)
+    most, at_limit, lateral = 0.0, 0, []
+    for k in range(800):
+        s, _ = sc.project(robot.cMo)
+        limits = robot.motion_limits()
+        servo.set_motion_limits(limits)
+        command = servo.update(s, k * sc.dt, robot.velocity)
+        use = float((np.abs(np.asarray(limits.rates) @ command) / np.asarray(limits.rate_bound)).max())
+        most, at_limit = max(most, use), at_limit + (use > 0.999)
+        if k > 300 and servo.active:
+            lateral.append(np.hypot(command[0], command[1]))
+        robot.move(sc.dt)
+        robot.set_velocity(command)
+    return most, at_limit, float(np.median(lateral))
+
+
+def test_on_the_viper_the_excitation_is_planned_within_the_joint_box():
+    """The bounded excitation plans on the arm's own bounds (its motion limits): its commands keep
+    every joint speed within the box (to the rounding of the projection, 1e-9), the orbit runs at
+    the box for most of the excitation, and its lateral speed, the excitation of every point, is
+    at least 15 % above the gradient excitation's, the free camera's method cut to the box after
+    (measured 0.32 against 0.26 m/s)."""
+    most, at_limit, lateral = _viper_excitation("bounded")
+    assert most <= 1 + 1e-9 and at_limit > 500, (most, at_limit)
+    _, _, cut = _viper_excitation("gradient")
+    assert lateral >= 1.15 * cut, (lateral, cut)

@@ -13,6 +13,20 @@
 
 namespace visp_active
 {
+namespace
+{
+// robot.max_translation_speed and max_rotation_speed: >= 0 and finite, 0 for none
+void checkAxisBounds(double maxTranslationSpeed, double maxRotationSpeed)
+{
+  if (!(maxTranslationSpeed >= 0) || !std::isfinite(maxTranslationSpeed))
+    throw std::invalid_argument("robot.max_translation_speed must be >= 0 m/s (0: no limit), got " +
+                                formatNumber(maxTranslationSpeed));
+  if (!(maxRotationSpeed >= 0) || !std::isfinite(maxRotationSpeed))
+    throw std::invalid_argument("robot.max_rotation_speed must be >= 0 rad/s (0: no limit), got " +
+                                formatNumber(maxRotationSpeed));
+}
+} // namespace
+
 std::string robotKindName(RobotKind kind)
 {
   switch (kind) {
@@ -51,12 +65,7 @@ vpHomogeneousMatrix RobotSettings::targetPose() const
 
 void RobotSettings::validate() const
 {
-  if (!(maxTranslationSpeed >= 0) || !std::isfinite(maxTranslationSpeed))
-    throw std::invalid_argument("robot.max_translation_speed must be >= 0 m/s (0: no limit), got " +
-                                formatNumber(maxTranslationSpeed));
-  if (!(maxRotationSpeed >= 0) || !std::isfinite(maxRotationSpeed))
-    throw std::invalid_argument("robot.max_rotation_speed must be >= 0 rad/s (0: no limit), got " +
-                                formatNumber(maxRotationSpeed));
+  checkAxisBounds(maxTranslationSpeed, maxRotationSpeed);
   requirePositive(maxJointSpeed, "robot.max_joint_speed_deg");
   requirePositive(maxPrismaticSpeed, "robot.max_prismatic_speed");
   if (target && !target->isAnHomogeneousMatrix())
@@ -71,12 +80,7 @@ void RobotSettings::validate() const
 
 void Robot::setAxisBounds(double maxTranslationSpeed, double maxRotationSpeed)
 {
-  if (!(maxTranslationSpeed >= 0) || !std::isfinite(maxTranslationSpeed))
-    throw std::invalid_argument("robot.max_translation_speed must be >= 0 m/s (0: no limit), got " +
-                                formatNumber(maxTranslationSpeed));
-  if (!(maxRotationSpeed >= 0) || !std::isfinite(maxRotationSpeed))
-    throw std::invalid_argument("robot.max_rotation_speed must be >= 0 rad/s (0: no limit), got " +
-                                formatNumber(maxRotationSpeed));
+  checkAxisBounds(maxTranslationSpeed, maxRotationSpeed);
   m_maxTranslation = maxTranslationSpeed;
   m_maxRotation = maxRotationSpeed;
 }

@@ -59,9 +59,10 @@ vpColVector Viper850Robot::homeJoints()
 
 vpHomogeneousMatrix Viper850Robot::defaultTarget()
 {
-  // 0.80 m in front of the base, 6 cm above it, facing the robot and tilted 34 deg: the default
-  // desired pose is then reached near homeJoints(), and the poses users try stay at least 20 deg
-  // away from the joint limits and the wrist singularity.
+  // 0.80 m in front of the base, 15 cm to its side, 6 cm above it, facing the robot and tilted
+  // 34 deg: the wrist centre stays off the axis of joint 1 (the shoulder singularity) for more of
+  // the poses users try than in front of the base (3 of 300 start at it against 8, docs/robots.md),
+  // and the default desired pose is reached near homeJoints().
   const double tilt = vpMath::rad(34), c = std::cos(tilt), s = std::sin(tilt);
   const double R[3][3] = {{0, -c, s}, {-1, 0, 0}, {0, -s, -c}}; // columns: x_o = -y_f, y_o, z_o
   vpHomogeneousMatrix fMo;
@@ -69,6 +70,7 @@ vpHomogeneousMatrix Viper850Robot::defaultTarget()
     for (unsigned int j = 0; j < 3; ++j)
       fMo[i][j] = R[i][j];
   fMo[0][3] = 0.80;
+  fMo[1][3] = 0.15;
   fMo[2][3] = 0.06;
   return fMo;
 }

@@ -76,16 +76,21 @@ protected:
   static constexpr unsigned int kMaxSingularities = 4;
 
   /*!
-    \param q0 initial joints (6, within the limits, away from every singularity), \param fMo the
-    target's pose in the base frame, \param eMc the camera on the end effector, \param qMin and
-    \param qMax the joint limits, \param speedLimits the joint speed limits (6, > 0); the per-axis
-    bounds of the twist (0: none). Call initialise() from the derived constructor, which checks
-    them (the kinematics are the derived class's).
+    The derived constructor then calls initialise() with the initial joints, which it checks (the
+    kinematics are the derived class's).
+    \param fMo the target's pose in the base frame
+    \param eMc the camera on the end effector
+    \param qMin the lower joint limits
+    \param qMax the upper joint limits
+    \param speedLimits the joint speed limits (6, > 0)
+    \param maxTranslationSpeed the per-axis bound of the twist's translation (m/s; 0: none)
+    \param maxRotationSpeed the per-axis bound of the twist's rotation (rad/s; 0: none)
   */
   ArmRobot(const vpHomogeneousMatrix &fMo, const vpHomogeneousMatrix &eMc, const vpColVector &qMin,
            const vpColVector &qMax, const vpColVector &speedLimits, double maxTranslationSpeed,
            double maxRotationSpeed);
-  /*! Checks q0 (limits, singularities) and sets the pose; throws std::invalid_argument. */
+  /*! Checks the initial joints \p q0 (6, within the limits, away from every singularity) and sets
+      the pose; throws std::invalid_argument. */
   void initialise(const vpColVector &q0);
 
   /*! The robot Jacobian \f$ {}^e\mathbf{J}_e(\mathbf{q}) \f$ (6x6). */

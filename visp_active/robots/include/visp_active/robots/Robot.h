@@ -58,8 +58,8 @@ struct RobotSettings {
   /*! robot.max_prismatic_speed: the Afma6's prismatic joint speed limit (m/s), vpRobot's default
       translation speed, by which vpRobotAfma6 bounds them. */
   double maxPrismaticSpeed = 0.2;
-  /*! The target's pose in the base frame of the arm of \ref kind: \ref target, or the arm's own
-      (the identity for the free camera, which has no base). */
+  /*! The target's pose in the base frame of the arm that robot.kind names: robot.target, or the
+      arm's own (the identity for the free camera, which has no base). */
   vpHomogeneousMatrix targetPose() const;
   /*! Throws std::invalid_argument naming the key. */
   void validate() const;
