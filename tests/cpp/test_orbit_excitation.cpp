@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include <visp_active/core/InteractionMatrix.h>
@@ -107,4 +108,8 @@ TEST(OrbitExcitation, RefusesWhatItCannotUse)
   dependent[0][0] = dependent[1][0] = 1;
   EXPECT_THROW(orbit.update(view.L, dependent, none, vpColVector(6, 0.0), 0.5, 1e-3), std::domain_error);
   EXPECT_THROW(orbit.update(view.L, vpMatrix(6, 6), none, vpColVector(6, 0.0), 0.5, 1e-3), std::invalid_argument);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(orbit.update(view.L, vpMatrix(0, 6), none, vpColVector(6, nan), 0.5, 1e-3), std::invalid_argument);
+  EXPECT_THROW(orbit.update(view.L, vpMatrix(0, 6), none, vpColVector(6, 0.0), -0.5, 1e-3), std::invalid_argument);
+  EXPECT_THROW(orbit.update(view.L, vpMatrix(0, 6), none, vpColVector(6, 0.0), 0.5, nan), std::invalid_argument);
 }

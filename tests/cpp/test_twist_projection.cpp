@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include <visp3/core/vpQuadProg.h>
@@ -216,4 +217,25 @@ TEST(TwistProjection, RefusesWhatItCannotUse)
   EXPECT_THROW(p.project(vpMatrix(6, 6), vpColVector(6), vpColVector(6), x), std::invalid_argument)
       << "a main task of 6 rows leaves nothing to project";
   EXPECT_THROW(p.project(vpMatrix(0, 6), vpColVector(5), vpColVector(6), x), std::invalid_argument);
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  const double row[6] = {1, 0, 0, 0, 0, 0}, badRow[6] = {1, 0, nan, 0, 0, 0};
+  EXPECT_THROW(p.addBound(badRow, 1), std::invalid_argument);
+  EXPECT_THROW(p.addBound(row, inf), std::invalid_argument);
+  EXPECT_EQ(p.boundCount(), 0u) << "a refused bound is not added";
+  EXPECT_THROW(p.largestStep(row, row, nan), std::invalid_argument);
+  vpColVector desired(6, 0.0);
+  desired[2] = nan;
+  EXPECT_THROW(p.project(vpMatrix(0, 6), desired, vpColVector(6, 0.0), x), std::invalid_argument);
+}
+
+TEST(TwistProjection, AFeasibleStartOutsideTheBoundsFailsAndLeavesTheTwist)
+{
+  // the active-set method keeps every bound only from a point that keeps them
+  TwistProjection p;
+  const double row[6] = {1, 0, 0, 0, 0, 0};
+  p.addBound(row, 0.1);
+  vpColVector desired(6, 0.0), outside(6, 0.0), x(6, 7.0);
+  desired[0] = outside[0] = 0.5;
+  EXPECT_EQ(p.project(vpMatrix(0, 6), desired, outside, x), TwistProjection::Outcome::Failed);
+  EXPECT_EQ(x, vpColVector(6, 7.0));
 }

@@ -184,7 +184,8 @@ def test_active_servo(s_star, chi_star, s, u, stamp, law, depth):
 @FUZZ
 @given(anything, floats, floats, anything, floats)
 def test_robots(pose, a, b, v, dt):
-    for make in (lambda: va.FreeCamera(pose, a, b), lambda: va.Viper850Robot(v, pose, a)):
+    for make in (lambda: va.FreeCamera(pose, a, b), lambda: va.Viper850Robot(v, pose, a, a, b),
+                 lambda: va.Afma6Robot(v, pose, a, b, a, b)):
         try:
             robot = make()
         except REFUSALS:
@@ -192,8 +193,27 @@ def test_robots(pose, a, b, v, dt):
         call(robot.set_velocity, v)
         call(robot.move, dt)
         call(robot.cMo)
-    call(va.Viper850Robot.solve_joints, pose, pose, v)
-    call(va.Viper850Robot.camera_pose_at, v)
+        call(robot.motion_limits)
+    for arm in (va.Viper850Robot, va.Afma6Robot):
+        call(arm.solve_joints, pose, pose, v)
+        call(arm.camera_pose_at, v)
+
+
+@FUZZ
+@given(anything, floats, anything, anything, anything, anything, floats, floats)
+def test_twist_projection_and_orbit(row, limit, main, desired, feasible, L, speed, h):
+    projection = va.TwistProjection()
+    call(projection.add_bound, row, limit)
+    call(projection.set_weights, desired)
+    call(projection.satisfied, desired)
+    call(projection.largest_step, desired, feasible, limit)
+    call(projection.project, main, desired, feasible)
+    for turn_rate in (speed, 1.0):
+        try:
+            orbit = va.OrbitExcitation(turn_rate)
+        except REFUSALS:
+            continue
+        call(orbit.update, L, main, projection, feasible, speed, h)
 
 
 @FUZZ

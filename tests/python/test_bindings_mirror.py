@@ -268,7 +268,7 @@ _STATE = "the observer's state as a flat vector is ActiveServo's history (late m
 _ACCUMULATE = "CaseSimulation accumulates the metrics at each step; Python reads the finished ones"
 _GUARD = "the one-thread-at-a-time guard behind every bound call (visp_active._guards); not a user object"
 LEFT_OUT = {
-    "formatNumber": _CHECKS, "exactNumber": _CHECKS, "requirePositive": _CHECKS, "checkTaskSizes": _CHECKS, "requireUsable": _CHECKS,
+    "formatNumber": _CHECKS, "exactNumber": _CHECKS, "requirePositive": _CHECKS, "requireNonNegative": _CHECKS, "requireFinite": _CHECKS, "checkTaskSizes": _CHECKS, "requireUsable": _CHECKS,
     "guardLinearAlgebra": _CHECKS, "SfmModel::checkSizes": _CHECKS,
     "Observer::stateSize": _STATE, "Observer::copyState": _STATE, "Observer::setState": _STATE,
     "CaseMetrics::add": _ACCUMULATE, "CaseMetrics::reserve": _ACCUMULATE, "CaseMetrics::finish": _ACCUMULATE,

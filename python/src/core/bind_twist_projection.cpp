@@ -9,11 +9,11 @@ void bindTwistProjection(py::module_ &m)
 {
   auto projection = py::class_<TwistProjection>(
       m, "TwistProjection",
-      "The twist nearest a desired one that keeps the main task and the bounds: one small QP (vpQuadProg)");
+      "The twist nearest a desired one that keeps the main task and the bounds: one small QP by our primal active-set method (TwistProjection.h)");
   py::enum_<TwistProjection::Outcome>(projection, "Outcome", "what project() did")
       .value("INSIDE", TwistProjection::Outcome::Inside, "the desired twist kept every bound")
-      .value("SOLVED", TwistProjection::Outcome::Solved, "vpQuadProg's checked solution")
-      .value("FAILED", TwistProjection::Outcome::Failed, "the solver failed or broke a bound");
+      .value("SOLVED", TwistProjection::Outcome::Solved, "the solution, within every bound and the main task")
+      .value("FAILED", TwistProjection::Outcome::Failed, "no solution within MAX_ITERATIONS, a singular step, or feasible outside the bounds: x is None");
   projection.def(py::init<>())
       .def_property_readonly("_address", visp_active_py::address<TwistProjection>())
       .def("clear_bounds", &TwistProjection::clearBounds)
@@ -46,13 +46,16 @@ void bindTwistProjection(py::module_ &m)
           py::arg("from_twist"), py::arg("direction"), py::arg("cap"))
       .def(
           "project",
-          [](TwistProjection &p, const vpMatrix &main, const vpColVector &desired, const vpColVector &feasible) {
+          [](TwistProjection &p, const vpMatrix &main, const vpColVector &desired,
+             const vpColVector &feasible) -> py::tuple {
             vpColVector x(6, 0.0);
             const TwistProjection::Outcome outcome = p.project(main, desired, feasible, x);
-            return py::make_tuple(outcome, x);
+            if (outcome == TwistProjection::Outcome::Failed)
+              return py::make_tuple(outcome, py::object(py::none()));
+            return py::make_tuple(outcome, py::cast(x));
           },
           py::arg("main"), py::arg("desired"), py::arg("feasible"),
-          "(outcome, x): the twist nearest desired with main x = main desired and every bound kept")
+          "(outcome, x): the twist nearest desired with main x = main desired and every bound kept; x None when FAILED")
       .def(
           "set_weights",
           [](TwistProjection &p, const vpColVector &w) {

@@ -66,12 +66,6 @@ constexpr double kProjectionWeights[6] = {100, 100, 1, 1, 1, 1};
 // The most memory the history of late measurements may take.
 constexpr double kMaxHistoryBytes = 1e9;
 
-void requireFinite(const vpColVector &v, const char *what)
-{
-  for (unsigned int i = 0; i < v.size(); ++i)
-    if (!std::isfinite(v[i]))
-      throw std::invalid_argument(std::string("ActiveServo: ") + what + " is not finite");
-}
 } // namespace
 
 std::string servoStatusName(ServoStatus status)
@@ -103,7 +97,7 @@ ActiveServo::ActiveServo(const vpColVector &sStar, const vpColVector &chiStar, C
   if (n < 3)
     throw std::invalid_argument("ActiveServo: at least 3 points are needed to constrain the 6 DOF, got " +
                                 std::to_string(n));
-  requireFinite(sStar, "the desired features s*");
+  requireFinite(sStar.data, sStar.size(), "ActiveServo: the desired features s*");
   if (depth == DepthSource::Constant) {
     if (chiStar.size() != n)
       throw std::invalid_argument("ActiveServo: DepthSource::Constant needs chi* for each of the " +
@@ -200,7 +194,7 @@ const vpColVector &ActiveServo::update(const vpColVector &s, double stamp, const
   if (s.size() != m_sStar.size())
     throw std::invalid_argument("ActiveServo::update: the features have " + std::to_string(s.size()) +
                                 " entries, s* has " + std::to_string(m_sStar.size()));
-  requireFinite(s, "the measured features s");
+  requireFinite(s.data, s.size(), "ActiveServo: the measured features s");
   if (!std::isfinite(stamp))
     throw std::invalid_argument("ActiveServo::update: the time stamp is not finite");
   return this->period(&s, stamp, u, period);
@@ -244,7 +238,7 @@ const vpColVector &ActiveServo::period(const vpColVector *s, double stamp, const
   if (u.size() != 6)
     throw std::invalid_argument("ActiveServo::update: the executed twist u must have 6 entries, got " +
                                 std::to_string(u.size()));
-  requireFinite(u, "the executed twist u");
+  requireFinite(u.data, u.size(), "ActiveServo: the executed twist u");
   if (h == 0)
     h = m_settings.dt;
   if (!(h > 0) || !std::isfinite(h))

@@ -34,6 +34,20 @@ void requirePositive(double value, const char *what)
     throw std::invalid_argument(std::string(what) + " must be a positive finite number, got " + formatNumber(value));
 }
 
+void requireNonNegative(double value, const char *what)
+{
+  if (!(value >= 0) || !std::isfinite(value))
+    throw std::invalid_argument(std::string(what) + " must be a finite number >= 0, got " + formatNumber(value));
+}
+
+void requireFinite(const double *values, unsigned int n, const char *what)
+{
+  for (unsigned int i = 0; i < n; ++i)
+    if (!std::isfinite(values[i]))
+      throw std::invalid_argument(std::string(what) + " is not finite: entry " + std::to_string(i) + " is " +
+                                  formatNumber(values[i]));
+}
+
 void checkTaskSizes(const vpColVector &e, const vpMatrix &L, const vpMatrix &Ldot, const vpColVector &u,
                     const char *where)
 {

@@ -56,6 +56,9 @@ void OrbitExcitation::update(const vpMatrix &L, const vpMatrix &main, const Twis
                                 "the twist 6");
   requireUsable(L, "OrbitExcitation::update: L");
   requireUsable(main, "OrbitExcitation::update: the main task");
+  requireFinite(from.data, 6, "OrbitExcitation::update: the twist");
+  requireNonNegative(speed, "OrbitExcitation::update: speed");
+  requireNonNegative(h, "OrbitExcitation::update: h");
   // Z: an orthonormal basis of the null space of M, the last 6 - k columns of the Q of M^T's QR
   Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 5> Mt(6, k);
   for (unsigned int r = 0; r < k; ++r)

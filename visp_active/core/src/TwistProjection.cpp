@@ -30,6 +30,8 @@ void TwistProjection::clearBounds() { m_count = 0; }
 
 void TwistProjection::addBound(const double *a, double c)
 {
+  requireFinite(a, 6, "TwistProjection::addBound: a bound's row");
+  requireFinite(&c, 1, "TwistProjection::addBound: a bound's limit");
   if (m_C.getRows() <= m_count) { // grows to the most rows a servo uses, then stays
     const unsigned int rows = std::max(16u, 2 * m_count);
     m_C.resize(rows, 6, false);
@@ -57,13 +59,15 @@ vpColVector TwistProjection::boundLimits() const
 bool TwistProjection::satisfied(const double *x) const
 {
   for (unsigned int i = 0; i < m_count; ++i)
-    if (!kept(m_C[i], m_c[i], x, 0))
+    if (!kept(m_C[i], m_c[i], x, kTolerance))
       return false;
   return true;
 }
 
 double TwistProjection::largestStep(const double *from, const double *dir, double cap) const
 {
+  if (!(cap >= 0))
+    throw std::invalid_argument("TwistProjection::largestStep: cap must be >= 0, got " + formatNumber(cap));
   double step = cap;
   for (unsigned int i = 0; i < m_count; ++i) {
     const double rate = dot6(m_C[i], dir);
@@ -131,10 +135,17 @@ TwistProjection::Outcome TwistProjection::project(const vpMatrix &main, const vp
   if (desired.size() != 6 || feasible.size() != 6 || (main.getRows() > 0 && main.getCols() != 6) ||
       main.getRows() >= 6)
     throw std::invalid_argument("TwistProjection::project: twists have 6 entries and the main task at most 5 rows of 6");
+  requireFinite(main.data, main.size(), "TwistProjection::project: the main task");
+  requireFinite(desired.data, 6, "TwistProjection::project: the desired twist");
+  requireFinite(feasible.data, 6, "TwistProjection::project: the feasible twist");
   if (satisfied(desired.data)) {
     x = desired;
     m_workingCount = 0;
     return Outcome::Inside;
+  }
+  if (!satisfied(feasible.data)) { // the method keeps every bound only from a point that does
+    m_workingCount = 0;
+    return Outcome::Failed;
   }
   ++m_solverCalls;
   // The primal active-set method (Nocedal and Wright, Numerical Optimization, Algorithm 16.3) from

@@ -29,6 +29,12 @@ std::string exactNumber(double value);
 /*! Throws std::invalid_argument naming \p what unless \p value is a positive finite number. */
 void requirePositive(double value, const char *what);
 
+/*! Throws std::invalid_argument naming \p what unless \p value is a finite number >= 0. */
+void requireNonNegative(double value, const char *what);
+
+/*! Throws std::invalid_argument naming \p what unless its \p n entries are finite. */
+void requireFinite(const double *values, unsigned int n, const char *what);
+
 /*! Throws std::invalid_argument unless e is 2N, L and Ldot are 2N x 6 and u is 6. */
 void checkTaskSizes(const vpColVector &e, const vpMatrix &L, const vpMatrix &Ldot, const vpColVector &u,
                     const char *where);

@@ -48,8 +48,9 @@ public:
     twist() along it. \param L the interaction matrix (2N x 6), \param main the main task's rows M
     (k x 6, k < 6, independent), \param bounds the robot's bounds of this period, \param from the
     twist of the main task (6, within the bounds), \param speed the lateral speed asked (m/s, >= 0),
-    \param h the period (s). Throws std::domain_error when the rows of M are dependent or the
-    orbit's system is singular.
+    \param h the period (s, >= 0). Throws std::invalid_argument for wrong sizes, a non-finite
+    \p from, a negative or non-finite \p speed or \p h; std::domain_error when L or M are not
+    usable (requireUsable), the rows of M are dependent or the orbit's system is singular.
   */
   void update(const vpMatrix &L, const vpMatrix &main, const TwistProjection &bounds, const vpColVector &from,
               double speed, double h);

@@ -41,12 +41,13 @@ public:
   enum class Outcome {
     Inside, //!< the desired twist was within every bound: x = x_d, no solver call
     Solved, //!< the solution, within every bound and the main task
-    Failed  //!< no solution within kMaxIterations, or a singular step: x untouched
+    Failed  //!< no solution within kMaxIterations, a singular step, or \p feasible outside the bounds: x untouched
   };
 
   /*! Removes every bound (the rows of C). */
   void clearBounds();
-  /*! Adds the bound \f$ \mathbf{a}^T\mathbf{x} \le c \f$ (\p a: 6 entries). */
+  /*! Adds the bound \f$ \mathbf{a}^T\mathbf{x} \le c \f$ (\p a: 6 finite entries, \p c finite;
+      std::invalid_argument otherwise). */
   void addBound(const double *a, double c);
   /*! The bounds set since clearBounds(). */
   unsigned int boundCount() const { return m_count; }
@@ -59,14 +60,17 @@ public:
     The twist x (6) nearest \p desired (6) with M x = M desired and every bound kept. \p main: the
     rows of M (k x 6, k < 6, independent; 0 rows: no main task), \p feasible: a twist (6) that
     keeps every bound and M feasible = M desired. Returns Outcome::Failed, \p x untouched, when no
-    solution is found within kMaxIterations.
+    solution is found within kMaxIterations or \p feasible breaks a bound. Throws
+    std::invalid_argument for wrong sizes or non-finite entries.
   */
   Outcome project(const vpMatrix &main, const vpColVector &desired, const vpColVector &feasible, vpColVector &x);
 
-  /*! True when the twist \p x (6 entries) keeps every bound. */
+  /*! True when the twist \p x (6 entries) keeps every bound, to kTolerance: the solver's answers on a bound
+      count as within it. */
   bool satisfied(const double *x) const;
   /*! The largest step l >= 0 with every bound kept at from + l dir (\p from within them), at most
-      \p cap: where the bounds let a motion along \p dir go (6 entries each). */
+      \p cap (>= 0, std::invalid_argument otherwise): where the bounds let a motion along \p dir go
+      (6 entries each). */
   double largestStep(const double *from, const double *dir, double cap) const;
 
   /*! The diagonal of W (6 positive entries): how much a departure from the desired twist costs,
