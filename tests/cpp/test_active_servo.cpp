@@ -449,6 +449,27 @@ MotionLimits box(const double (&bound)[6])
   return limits;
 }
 
+/*! Case 1 of the default scenario on a free camera boxed by \p bound for \p steps periods; \p
+    check(k, servo, u) after each update, u the twist executed over the period. */
+template <class Check>
+ActiveServo boxedRun(const double (&bound)[6], unsigned int steps, Check check)
+{
+  Scenario sc;
+  vpColVector sStar, chiStar, s, chi;
+  desired(sc, sStar, chiStar);
+  ActiveServo servo(sStar, chiStar, ControlLaw::Active, DepthSource::Observer, sc);
+  FreeCamera camera(sc.cMo);
+  for (unsigned int k = 0; k < steps; ++k) {
+    servo.setMotionLimits(box(bound));
+    sc.project(camera.cMo(), s, chi);
+    servo.update(s, k * sc.dt, camera.velocity());
+    check(k, servo, camera.velocity());
+    camera.move(sc.dt);
+    camera.setVelocity(servo.command());
+  }
+  return servo;
+}
+
 /*! J_nu at the servo's last period, from its features, estimates and error. */
 vpRowVector normJacobian(const ActiveServo &servo)
 {
@@ -463,31 +484,21 @@ TEST(ActiveServo, TheBoundedExcitationKeepsTheMainTaskAndEveryBound)
   // asks: every command keeps the box, and while the main task alone fits in it, nu's commanded
   // rate J_nu c is the unbounded law's, J_nu (u + dt u'): the excitation gives way, never the main
   // task (TwistProjection's equality). Tolerance: the rounding of the 6 x 6 solves (1e-12 relative).
-  Scenario sc;
-  ASSERT_EQ(sc.excitation, ExcitationMode::Bounded) << "the default";
-  const double bound[6] = {0.15, 0.15, 0.3, 0.4, 0.4, 1.0};
-  vpColVector sStar, chiStar, s, chi;
-  desired(sc, sStar, chiStar);
-  ActiveServo servo(sStar, chiStar, ControlLaw::Active, DepthSource::Observer, sc);
-  FreeCamera camera(sc.cMo);
+  ASSERT_EQ(Scenario().excitation, ExcitationMode::Bounded) << "the default";
+  const double bound[6] = {0.15, 0.15, 0.3, 0.4, 0.4, 1.0}, dt = Scenario().dt;
   unsigned int projected = 0;
-  for (unsigned int k = 0; k < 1500; ++k) {
-    servo.setMotionLimits(box(bound));
-    sc.project(camera.cMo(), s, chi);
-    servo.update(s, k * sc.dt, camera.velocity());
-    const vpColVector &c = servo.command();
+  const ActiveServo servo = boxedRun(bound, 1500, [&](unsigned int k, const ActiveServo &sv, const vpColVector &u) {
+    const vpColVector &c = sv.command();
     for (unsigned int j = 0; j < 6; ++j)
       ASSERT_LE(std::abs(c[j]), bound[j] * (1 + 1e-12)) << "step " << k << ", component " << j;
-    if (servo.phase() == Phase::Norm && servo.active()) {
-      const vpRowVector J = normJacobian(servo);
-      const vpColVector unbounded = camera.velocity() + servo.acceleration() * sc.dt;
+    if (sv.phase() == Phase::Norm && sv.active()) {
+      const vpRowVector J = normJacobian(sv);
+      const vpColVector unbounded = u + sv.acceleration() * dt;
       EXPECT_NEAR(J * c, J * unbounded, 1e-12 * (1 + std::abs(J * unbounded))) << "step " << k;
       if ((unbounded - c).frobeniusNorm() > 1e-9)
         ++projected;
     }
-    camera.move(sc.dt);
-    camera.setVelocity(c);
-  }
+  });
   EXPECT_GT(projected, 100u) << "the box bound the orbit";
   EXPECT_EQ(servo.excitationFallbacks(), 0u);
   EXPECT_GT(servo.boundedPeriods(), 100u);
@@ -499,25 +510,15 @@ TEST(ActiveServo, TheBoundedExcitationRunsAtTheLateralSpeedTheBoundsAllow)
   // rotation and v_z before the lateral speed (its weights), so the lateral speed reaches what the
   // box lets an orbit along its direction reach (OrbitExcitation::reachableSpeed, within 10 %),
   // where scaling the whole twist would leave it a fraction of that.
-  Scenario sc;
   const double bound[6] = {0.15, 0.15, 0.3, 0.4, 0.4, 1.0};
-  vpColVector sStar, chiStar, s, chi;
-  desired(sc, sStar, chiStar);
-  ActiveServo servo(sStar, chiStar, ControlLaw::Active, DepthSource::Observer, sc);
-  FreeCamera camera(sc.cMo);
   unsigned int checked = 0;
-  for (unsigned int k = 0; k < 400; ++k) {
-    servo.setMotionLimits(box(bound));
-    sc.project(camera.cMo(), s, chi);
-    servo.update(s, k * sc.dt, camera.velocity());
-    const vpColVector &c = servo.command();
-    if (k >= 300 && servo.active()) { // the orbit's speed reached (kOrbitRate 10 /s: 0.3 s)
-      EXPECT_GE(std::hypot(c[0], c[1]), 0.9 * servo.orbit().reachableSpeed()) << "step " << k;
+  boxedRun(bound, 400, [&](unsigned int k, const ActiveServo &sv, const vpColVector &) {
+    const vpColVector &c = sv.command();
+    if (k >= 300 && sv.active()) { // the orbit's speed reached (kOrbitRate 10 /s: 0.3 s)
+      EXPECT_GE(std::hypot(c[0], c[1]), 0.9 * sv.orbit().reachableSpeed()) << "step " << k;
       ++checked;
     }
-    camera.move(sc.dt);
-    camera.setVelocity(c);
-  }
+  });
   EXPECT_GT(checked, 50u);
 }
 
@@ -526,23 +527,12 @@ TEST(ActiveServo, WhenTheMainTaskAloneBreaksABoundThePeriodFallsBackAndIsCounted
   // A box too tight for the main task itself (v_z within 1 mm/s while the servo must approach):
   // the projection has no feasible point, so those periods are the gradient law's under the
   // bounds of bound() (the whole twist scaled), the status stays ok, and they are counted.
-  Scenario sc;
   const double bound[6] = {0.2, 0.2, 1e-3, 1, 1, 1};
-  vpColVector sStar, chiStar, s, chi;
-  desired(sc, sStar, chiStar);
-  ActiveServo servo(sStar, chiStar, ControlLaw::Active, DepthSource::Observer, sc);
-  FreeCamera camera(sc.cMo);
-  for (unsigned int k = 0; k < 600; ++k) {
-    servo.setMotionLimits(box(bound));
-    sc.project(camera.cMo(), s, chi);
-    servo.update(s, k * sc.dt, camera.velocity());
-    const vpColVector &c = servo.command();
+  const ActiveServo servo = boxedRun(bound, 600, [&](unsigned int k, const ActiveServo &sv, const vpColVector &) {
     for (unsigned int j = 0; j < 6; ++j)
-      ASSERT_LE(std::abs(c[j]), bound[j] * (1 + 1e-12)) << "step " << k << ", component " << j;
-    ASSERT_EQ(servo.status(), ServoStatus::Ok);
-    camera.move(sc.dt);
-    camera.setVelocity(c);
-  }
+      ASSERT_LE(std::abs(sv.command()[j]), bound[j] * (1 + 1e-12)) << "step " << k << ", component " << j;
+    ASSERT_EQ(sv.status(), ServoStatus::Ok);
+  });
   EXPECT_GT(servo.excitationFallbacks(), 100u);
 }
 

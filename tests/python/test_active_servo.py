@@ -6,8 +6,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from visp_active import (ActiveServo, Case, CaseSimulation, ControlLaw, DepthSource, FreeCamera, MotionLimits, Phase,
-                         Scenario, ServoSettings, ServoStatus, case_depth_source, case_law, servo_status_name)
+from visp_active import (ActiveServo, Case, CaseSimulation, ControlLaw, DepthSource, FreeCamera, MotionLimits,
+                         PaperExperiment, Phase, Scenario, ServoSettings, ServoStatus, case_depth_source, case_law,
+                         load_config, servo_status_name)
 
 EXAMPLES = os.environ.get("VISP_ACTIVE_EXAMPLES")
 
@@ -174,3 +175,24 @@ def test_motion_limits_from_a_robot_bound_the_command():
     bad.rates = np.eye(6)[:2]
     with pytest.raises(ValueError, match="rates"):
         servo.set_motion_limits(bad)
+
+
+def _image_margin(excitation: str) -> float:
+    """Case 1 on a 240 x 240 camera (u0 = v0 = 120) from a pose whose tag starts 41 pixels inside the
+    image: the features' closest approach to the image's border over the run (pixels, < 0 outside)."""
+    config = load_config({"camera.width": 240, "camera.height": 240, "camera.u0": 120.0, "camera.v0": 120.0,
+                          "active.fov_margin": 10.0, "active.excitation": excitation},
+                         initial_pose=[0.0, 0.0, 0.65, 5.0, -5.0, 20.0])
+    sc, cam = config.scenario, config.scenario.camera
+    r = PaperExperiment(sc).run(cases=[1], progress=False).results[1]
+    u, v = r.s_true[:, 0::2] * cam.px + cam.u0, r.s_true[:, 1::2] * cam.py + cam.v0
+    return float(min(u.min(), cam.width - u.max(), v.min(), cam.height - v.max()))
+
+
+def test_the_bounded_excitation_keeps_the_features_in_the_cameras_image():
+    """[camera] and active.fov_margin reach the servo: its excitation keeps every feature inside the
+    image (measured: 8.3 pixels from the border at the closest, the 10-pixel margin approached at
+    active.limit_rate with the depth still being estimated), where the gradient excitation, which
+    knows no image, takes them 166 pixels out."""
+    assert _image_margin("bounded") > 0
+    assert _image_margin("gradient") < 0
