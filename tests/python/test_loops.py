@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from visp_active import (ActiveServo, Case, CaseSimulation, ControlLaw, DepthSource, FreeCamera, GeometricSensor,
-                         PaperExperiment, ServoStatus, load_config)
+                         PaperExperiment, Scenario, ServoStatus, load_config)
 from visp_active.sweep import claim_poses
 
 POSES = claim_poses()
@@ -100,8 +100,15 @@ def test_on_the_viper_the_criterion_sees_the_error_the_observer_has():
     Phi = integral of sqrt(alpha) sigma_i, the criterion before, predicts 1 % left at 2.22 s while
     12.7 % is: the indicator then says 12.3 %. Tolerance: the linearisation (f_u's curvature and
     chi's own motion over a 40 % initial error), measured 0.017 at most while the norm law runs."""
-    # the gradient excitation, whose direction the joint speed limits turn (the bounded one holds it)
-    config = load_config({"robot.kind": "viper850", "active.excitation": "gradient"},
+    # the gradient excitation, whose direction the joint speed limits turn (the bounded one holds it),
+    # with the target straight in front of the base, where the figures above were measured (the
+    # default placement moved it 15 cm aside, and this pose's joint speeds bind less there)
+    tilt = np.radians(34)
+    fMo = np.eye(4)
+    fMo[:3, :3] = [[0, -np.cos(tilt), np.sin(tilt)], [-1, 0, 0], [0, -np.sin(tilt), -np.cos(tilt)]]
+    fMo[:3, 3] = [0.80, 0.0, 0.06]
+    config = load_config({"robot.kind": "viper850", "active.excitation": "gradient",
+                          "robot.target": [float(x) for x in Scenario.pose_to_degrees(fMo)]},
                          initial_pose=[-0.0251, 0.04, 0.7199, -7.3298, -1.944, 8.7201])
     r = PaperExperiment(config.scenario).run(cases=[1], progress=False).results[1]
     actual = (np.abs(r.chi - r.chi_hat) / np.abs(r.chi - r.chi_hat)[0]).max(axis=1)
