@@ -8,6 +8,7 @@ each loop, and the figures of the issue's "Done when".
     python benchmarks/loops.py latency --latency 0.033 --rate 60   # exact features, 33 ms late
     python benchmarks/loops.py jitter --jitter 0.2
     python benchmarks/loops.py orbit [--pose TX TY TZ RX RY RZ]   # case 1's active twist, sampled
+    python benchmarks/loops.py bound --robot viper850 --poses 300   # the orbit speed the joint box allows
 
 Each prints its table; --json FILE keeps every pose's outcome. Poses are drawn uniformly in the
 box of visp_active.sweep.user_poses (tx, ty +-0.05 m, tz 0.55-0.8 m, rx, ry +-20 deg, rz +-45
@@ -225,6 +226,46 @@ def report_displacement(results: list[dict]) -> dict:
     return {"rows": rows}
 
 
+def report_bound(poses, table, kind: str) -> dict:
+    """What the arm allows, at each pose's initial configuration: the largest lateral speed of an
+    orbit about the target within its joint box (OrbitExcitation.reachable_speed from rest, the
+    best of its directions, at most active.orbit_speed), and the t_z_10pct it would give if held
+    from the start, Phi = sqrt(alpha) lambda t = 3.89 ((1 + Phi) e^-Phi = 0.1): an estimate of the
+    arm's capacity, not a strict bound (the main task's share and the path are left out)."""
+    from visp_active import InteractionMatrix, OrbitExcitation, TwistProjection, make_robot
+
+    speeds, times = [], []
+    for pose in poses:
+        config = load_config_for(table, pose, kind)
+        sc = config.scenario
+        try:
+            robot = make_robot(sc.robot, sc.cMo)
+        except ValueError:
+            continue
+        s, chi = sc.project(sc.cMo)
+        limits = robot.motion_limits()
+        bounds = TwistProjection()
+        A, b = np.asarray(limits.rates), np.asarray(limits.rate_bound)
+        for row, c in zip(A, b):
+            bounds.add_bound(row, c)
+            bounds.add_bound(-row, c)
+        orbit = OrbitExcitation(sc.turn_rate)
+        orbit.update(InteractionMatrix.compute(s, chi), np.zeros((0, 6)), bounds, np.zeros(6), sc.orbit_speed, sc.dt)
+        speeds.append(orbit.reachable_speed)
+        times.append(3.89 / (math.sqrt(sc.alpha) * orbit.reachable_speed))
+    p = lambda x, q: float(np.percentile(x, q))  # noqa: E731
+    print(f"{len(speeds)} reachable poses: orbit speed the joint box allows at the start, median {p(speeds, 50):.3f} m/s "
+          f"(p10 {p(speeds, 10):.3f}, p90 {p(speeds, 90):.3f}); t_z_10pct if held from the start, median "
+          f"{p(times, 50):.3f} s (p10 {p(times, 10):.3f}, p90 {p(times, 90):.3f})")
+    return {"speed_median": p(speeds, 50), "t_z_10pct_median": p(times, 50)}
+
+
+def load_config_for(table, pose, kind):
+    from visp_active import load_config
+
+    return load_config({**table, "robot.kind": kind}, initial_pose=pose)
+
+
 def report_orbit(pose, table) -> None:
     """Case 1's active phase at one pose: the share of the twist in L's two weakest directions
     (the orbits about the target) and the direction of Omega_0, every 50 ms."""
@@ -249,7 +290,8 @@ def main(argv=None) -> int:
 
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("loop", choices=["geometric", "exact", "image", "viper", "afma6", "displacement", "latency",
-                                    "jitter", "orbit"])
+                                    "jitter", "orbit", "bound"])
+    p.add_argument("--robot", default="viper850", help="bound: the arm (viper850 or afma6)")
     p.add_argument("--pose", type=float, nargs=6, default=[0.05, -0.03, 0.65, 10.0, -15.0, 30.0],
                    help="orbit: the initial pose (the default scenario's)")
     p.add_argument("--poses", type=int, default=300)
@@ -268,6 +310,9 @@ def main(argv=None) -> int:
     table = _overrides(args.set)
     if args.loop == "orbit":
         report_orbit(args.pose, table)
+        return 0
+    if args.loop == "bound":
+        report_bound(random_poses(args.poses, args.seed), table, args.robot)
         return 0
     claims = claim_poses() if args.claim_poses else []
     poses = claims + random_poses(args.poses, args.seed)

@@ -1,6 +1,6 @@
 // visp-active-demo: the paper's cases in image mode, in a ViSP window where a display exists.
 //
-//   visp-active-demo [--case 1|2|3|4|all] [--robot free_camera|viper850] [--rate HZ] [--duration S]
+//   visp-active-demo [--case 1|2|3|4|all] [--robot free_camera|viper850|afma6] [--rate HZ] [--duration S]
 //                    [--initial-pose TX TY TZ RX RY RZ] [--save DIR] [--save-every N] [--texture PNG]
 //                    [--no-display]
 //
@@ -47,13 +47,14 @@ struct Options {
 };
 
 const char *const kUsage =
-    "usage: visp-active-demo [--case 1|2|3|4|all] [--robot free_camera|viper850] [--rate HZ] [--duration S]\n"
+    "usage: visp-active-demo [--case 1|2|3|4|all] [--robot free_camera|viper850|afma6] [--rate HZ] [--duration S]\n"
     "       [--initial-pose TX TY TZ RX RY RZ] [--save DIR] [--save-every N] [--texture PNG] [--no-display]\n";
 
 const char *const kHelp =
     "The paper's cases in image mode: the rendered AprilTag, ViSP's detector, the 1 kHz control loop.\n\n"
     "  --case C           1 active, 2 observer, 3 constant, 4 truth, or all (default all)\n"
-    "  --robot R          free_camera (default) or viper850 (ViSP's Viper 850, camera eye-in-hand)\n"
+    "  --robot R          free_camera (default), viper850 or afma6 (ViSP's Viper 850 arm or Afma6 gantry,\n"
+    "                     camera eye-in-hand)\n"
     "  --rate HZ          camera frames per second, up to the 1000 of the control loop (default 60)\n"
     "  --duration S       seconds per case, up to 1e5 (default 12)\n"
     "  --initial-pose ... cMo: TX TY TZ in metres, RX RY RZ theta-u in degrees\n"

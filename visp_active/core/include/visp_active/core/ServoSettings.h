@@ -43,20 +43,21 @@ struct ServoSettings {
   double alpha = 500;              //!< observer.alpha: estimation gain of eq. (2)
   double d = 1;                    //!< observer.d: observer gain of the image direction the motion does not excite
   double chiHat0 = 1.0;            //!< observer.chi_hat0: initial inverse depth of every point (1/m)
-  double k = 1;                    //!< active.k: gradient step of r = k grad V
-  double gamma = 1;                //!< active.gamma: saturation of the log reward of V
-  double kSigma = 10;              //!< active.k_sigma: weight of the excitation reward of V
-  double kD = 4;                   //!< active.k_d: damping of the whole twist in V
+  double k = 1;                    //!< active.k: gradient step of r = k grad V (gradient excitation; both: a limit's push)
+  double gamma = 1;                //!< active.gamma: saturation of the log reward of V (gradient excitation)
+  double kSigma = 10;              //!< active.k_sigma: weight of the excitation reward of V (gradient excitation)
+  double kD = 4;                   //!< active.k_d: damping of the whole twist in V (gradient; both: a limit's push)
   /*! active.k_e: weight of the swirl penalty -(k_e / 2) |e_perp|^2 / nu^2 added to V while the
       optimisation is on (ActiveCost::addSwirlPenalty): the ascent excites without turning e, so
-      that the observer can follow the excitation's direction. 0: none. */
+      that the observer can follow the excitation's direction. 0: none. The gradient excitation's. */
   double kE = 0.005;
   /*!
     active.seed (m/s): where the gradient ascent of V is stuck on its symmetric equilibrium (a pure
     rotation about the optical axis, an approach along it: the lateral gradient
     -(2 v_z / N) sum_i (x_i, y_i) vanishes, ActiveCost::ascentRatio() < 0.3), the optimisation brings
     the speed along ActiveCost::seedDirection() up to this, at 40/s, then lets the ascent carry on.
-    0.1 m/s is a tenth of the speeds the ascent reaches elsewhere; 0 disables it.
+    0.1 m/s is a tenth of the speeds the ascent reaches elsewhere; 0 disables it. The gradient
+    excitation's.
   */
   double seed = 0.1;
   /*! active.orbit_speed (m/s): the lateral speed of the bounded excitation's orbit about the
@@ -70,7 +71,7 @@ struct ServoSettings {
       frame (OrbitExcitation): the observer follows an excitation whose direction holds still. */
   double turnRate = 1;
   /*! active.fov_margin (pixels): the bounded excitation keeps the features this far inside the
-      image of \ref camera, none of them nearing its border faster than active.limit_rate times its
+      image of camera.*, none of them nearing its border faster than active.limit_rate times its
       distance to it. */
   double fovMargin = 20;
   CameraSettings camera;           //!< camera.*: the image the features must stay in
