@@ -2,7 +2,7 @@
 # component of the installed package. Dependencies go downwards only:
 #   core        the method (observer, laws (3) and (4), active term, switching, ActiveServo), and the
 #               recordings (Sequence, SequenceRecorder): visp_core, visp_visual_features
-#   robots      the Robot interface, FreeCamera, Viper850Robot: core, visp_robot
+#   robots      the Robot interface, FreeCamera, ArmRobot, Viper850Robot, Afma6Robot: core, visp_robot
 #   vision      TagScene, TagDetector, TagTracker, ImageSensor, SequenceReplay: core, visp_detection, visp_io
 #   simulation  Scenario, GeometricSensor, CaseSimulation, CaseMetrics: core, robots
 # Static by default, shared with -DBUILD_SHARED_LIBS=ON (the Python wheel ships them shared).
@@ -44,6 +44,10 @@ visp_active_add_module(core
   # GSL: its error handler (ViSP's SVD may run on GSL, which aborts by default). Eigen is header-only
   # and used in the .cpp files only: nothing of it reaches the installed interface.
   PRIVATE GSL::gsl $<BUILD_INTERFACE:Eigen3::Eigen>)
+# What only the library's modules, the bindings and the tests use (the argument checks, the thread
+# guard, the square target's corners): in the build tree, never installed nor included by a public
+# header (tests/cpp/installed_headers.txt lists what is installed, and why).
+target_include_directories(visp_active_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/core/internal>)
 
 visp_active_add_module(robots
   SOURCES robots/src/Robot.cpp robots/src/FreeCamera.cpp robots/src/ArmRobot.cpp robots/src/Viper850Robot.cpp robots/src/Afma6Robot.cpp

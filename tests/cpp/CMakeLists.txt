@@ -21,3 +21,8 @@ endfunction()
 visp_active_add_tests(NAMES ${core_tests} MODULES visp_active::core)
 visp_active_add_tests(NAMES ${simulation_tests} MODULES visp_active::simulation)
 visp_active_add_tests(NAMES ${vision_tests} MODULES visp_active::simulation visp_active::vision)
+
+# Only the public API is installed: the headers `cmake --install` writes equal installed_headers.txt.
+add_test(NAME InstalledHeaders
+         COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_BINARY_DIR} -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/installed-headers
+                 -DLIST=${CMAKE_CURRENT_SOURCE_DIR}/installed_headers.txt -P ${CMAKE_CURRENT_SOURCE_DIR}/check_installed_headers.cmake)

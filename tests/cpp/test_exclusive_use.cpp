@@ -11,7 +11,7 @@
 #include <vector>
 
 #include <visp_active/simulation/CaseSimulation.h>
-#include <visp_active/core/ExclusiveUse.h>
+#include <visp_active/internal/ExclusiveUse.h>
 #include <visp_active/simulation/GeometricSensor.h>
 #include <visp_active/vision/ImageSensor.h>
 

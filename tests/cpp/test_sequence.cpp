@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
-#include <visp_active/core/Checks.h>
+#include <visp_active/internal/Checks.h>
 #include <visp_active/core/SequenceRecorder.h>
-#include <visp_active/core/TargetPoints.h>
+#include <visp_active/internal/TargetPoints.h>
 
 using namespace visp_active;
 using visp_active_test::freshFolder;

@@ -259,20 +259,17 @@ def test_the_parser_sees_the_members_it_must():
     for item in [("ActiveServo", "predicted_features", "property"), ("ActiveServo", "update", "method"),
                  ("ServoSettings", "nu_switch", "attribute"), ("Viper850Robot", "solve_joints", "static method"),
                  ("ServoStatus", "TARGET_LOST", "enum value"), ("ActivationCriterion.Mode", "EXCITATION", "enum value"),
-                 (None, "square_corners", "function"), ("Robot", "cMo", "property"), ("Scenario", "MAX_STEPS", "constant")]:
+                 (None, "servo_status_name", "function"), ("Robot", "cMo", "property"), ("Scenario", "MAX_STEPS", "constant")]:
         assert item in found, item
 
 
 _CHECKS = "internal argument checks the C++ classes share; Python gets their ValueError messages"
 _STATE = "the observer's state as a flat vector is ActiveServo's history (late measurements); Python sets no state"
 _ACCUMULATE = "CaseSimulation accumulates the metrics at each step; Python reads the finished ones"
-_GUARD = "the one-thread-at-a-time guard behind every bound call (visp_active._guards); not a user object"
 LEFT_OUT = {
-    "formatNumber": _CHECKS, "exactNumber": _CHECKS, "requirePositive": _CHECKS, "requireNonNegative": _CHECKS, "requireFinite": _CHECKS, "checkTaskSizes": _CHECKS, "requireUsable": _CHECKS,
-    "guardLinearAlgebra": _CHECKS, "SfmModel::checkSizes": _CHECKS,
+    "SfmModel::checkSizes": _CHECKS,
     "Observer::stateSize": _STATE, "Observer::copyState": _STATE, "Observer::setState": _STATE,
     "CaseMetrics::add": _ACCUMULATE, "CaseMetrics::reserve": _ACCUMULATE, "CaseMetrics::finish": _ACCUMULATE,
-    "ExclusiveUse": _GUARD, "ExclusiveUse::inUseElsewhere": _GUARD, "ExclusiveUse::kSlots": _GUARD,
     "CameraSettings::parameters": "ViSP's vpCameraParameters has no Python type here: px, py, u0, v0 are the fields",
     "CaseLog::size": "len(log), Python's spelling of a size",
     "ReplayLog::size": "len(log), Python's spelling of a size",

@@ -4,7 +4,7 @@
 #include <memory>
 #include <string>
 
-#include <visp_active/core/ExclusiveUse.h>
+#include <visp_active/internal/ExclusiveUse.h>
 
 namespace py = pybind11;
 

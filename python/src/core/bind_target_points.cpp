@@ -1,6 +1,6 @@
 #include "casters.h"
 
-#include <visp_active/core/TargetPoints.h>
+#include <visp_active/internal/TargetPoints.h>
 
 namespace py = pybind11;
 

@@ -4,7 +4,7 @@
 
 #include "PointKernels.h"
 
-#include <visp_active/core/Checks.h>
+#include <visp_active/internal/Checks.h>
 
 #include <cmath>
 #include <stdexcept>

@@ -1,5 +1,5 @@
 #include <visp_active/core/ActiveServo.h>
-#include <visp_active/core/Checks.h>
+#include <visp_active/internal/Checks.h>
 #include <visp_active/core/InteractionMatrix.h>
 #include <visp_active/core/SfmModel.h>
 

@@ -1,5 +1,6 @@
 #include <visp_active/core/AlignmentTask.h>
 #include <visp_active/core/SecondOrderIbvs.h>
+#include <visp_active/internal/Checks.h>
 
 #include "SmallLinearAlgebra.h"
 

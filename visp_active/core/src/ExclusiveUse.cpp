@@ -1,4 +1,4 @@
-#include <visp_active/core/ExclusiveUse.h>
+#include <visp_active/internal/ExclusiveUse.h>
 
 #include <mutex>
 #include <stdexcept>

@@ -1,4 +1,5 @@
 #include <visp_active/core/SecondOrderIbvs.h>
+#include <visp_active/internal/Checks.h>
 
 #include "SmallLinearAlgebra.h"
 

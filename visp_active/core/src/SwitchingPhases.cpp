@@ -1,5 +1,5 @@
 #include <visp_active/core/AlignmentTask.h>
-#include <visp_active/core/Checks.h>
+#include <visp_active/internal/Checks.h>
 #include <visp_active/core/SecondOrderIbvs.h>
 #include <visp_active/core/SwitchingPhases.h>
 

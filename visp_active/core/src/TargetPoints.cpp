@@ -1,4 +1,4 @@
-#include <visp_active/core/TargetPoints.h>
+#include <visp_active/internal/TargetPoints.h>
 
 #include <cmath>
 

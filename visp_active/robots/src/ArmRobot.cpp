@@ -1,4 +1,4 @@
-#include <visp_active/core/Checks.h>
+#include <visp_active/internal/Checks.h>
 #include <visp_active/robots/ArmRobot.h>
 
 #include <cmath>

@@ -9,7 +9,7 @@
 #include <visp3/core/vpMath.h>
 #include <visp3/robot/vpRobot.h>
 
-#include <visp_active/core/Checks.h>
+#include <visp_active/internal/Checks.h>
 
 namespace visp_active
 {

@@ -1,7 +1,7 @@
 #include <visp_active/simulation/CaseSimulation.h>
 #include <visp_active/simulation/GeometricSensor.h>
-#include <visp_active/core/Checks.h>
-#include <visp_active/core/ExclusiveUse.h>
+#include <visp_active/internal/Checks.h>
+#include <visp_active/internal/ExclusiveUse.h>
 
 #include <algorithm>
 #include <cmath>

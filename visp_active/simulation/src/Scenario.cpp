@@ -1,6 +1,6 @@
 #include <visp_active/simulation/Scenario.h>
-#include <visp_active/core/Checks.h>
-#include <visp_active/core/TargetPoints.h>
+#include <visp_active/internal/Checks.h>
+#include <visp_active/internal/TargetPoints.h>
 #include <visp_active/core/SecondOrderIbvs.h>
 
 #include <algorithm>

@@ -1,5 +1,5 @@
-#include <visp_active/core/Checks.h>
-#include <visp_active/core/TargetPoints.h>
+#include <visp_active/internal/Checks.h>
+#include <visp_active/internal/TargetPoints.h>
 #include <visp_active/vision/ImageSensor.h>
 
 #include <visp3/core/vpException.h>

@@ -1,5 +1,5 @@
 #include <visp_active/vision/TagDetector.h>
-#include <visp_active/core/Checks.h>
+#include <visp_active/internal/Checks.h>
 
 #include <algorithm>
 #include <cmath>

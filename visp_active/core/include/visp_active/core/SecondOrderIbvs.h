@@ -7,8 +7,6 @@
 #include <visp3/core/vpColVector.h>
 #include <visp3/core/vpMatrix.h>
 
-#include <visp_active/core/Checks.h>
-
 namespace visp_active
 {
 /*!

@@ -55,7 +55,7 @@ public:
   /*! \param settings the faults and the detector (ImageSettings::validate), \param camera the
       camera's intrinsics and image (the scenario's, ServoSettings::camera), \param points the
       target's points (Scenario::points, one a row). Throws std::invalid_argument unless they are
-      the squareCorners() of a square, the tag's black square. */
+      the four corners of a square (Scenario's default target.points), the tag's black square. */
   ImageSensor(const ImageSettings &settings, const CameraSettings &camera, const vpMatrix &points);
   /*! Renders the view from cMo, then detects the tag (TagTracker::track); false for a dropped frame. */
   bool measure(const vpHomogeneousMatrix &cMo, vpColVector &s) override;
