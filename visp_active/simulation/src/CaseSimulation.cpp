@@ -226,9 +226,23 @@ bool CaseSimulation::step()
 {
   if (m_log.status != "running")
     return false;
-  const double dt = m_scenario.dt;
-  // t = k dt + the sum of the periods' departures from dt, the servo's own clock
-  const double t = m_time;
+  const double t = m_time; // k dt + the sum of the periods' departures from dt: the servo's own clock
+  if (!seeTheTarget(t))
+    return false;
+  double stamp = t;
+  const bool fresh = sense(t, stamp);
+  const vpColVector &u = m_robot->velocity(); // the twist executed over this period (changes in advance())
+  recordPeriod(t, u);
+  control(fresh, stamp, u);
+  const double nu = account(t, fresh, u);
+  if (ended(t, nu, u))
+    return false;
+  advance();
+  return true;
+}
+
+bool CaseSimulation::seeTheTarget(double t)
+{
   if (m_robot->stopped()) {
     std::ostringstream msg;
     msg << m_robot->message() << " at t = " << t << " s";
@@ -236,87 +250,113 @@ bool CaseSimulation::step()
     return false;
   }
   m_scenario.seenFrom(m_robot->cMo(), t, m_cMoSeen); // from the target, moved or not
-  const vpHomogeneousMatrix &cMo = m_cMoSeen;
-  const int behind = m_scenario.project(cMo, m_sTrue, m_chi); // ground truth
+  const int behind = m_scenario.project(m_cMoSeen, m_sTrue, m_chi); // ground truth
   if (behind >= 0) {
     std::ostringstream msg;
     msg << "point " << behind << " went behind the camera at t = " << t << " s";
     finish("point_behind_camera", msg.str());
     return false;
   }
+  return true;
+}
+
+bool CaseSimulation::sense(double t, double &stamp)
+{
   const bool due = !m_servo.targetLost() &&
                    (m_k == 0 || m_sensor->frameDueAt(t - m_period, t)); // exposed at this step
-  if (due && m_servo.measured())
-    m_sensor->predict(m_servo.predictedFeatures()); // s + L u dt from the last period
   bool fresh = false;
-  double stamp = t;
-  const bool found = due && measure(cMo);
-  if (due && m_recorder)
-    recordFrame(t, found);
-  if (due && m_pendingSlots == 0)
-    fresh = found;
-  else if (due) {
-    const unsigned int stride = 1 + m_sTrue.size();
-    if (found) { // on its way: a full ring drops its oldest frame
-      double *slot = &m_pending[static_cast<size_t>(m_pendingHead) * stride];
-      slot[0] = t;
-      std::copy(m_measured.data, m_measured.data + m_measured.size(), slot + 1);
-      m_pendingHead = (m_pendingHead + 1) % m_pendingSlots;
-      m_pendingCount = std::min(m_pendingCount + 1, m_pendingSlots);
-    }
+  if (due) {
+    if (m_servo.measured())
+      m_sensor->predict(m_servo.predictedFeatures()); // s + L u dt from the last period
+    const bool found = measure(m_cMoSeen);
+    if (m_recorder)
+      recordFrame(t, found);
+    if (m_pendingSlots == 0)
+      fresh = found;
+    else if (found)
+      sendOnItsWay(t);
   }
   if (m_pendingSlots > 0)
     deliver(t, m_measured, stamp, fresh);
-  const vpColVector &u = m_robot->velocity(); // the twist executed over this period (changes in move())
+  return fresh;
+}
+
+void CaseSimulation::sendOnItsWay(double t)
+{
+  // a full ring drops its oldest frame
+  const unsigned int stride = 1 + m_sTrue.size();
+  double *slot = &m_pending[static_cast<size_t>(m_pendingHead) * stride];
+  slot[0] = t;
+  std::copy(m_measured.data, m_measured.data + m_measured.size(), slot + 1);
+  m_pendingHead = (m_pendingHead + 1) % m_pendingSlots;
+  m_pendingCount = std::min(m_pendingCount + 1, m_pendingSlots);
+}
+
+void CaseSimulation::recordPeriod(double t, const vpColVector &u)
+{
+  if (!m_recorder)
+    return;
+  m_recorder->period(t, m_period, u);
+  if (m_recorder->poses())
+    m_recorder->pose(t, m_cMoSeen);
+}
+
+void CaseSimulation::control(bool fresh, double stamp, const vpColVector &u)
+{
   m_servo.setTrueDepths(m_chi);
   if (m_robot->motionLimits(m_limits))
     m_servo.setMotionLimits(m_limits);
-  if (m_recorder) {
-    m_recorder->period(t, m_period, u);
-    if (m_recorder->poses())
-      m_recorder->pose(t, cMo);
-  }
   if (fresh)
     m_servo.update(m_measured, stamp, u, m_period);
   else
     m_servo.update(u, m_period);
+}
 
-  const bool seen = m_servo.measured();
-  const double nu = seen ? distance(m_servo.lastMeasurement(), m_servo.desiredFeatures()) : kNaN;
+double CaseSimulation::account(double t, bool fresh, const vpColVector &u)
+{
+  const double nu = m_servo.measured() ? distance(m_servo.lastMeasurement(), m_servo.desiredFeatures()) : kNaN;
   const double nuTrue = distance(m_sTrue, m_servo.desiredFeatures());
   const double z = distance(m_chi, m_servo.chiHat());
   m_metrics.add(t, nu, nuTrue, z, m_servo.active(), u, m_servo.phase() == Phase::Norm);
   if (m_scenario.recordEvery && m_k % m_scenario.recordEvery == 0)
-    record(t, nu, nuTrue, z, fresh, u, cMo);
+    record(t, nu, nuTrue, z, fresh, u, m_cMoSeen);
+  return nu;
+}
+
+bool CaseSimulation::ended(double t, double nu, const vpColVector &u)
+{
   if (m_servo.status() == ServoStatus::Diverged) {
     finish("diverged", m_servo.message());
-    return false;
+    return true;
   }
   const bool lost = m_servo.targetLost(), atRest = lost && u.frobeniusNorm() < 1e-4;
   if (converged(t, nu, u)) {
     m_metrics.earlyStop = true;
     finish("completed", "converged: stopped early at t = " + formatNumber(t) + " s");
-    return false;
+    return true;
   }
-  if (atRest || m_k == m_steps) {
-    std::ostringstream msg;
-    if (lost) {
-      msg << (seen ? "no measurement since t = " + formatNumber(m_servo.lastMeasurementTime()) + " s"
-                   : std::string("the target was never detected"))
-          << "; declared lost at t = " << m_servo.lostTime() << " s" << (atRest ? ", camera at rest at t = " : ", t = ")
-          << t << " s";
-    }
-    finish(lost ? "target_lost" : "completed", msg.str());
+  if (!atRest && m_k != m_steps)
     return false;
+  std::ostringstream msg;
+  if (lost) {
+    msg << (m_servo.measured() ? "no measurement since t = " + formatNumber(m_servo.lastMeasurementTime()) + " s"
+                               : std::string("the target was never detected"))
+        << "; declared lost at t = " << m_servo.lostTime() << " s" << (atRest ? ", camera at rest at t = " : ", t = ")
+        << t << " s";
   }
+  finish(lost ? "target_lost" : "completed", msg.str());
+  return true;
+}
+
+void CaseSimulation::advance()
+{
   m_period = nextPeriod();
   m_robot->move(m_period);
   m_robot->setVelocity(m_servo.command());
   recordJointMargins();
   ++m_k;
-  m_timeOffset += m_period - dt;
-  m_time = m_k * dt + m_timeOffset;
-  return true;
+  m_timeOffset += m_period - m_scenario.dt;
+  m_time = m_k * m_scenario.dt + m_timeOffset;
 }
 
 ExclusiveUse CaseSimulation::takeForThisThread()

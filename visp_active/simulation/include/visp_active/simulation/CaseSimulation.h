@@ -173,6 +173,19 @@ public:
   const std::shared_ptr<SequenceRecorder> &recorder() const { return m_recorder; }
 
 private:
+  // A step's parts, in their order: the truth seen from the robot's pose (false: the run ended,
+  // the robot stopped or a point behind the camera); the sensor's frame, delivered now or sent on
+  // its way (latency), true when one reaches the servo (its exposure time in stamp); the
+  // recorder's period; the servo's update; the metrics and the log, returning nu; the end of the
+  // run (true: ended); the robot moved over the next period.
+  bool seeTheTarget(double t);
+  bool sense(double t, double &stamp);
+  void sendOnItsWay(double t);
+  void recordPeriod(double t, const vpColVector &u);
+  void control(bool fresh, double stamp, const vpColVector &u);
+  double account(double t, bool fresh, const vpColVector &u);
+  bool ended(double t, double nu, const vpColVector &u);
+  void advance();
   // The sensor's measurement into m_measured, its size checked (std::invalid_argument).
   bool measure(const vpHomogeneousMatrix &cMo);
   void checkRecorder() const;
