@@ -29,7 +29,10 @@ the C++ names in upper case (``ControlLaw::Active`` -> ``ControlLaw.ACTIVE``); V
 and vpMatrix are numpy arrays, vpHomogeneousMatrix a 4x4 array, a default argument is the C++
 one. Members deliberately left out are listed, with why, in tests/python/test_bindings_mirror.py,
 which checks the rule against every public header.
-Above the bindings, PaperExperiment runs the paper's four cases and Study a population of them.
+Above the bindings, PaperExperiment runs the paper's four cases and Study a population of them:
+visp_active.studies runs it (the spec, the journal, the runners, the results table) and
+visp_active.analysis reads its records (the summary, the claims, compare, the statistics, the
+report); each module imports only from the layers below it (tests/python/test_layers.py).
 """
 from __future__ import annotations
 
@@ -59,11 +62,11 @@ _HOME = {
     "recording": ("ReplayResult", "Sequence"),
     "results": ("CaseResult",),
     "study": ("Study", "StudySpec"),
-    "compare": ("Comparison",),
+    "analysis.compare": ("Comparison",),
 }
 _MODULE_OF = {name: module for module, names in _HOME.items() for name in names}
-_SUBMODULES = ("_core", "_robots", "_vision", "_simulation", "_bench", "bench", "cli", "compare", "config",
-               "experiment", "plots", "recording", "report", "results", "stats", "study", "summary", "sweep")
+_SUBMODULES = ("_core", "_robots", "_vision", "_simulation", "_bench", "analysis", "bench", "cli", "config",
+               "experiment", "plots", "recording", "results", "studies", "study", "sweep")
 
 __all__ = sorted(_MODULE_OF) + ["__version__"]
 

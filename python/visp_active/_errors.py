@@ -31,7 +31,7 @@ import unicodedata
 OK, OUTCOME, BAD_INPUT, ENVIRONMENT, INTERNAL, SIGINT, SIGTERM = 0, 1, 2, 3, 4, 130, 143
 
 # errno values that say the machine, not the input or visp-active, failed
-_ENVIRONMENT_ERRNOS = {errno.ENOSPC, errno.EDQUOT, errno.EROFS, errno.EACCES, errno.EPERM, errno.EIO, errno.EMFILE,
+ENVIRONMENT_ERRNOS = {errno.ENOSPC, errno.EDQUOT, errno.EROFS, errno.EACCES, errno.EPERM, errno.EIO, errno.EMFILE,
                        errno.ENFILE, errno.ENOMEM, errno.ETXTBSY, errno.EBUSY, errno.ECONNREFUSED, errno.EHOSTUNREACH,
                        errno.ENETUNREACH, errno.ETIMEDOUT, errno.ECONNRESET}
 
@@ -121,7 +121,7 @@ def tolerate_leaving_readers():
 
 def environment_message(err: OSError) -> str | None:
     """The one line for an OSError the machine caused, naming the path; None for another OSError."""
-    if err.errno not in _ENVIRONMENT_ERRNOS:
+    if err.errno not in ENVIRONMENT_ERRNOS:
         return None
     where = f" {err.filename}" if err.filename else ""
     return f"cannot use{where}: {err.strerror or os.strerror(err.errno)}"

@@ -1,6 +1,8 @@
 """Atomic file output: a reader never sees a half-written file, and a failure leaves the old one."""
 from __future__ import annotations
 
+import math
+import numbers
 import os
 import tempfile
 from contextlib import contextmanager
@@ -144,10 +146,10 @@ def environment_failure(err: OSError, what: str, path: Path) -> Exception:
     """The exception for an OSError met while preparing ``path``: the environment's (a permission,
     a read-only or full disk: exit 3) or the path's (it cannot be made: exit 2), naming the
     user's path, not a temporary file."""
-    from ._errors import _ENVIRONMENT_ERRNOS, EnvironmentFailure
+    from ._errors import ENVIRONMENT_ERRNOS, EnvironmentFailure
 
     reason = err.strerror or os.strerror(err.errno or 0)
-    if err.errno in _ENVIRONMENT_ERRNOS:
+    if err.errno in ENVIRONMENT_ERRNOS:
         return EnvironmentFailure(f"{what} {path}: cannot write there: {reason}")
     return BadPath(f"{what} {path}: cannot write there: {reason}")
 
@@ -469,3 +471,21 @@ class OutputSet:
                     named = self.out / where[len(tmp) + 1:] if where.startswith(tmp + os.sep) else self.out
                     raise OSError(value.errno, value.strerror or os.strerror(value.errno), str(named)) from value
         self.close()
+
+
+def json_safe(obj):
+    """``obj`` as JSON can hold it, for every file visp-active writes: NaN and infinities as null
+    (JSON has no such numbers), numpy's numbers and arrays as Python's."""
+    if isinstance(obj, dict):
+        return {k: json_safe(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [json_safe(v) for v in obj]
+    if obj is None or isinstance(obj, (bool, str)):
+        return obj
+    if isinstance(obj, numbers.Integral):
+        return int(obj)
+    if isinstance(obj, numbers.Real):
+        return float(obj) if math.isfinite(obj) else None
+    if hasattr(obj, "tolist"):  # a numpy array or scalar (numpy's bool among them)
+        return json_safe(obj.tolist())
+    return obj

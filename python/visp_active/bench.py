@@ -209,7 +209,7 @@ def _example_spec(scenarios: int, mode: str = "geometric", base: dict | None = N
     ``mode`` with ``base`` added to its [base]: the canonical spec the batch figures run."""
     from importlib import resources
 
-    from .study import StudySpec
+    from .studies.spec import StudySpec
 
     spec = StudySpec.from_file(resources.files("visp_active") / "data" / "batch-example.toml").canonical()
     spec["study"].update({"scenarios": scenarios, "series": [], "mode": mode})
@@ -231,7 +231,7 @@ def batch(repeats: int = 5, scenarios: int = 100, workers: int | None = None) ->
     early stop, metrics only): case runs per second of wall time on ``workers`` processes (default:
     the cores), and the efficiency, that rate over what the cores would give running the same case
     runs one after the other in one process (cores / time per case run)."""
-    from .study import run_scenario
+    from .studies.runners import run_scenario
 
     spec = _example_spec(scenarios)
     cores = workers or os.cpu_count() or 1
@@ -263,7 +263,8 @@ def synthetic_study(out: str | Path, spec: dict | None = None, seed: int = 0):
     not converged and 1 % of case 3's diverged; valid records of the spec, which batch and
     summarize read as any other. Returns the StudySpec."""
     from . import _io
-    from .study import StudySpec, run_scenario
+    from .studies.runners import run_scenario
+    from .studies.spec import StudySpec
 
     spec = StudySpec.from_dict(spec or SUMMARY_SPEC)
     out = Path(out)
@@ -380,7 +381,7 @@ class LocalDaskProcesses:
             join = ("import sys\nfrom distributed import Client\n"
                     "with Client(sys.argv[1], timeout=sys.argv[3]) as c:\n"
                     "    c.wait_for_workers(int(sys.argv[2]), timeout=float(sys.argv[3]))\n"
-                    "    c.run(lambda: __import__('visp_active.study') and __import__('visp_active._simulation'))\n")
+                    "    c.run(lambda: __import__('visp_active.studies.runners') and __import__('visp_active._simulation'))\n")
             try:
                 subprocess.run([sys.executable, "-c", join, self.address, str(self.count), str(DASK_START_S)],
                                check=True, capture_output=True, timeout=2 * DASK_START_S, env=self.env)

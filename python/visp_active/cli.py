@@ -245,7 +245,9 @@ def _run_paper(args) -> int:
 
 def _print_summary(doc: dict) -> None:
     """The outcome table (a column per case, [95 % intervals]), the paired ratios and the claims."""
-    from .summary import aligned, claim_lines, outcome_table, paired_lines
+    from .analysis.claims import claim_lines
+    from .analysis.summary import outcome_table, paired_lines
+    from .analysis.text import aligned
 
     if doc["cases"]:
         for line in aligned(*outcome_table(doc)):
@@ -302,10 +304,10 @@ def _done_in(out) -> int:
     """How many scenarios a study folder's journal holds (0 when it cannot be read)."""
     from pathlib import Path
 
-    from .study import _load_records
+    from .studies.journal import load_records
 
     try:
-        return len(_load_records(Path(out))[1])
+        return len(load_records(Path(out))[1])
     except (ConfigError, OSError):
         return 0
 
@@ -313,7 +315,7 @@ def _done_in(out) -> int:
 def _run_summarize(args) -> int:
     from pathlib import Path
 
-    from .summary import write_summary
+    from .analysis.summary import write_summary
 
     formats = tuple(f.strip() for f in args.figure_format.split(","))
     try:
@@ -329,7 +331,7 @@ def _run_summarize(args) -> int:
 
 
 def _run_compare(args) -> int:
-    from .compare import HEADLINE, Comparison, _fraction, _interval, _p
+    from .analysis.compare import HEADLINE, Comparison, converged_text, interval_text, p_text
 
     comparison = Comparison.from_folders(args.a, args.b)  # refusals: ConfigError, exit 2 (main)
     paths = comparison.write(args.out, by=args.by, what="--out")
@@ -342,11 +344,11 @@ def _run_compare(args) -> int:
     for case, d in s["per_case"].items():
         for m in (m for m in HEADLINE if m in d["metrics"]):
             doc = d["metrics"][m]
-            print(f"{case + ' ' + d['name']:<12}{m:<14}{doc['pairs']:>6}  {_interval(doc['ratio']):<28}"
-                  f"{doc['b_lower']:>8}{doc['b_higher']:>9}{doc['equal']:>6}{_p(doc['sign_test_p']):>9}")
+            print(f"{case + ' ' + d['name']:<12}{m:<14}{doc['pairs']:>6}  {interval_text(doc['ratio']):<28}"
+                  f"{doc['b_lower']:>8}{doc['b_higher']:>9}{doc['equal']:>6}{p_text(doc['sign_test_p']):>9}")
         c = d["converged"]
-        print(f"{'':<12}{'converged':<14}A {_fraction(c, 'a')}, B {_fraction(c, 'b')}; A only {c['a_only']}, "
-              f"B only {c['b_only']}; p {_p(c['sign_test_p'])}")
+        print(f"{'':<12}{'converged':<14}A {converged_text(c, 'a')}, B {converged_text(c, 'b')}; A only {c['a_only']}, "
+              f"B only {c['b_only']}; p {p_text(c['sign_test_p'])}")
     say(f"times never reached count as the duration; every metric in compare.json; wrote "
         f"{', '.join(str(p) for p in paths.values())}", sys.stdout)
     return 0

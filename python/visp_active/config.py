@@ -34,11 +34,11 @@ class ConfigError(ValueError):
 MAX_MAGNITUDE = 1e15  # no setting is physical beyond this (s, m, 1/s, pixels): larger is a typo or an attack
 
 
-def _number(value: Any) -> float:
+def parse_number(value: Any) -> float:
     """A finite float of a sane size: integers beyond the float range, subnormal numbers (a rate of
     1e-310) and magnitudes beyond MAX_MAGNITUDE are refused here, naming the value; -0.0 is 0."""
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ValueError(f"expected a number, got {_short(value)}")
+        raise ValueError(f"expected a number, got {short(value)}")
     try:
         x = float(value)
     except OverflowError:
@@ -53,7 +53,7 @@ def _number(value: Any) -> float:
     return x + 0.0  # -0.0 -> 0.0
 
 
-def _short(value: Any) -> str:
+def short(value: Any) -> str:
     """repr of a value, cut to 60 characters: a message stays one short line."""
     text = repr(value)
     return text if len(text) <= 60 else text[:57] + "..."
@@ -63,7 +63,7 @@ def pose_from_list(values: Sequence[float]) -> np.ndarray:
     """4x4 pose from (tx, ty, tz) in metres and theta-u (rx, ry, rz) in degrees."""
     if isinstance(values, (str, bytes)) or len(values) != 6:
         raise ValueError(f"expected [tx, ty, tz, rx, ry, rz] (metres, degrees), got {values!r}")
-    return Scenario.pose_from_degrees(*(_number(v) for v in values))
+    return Scenario.pose_from_degrees(*(parse_number(v) for v in values))
 
 
 def _pose_to_list(M: np.ndarray) -> list[float]:
@@ -76,11 +76,11 @@ MAX_POINTS = 10_000  # target.points: at most this many (the step is linear in N
 
 def _points(value: Any) -> np.ndarray:
     if not isinstance(value, list) or not all(isinstance(p, list) and len(p) == 3 for p in value):
-        raise ValueError(f"expected a list of [X, Y, Z] points, got {_short(value)}")
+        raise ValueError(f"expected a list of [X, Y, Z] points, got {short(value)}")
     if len(value) > MAX_POINTS:
         raise ValueError(f"at most {MAX_POINTS} points, got {len(value)}")
     try:
-        return np.array([[_number(c) for c in p] for p in value], dtype=float).reshape(len(value), 3)
+        return np.array([[parse_number(c) for c in p] for p in value], dtype=float).reshape(len(value), 3)
     except ValueError as err:
         raise ValueError(f"a point's coordinate: {err}") from None
 
@@ -96,7 +96,7 @@ def integer(value: Any, low: int, high: int) -> int:
     command line's --workers, --repeats, a count key): an int, not a boolean nor a float, from
     ``low`` to ``high`` (the C++ type's range or less); ValueError saying so, the value cut short."""
     if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
-        shown = _short(value) if not isinstance(value, int) or abs(value) < 10**30 else f"an integer of {len(str(abs(value)))} digits"
+        shown = short(value) if not isinstance(value, int) or abs(value) < 10**30 else f"an integer of {len(str(abs(value)))} digits"
         raise ValueError(f"expected an integer from {low} to {high}, got {shown}")
     return value
 
@@ -117,10 +117,10 @@ def _text(value: Any) -> str:
     """A string a TOML file, a message and a file name can hold: UTF-8 (no lone surrogate, as a
     file name in another encoding gives), no NUL."""
     if not isinstance(value, str):
-        raise ValueError(f"expected a string, got {_short(value)}")
+        raise ValueError(f"expected a string, got {short(value)}")
     problem = _io.text_problem(value)
     if problem:
-        raise ValueError(f"{problem}, got {_short(value)}")
+        raise ValueError(f"{problem}, got {short(value)}")
     return value
 
 
@@ -129,7 +129,7 @@ def _joints(value: Any) -> np.ndarray:
     if not isinstance(value, list) or len(value) not in (0, 6):
         raise ValueError(f"expected the 6 joint positions in degrees, or [] to solve them from poses.initial, "
                          f"got {value!r}")
-    return np.radians(np.array([_number(v) for v in value], dtype=float))
+    return np.radians(np.array([parse_number(v) for v in value], dtype=float))
 
 
 def _target(value: Any):
@@ -140,13 +140,13 @@ def _target(value: Any):
 
 
 def _degrees_per_second(value: Any) -> float:
-    return math.radians(_number(value))
+    return math.radians(parse_number(value))
 
 
 def _displacement(value: Any) -> np.ndarray:
     if not isinstance(value, list) or len(value) != 3:
         raise ValueError(f"expected [dx, dy, dz] in metres, got {value!r}")
-    return np.array([_number(v) for v in value], dtype=float)
+    return np.array([parse_number(v) for v in value], dtype=float)
 
 
 def _unless_nan(value: float) -> float | None:
@@ -156,13 +156,13 @@ def _unless_nan(value: float) -> float | None:
 
 def _robot_kind(value: Any):
     if not isinstance(value, str):
-        raise ValueError(f"expected 'free_camera', 'viper850' or 'afma6', got {_short(value)}")
+        raise ValueError(f"expected 'free_camera', 'viper850' or 'afma6', got {short(value)}")
     return robot_kind_from_name(value)
 
 
 def _excitation(value: Any):
     if not isinstance(value, str):
-        raise ValueError(f"expected 'gradient' or 'bounded', got {_short(value)}")
+        raise ValueError(f"expected 'gradient' or 'bounded', got {short(value)}")
     return excitation_mode_from_name(value)
 
 
@@ -178,72 +178,72 @@ KEYS: dict[str, tuple[str, str, Callable[[Any], Any], Callable[[Any], Any]]] = {
     "target.points": ("scenario", "points", _points, lambda v: np.asarray(v).tolist()),
     "target.texture": ("image", "texture", _text, str),
     "target.displacement": ("scenario", "displacement", _displacement, lambda v: [float(x) for x in v]),
-    "target.displacement_time": ("scenario", "displacement_time", _number, _unless_nan),
+    "target.displacement_time": ("scenario", "displacement_time", parse_number, _unless_nan),
     "poses.desired": ("scenario", "cdMo", pose_from_list, _pose_to_list),
     "poses.initial": ("scenario", "cMo", pose_from_list, _pose_to_list),
-    "observer.alpha": ("scenario", "alpha", _number, float),
-    "observer.d": ("scenario", "d", _number, float),
-    "observer.chi_hat0": ("scenario", "chi_hat0", _number, float),
-    "control.kp": ("scenario", "kp", _number, float),
-    "control.kv": ("scenario", "kv", _number, float),
-    "control.max_translation_speed": ("scenario", "max_translation_speed", _number, float),
-    "control.max_rotation_speed": ("scenario", "max_rotation_speed", _number, float),
-    "active.k": ("scenario", "k", _number, float),
-    "active.gamma": ("scenario", "gamma", _number, float),
-    "active.k_sigma": ("scenario", "k_sigma", _number, float),
-    "active.k_d": ("scenario", "k_d", _number, float),
-    "active.k_e": ("scenario", "k_e", _number, float),
+    "observer.alpha": ("scenario", "alpha", parse_number, float),
+    "observer.d": ("scenario", "d", parse_number, float),
+    "observer.chi_hat0": ("scenario", "chi_hat0", parse_number, float),
+    "control.kp": ("scenario", "kp", parse_number, float),
+    "control.kv": ("scenario", "kv", parse_number, float),
+    "control.max_translation_speed": ("scenario", "max_translation_speed", parse_number, float),
+    "control.max_rotation_speed": ("scenario", "max_rotation_speed", parse_number, float),
+    "active.k": ("scenario", "k", parse_number, float),
+    "active.gamma": ("scenario", "gamma", parse_number, float),
+    "active.k_sigma": ("scenario", "k_sigma", parse_number, float),
+    "active.k_d": ("scenario", "k_d", parse_number, float),
+    "active.k_e": ("scenario", "k_e", parse_number, float),
     "active.activation": ("scenario", "activation", _activation, ActivationCriterion.mode_name),
-    "active.threshold_on": ("scenario", "threshold_on", _number, float),
-    "active.threshold_off": ("scenario", "threshold_off", _number, float),
-    "active.seed": ("scenario", "seed", _number, float),
-    "active.limit_rate": ("scenario", "limit_rate", _number, float),
-    "active.orbit_speed": ("scenario", "orbit_speed", _number, float),
+    "active.threshold_on": ("scenario", "threshold_on", parse_number, float),
+    "active.threshold_off": ("scenario", "threshold_off", parse_number, float),
+    "active.seed": ("scenario", "seed", parse_number, float),
+    "active.limit_rate": ("scenario", "limit_rate", parse_number, float),
+    "active.orbit_speed": ("scenario", "orbit_speed", parse_number, float),
     "active.excitation": ("scenario", "excitation", _excitation, excitation_mode_name),
-    "active.turn_rate": ("scenario", "turn_rate", _number, float),
-    "active.fov_margin": ("scenario", "fov_margin", _number, float),
-    "switching.nu_switch": ("scenario", "nu_switch", _number, float),
-    "switching.align_ratio": ("scenario", "align_ratio", _number, float),
-    "switching.nu_floor": ("scenario", "nu_floor", _number, float),
-    "switching.k_align": ("scenario", "k_align", _number, float),
-    "switching.swirl_limit": ("scenario", "swirl_limit", _number, float),
+    "active.turn_rate": ("scenario", "turn_rate", parse_number, float),
+    "active.fov_margin": ("scenario", "fov_margin", parse_number, float),
+    "switching.nu_switch": ("scenario", "nu_switch", parse_number, float),
+    "switching.align_ratio": ("scenario", "align_ratio", parse_number, float),
+    "switching.nu_floor": ("scenario", "nu_floor", parse_number, float),
+    "switching.k_align": ("scenario", "k_align", parse_number, float),
+    "switching.swirl_limit": ("scenario", "swirl_limit", parse_number, float),
     "switching.align_when_inactive": ("scenario", "align_when_inactive", _boolean, bool),
     "robot.kind": ("scenario", "robot.kind", _robot_kind, robot_kind_name),
-    "robot.max_translation_speed": ("scenario", "robot.max_translation_speed", _number, float),
-    "robot.max_rotation_speed": ("scenario", "robot.max_rotation_speed", _number, float),
+    "robot.max_translation_speed": ("scenario", "robot.max_translation_speed", parse_number, float),
+    "robot.max_rotation_speed": ("scenario", "robot.max_rotation_speed", parse_number, float),
     "robot.target": ("scenario", "robot.target", _target, lambda v: [] if v is None else _pose_to_list(v)),
     "robot.joints_deg": ("scenario", "robot.joints", _joints, lambda v: [float(x) for x in np.degrees(v)]),
     "robot.max_joint_speed_deg": ("scenario", "robot.max_joint_speed", _degrees_per_second, math.degrees),
-    "robot.max_prismatic_speed": ("scenario", "robot.max_prismatic_speed", _number, float),
-    "tracking.lost_timeout": ("scenario", "lost_timeout", _number, float),
-    "tracking.brake_rate": ("scenario", "brake_rate", _number, float),
-    "tracking.max_latency": ("scenario", "max_latency", _number, float),
-    "simulation.dt": ("scenario", "dt", _number, float),
-    "simulation.duration": ("scenario", "duration", _number, float),
+    "robot.max_prismatic_speed": ("scenario", "robot.max_prismatic_speed", parse_number, float),
+    "tracking.lost_timeout": ("scenario", "lost_timeout", parse_number, float),
+    "tracking.brake_rate": ("scenario", "brake_rate", parse_number, float),
+    "tracking.max_latency": ("scenario", "max_latency", parse_number, float),
+    "simulation.dt": ("scenario", "dt", parse_number, float),
+    "simulation.duration": ("scenario", "duration", parse_number, float),
     "simulation.record_every": ("scenario", "record_every", _count, int),
     "simulation.early_stop": ("scenario", "early_stop", _boolean, bool),
-    "simulation.stop_tolerance": ("scenario", "stop_tolerance", _number, float),
-    "simulation.stop_speed": ("scenario", "stop_speed", _number, float),
-    "simulation.stop_hold": ("scenario", "stop_hold", _number, float),
-    "simulation.converged_tolerance": ("scenario", "converged_tolerance", _number, float),
-    "simulation.period_jitter": ("scenario", "period_jitter", _number, float),
+    "simulation.stop_tolerance": ("scenario", "stop_tolerance", parse_number, float),
+    "simulation.stop_speed": ("scenario", "stop_speed", parse_number, float),
+    "simulation.stop_hold": ("scenario", "stop_hold", parse_number, float),
+    "simulation.converged_tolerance": ("scenario", "converged_tolerance", parse_number, float),
+    "simulation.period_jitter": ("scenario", "period_jitter", parse_number, float),
     "simulation.seed": ("scenario", "simulation_seed", _count, int),
-    "limits.max_speed": ("scenario", "divergence_speed", _number, float),
-    "limits.max_rotation_speed": ("scenario", "divergence_rotation_speed", _number, float),
-    "limits.max_inverse_depth": ("scenario", "max_inverse_depth", _number, float),
+    "limits.max_speed": ("scenario", "divergence_speed", parse_number, float),
+    "limits.max_rotation_speed": ("scenario", "divergence_rotation_speed", parse_number, float),
+    "limits.max_inverse_depth": ("scenario", "max_inverse_depth", parse_number, float),
     "camera.width": ("scenario", "camera.width", _count, int),
     "camera.height": ("scenario", "camera.height", _count, int),
-    "camera.px": ("scenario", "camera.px", _number, float),
-    "camera.py": ("scenario", "camera.py", _number, float),
-    "camera.u0": ("scenario", "camera.u0", _number, float),
-    "camera.v0": ("scenario", "camera.v0", _number, float),
-    "camera.rate": ("image", "rate", _number, float),
-    "camera.latency": ("scenario", "camera_latency", _number, float),
-    "faults.noise_sigma": ("image", "faults.noise_sigma", _number, float),
-    "faults.blur_sigma": ("image", "faults.blur_sigma", _number, float),
-    "faults.drop_rate": ("image", "drop_rate", _number, float),
+    "camera.px": ("scenario", "camera.px", parse_number, float),
+    "camera.py": ("scenario", "camera.py", parse_number, float),
+    "camera.u0": ("scenario", "camera.u0", parse_number, float),
+    "camera.v0": ("scenario", "camera.v0", parse_number, float),
+    "camera.rate": ("image", "rate", parse_number, float),
+    "camera.latency": ("scenario", "camera_latency", parse_number, float),
+    "faults.noise_sigma": ("image", "faults.noise_sigma", parse_number, float),
+    "faults.blur_sigma": ("image", "faults.blur_sigma", parse_number, float),
+    "faults.drop_rate": ("image", "drop_rate", parse_number, float),
     "faults.seed": ("image", "faults.seed", _count, int),
-    "detector.decimation": ("image", "detector.decimation", _number, float),
+    "detector.decimation": ("image", "detector.decimation", parse_number, float),
     "detector.threads": ("image", "detector.threads", _counts_upto(MAX_DETECTOR_THREADS), int),
     "detector.search_window": ("image", "search_window", _boolean, bool),
 }
@@ -258,7 +258,7 @@ def default_texture() -> str:
 RENAMED = {"robot.joints": "robot.joints_deg", "robot.max_joint_speed": "robot.max_joint_speed_deg"}
 
 
-def _image_settings():
+def image_settings():
     """Default ImageSettings (visp_active._vision, loaded here: image mode only)."""
     from ._vision import ImageSettings
 
@@ -283,7 +283,7 @@ class Config:
     @property
     def image(self):
         if self._image is None:
-            image = _image_settings()
+            image = image_settings()
             for key, value in self._image_keys.items():
                 target, name = _path(image, KEYS[key][1])
                 setattr(target, name, value)
@@ -350,7 +350,7 @@ def read_toml(path: str | Path, source: str | None = None) -> dict:
         raise ConfigError(f"{source}: cannot be read: {err.strerror}") from None
 
 
-def _flatten(table: dict, source: str) -> dict[str, Any]:
+def flatten_table(table: dict, source: str) -> dict[str, Any]:
     """{"control": {"kp": 2}} or {"control.kp": 2} -> {"control.kp": 2}."""
     flat = {}
     for section, body in table.items():
@@ -388,7 +388,7 @@ def load_config(path: str | Path | dict | None = None, *, initial_pose: Sequence
     source = source or "defaults"
     config = Config(Scenario(), source=source)
     if table is not None:
-        for key, value in _flatten(table, source).items():
+        for key, value in flatten_table(table, source).items():
             if key in RENAMED:
                 raise ConfigError(f"{source}: key '{key}' is now '{RENAMED[key]}' (visp-active 0.2 names the unit)")
             if key not in KEYS:
@@ -409,7 +409,7 @@ def load_config(path: str | Path | dict | None = None, *, initial_pose: Sequence
             raise ConfigError(f"--initial-pose: {err}") from None
     if camera_rate is not None:
         try:
-            rate = _number(camera_rate)  # the one parser of numbers: NaN, 5e-324, 1e308 refused
+            rate = parse_number(camera_rate)  # the one parser of numbers: NaN, 5e-324, 1e308 refused
         except ValueError as err:
             raise ConfigError(f"--camera-rate: frames per second (camera.rate): {err}") from None
         if rate <= 0:

@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import json
-import math
 import threading
 from concurrent.futures import ThreadPoolExecutor, wait
 from contextlib import nullcontext
@@ -16,7 +15,7 @@ from . import plots
 from ._progress import ProgressBar
 from ._robots import robot_kind_name
 from ._simulation import Case, CaseSimulation, Scenario
-from .config import ConfigError, _image_settings, load_config, scenario_to_toml
+from .config import ConfigError, image_settings, load_config, scenario_to_toml
 from .results import CASE_NAMES, CaseResult
 
 __all__ = ["PaperExperiment"]
@@ -49,7 +48,7 @@ class PaperExperiment:
             image.validate()
         self._image = image
         if mode == "image":
-            _check_image_mode(self.scenario, self.image)
+            check_image_mode(self.scenario, self.image)
         self.results: dict[int, CaseResult] = {}
 
     @property
@@ -57,7 +56,7 @@ class PaperExperiment:
         """The ImageSettings of image mode (visp_active._vision): the defaults, made when first
         asked for, unless the constructor was given some."""
         if self._image is None:
-            self._image = _image_settings()
+            self._image = image_settings()
         return self._image
 
     @classmethod
@@ -261,7 +260,7 @@ class PaperExperiment:
         paths = {name: out / name for name in ("scenario.toml", "metrics.json", "cases.csv", "fig1.png")}
         image = self.image if self.mode == "image" else None
         _io.write_text(paths["scenario.toml"], scenario_to_toml(self.scenario, image))
-        _io.write_text(paths["metrics.json"], json.dumps(_json_safe(self.metrics()), indent=2) + "\n")
+        _io.write_text(paths["metrics.json"], json.dumps(_io.json_safe(self.metrics()), indent=2) + "\n")
         self.write_csv(paths["cases.csv"])
         self.plot_fig1(paths["fig1.png"])
         recorded = all(len(r.t) for r in self.results.values())  # simulation.record_every = 0: metrics only
@@ -274,7 +273,7 @@ class PaperExperiment:
         return paths
 
 
-def _check_image_mode(scenario: Scenario, image) -> None:
+def check_image_mode(scenario: Scenario, image) -> None:
     """The tag can be rendered (its texture reads, the points are its corners) and is in the image at
     the desired pose: ValueError naming the key otherwise, before anything runs."""
     texture = Path(image.texture)
@@ -302,11 +301,3 @@ def _pose_matrix(pose: np.ndarray) -> np.ndarray:
     """4x4 cMo from a logged (t, theta-u) row."""
     return Scenario.pose_from_degrees(*pose[:3], *np.degrees(pose[3:]))
 
-
-def _json_safe(obj):
-    """NaN and infinities become null: JSON has no such numbers."""
-    if isinstance(obj, dict):
-        return {k: _json_safe(v) for k, v in obj.items()}
-    if isinstance(obj, float) and not math.isfinite(obj):
-        return None
-    return obj

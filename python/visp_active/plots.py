@@ -28,7 +28,7 @@ def drawing(function):
     return locked
 
 
-def _new_figure(path, **kwargs):
+def new_figure(path, **kwargs):
     """A figure for ``path`` drawn by Agg alone (no pyplot: nothing global, nothing to close), or an
     interactive pyplot figure when there is no path."""
     if path is None:
@@ -43,7 +43,7 @@ def _new_figure(path, **kwargs):
     return fig
 
 
-def _finish(fig, path, dpi=120):
+def finish_figure(fig, path, dpi=120):
     if path is not None:
         with _io.atomic_path(path) as tmp:
             fig.savefig(tmp, dpi=dpi, format=Path(path).suffix.lstrip(".") or "png")
@@ -71,7 +71,7 @@ def fig1(results: dict[int, CaseResult], path=None):
     """(a) nu(t), (b) |z(t)|; cases in blue, red, green, black; the switch (4)->(3) dashed blue. A
     saved figure draws each line decimated (see decimated) to what its 840 pixels can show."""
     # Fixed margins: a layout engine measures every tick label of both panels (0.4 s) to find the same.
-    fig = _new_figure(path, figsize=(7, 6))
+    fig = new_figure(path, figsize=(7, 6))
     fig.subplots_adjust(left=0.12, right=0.97, bottom=0.08, top=0.95, hspace=0.22)
     axes = fig.subplots(2, 1, sharex=True)
     shown = (lambda t, y: decimated(t, y)) if path is not None else (lambda t, y: (t, y))
@@ -90,13 +90,13 @@ def fig1(results: dict[int, CaseResult], path=None):
     axes[1].set_title(r"(b) structure estimation error $\|z(t)\|$")
     axes[1].set_xlabel("t (s)")
     axes[0].legend(loc="upper right", fontsize=8)
-    return _finish(fig, path)
+    return finish_figure(fig, path)
 
 
 @drawing
 def twist(results: dict[int, CaseResult], path=None):
     """Linear and angular speed of the camera per case."""
-    fig = _new_figure(path, figsize=(7, 5), constrained_layout=True)
+    fig = new_figure(path, figsize=(7, 5), constrained_layout=True)
     axes = fig.subplots(2, 1, sharex=True)
     for c, r in sorted(results.items()):
         axes[0].plot(r.t, np.linalg.norm(r.u[:, :3], axis=1), color=CASE_COLORS[c], label=f"{c}: {r.name}")
@@ -105,7 +105,7 @@ def twist(results: dict[int, CaseResult], path=None):
     axes[1].set_ylabel("|ω| (rad/s)")
     axes[1].set_xlabel("t (s)")
     axes[0].legend(fontsize=8)
-    return _finish(fig, path)
+    return finish_figure(fig, path)
 
 
 def rotation_from_theta_u(tu: np.ndarray) -> np.ndarray:
@@ -121,7 +121,7 @@ def camera_positions(pose: np.ndarray) -> np.ndarray:
 @drawing
 def trajectories(results: dict[int, CaseResult], points: np.ndarray, s_star: np.ndarray, camera, path=None):
     """Left: camera paths of the cases around the target; right: image paths of the corners."""
-    fig = _new_figure(path, figsize=(12, 5.2), constrained_layout=True)
+    fig = new_figure(path, figsize=(12, 5.2), constrained_layout=True)
     ax3 = fig.add_subplot(1, 2, 1, projection="3d")
     square = np.vstack([points, points[:1]])
     ax3.plot(square[:, 0], square[:, 1], square[:, 2], color="grey", lw=2, label="target")
@@ -152,14 +152,14 @@ def trajectories(results: dict[int, CaseResult], points: np.ndarray, s_star: np.
     ax.set_ylabel("v (px)")
     ax.set_title("image paths of the four corners")
     ax.legend(fontsize=8)
-    return _finish(fig, path)
+    return finish_figure(fig, path)
 
 
 @drawing
 def annotated_frame(image: np.ndarray, detected: np.ndarray | None, desired: np.ndarray, title: str, path=None):
     """A camera frame with the detected (red circles) and desired (green crosses) corners, in pixels."""
     h, w = image.shape
-    fig = _new_figure(path, figsize=(w / 100, h / 100), dpi=100)
+    fig = new_figure(path, figsize=(w / 100, h / 100), dpi=100)
     ax = fig.subplots()
     fig.subplots_adjust(0, 0, 1, 1)
     ax.imshow(image, cmap="gray", vmin=0, vmax=255, interpolation="nearest")
@@ -170,7 +170,7 @@ def annotated_frame(image: np.ndarray, detected: np.ndarray | None, desired: np.
     ax.text(5, 15, title, color="yellow", fontsize=9)
     ax.legend(loc="lower right", fontsize=7)
     ax.set_axis_off()
-    return _finish(fig, path, dpi=100)
+    return finish_figure(fig, path, dpi=100)
 
 
 POINT_COLORS = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown", "tab:pink", "tab:gray")
@@ -181,7 +181,7 @@ def replay(result, path=None):
     """A replayed sequence (recording.ReplayResult): (a) chi_hat per point against the truth of
     poses.csv (dashed), (b) the excitation sigma^2, shaded where the active term was on, (c) |v| and
     (d) |w| of the commands against the executed twist. Lines decimated as in fig1."""
-    fig = _new_figure(path, figsize=(7, 8))
+    fig = new_figure(path, figsize=(7, 8))
     fig.subplots_adjust(left=0.13, right=0.97, bottom=0.06, top=0.96, hspace=0.3)
     axes = fig.subplots(4, 1, sharex=True)
     shown = (lambda t, y: decimated(t, y)) if path is not None else (lambda t, y: (t, y))
@@ -215,4 +215,4 @@ def replay(result, path=None):
     axes[3].set_xlabel("t (s)")
     for ax in axes:
         ax.grid(alpha=0.3)
-    return _finish(fig, path)
+    return finish_figure(fig, path)

@@ -25,7 +25,7 @@ import numpy as np
 
 from . import _io
 from ._core import ControlLaw, DepthSource, Sequence as _Sequence, ServoSettings
-from .config import ConfigError, _number, _short, integer, load_config, read_toml
+from .config import ConfigError, parse_number, short, integer, load_config, read_toml
 
 __all__ = ["Sequence", "ReplayResult", "FILES", "REPLAY_KEYS"]
 
@@ -69,12 +69,12 @@ def _read_header(path: Path) -> dict[str, Any]:
             raise _file_error(path, f"key '{key}' is missing{hint}")
     if isinstance(flat["version"], bool) or flat["version"] != VERSION:
         raise _file_error(path, f"key 'version': this is visp-active's recording format {VERSION}, got "
-                                f"{_short(flat['version'])}")
+                                f"{short(flat['version'])}")
     scale = {}
     for name, names in UNITS.items():
         unit = flat[f"units.{name}"]
         if unit not in names:
-            raise _file_error(path, f"key 'units.{name}': one of {', '.join(map(repr, names))}, got {_short(unit)}")
+            raise _file_error(path, f"key 'units.{name}': one of {', '.join(map(repr, names))}, got {short(unit)}")
         scale[name] = names[unit]
     desired = [k for k in ("desired.features", "desired.pose") if k in flat]
     if len(desired) != 1:
@@ -87,15 +87,15 @@ def _read_header(path: Path) -> dict[str, Any]:
     key = ""
     try:
         for key in ("camera.px", "camera.py", "camera.u0", "camera.v0"):
-            out[key] = _number(flat[key])
+            out[key] = parse_number(flat[key])
         for key in ("camera.width", "camera.height"):
             out[key] = integer(flat[key], 1, 32767)  # TagDetector::kMaxImageSide
         key = "camera.rate"
-        out[key] = _number(flat[key]) / time_unit if key in flat else None
+        out[key] = parse_number(flat[key]) / time_unit if key in flat else None
         key = "camera.latency"
-        out[key] = _number(flat.get(key, 0)) * time_unit
+        out[key] = parse_number(flat.get(key, 0)) * time_unit
         key = "control.dt"
-        out[key] = _number(flat[key]) * time_unit
+        out[key] = parse_number(flat[key]) * time_unit
         key = "target.points"
         points = _rows(flat[key], 3, "[X, Y, Z] points") * length
         out[key] = points
@@ -105,7 +105,7 @@ def _read_header(path: Path) -> dict[str, Any]:
             out[key] = _rows(flat[key], 2, "[u, v] pixel coordinates", n)
             key = "desired.depths"
             depths = _list(flat[key], n, "a depth per point") if key in flat else []
-            out[key] = np.array([_number(z) * length for z in depths])
+            out[key] = np.array([parse_number(z) * length for z in depths])
         else:
             key = "desired.pose"
             out[key] = _pose_matrix(_list(flat[key], 6, "tx, ty, tz, rx, ry, rz"), scale)
@@ -116,22 +116,22 @@ def _read_header(path: Path) -> dict[str, Any]:
 
 def _list(value: Any, count: int | None, what: str) -> list:
     if not isinstance(value, list) or (count is not None and len(value) != count):
-        raise ValueError(f"expected {'a list' if count is None else f'{count} values'} ({what}), got {_short(value)}")
+        raise ValueError(f"expected {'a list' if count is None else f'{count} values'} ({what}), got {short(value)}")
     return value
 
 
 def _rows(value: Any, width: int, what: str, count: int | None = None) -> np.ndarray:
     rows = _list(value, count, what)
     if not all(isinstance(r, list) and len(r) == width for r in rows) or not rows:
-        raise ValueError(f"expected a list of {what}, got {_short(value)}")
-    return np.array([[_number(c) for c in r] for r in rows], dtype=float).reshape(len(rows), width)
+        raise ValueError(f"expected a list of {what}, got {short(value)}")
+    return np.array([[parse_number(c) for c in r] for r in rows], dtype=float).reshape(len(rows), width)
 
 
 def _pose_matrix(values: list, scale: dict[str, float]) -> np.ndarray:
     from ._simulation import Scenario
 
-    t = [_number(v) * scale["length"] for v in values[:3]]
-    r = [math.degrees(_number(v) * scale["angle"]) for v in values[3:]]
+    t = [parse_number(v) * scale["length"] for v in values[:3]]
+    r = [math.degrees(parse_number(v) * scale["angle"]) for v in values[3:]]
     return Scenario.pose_from_degrees(*t, *r)
 
 
@@ -160,7 +160,7 @@ def _read_table(path: Path, required: tuple[str, ...], optional: tuple[str, ...]
     known = required + optional
     for name in header:
         if name not in known:
-            raise _file_error(path, f"header: unknown column '{_short(name)[1:-1]}' (columns: {','.join(known)})")
+            raise _file_error(path, f"header: unknown column '{short(name)[1:-1]}' (columns: {','.join(known)})")
         if header.count(name) > 1:
             raise _file_error(path, f"header: column '{name}' twice")
     for name in required:
@@ -182,7 +182,7 @@ def _read_table(path: Path, required: tuple[str, ...], optional: tuple[str, ...]
                     raise ValueError  # float() reads 1_000; a CSV writer does not write it
                 values.append(float(cell))
             except ValueError:
-                raise _file_error(path, f"row {r}: {header[c]} = {_short(cell)} is not a number") from None
+                raise _file_error(path, f"row {r}: {header[c]} = {short(cell)} is not a number") from None
     return columns, len(rows) - 1
 
 
@@ -320,9 +320,9 @@ def replay_settings(settings=None) -> tuple[ServoSettings, Any, bool]:
         source, table = str(settings), read_toml(settings)
     else:
         raise ConfigError(f"settings: a ServoSettings, a TOML file or a dict, got {type(settings).__name__}")
-    from .config import _flatten
+    from .config import flatten_table
 
-    flat = _flatten(table, source)
+    flat = flatten_table(table, source)
     for key in flat:
         if key.split(".")[0] not in REPLAY_KEYS:
             raise ConfigError(f"{source}: key '{key}': a replay takes the controller's and the detector's keys "

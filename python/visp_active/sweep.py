@@ -17,7 +17,7 @@ __all__ = ["CLAIMS", "CLAIM_CASES", "PoseOutcome", "check_claims", "claims_of", 
            "user_poses"]
 
 # The claims' thresholds, in one place for the sweep (check_claims on a run experiment) and a study
-# (claims_of on a record's metrics, visp_active.summary).
+# (claims_of on a record's metrics, visp_active.analysis.claims).
 CONVERGED_TOLERANCE = 1e-4  #: cases 1, 3 and 4 end with nu_final <= this nu0 (a study's "reached_1e-4")
 ESTIMATION_S = 1.0          #: case 1's t_z_10pct at most this
 ESTIMATE_FACTOR = 5.0       #: case 2's z_final at least this times case 1's

@@ -5,11 +5,11 @@ reads that variable."""
 import os
 import signal
 
-from visp_active import study
+from visp_active.studies import runners
 
 KILL = int(os.environ["VISP_ACTIVE_TEST_KILL_SCENARIO"])
 # the worker may run this file more than once in one namespace: wrap the original, never the wrapper
-_run_scenario = getattr(study.run_scenario, "__wrapped__", study.run_scenario)
+_run_scenario = getattr(runners.run_scenario, "__wrapped__", runners.run_scenario)
 
 
 def _killing(spec, index):
@@ -19,4 +19,4 @@ def _killing(spec, index):
 
 
 _killing.__wrapped__ = _run_scenario
-study.run_scenario = _killing
+runners.run_scenario = _killing

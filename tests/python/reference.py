@@ -11,14 +11,14 @@ import math
 from pathlib import Path
 
 from visp_active import PaperExperiment
-from visp_active.experiment import _json_safe
+from visp_active._io import json_safe
 
 PATH = Path(__file__).resolve().parents[1] / "data" / "reference_metrics.json"
 MODES = ("geometric", "image")
 
 
 def measure(mode: str) -> dict:
-    return _json_safe(PaperExperiment.from_config(mode=mode).run(progress=False).metrics())
+    return json_safe(PaperExperiment.from_config(mode=mode).run(progress=False).metrics())
 
 
 # Residuals of a converged run (nu_final is about 1e-9 nu0, z_3s 1e-3 z0) carry the rounding of the state at the

@@ -12,7 +12,7 @@ import pytest
 from visp_active.cli import main
 from visp_active.config import KEYS
 
-NUMBER_KEYS = [k for k, v in KEYS.items() if v[2].__name__ == "_number"]
+NUMBER_KEYS = [k for k, v in KEYS.items() if v[2].__name__ == "parse_number"]
 COUNT_KEYS = [k for k, v in KEYS.items() if v[2].__name__ == "_count"]
 BAD_NUMBERS = {"nan": "nan", "inf": "inf", "text": '"fast"', "bool": "true"}
 

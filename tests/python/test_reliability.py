@@ -21,7 +21,7 @@ import visp_active as va
 from visp_active.cli import main
 from visp_active.config import KEYS
 
-NUMBER_KEYS = [k for k, v in KEYS.items() if v[2].__name__ == "_number"]
+NUMBER_KEYS = [k for k, v in KEYS.items() if v[2].__name__ == "parse_number"]
 COUNT_KEYS = [k for k, v in KEYS.items() if v[2].__name__ == "_count"]
 SHORT = "[simulation]\nduration = 0.3\n"
 
@@ -309,7 +309,7 @@ def _edit_line(line: str, edit: str) -> str:
 
 
 DELETE = object()
-# the one journal-line validator (study._check_record): each field's type and bounds, no field it does not know
+# the one journal-line validator (studies.journal.check_record): each field's type and bounds, no field it does not know
 JOURNAL_FIELD_EDITS = {
     "nu0 an integer of 400 digits": ("cases/1/nu0", 10**400),
     "nu_final an integer of 400 digits": ("cases/1/nu_final", -(10**400)),
@@ -494,7 +494,7 @@ def test_sizes_beyond_the_documented_maxima_are_refused_at_once(tmp_path, capsys
 
 
 def test_workers_are_at_most_the_scenarios_and_a_multiple_of_the_cores():
-    from visp_active.study import WORKERS_PER_CORE, workers_for
+    from visp_active.studies.runners import WORKERS_PER_CORE, workers_for
 
     cores = os.cpu_count() or 1
     assert workers_for(96, 1) == 1
@@ -1387,19 +1387,19 @@ def test_a_studys_memory_check_uses_the_recording_its_scenarios_run_with(tmp_pat
 
 def test_a_link_put_in_place_of_series_during_a_run_is_refused_its_target_untouched(tmp_path):
     from visp_active.config import ConfigError
-    from visp_active.study import _write_series
+    from visp_active.studies.journal import write_series
 
     study, outside = tmp_path / "study", tmp_path / "outside"
     study.mkdir()
     outside.mkdir()
     (study / "series").symlink_to(outside)
     with pytest.raises(ConfigError, match="symbolic link"):
-        _write_series(study, 0, {"1": {"t": [0.0, 1.0]}})
+        write_series(study, 0, {"1": {"t": [0.0, 1.0]}})
     assert not any(outside.iterdir())
     (study / "series").unlink()
     (study / "series").write_text("a file")
     with pytest.raises(ConfigError, match="not a folder"):
-        _write_series(study, 0, {"1": {"t": [0.0, 1.0]}})
+        write_series(study, 0, {"1": {"t": [0.0, 1.0]}})
 
 
 
@@ -1439,8 +1439,9 @@ def test_any_edit_of_a_journal_line_is_read_or_refused_never_a_crash(journal_stu
     """A line with any field replaced by any JSON value (huge integers, NaN, nested tables) is either
     a record every reader and the summary take, or refused with ConfigError naming the line."""
     from visp_active.config import ConfigError
-    from visp_active.study import read_journal, results_frame
-    from visp_active.summary import summarize
+    from visp_active.analysis.summary import summarize
+    from visp_active.studies.journal import read_journal
+    from visp_active.studies.table import results_frame
 
     spec, lines = journal_study
     record = json.loads(lines[0])

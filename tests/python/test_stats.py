@@ -1,11 +1,11 @@
-"""The study statistics (visp_active.stats) against closed forms, brute force and coverage."""
+"""The study statistics (visp_active.analysis.stats) against closed forms, brute force and coverage."""
 import math
 
 import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from visp_active import stats
+from visp_active.analysis import stats
 
 
 def test_wilson_matches_its_closed_form_at_published_values():

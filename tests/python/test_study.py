@@ -16,9 +16,10 @@ import pytest
 
 from visp_active import ConfigError, Scenario, Study, StudySpec, load_config
 from visp_active.cli import main
-from visp_active import study as study_module
-from visp_active import summary
-from visp_active.study import read_journal, run_scenario
+from visp_active.analysis import figures
+from visp_active.studies import runners
+from visp_active.studies.journal import read_journal
+from visp_active.studies.runners import run_scenario
 
 BOX = {"low": [-0.05, -0.05, 0.55, -20, -20, -45], "high": [0.05, 0.05, 0.8, 20, 20, 45]}
 
@@ -150,13 +151,13 @@ def test_a_batch_killed_alone_takes_its_workers_with_it_and_frees_its_folder(tmp
 
 def test_forked_workers_and_fork_server_workers_give_the_same_records(tmp_path, monkeypatch):
     methods = []
-    pool = study_module.ProcessPoolExecutor
+    pool = runners.ProcessPoolExecutor
 
     def recording(*args, mp_context, **kwargs):  # the start method of each pool the batch makes
         methods.append(mp_context.get_start_method())
         return pool(*args, mp_context=mp_context, **kwargs)
 
-    monkeypatch.setattr(study_module, "ProcessPoolExecutor", recording)
+    monkeypatch.setattr(runners, "ProcessPoolExecutor", recording)
     spec = _spec(6, duration=1.0)
     assert threading.active_count() == 1, "the test process runs no other thread, so the pool forks"
     forked = Study.from_spec(spec).run(out=tmp_path / "forked", workers=2)
@@ -259,14 +260,14 @@ def test_a_geometric_batch_worker_never_maps_the_detection_or_io_libraries(tmp_p
     code = (
         "import sys\n"
         "from importlib import resources\n"
-        "from visp_active import study\n"
+        "from visp_active.studies import runners, spec as specs\n"
         "def maps_after_a_scenario(spec):\n"
-        "    study.run_scenario(spec, 0)\n"
+        "    runners.run_scenario(spec, 0)\n"
         "    return open('/proc/self/maps').read()\n"
-        "spec = study.StudySpec.from_file(resources.files('visp_active') / 'data' / 'batch-example.toml').canonical()\n"
+        "spec = specs.StudySpec.from_file(resources.files('visp_active') / 'data' / 'batch-example.toml').canonical()\n"
         "spec['study'].update({'scenarios': 1, 'series': [], 'mode': 'geometric'})\n"
-        "spec = study.StudySpec.from_dict(spec).canonical()\n"
-        "with study._pool(1, ()) as pool:\n"
+        "spec = specs.StudySpec.from_dict(spec).canonical()\n"
+        "with runners._pool(1, ()) as pool:\n"
         "    sys.stdout.write(pool.submit(maps_after_a_scenario, spec).result())\n"
     )
     maps = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
@@ -286,7 +287,7 @@ def test_converged_means_one_thing_in_the_console_summary_table_and_figure(tmp_p
     console = capsys.readouterr().out
     table = pd.read_parquet(out / "runs.parquet")
     doc = json.loads((out / "summary.json").read_text())
-    fig = summary.plot_summary(table, StudySpec.from_dict(spec), tmp_path / "s.png")
+    fig = figures.plot_summary(table, StudySpec.from_dict(spec), tmp_path / "s.png")
     hatched = {round(p.get_x() + p.get_width() / 2 - 0.2): p.get_height() for p in fig.axes[2].patches
                if p.get_hatch()}
     differ = False

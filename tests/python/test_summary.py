@@ -13,9 +13,11 @@ from PIL import Image
 
 from figure_check import clipped_text, overlapping_text, small_text
 from report_check import check_report, open_in_browser, shows
-from visp_active import ConfigError, PaperExperiment, Study, StudySpec, bench, stats, summary
+from visp_active import ConfigError, PaperExperiment, Study, StudySpec, bench
+from visp_active.analysis import figures, stats, summary
+from visp_active.analysis.claims import claim_lines
 from visp_active.cli import main
-from visp_active.study import read_journal
+from visp_active.studies.journal import read_journal
 from visp_active.sweep import CLAIMS, check_claims
 
 BOX = {"low": [-0.05, -0.05, 0.55, -20, -20, -45], "high": [0.05, 0.05, 0.8, 20, 20, 45]}
@@ -169,7 +171,7 @@ def test_monotone_is_not_evaluable_from_records_written_before_its_metric(synthe
 def test_the_console_lists_the_first_scenarios_not_meeting_a_claim_and_counts_the_rest():
     claims = {"fast_servo": {"evaluable": 50, "met": 20, "fraction": 0.4, "fraction_ci": list(stats.wilson(20, 50)),
                              "not_met": list(range(30)), "not_evaluable": 0, "why_not": None}}
-    line, = summary.claim_lines(claims)
+    line, = claim_lines(claims)
     assert ", ".join(map(str, range(20))) + " and 10 more (all in summary.json)" in line
 
 
@@ -209,8 +211,8 @@ def test_by_a_key_draws_one_ecdf_per_value_in_each_case_panel(synthetic, tmp_pat
     assert (out / "summary.pdf").read_bytes()[:5] == b"%PDF-" and b"<svg" in (out / "summary.svg").read_bytes()[:400]
     df = pd.read_parquet(out / "runs.parquet")
     spec = StudySpec.from_dict(SMALL)
-    fig = summary.plot_summary(df, spec, by="observer.alpha")
-    colours = summary._group_colors(3, True)
+    fig = figures.plot_summary(df, spec, by="observer.alpha")
+    colours = figures._group_colors(3, True)
     t_panels = fig.axes[0:8:2]  # a row per case: t_nu_1pct, then z_final
     for case, ax in zip(spec.cases, t_panels):
         lines = [line for line in ax.get_lines() if len(line.get_xdata()) > 0]
@@ -242,10 +244,10 @@ def test_a_number_drawn_in_a_box_is_grouped_whole_by_its_quartiles():
     spec = StudySpec.from_dict(LAYOUTS["two cases, long key names"][0])
     frame = pd.DataFrame({"scenario": np.repeat(np.arange(8), 2), "case": [1, 2] * 8,
                           "control.max_translation_speed": np.repeat(np.linspace(0.2, 0.6, 8), 2)})
-    labels, which, ordered = summary.factor(spec, frame, "control.max_translation_speed")
+    labels, which, ordered = figures.factor(spec, frame, "control.max_translation_speed")
     assert ordered and labels[0].startswith("Q1 [") and list(which) == list(np.repeat([0, 0, 1, 1, 2, 2, 3, 3], 2))
     with pytest.raises(ConfigError, match="'control.max_translation_speed' is a number; give it whole"):
-        summary.factor(spec, frame, "control.max_translation_speed[0]")
+        figures.factor(spec, frame, "control.max_translation_speed[0]")
 
 
 def test_an_unknown_figure_format_is_refused(synthetic, tmp_path, capsys):

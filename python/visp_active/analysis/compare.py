@@ -19,10 +19,14 @@ from typing import Any
 
 import numpy as np
 
-from . import _io, report, stats
-from .config import ConfigError, config_items
-from .results import CASE_COLORS, CASE_NAMES
-from .study import STRICT, Study, StudySpec, _json_safe, _load_records, _short, results_frame
+from .. import _io
+from ..config import ConfigError, config_items, short
+from ..results import CASE_COLORS, CASE_NAMES
+from ..studies.journal import StudyRecords, load_records
+from ..studies.spec import StudySpec
+from ..studies.table import STRICT, results_frame
+from . import report, stats
+from .text import fraction_text
 
 __all__ = ["Comparison", "check_comparable", "run_settings"]
 
@@ -56,8 +60,8 @@ def check_comparable(a: StudySpec, b: StudySpec, names: tuple[str, str] = ("A", 
     ConfigError in one line naming what keeps them from being paired: the seed, the number of
     scenarios, the mode, a [vary] key, no case in common, or no run setting that differs."""
     def refuse(what: str, va: Any, vb: Any) -> None:
-        raise ConfigError(f"{names[0]} and {names[1]}: not the same scenario draws: {what} is {_short(va)} in "
-                          f"{names[0]} and {_short(vb)} in {names[1]}; compare two studies of one spec with a [base] "
+        raise ConfigError(f"{names[0]} and {names[1]}: not the same scenario draws: {what} is {short(va)} in "
+                          f"{names[0]} and {short(vb)} in {names[1]}; compare two studies of one spec with a [base] "
                           f"setting changed")
 
     for what, va, vb in (("study.seed", a.seed, b.seed), ("study.scenarios", a.scenarios, b.scenarios),
@@ -81,11 +85,12 @@ def check_comparable(a: StudySpec, b: StudySpec, names: tuple[str, str] = ("A", 
 
 class Comparison:
     """Study B against study A over the scenarios done in both, matched scenario by scenario and
-    case by case (the cases of both). Built from two Study objects (``Study.compare``) or two
+    case by case (the cases of both). Built from two studies (``Study.compare``; anything with a
+    ``spec`` and its ``records``, as StudyRecords) or two
     study folders (``from_folders``); ConfigError when they cannot be paired (check_comparable)
     or no scenario is done in both."""
 
-    def __init__(self, a: Study, b: Study, names: tuple[str, str] = ("A", "B")):
+    def __init__(self, a: StudyRecords, b: StudyRecords, names: tuple[str, str] = ("A", "B")):
         self.a, self.b, self.names = a, b, tuple(names)
         self.differences = check_comparable(a.spec, b.spec, self.names)
         self.matched = sorted(set(a.records) & set(b.records))
@@ -100,15 +105,9 @@ class Comparison:
     def from_folders(cls, a: str | Path, b: str | Path) -> "Comparison":
         """The studies of two study folders (partial batches work): ConfigError naming a folder
         that is not one, or what keeps them from being paired."""
-        studies = []
-        for folder in (a, b):
-            spec, records = _load_records(Path(folder))
-            study = Study(spec)
-            study.records = records
-            studies.append(study)
-        return cls(*studies, names=(str(a), str(b)))
+        return cls(*(StudyRecords(*load_records(Path(folder))) for folder in (a, b)), names=(str(a), str(b)))
 
-    def _side(self, study: Study):
+    def _side(self, study: StudyRecords):
         """One study's rows of the matched scenarios and common cases, the times never reached
         set to its duration (and marked in "<time>_reached")."""
         frame = results_frame(study.spec, {i: study.records[i] for i in self.matched})
@@ -175,7 +174,7 @@ class Comparison:
                 "name": CASE_NAMES[case], "pairs": int(len(g)), "converged": converged,
                 "failed": {side: int(np.sum(g[f"status_{side}"] != "completed")) for side in ("a", "b")},
                 "metrics": metrics}
-        return _json_safe(doc)
+        return _io.json_safe(doc)
 
     def groups(self, by: str | None) -> tuple[list[str], np.ndarray]:
         """The table's rows grouped by a varied key (summary.factor: one group per value of a
@@ -184,7 +183,7 @@ class Comparison:
         not varied."""
         if by is None:
             return ["all"], np.zeros(len(self.table), int)
-        from .summary import factor
+        from .figures import factor
 
         labels, which, _ = factor(self.a.spec, self.table, by, "the studies")
         return labels, which
@@ -193,7 +192,7 @@ class Comparison:
         """compare.png, one column of a paper wide: per case (rows) the ECDF of the ratio B / A of
         t_nu_1pct and of z_final (columns) on a log axis with a line at 1 (left of it B is
         lower), one line per group of ``by`` (see groups); returns the Figure."""
-        from .plots import FIGURE_LOCK
+        from ..plots import FIGURE_LOCK
 
         labels, which = self.groups(by)
         with FIGURE_LOCK:  # the one lock of every figure: matplotlib is not thread-safe
@@ -202,14 +201,13 @@ class Comparison:
     def _plot(self, path, by, labels, which):
         import matplotlib
 
-        from .plots import _finish, _new_figure
-
-        from .summary import DPI, FONT_PT, LABEL_PT, WIDTH_IN
+        from ..plots import finish_figure, new_figure
+        from .figures import DPI, FONT_PT, LABEL_PT, WIDTH_IN
 
         shown = [m for m in SHOWN if m in self.metrics]
         # drawn at the size a paper prints it, one column wide: a row per case, a column per metric
         legend_in = 0.0 if by is None else 0.45 + 0.14 * math.ceil(len(labels) / 2)
-        fig = _new_figure(path, figsize=(WIDTH_IN, 0.45 + 1.45 * len(self.cases) + legend_in), dpi=DPI,
+        fig = new_figure(path, figsize=(WIDTH_IN, 0.45 + 1.45 * len(self.cases) + legend_in), dpi=DPI,
                           layout="constrained")
         axes = fig.subplots(len(self.cases), max(1, len(shown)), squeeze=False)
         colours = matplotlib.colormaps["viridis"](np.linspace(0.0, 0.85, len(labels)))
@@ -247,7 +245,7 @@ class Comparison:
                        title_fontsize=FONT_PT, frameon=False)
         fig.suptitle(f"B / A per scenario, {len(self.matched)} of {self.a.spec.total} matched (left of 1: B lower)",
                      fontsize=LABEL_PT)
-        return _finish(fig, path)
+        return finish_figure(fig, path)
 
     def write(self, out: str | Path, by: str | None = None, what: str = "out") -> dict[str, Path]:
         """compare.json, compare.parquet, compare.png and report.html in the folder ``out``,
@@ -274,15 +272,15 @@ class Comparison:
             ["", "folder", "spec hash", "scenarios done"])
         differ = report.table([[k, _label(v["a"]), _label(v["b"])] for k, v in s["differences"].items()],
                               ["setting", "A", "B"])
-        converged = report.table([[f"{c} {d['name']}", d["pairs"], _fraction(d["converged"], "a"),
-                                   _fraction(d["converged"], "b"), d["converged"]["a_only"], d["converged"]["b_only"],
-                                   _p(d["converged"]["sign_test_p"])] for c, d in s["per_case"].items()],
+        converged = report.table([[f"{c} {d['name']}", d["pairs"], converged_text(d["converged"], "a"),
+                                   converged_text(d["converged"], "b"), d["converged"]["a_only"], d["converged"]["b_only"],
+                                   p_text(d["converged"]["sign_test_p"])] for c, d in s["per_case"].items()],
                                  ["case", "pairs", "A converged", "B converged", "A only", "B only", "p"])
         rows = []
         for c, d in s["per_case"].items():
             for m, doc in d["metrics"].items():
-                rows.append([f"{c} {d['name']}", m, doc["pairs"], _interval(doc["ratio"]), _interval(doc["difference"]),
-                             doc["b_lower"], doc["b_higher"], doc["equal"], _p(doc["sign_test_p"])])
+                rows.append([f"{c} {d['name']}", m, doc["pairs"], interval_text(doc["ratio"]), interval_text(doc["difference"]),
+                             doc["b_lower"], doc["b_higher"], doc["equal"], p_text(doc["sign_test_p"])])
         paired = report.table(rows, ["case", "metric", "pairs", "median B / A [95 %]", "median B - A [95 %]",
                                      "B lower", "B higher", "equal", "sign test p"])
         means = "; ".join(f"{k}: {v}" for k, v in s["means"].items())
@@ -340,19 +338,19 @@ def _label(value: Any) -> str:
     return value if isinstance(value, str) else json.dumps(value)
 
 
-def _fraction(doc: dict, side: str) -> str:
+def converged_text(doc: dict, side: str) -> str:
     """One side's converged fraction as summarize writes every fraction: 96.0% [92.3, 98.0]."""
-    from .summary import _fraction as fraction
-
-    return fraction(doc[side], doc[f"{side}_ci"])
+    return fraction_text(doc[side], doc[f"{side}_ci"])
 
 
-def _interval(doc: dict) -> str:
+def interval_text(doc: dict) -> str:
+    """A paired ratio's median [its interval], to 4 digits."""
     if doc["median"] is None:
         return "-"
     low, high = doc["median_ci"]
     return f"{doc['median']:.4g} [{low:.4g}, {high:.4g}]"  # 4 digits: ratios near 1 differ in the third
 
 
-def _p(p: float | None) -> str:
+def p_text(p: float | None) -> str:
+    """A p-value to 2 digits, "-" when there is none."""
     return "-" if p is None else f"{p:.2g}"

@@ -10,7 +10,7 @@ import json
 from pathlib import Path
 from typing import Any, Iterable, Sequence
 
-from . import _io
+from .. import _io
 
 __all__ = ["page", "section", "paragraph", "table", "figure", "preformatted", "write"]
 

@@ -16,7 +16,7 @@ from typing import Iterable, Sequence
 
 import numpy as np
 
-__all__ = ["CONFIDENCE", "RESAMPLES", "wilson", "quantile_interval", "describe", "sign_test", "paired"]
+__all__ = ["CONFIDENCE", "RESAMPLES", "finite", "wilson", "quantile_interval", "describe", "sign_test", "paired"]
 
 CONFIDENCE = 0.95  #: every interval's level unless told
 RESAMPLES = 4000   #: bootstrap resamples: the interval's ends move by ~1/sqrt(RESAMPLES) of their spread
@@ -27,6 +27,12 @@ def _z(confidence: float) -> float:
     if not 0.0 < confidence < 1.0:
         raise ValueError(f"confidence must be between 0 and 1 (exclusive), got {confidence!r}")
     return NormalDist().inv_cdf(0.5 + confidence / 2.0)
+
+
+def finite(values) -> np.ndarray:
+    """The finite values of ``values`` as floats: what a median or an ECDF is taken of."""
+    x = np.asarray(values, dtype=float)
+    return x[np.isfinite(x)]
 
 
 def wilson(successes: int, trials: int, confidence: float = CONFIDENCE) -> tuple[float, float] | None:

@@ -1,11 +1,11 @@
 """Where a Dask batch's time goes (issue 18; docs/performance.md, figure (i)).
 
-    python benchmarks/dask_overhead.py [--scenarios 150] [--cases 1 2 3 4] [--repeats 3] [--threads 1]
+    python benchmarks/tables/dask_overhead.py [--scenarios 150] [--cases 1 2 3 4] [--repeats 3] [--threads 1]
 
 The example study's first --scenarios scenarios (its --cases, metrics only) on a real local
 cluster (visp_active.bench.LocalDaskProcesses: a `dask scheduler` and two `dask worker`
 processes of --threads threads, warm), run with one scenario per task (how batches ran before
-issue 18) and in chunks (visp_active.study.DASK_TASK_S), beside the local pool of two processes in
+issue 18) and in chunks (visp_active.studies.runners.DASK_TASK_S), beside the local pool of two processes in
 a fresh process (bench._timed_study), the three alternately; the Dask runs use a client of this
 process, connected once. For each:
 
@@ -29,19 +29,20 @@ import time
 import psutil
 from distributed import Client, get_task_stream
 
-from visp_active import bench, experiment, study
+from visp_active import Study, StudySpec, bench, experiment
+from visp_active.studies import runners
 
 IDLE_S = 5.0  # seconds the cluster is watched doing nothing, for what it costs then
-MODES = {"one per task": 0.0, "chunks": study.DASK_TASK_S}  # DASK_TASK_S = 0: every chunk rounds to one
+MODES = {"one per task": 0.0, "chunks": runners.DASK_TASK_S}  # DASK_TASK_S = 0: every chunk rounds to one
 
 
 def _count_scenario_cpu() -> None:
     """On a worker: run_scenario adds the CPU time of its thread to run_scenario.cpu."""
-    from visp_active import study as worker_study
+    from visp_active.studies import runners as worker_runners
 
-    if hasattr(worker_study.run_scenario, "cpu"):
+    if hasattr(worker_runners.run_scenario, "cpu"):
         return
-    original = worker_study.run_scenario
+    original = worker_runners.run_scenario
 
     def timed(spec, index):
         start = time.thread_time()
@@ -51,13 +52,13 @@ def _count_scenario_cpu() -> None:
             timed.cpu += time.thread_time() - start
 
     timed.cpu = 0.0
-    worker_study.run_scenario = timed
+    worker_runners.run_scenario = timed
 
 
 def _scenario_cpu() -> float:
-    from visp_active import study as worker_study
+    from visp_active.studies import runners as worker_runners
 
-    return worker_study.run_scenario.cpu
+    return worker_runners.run_scenario.cpu
 
 
 def _alone(spec: dict) -> tuple[float, float]:
@@ -77,7 +78,7 @@ def _alone(spec: dict) -> tuple[float, float]:
     try:
         start = time.process_time()
         for i in range(spec["study"]["scenarios"]):
-            study.run_scenario(spec, i)
+            runners.run_scenario(spec, i)
         seconds = time.process_time() - start
     finally:
         experiment.CaseSimulation = simulation
@@ -106,7 +107,7 @@ def _dask_run(spec: dict, client, processes: dict, tasks: list) -> dict:
     before = _cpu(processes)
     with get_task_stream(client) as stream:
         start, clock = time.perf_counter(), time.time()
-        study.Study.from_spec(spec).run(client=client, progress=False)
+        Study.from_spec(spec).run(client=client, progress=False)
         wall = time.perf_counter() - start
     cpu = {k: v - before[k] for k, v in _cpu(processes).items()}
     inside = sum(client.run(_scenario_cpu).values()) - inside
@@ -124,17 +125,17 @@ def main() -> None:
     args = parser.parse_args()
     spec = bench._example_spec(args.scenarios)
     spec["study"]["cases"] = args.cases
-    spec = study.StudySpec.from_dict(spec).canonical()
+    spec = StudySpec.from_dict(spec).canonical()
     alone, in_loops = _alone(spec)
 
     tasks = [0]
-    finished = study._DaskBatch._finished
+    finished = runners._DaskBatch._finished
 
     def counting(self, future):
         tasks[0] += 1
         return finished(self, future)
 
-    study._DaskBatch._finished = counting
+    runners._DaskBatch._finished = counting
     pool: list[float] = []
     rows: dict[str, list[dict]] = {mode: [] for mode in MODES}
     with bench.LocalDaskProcesses(2, args.threads) as cluster, Client(cluster.address) as client:
@@ -148,7 +149,7 @@ def main() -> None:
         for _ in range(args.repeats):
             pool.append(bench._timed_study(spec, 2))
             for mode, size in MODES.items():
-                study.DASK_TASK_S = size
+                runners.DASK_TASK_S = size
                 rows[mode].append(_dask_run(spec, client, processes, tasks))
     print(f"{args.scenarios} scenarios x cases {args.cases}, 2 workers of {args.threads} thread(s); a scenario alone: "
           f"{alone / args.scenarios * 1e3:.1f} ms of CPU, {in_loops:.1%} of it in the case loops (GIL released); "
