@@ -22,9 +22,9 @@ visp_active_add_extension(core SOURCES ${core_bindings} LINK visp_active::core)
 visp_active_add_extension(robots SOURCES ${robots_bindings} LINK visp_active::robots)
 visp_active_add_extension(vision SOURCES ${vision_bindings} LINK visp_active::vision)
 visp_active_add_extension(simulation SOURCES ${simulation_bindings} LINK visp_active::simulation)
-visp_active_add_extension(bench SOURCES src/bench/module.cpp ${PROJECT_SOURCE_DIR}/benchmarks/StepBenchmarks.cpp
+visp_active_add_extension(bench SOURCES src/bench/module.cpp ${PROJECT_SOURCE_DIR}/benchmarks/micro/StepBenchmarks.cpp
                           LINK visp_active::simulation visp_vs visp_robot)
-target_include_directories(_bench PRIVATE ${PROJECT_SOURCE_DIR}/benchmarks)
+target_include_directories(_bench PRIVATE ${PROJECT_SOURCE_DIR}/benchmarks/micro)
 
 foreach(module ${VISP_ACTIVE_MODULES})
   set_target_properties(visp_active_${module} PROPERTIES INSTALL_RPATH "$ORIGIN")

@@ -1,5 +1,5 @@
 """The controller in the loops users run (issue 15): a late camera, a period that jitters, a camera at
-10 Hz. The populations are measured by benchmarks/loops.py (figures in docs); these are the
+10 Hz. The populations are measured by benchmarks/tables/loops.py (figures in docs); these are the
 checks that fail when a mechanism is taken away."""
 import collections
 

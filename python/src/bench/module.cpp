@@ -1,4 +1,4 @@
-// visp_active._bench: the C++ timing kernels of `visp-active bench` (benchmarks/StepBenchmarks.h).
+// visp_active._bench: the C++ timing kernels of `visp-active bench` (benchmarks/micro/StepBenchmarks.h).
 #include "module.h"
 
 #include <pybind11/stl.h>

@@ -1,14 +1,14 @@
 """The method in the loops users run (issue 15): populations of random poses of the user box, in
 each loop, and the figures of the issue's "Done when".
 
-    python benchmarks/loops.py geometric --poses 300 --seed 1515
-    python benchmarks/loops.py image --rate 30 --poses 300 --seed 1516
-    python benchmarks/loops.py viper --poses 300 --seed 1517     # or afma6
-    python benchmarks/loops.py displacement [--moves 30 --seed 4646]   # the six moves, or 30 random ones
-    python benchmarks/loops.py latency --latency 0.033 --rate 60   # exact features, 33 ms late
-    python benchmarks/loops.py jitter --jitter 0.2
-    python benchmarks/loops.py orbit [--pose TX TY TZ RX RY RZ]   # case 1's active twist, sampled
-    python benchmarks/loops.py bound --robot viper850 --poses 300   # the orbit speed the joint box allows
+    python benchmarks/tables/loops.py geometric --poses 300 --seed 1515
+    python benchmarks/tables/loops.py image --rate 30 --poses 300 --seed 1516
+    python benchmarks/tables/loops.py viper --poses 300 --seed 1517     # or afma6
+    python benchmarks/tables/loops.py displacement [--moves 30 --seed 4646]   # the six moves, or 30 random ones
+    python benchmarks/tables/loops.py latency --latency 0.033 --rate 60   # exact features, 33 ms late
+    python benchmarks/tables/loops.py jitter --jitter 0.2
+    python benchmarks/tables/loops.py orbit [--pose TX TY TZ RX RY RZ]   # case 1's active twist, sampled
+    python benchmarks/tables/loops.py bound --robot viper850 --poses 300   # the orbit speed the joint box allows
 
 Each prints its table; --json FILE keeps every pose's outcome. Poses are drawn uniformly in the
 box of visp_active.sweep.user_poses (tx, ty +-0.05 m, tz 0.55-0.8 m, rx, ry +-20 deg, rz +-45

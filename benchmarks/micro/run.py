@@ -1,4 +1,4 @@
-"""Same as `visp-active bench`: python benchmarks/run.py [--json FILE] [--repeats N]."""
+"""Same as `visp-active bench`: python benchmarks/micro/run.py [--json FILE] [--repeats N]."""
 import sys
 
 from visp_active.cli import main

@@ -1,5 +1,5 @@
 // bench_step [STEPS]: runs STEPS control steps of case 1 on the paper's scenario, for profilers:
-//   valgrind --tool=callgrind build/cpp/benchmarks/bench_step 2000
+//   valgrind --tool=callgrind build/cpp/benchmarks/micro/bench_step 2000
 #include <cstdlib>
 #include <iostream>
 

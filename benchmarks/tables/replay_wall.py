@@ -1,6 +1,6 @@
 """Wall time of replaying examples/replay-log (issue 19: at most 2 s, files and figure included).
 
-    python benchmarks/replay_wall.py [--repeats 5] [--recording examples/replay-log]
+    python benchmarks/tables/replay_wall.py [--repeats 5] [--recording examples/replay-log]
 
 Each repeat runs, in fresh processes and alternately (a load on the machine falls on both):
 `visp-active replay RECORDING --out OUT` (reading the recording, detecting its frames, the
@@ -18,13 +18,13 @@ from pathlib import Path
 
 from visp_active.bench import _wall
 
-HERE = Path(__file__).resolve().parent
+ROOT = Path(__file__).resolve().parents[2]  # the checkout
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=5)
-    parser.add_argument("--recording", default=str(HERE.parent / "examples" / "replay-log"))
+    parser.add_argument("--recording", default=str(ROOT / "examples" / "replay-log"))
     args = parser.parse_args()
     command = [sys.executable, "-m", "visp_active.cli", "replay"]
     replay, baseline = [], []
