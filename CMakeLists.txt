@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.21)
-project(visp_active VERSION 0.2.0 LANGUAGES CXX)
+project(visp_active VERSION 0.3.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -18,7 +18,7 @@ option(VISP_ACTIVE_BUILD_TESTS "Build the C++ tests (ctest) and the benchmark dr
 option(VISP_ACTIVE_BUILD_PYTHON "Build the pybind11 module" OFF)
 
 # The modules of visp_active/ (its CMakeLists.txt says what each holds), in dependency order.
-set(VISP_ACTIVE_MODULES core robots vision simulation)
+set(VISP_ACTIVE_MODULES core recording robots vision simulation)
 # Link only the libraries a target's own code calls: ViSP's imported targets list every library of
 # the module they come from (visp_core brings OpenCV's highgui, calib3d, features2d), which
 # --as-needed keeps out of our DT_NEEDED.

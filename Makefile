@@ -58,7 +58,8 @@ cpp-test: system
 	ctest --test-dir $(CPP_BUILD) --output-on-failure
 
 # The library installed as a C++ user installs it (shared), then each example built outside the tree
-# with find_package(visp_active 0.2 REQUIRED COMPONENTS ...) and run: it exits 0 only when it converged.
+# with find_package(visp_active 0.3 REQUIRED COMPONENTS ...) and run: it exits 0 only when it converged;
+# tests/outside/core-only asks for COMPONENTS core alone.
 # Then recordings replayed (docs/recordings.md): servo-camera's own loop recorded by SequenceRecorder,
 # and examples/replay-log, whose figure is build/examples/replay-log/replay.png.
 examples: install
@@ -69,6 +70,8 @@ examples: install
 	  cmake -S examples/$$ex -B build/examples/$$ex -G Ninja -DCMAKE_PREFIX_PATH=$(PREFIX) > /dev/null && \
 	  cmake --build build/examples/$$ex && build/examples/$$ex/$$ex || exit 1; \
 	done
+	cmake -S tests/outside/core-only -B build/examples/core-only -G Ninja -DCMAKE_PREFIX_PATH=$(PREFIX) > /dev/null
+	cmake --build build/examples/core-only && build/examples/core-only/core-only
 	build/examples/servo-camera/servo-camera --record build/examples/servo-camera-record > /dev/null
 	$(VENV)/bin/visp-active replay build/examples/servo-camera-record --out build/examples/servo-camera-replay
 	$(VENV)/bin/visp-active replay examples/replay-log --out build/examples/replay-log

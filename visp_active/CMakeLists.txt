@@ -1,10 +1,11 @@
-# The library, in four modules as ViSP has them: each a folder, a target visp_active::<module> and a
+# The library, in five modules as ViSP has them: each a folder, a target visp_active::<module> and a
 # component of the installed package. Dependencies go downwards only:
-#   core        the method (observer, laws (3) and (4), active term, switching, ActiveServo), and the
-#               recordings (Sequence, SequenceRecorder): visp_core, visp_visual_features
+#   core        the method (observer, laws (3) and (4), active term, switching, ActiveServo):
+#               visp_core, visp_visual_features; no file I/O
+#   recording   the recording format (Sequence, SequenceRecorder): core
 #   robots      the Robot interface, FreeCamera, ArmRobot, Viper850Robot, Afma6Robot: core, visp_robot
-#   vision      TagScene, TagDetector, TagTracker, ImageSensor, SequenceReplay: core, visp_detection, visp_io
-#   simulation  Scenario, GeometricSensor, CaseSimulation, CaseMetrics: core, robots
+#   vision      TagScene, TagDetector, TagTracker, ImageSensor, SequenceReplay: core, recording, visp_detection, visp_io
+#   simulation  Scenario, GeometricSensor, CaseSimulation, CaseMetrics: core, recording, robots
 # Static by default, shared with -DBUILD_SHARED_LIBS=ON (the Python wheel ships them shared).
 function(visp_active_add_module name)
   cmake_parse_arguments(M "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
@@ -38,7 +39,7 @@ visp_active_add_module(core
     core/src/ActivationCriterion.cpp core/src/ActiveCost.cpp core/src/ActiveServo.cpp core/src/AlignmentTask.cpp core/src/CameraSettings.cpp
     core/src/Checks.cpp core/src/ExclusiveUse.cpp core/src/FeatureSensor.cpp core/src/InteractionMatrix.cpp
     core/src/MotionLimits.cpp core/src/NormTask.cpp core/src/Observer.cpp core/src/SecondOrderIbvs.cpp
-    core/src/Sequence.cpp core/src/SequenceRecorder.cpp core/src/ServoSettings.cpp core/src/SfmModel.cpp core/src/SwitchingPhases.cpp core/src/TargetPoints.cpp
+    core/src/ServoSettings.cpp core/src/SfmModel.cpp core/src/SwitchingPhases.cpp core/src/TargetPoints.cpp
     core/src/TwistProjection.cpp core/src/OrbitExcitation.cpp
   PUBLIC visp_core visp_visual_features
   # GSL: its error handler (ViSP's SVD may run on GSL, which aborts by default). Eigen is header-only
@@ -49,6 +50,10 @@ visp_active_add_module(core
 # header (tests/cpp/installed_headers.txt lists what is installed, and why).
 target_include_directories(visp_active_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/core/internal>)
 
+visp_active_add_module(recording
+  SOURCES recording/src/Sequence.cpp recording/src/SequenceRecorder.cpp
+  PUBLIC visp_active_core visp_core)
+
 visp_active_add_module(robots
   SOURCES robots/src/Robot.cpp robots/src/FreeCamera.cpp robots/src/ArmRobot.cpp robots/src/Viper850Robot.cpp robots/src/Afma6Robot.cpp
   PUBLIC visp_active_core visp_robot)
@@ -56,16 +61,16 @@ visp_active_add_module(robots
 visp_active_add_module(vision
   SOURCES vision/src/TagScene.cpp vision/src/TagDetector.cpp vision/src/TagTracker.cpp vision/src/ImageSensor.cpp
           vision/src/SequenceReplay.cpp
-  PUBLIC visp_active_core visp_detection PRIVATE visp_io)
+  PUBLIC visp_active_core visp_active_recording visp_detection PRIVATE visp_io)
 
 visp_active_add_module(simulation
   SOURCES simulation/src/Scenario.cpp simulation/src/GeometricSensor.cpp simulation/src/CaseSimulation.cpp
           simulation/src/CaseMetrics.cpp
-  PUBLIC visp_active_core visp_active_robots)
+  PUBLIC visp_active_core visp_active_recording visp_active_robots)
 
 # For C++ users: cmake --install <build> --prefix <prefix>; then
-#   find_package(visp_active 0.2 REQUIRED COMPONENTS core)   # visp_active::core alone
-#   find_package(visp_active 0.2 REQUIRED)                   # every module
+#   find_package(visp_active 0.3 REQUIRED COMPONENTS core)   # visp_active::core alone
+#   find_package(visp_active 0.3 REQUIRED)                   # every module
 include(CMakePackageConfigHelpers)
 configure_package_config_file(${CMAKE_CURRENT_SOURCE_DIR}/visp_activeConfig.cmake.in
                               ${CMAKE_CURRENT_BINARY_DIR}/visp_activeConfig.cmake INSTALL_DESTINATION ${config_dir})

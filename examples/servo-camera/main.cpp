@@ -22,7 +22,7 @@
 #include <visp3/visual_features/vpFeatureBuilder.h>
 
 #include <visp_active/core/ActiveServo.h>
-#include <visp_active/core/SequenceRecorder.h>
+#include <visp_active/recording/SequenceRecorder.h>
 
 int main(int argc, char **argv)
 {

@@ -5,8 +5,10 @@ The compiled modules mirror the C++ library's, one class for one class:
 - ``visp_active._core`` (visp_active::core, the method): SfmModel (1), Observer (2),
   SecondOrderIbvs (3), NormTask (4), ActiveCost, ActivationCriterion, AlignmentTask,
   SwitchingPhases, ActiveServo (the whole controller), ServoSettings, MotionLimits, FeatureSensor,
-  Sequence and SequenceRecorder (recordings);
-- ``visp_active._robots`` (visp_active::robots): Robot, FreeCamera, Viper850Robot, RobotSettings;
+  OrbitExcitation, TwistProjection;
+- ``visp_active._recording`` (visp_active::recording): Sequence and SequenceRecorder (the format);
+- ``visp_active._robots`` (visp_active::robots): Robot, FreeCamera, ArmRobot, Viper850Robot, Afma6Robot,
+  RobotSettings;
 - ``visp_active._vision`` (visp_active::vision): TagScene, TagDetector, TagTracker, ImageSensor,
   ImageSettings, SequenceReplay (a recording through the servo);
 - ``visp_active._simulation`` (visp_active::simulation): Scenario, GeometricSensor,
@@ -43,11 +45,12 @@ _HOME = {
     "_core": (
         "ActivationCriterion", "ActiveCost", "ActiveServo", "AlignmentTask", "CameraSettings", "ControlLaw",
         "DepthSource", "ExcitationMode", "FeatureSensor", "InteractionMatrix", "MotionLimits", "NormTask", "Observer",
-        "OrbitExcitation", "Phase", "SecondOrderIbvs", "SequenceRecorder", "ServoSettings", "ServoStatus", "SfmModel",
+        "OrbitExcitation", "Phase", "SecondOrderIbvs", "ServoSettings", "ServoStatus", "SfmModel",
         "SwitchingPhases", "TwistProjection", "excitation_mode_from_name", "excitation_mode_name", "phase_name",
         "servo_status_name",
         "square_corners", "square_side",
     ),
+    "_recording": ("SequenceRecorder",),
     "_robots": (
         "Afma6Robot", "ArmRobot", "FreeCamera", "Robot", "RobotKind", "RobotSettings", "UnreachablePose",
         "Viper850Robot", "make_robot",
@@ -65,7 +68,7 @@ _HOME = {
     "analysis.compare": ("Comparison",),
 }
 _MODULE_OF = {name: module for module, names in _HOME.items() for name in names}
-_SUBMODULES = ("_core", "_robots", "_vision", "_simulation", "_bench", "analysis", "bench", "cli", "config",
+_SUBMODULES = ("_core", "_recording", "_robots", "_vision", "_simulation", "_bench", "analysis", "bench", "cli", "config",
                "experiment", "plots", "recording", "results", "studies", "study", "sweep")
 
 __all__ = sorted(_MODULE_OF) + ["__version__"]

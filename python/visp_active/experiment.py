@@ -109,7 +109,7 @@ class PaperExperiment:
         """The SequenceRecorder of a case into target/case<k>, None when the run is not recorded."""
         if target is None:
             return None
-        from ._core import SequenceRecorder
+        from ._recording import SequenceRecorder
         from .recording import recording_header
 
         image = self.mode == "image"

@@ -24,7 +24,8 @@ from typing import Any
 import numpy as np
 
 from . import _io
-from ._core import ControlLaw, DepthSource, Sequence as _Sequence, ServoSettings
+from ._core import ControlLaw, DepthSource, ServoSettings
+from ._recording import Sequence as _Sequence
 from .config import ConfigError, parse_number, short, integer, load_config, read_toml
 
 __all__ = ["Sequence", "ReplayResult", "FILES", "REPLAY_KEYS"]
@@ -187,7 +188,7 @@ def _read_table(path: Path, required: tuple[str, ...], optional: tuple[str, ...]
 
 
 class Sequence(_Sequence):
-    """A recording (docs/recordings.md) as visp_active._core.Sequence holds it, in SI units and
+    """A recording (docs/recordings.md) as visp_active._recording.Sequence holds it, in SI units and
     pixels: ``Sequence.load(folder)`` reads one, ``replay()`` runs it through the controller.
 
     Made with no arguments it is empty, for a caller to fill (its fields are the C++ struct's)."""

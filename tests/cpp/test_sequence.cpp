@@ -14,7 +14,7 @@
 #include <vector>
 
 #include <visp_active/internal/Checks.h>
-#include <visp_active/core/SequenceRecorder.h>
+#include <visp_active/recording/SequenceRecorder.h>
 #include <visp_active/internal/TargetPoints.h>
 
 using namespace visp_active;

@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
-MODULES = ("core", "robots", "vision", "simulation")
+MODULES = ("core", "recording", "robots", "vision", "simulation")
 
 KEYWORDS = {"const", "static", "virtual", "explicit", "inline", "constexpr", "override", "noexcept", "final"}
 

@@ -57,7 +57,7 @@ def _imports(module: str) -> list[tuple[str, str | None, int]]:
     return found
 
 
-EXTENSIONS = {f"{PACKAGE}.{name}" for name in ("_core", "_robots", "_vision", "_simulation", "_bench")}  # pybind11
+EXTENSIONS = {f"{PACKAGE}.{name}" for name in ("_core", "_recording", "_robots", "_vision", "_simulation", "_bench")}  # pybind11
 
 
 def _is_extension(name: str) -> bool:

@@ -761,7 +761,7 @@ def test_documented_values_at_their_edges_run_or_are_refused_cleanly(tmp_path, c
 def _bound_classes():
     import importlib
 
-    for name in ("_core", "_robots", "_vision", "_simulation"):
+    for name in ("_core", "_recording", "_robots", "_vision", "_simulation"):
         module = importlib.import_module(f"visp_active.{name}")
         for cls in vars(module).values():
             if isinstance(cls, type) and cls.__module__ == module.__name__ and not hasattr(cls, "__members__"):
@@ -806,7 +806,7 @@ def _bound_enums():
         yield from (c for c in vars(cls).values() if isinstance(c, type) and hasattr(c, "__members__"))
     import importlib
 
-    for name in ("_core", "_robots", "_simulation"):
+    for name in ("_core", "_recording", "_robots", "_simulation"):
         module = importlib.import_module(f"visp_active.{name}")
         yield from (c for c in vars(module).values() if isinstance(c, type) and hasattr(c, "__members__"))
 

@@ -21,8 +21,6 @@ void bindActiveServo(py::module_ &m);
 void bindFeatureSensor(py::module_ &m);
 void bindTargetPoints(py::module_ &m);
 void bindExclusiveUse(py::module_ &m);
-void bindSequence(py::module_ &m);
-void bindSequenceRecorder(py::module_ &m);
 
 PYBIND11_MODULE(_core, m)
 {
@@ -45,7 +43,5 @@ PYBIND11_MODULE(_core, m)
   bindFeatureSensor(m);
   bindTargetPoints(m);
   bindExclusiveUse(m);
-  bindSequence(m);
-  bindSequenceRecorder(m);
   visp_active_py::finishModule(m);
 }

@@ -11,7 +11,7 @@ void bindCaseSimulation(py::module_ &m);
 PYBIND11_MODULE(_simulation, m)
 {
   m.doc() = "visp_active::simulation: the loop sensor -> ActiveServo -> robot, wired";
-  visp_active_py::importModules({"visp_active._core", "visp_active._robots"});
+  visp_active_py::importModules({"visp_active._core", "visp_active._recording", "visp_active._robots"});
   bindScenario(m);
   bindGeometricSensor(m);
   bindCaseMetrics(m);

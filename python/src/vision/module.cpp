@@ -13,7 +13,7 @@ void bindSequenceReplay(py::module_ &m);
 PYBIND11_MODULE(_vision, m)
 {
   m.doc() = "visp_active::vision: image mode's camera (TagScene, TagDetector, TagTracker, ImageSensor) and the replay of recordings";
-  visp_active_py::importModules({"visp_active._core"});
+  visp_active_py::importModules({"visp_active._core", "visp_active._recording"});
   bindTagScene(m);
   bindTagDetector(m);
   bindTagTracker(m);

@@ -18,7 +18,7 @@
 #include <visp_active/core/ActiveServo.h>
 #include <visp_active/simulation/CaseMetrics.h>
 #include <visp_active/core/FeatureSensor.h>
-#include <visp_active/core/SequenceRecorder.h>
+#include <visp_active/recording/SequenceRecorder.h>
 #include <visp_active/robots/Robot.h>
 #include <visp_active/simulation/Scenario.h>
 

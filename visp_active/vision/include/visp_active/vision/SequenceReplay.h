@@ -13,7 +13,7 @@
 #include <visp3/core/vpImage.h>
 
 #include <visp_active/core/ActiveServo.h>
-#include <visp_active/core/Sequence.h>
+#include <visp_active/recording/Sequence.h>
 #include <visp_active/vision/TagTracker.h>
 
 namespace visp_active

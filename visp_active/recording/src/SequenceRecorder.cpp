@@ -1,5 +1,5 @@
 #include <visp_active/internal/Checks.h>
-#include <visp_active/core/SequenceRecorder.h>
+#include <visp_active/recording/SequenceRecorder.h>
 
 #include <cerrno>
 #include <cmath>

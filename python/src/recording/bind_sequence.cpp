@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include <visp_active/core/Sequence.h>
+#include <visp_active/recording/Sequence.h>
 
 namespace py = pybind11;
 using visp_active::Sequence;

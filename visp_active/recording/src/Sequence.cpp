@@ -1,5 +1,5 @@
 #include <visp_active/internal/Checks.h>
-#include <visp_active/core/Sequence.h>
+#include <visp_active/recording/Sequence.h>
 
 #include <algorithm>
 #include <cctype>

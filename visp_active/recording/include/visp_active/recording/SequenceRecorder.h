@@ -12,7 +12,7 @@
 #include <visp3/core/vpColVector.h>
 #include <visp3/core/vpHomogeneousMatrix.h>
 
-#include <visp_active/core/Sequence.h>
+#include <visp_active/recording/Sequence.h>
 
 namespace visp_active
 {

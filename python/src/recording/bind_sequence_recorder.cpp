@@ -6,7 +6,7 @@
 #include <string>
 #include <system_error>
 
-#include <visp_active/core/SequenceRecorder.h>
+#include <visp_active/recording/SequenceRecorder.h>
 
 namespace py = pybind11;
 using visp_active::SequenceRecorder;
