@@ -18,12 +18,8 @@ namespace
 // robot.max_translation_speed and max_rotation_speed: >= 0 and finite, 0 for none
 void checkAxisBounds(double maxTranslationSpeed, double maxRotationSpeed)
 {
-  if (!(maxTranslationSpeed >= 0) || !std::isfinite(maxTranslationSpeed))
-    throw std::invalid_argument("robot.max_translation_speed must be >= 0 m/s (0: no limit), got " +
-                                formatNumber(maxTranslationSpeed));
-  if (!(maxRotationSpeed >= 0) || !std::isfinite(maxRotationSpeed))
-    throw std::invalid_argument("robot.max_rotation_speed must be >= 0 rad/s (0: no limit), got " +
-                                formatNumber(maxRotationSpeed));
+  requireNonNegative(maxTranslationSpeed, "robot.max_translation_speed (m/s; 0: no limit)");
+  requireNonNegative(maxRotationSpeed, "robot.max_rotation_speed (rad/s; 0: no limit)");
 }
 } // namespace
 
