@@ -52,8 +52,10 @@ $(VENV)/.installed: $(SOURCES) | $(VPY)
 
 install: system $(VENV)/.installed
 
-cpp-test: system
-	cmake -S . -B $(CPP_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DVISP_ACTIVE_BUILD_TESTS=ON > /dev/null
+# The command line is given to the C++ tests: test_sequence_load compares its replay with `visp-active replay`'s.
+cpp-test: install
+	cmake -S . -B $(CPP_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DVISP_ACTIVE_BUILD_TESTS=ON \
+	  -DVISP_ACTIVE_CLI=$(CURDIR)/$(VENV)/bin/visp-active > /dev/null
 	cmake --build $(CPP_BUILD)
 	ctest --test-dir $(CPP_BUILD) --output-on-failure
 

@@ -51,7 +51,8 @@ visp_active_add_module(core
 target_include_directories(visp_active_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/core/internal>)
 
 visp_active_add_module(recording
-  SOURCES recording/src/Sequence.cpp recording/src/SequenceRecorder.cpp
+  SOURCES recording/src/Sequence.cpp recording/src/SequenceFiles.cpp recording/src/SequenceRecorder.cpp
+          recording/src/CsvReader.cpp recording/src/ImageHeader.cpp recording/src/RecordingFile.cpp recording/src/TomlReader.cpp
   PUBLIC visp_active_core visp_core)
 
 visp_active_add_module(robots

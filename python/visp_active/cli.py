@@ -234,9 +234,6 @@ def _run_paper(args) -> int:
     tolerance = exp.scenario.converged_tolerance
     for k in unconverged:
         m = metrics[k]
-        if m["nu_final"] is None or not m["nu0"]:  # no frame ever detected (image mode): nothing to compare
-            say(f"visp-active: case {k} completed but did not converge: the features were never measured")
-            continue
         say(f"visp-active: case {k} completed but did not converge: nu_final = "
             f"{m['nu_final'] / m['nu0']:.2e} nu0 > simulation.converged_tolerance = {tolerance:g}")
     failed += unconverged

@@ -216,6 +216,7 @@ KEYS: dict[str, tuple[str, str, Callable[[Any], Any], Callable[[Any], Any]]] = {
     "robot.max_joint_speed_deg": ("scenario", "robot.max_joint_speed", _degrees_per_second, math.degrees),
     "robot.max_prismatic_speed": ("scenario", "robot.max_prismatic_speed", parse_number, float),
     "tracking.lost_timeout": ("scenario", "lost_timeout", parse_number, float),
+    "tracking.startup_timeout": ("scenario", "startup_timeout", parse_number, float),
     "tracking.brake_rate": ("scenario", "brake_rate", parse_number, float),
     "tracking.max_latency": ("scenario", "max_latency", parse_number, float),
     "simulation.dt": ("scenario", "dt", parse_number, float),

@@ -7,7 +7,7 @@ set(simulation_tests
   sfm_model interaction_matrix observer second_order_ibvs norm_task alignment_task active_cost
   activation_criterion orbit_excitation active_servo scenario case_simulation case_metrics allocation_free free_camera
   viper850_robot afma6_robot sequence)
-set(vision_tests tag_scene tag_detector feature_sensor exclusive_use sequence_replay) # with simulation: the sensors compared
+set(vision_tests tag_scene tag_detector feature_sensor exclusive_use sequence_replay sequence_load) # with simulation: the sensors compared
 
 function(visp_active_add_tests)
   cmake_parse_arguments(T "" "" "NAMES;MODULES" ${ARGN})
@@ -21,6 +21,18 @@ endfunction()
 visp_active_add_tests(NAMES ${core_tests} MODULES visp_active::core)
 visp_active_add_tests(NAMES ${simulation_tests} MODULES visp_active::simulation)
 visp_active_add_tests(NAMES ${vision_tests} MODULES visp_active::simulation visp_active::vision)
+
+# test_sequence_load compares its replay of examples/replay-log with `visp-active replay`'s, which
+# the fixture ReplayLogCommandLine writes when the command is given (make cpp-test gives the venv's).
+set(VISP_ACTIVE_CLI "" CACHE FILEPATH "visp-active, for the C++ test that compares its replay with the command line's")
+if(VISP_ACTIVE_CLI)
+  set(cli_replay ${CMAKE_CURRENT_BINARY_DIR}/replay-log-cli)
+  add_test(NAME ReplayLogCommandLine
+           COMMAND ${VISP_ACTIVE_CLI} replay ${PROJECT_SOURCE_DIR}/examples/replay-log --out ${cli_replay})
+  set_tests_properties(ReplayLogCommandLine PROPERTIES FIXTURES_SETUP replay_log_cli)
+  set_tests_properties(sequence_load PROPERTIES FIXTURES_REQUIRED replay_log_cli
+                       ENVIRONMENT VISP_ACTIVE_REPLAY_CSV=${cli_replay}/replay.csv)
+endif()
 
 # Only the public API is installed: the headers `cmake --install` writes equal installed_headers.txt.
 add_test(NAME InstalledHeaders

@@ -107,6 +107,44 @@ TEST(ActiveServo, BrakesBeforeTheFirstMeasurementAndAfterTheTimeout)
   EXPECT_NEAR(servo.lostTime(), (timeout + 2) * sc.dt, 1e-12);
 }
 
+TEST(ActiveServo, ACameraWarmingUpBeforeItsFirstFrameIsWaitedForThenServoed)
+{
+  // 0.5 s of update(u) before the first frame (a camera warming up): the servo brakes and waits;
+  // then a frame every period on the same clock, and the run converges as without the wait.
+  Scenario sc;
+  vpColVector sStar, chiStar, s, chi;
+  desired(sc, sStar, chiStar);
+  ActiveServo servo(sStar, chiStar, ControlLaw::Active, DepthSource::Observer, sc);
+  FreeCamera camera(sc.cMo);
+  const unsigned int warmUp = 500, steps = warmUp + 10000;
+  double nu0 = 0;
+  for (unsigned int k = 0; k < steps; ++k) {
+    if (k < warmUp) {
+      servo.update(camera.velocity());
+      ASSERT_EQ(servo.status(), ServoStatus::Braking) << "period " << k << ": waiting, not lost";
+    } else {
+      sc.project(camera.cMo(), s, chi);
+      servo.update(s, k * sc.dt, camera.velocity());
+      nu0 = k == warmUp ? servo.nu() : nu0;
+    }
+    camera.move(sc.dt);
+    camera.setVelocity(servo.command());
+  }
+  EXPECT_EQ(servo.status(), ServoStatus::Ok) << servo.message();
+  // converged as simulation.converged_tolerance says of a run (nu_final <= 0.005 nu0)
+  EXPECT_LT(servo.nu(), sc.convergedTolerance * nu0);
+
+  ServoSettings bounded = sc;
+  bounded.startupTimeout = 0.3; // a loop that gives up on a camera that never delivers
+  ActiveServo waiting(sStar, chiStar, ControlLaw::Active, DepthSource::Observer, bounded);
+  for (unsigned int k = 0; k <= 300; ++k)
+    waiting.update(vpColVector(6, 0.0));
+  EXPECT_EQ(waiting.status(), ServoStatus::Braking) << "exactly startup_timeout without a frame is still waiting";
+  waiting.update(vpColVector(6, 0.0));
+  EXPECT_EQ(waiting.status(), ServoStatus::TargetLost);
+  EXPECT_EQ(waiting.message(), "the target was never detected");
+}
+
 TEST(ActiveServo, RejectsWhatItCannotUse)
 {
   Scenario sc;

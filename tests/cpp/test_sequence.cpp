@@ -1,15 +1,14 @@
 // Sequence (the recording in memory, its validator) and SequenceRecorder (the folder it writes).
 #include <gtest/gtest.h>
 
+#include "CsvText.h"
 #include "TempFolder.h"
 
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <limits>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -19,6 +18,8 @@
 
 using namespace visp_active;
 using visp_active_test::freshFolder;
+using visp_active_test::lines;
+using visp_active_test::numbers;
 namespace fs = std::filesystem;
 
 namespace
@@ -32,24 +33,6 @@ Sequence header()
   h.rate = 30;
   h.latency = 0.033;
   return h;
-}
-
-std::vector<std::string> lines(const fs::path &file)
-{
-  std::ifstream in(file);
-  std::vector<std::string> out;
-  for (std::string line; std::getline(in, line);)
-    out.push_back(line);
-  return out;
-}
-
-std::vector<double> numbers(const std::string &line)
-{
-  std::vector<double> out;
-  std::istringstream cells(line);
-  for (std::string cell; std::getline(cells, cell, ',');)
-    out.push_back(std::strtod(cell.c_str(), nullptr));
-  return out;
 }
 
 // A PNG's first 24 bytes (signature and IHDR): what Sequence::validate reads of an image.

@@ -2,6 +2,7 @@
 // gives the closed loop's estimates and commands.
 #include <gtest/gtest.h>
 
+#include "RecordingHeader.h"
 #include "TempFolder.h"
 
 #include <algorithm>
@@ -17,25 +18,11 @@
 
 using namespace visp_active;
 using visp_active_test::freshFolder;
+using visp_active_test::headerOf;
 namespace fs = std::filesystem;
 
 namespace
 {
-// The header of a run of \p sc whose sensor takes \p rate frames per second.
-Sequence headerOf(const Scenario &sc, double rate)
-{
-  Sequence h;
-  h.points = sc.points;
-  vpColVector s, chi;
-  sc.project(sc.cdMo, s, chi);
-  h.desiredFeatures = s;
-  h.desiredDepths = chi;
-  h.dt = sc.dt;
-  h.latency = sc.cameraLatency;
-  h.rate = rate;
-  return h;
-}
-
 // The largest |a - b| over a series of \p width columns, relative to the largest |b| of each column:
 // the size of a difference against the size of what is compared (a command passes through 0).
 double relativeDifference(const std::vector<double> &a, const std::vector<double> &b, size_t width, size_t offsetB = 0)

@@ -6,6 +6,7 @@ a dead test runner. 2000 examples per entry point (FUZZ_EXAMPLES to change).
 """
 import math
 import os
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -285,3 +286,42 @@ def test_random_validated_scenarios_run_to_a_status(fields, pose, case, duration
     assert log.status in {"completed", "diverged", "point_behind_camera", "target_lost"}, log.status
     m = log.metrics
     assert log.status != "completed" or (math.isfinite(m.nu_final) and m.v_max <= sc.divergence_speed)
+
+
+SEQUENCE_FIELDS = ("px", "py", "u0", "v0", "width", "height", "rate", "latency", "dt", "points", "desired_features",
+                   "desired_depths", "folder", "frame_stamp", "frame_arrival", "frame_image", "frame_corners",
+                   "period_stamp", "period", "twist", "pose_stamp", "pose")
+paths = st.one_of(st.text(max_size=12), st.sampled_from(["", "/", "/dev/zero", "/dev/null", "/proc/self/mem",
+                                                         "a\x00b", "..", "/tmp",
+                                                         str(Path(__file__).parents[2] / "examples" / "replay-log")]))
+
+
+def _valid_sequence():
+    """Three control periods and two corner frames of the square target seen from 0.5 m."""
+    seq = va.Sequence()
+    seq.points = np.array([[-0.05, -0.05, 0], [0.05, -0.05, 0], [0.05, 0.05, 0], [-0.05, 0.05, 0]], dtype=float)
+    seq.desired_features = np.array([-0.1, -0.1, 0.1, -0.1, 0.1, 0.1, -0.1, 0.1])
+    seq.period_stamp, seq.period, seq.twist = np.array([0, 1e-3, 2e-3]), np.full(3, 1e-3), np.zeros((3, 6))
+    seq.frame_stamp = seq.frame_arrival = np.array([0, 1e-3])
+    seq.frame_corners = np.array([[280.0, 200, 360, 200, 360, 280, 280, 280]] * 2)
+    return seq
+
+
+@FUZZ
+@given(st.lists(st.tuples(st.sampled_from(SEQUENCE_FIELDS), anything), max_size=8), st.integers(-2, 10), paths)
+def test_a_sequence_filled_with_anything_is_validated_saved_or_refused(tmp_path_factory, fields, k, path):
+    """A Sequence filled from Python with anything (arrays of any shape, strings, lists of names):
+    validate(), frame_features(), pose_at(), save() and a replay return or raise; load() of any
+    path too (a device, a /proc file, a name with NUL)."""
+    seq = _valid_sequence() if k >= 5 else va.Sequence()  # then only some of its fields changed
+    for name, value in fields:
+        call(setattr, seq, name, value)
+    call(seq.validate)
+    call(seq.frame_features, k)
+    call(seq.pose_at, k)
+    try:
+        seq.save(str(tmp_path_factory.mktemp("saved") / "rec"))
+    except (*REFUSALS, OSError):
+        pass
+    call(lambda: va.SequenceReplay(seq, va.ServoSettings()).run_steps(50))
+    call(va.Sequence.load, path)

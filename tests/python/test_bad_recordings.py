@@ -106,7 +106,7 @@ KINDS = [
     ("an empty table", "corners", rows("frames.csv", lambda ls: ls[:1]), "frames.csv: no rows"),
     ("an empty file", "corners", write("twists.csv", b""), "twists.csv: empty"),
     ("a row of the wrong width", "corners", rows("twists.csv", lambda ls: ls[:5] + [ls[5].rsplit(",", 1)[0]] + ls[6:]),
-     "twists.csv: row 5: 7 cells, the header has 8"),
+     "twists.csv row 5: 7 cells, the header has 8"),
     ("a cell that is not a number", "corners", cell("twists.csv", 3, "vx", "abc"), "row 3: vx = 'abc' is not a number"),
     ("an unknown column", "corners", replace("twists.csv", "vx,", "vq,"), "unknown column 'vq'"),
     ("a column twice", "corners", replace("poses.csv", "ty,", "tx,"), "column 'tx' twice"),

@@ -48,13 +48,20 @@ def test_image_outputs(tmp_path):
     assert "nu_true_final" in doc["cases"]["1"]
 
 
-def test_tag_partly_outside_the_image_ends_target_lost_with_files(tmp_path, capsys):
+@pytest.mark.parametrize("startup_timeout", [0.0, 0.2])
+def test_tag_partly_outside_the_image_ends_target_lost_with_files(tmp_path, capsys, startup_timeout):
+    """A tag never detected: the servo waits for its first frame, the whole run (startup_timeout 0,
+    the default) or startup_timeout seconds, then the case is target_lost, saying so."""
     out = tmp_path / "lost"
-    assert main(["paper", "--mode", "image", "--out", str(out), "--initial-pose", "0.25", "0", "0.65", "0", "0",
-                 "0"]) == 1
+    config = tmp_path / "c.toml"
+    config.write_text(f"[tracking]\nstartup_timeout = {startup_timeout}\n[simulation]\nduration = 1.0\n")
+    assert main(["paper", "--mode", "image", "--out", str(out), "--config", str(config), "--initial-pose", "0.25",
+                 "0", "0.65", "0", "0", "0"]) == 1
     doc = json.loads((out / "metrics.json").read_text())
     for m in doc["cases"].values():
-        assert m["status"] == "target_lost" and m["t_lost"] == pytest.approx(0.2, abs=0.002)
+        assert m["status"] == "target_lost" and "never detected" in m["message"]
+        # lost at the timeout, 1 ms after the 0.2 s (the first period past it); or never declared lost
+        assert m["t_lost"] == (pytest.approx(0.201, abs=1e-9) if startup_timeout else None), m["message"]
     assert (out / "cases.csv").stat().st_size > 0 and (out / "fig1.png").stat().st_size > 0
     assert "never detected" in capsys.readouterr().err
 
@@ -170,11 +177,11 @@ def test_benchmark_loops_take_each_search_path():
 
 def test_a_run_that_never_detects_the_tag_is_an_outcome_not_a_crash(tmp_path, capsys):
     # A blur of 80 px hides the tag in every frame: no feature is ever measured, nu0 is unknown.
-    # That is an outcome (exit 1, said per case), not an internal error (it was exit 4).
+    # That is an outcome (exit 1, said per case: target_lost, never detected), not an internal error.
     from visp_active.cli import main
 
     config = tmp_path / "blur.toml"
     config.write_text("[faults]\nblur_sigma = 80.0\n[simulation]\nduration = 0.05\n")
     assert main(["paper", "--mode", "image", "--config", str(config), "--out", str(tmp_path / "o"),
                  "--no-progress"]) == 1
-    assert capsys.readouterr().err.count("the features were never measured") == 4
+    assert capsys.readouterr().err.count("target_lost: the target was never detected in the 0.05 s of the run") == 4

@@ -19,8 +19,9 @@ void bindActiveServo(py::module_ &m)
 
   py::enum_<visp_active::ServoStatus>(m, "ServoStatus", "What ActiveServo is doing; every state but OK brakes")
       .value("OK", visp_active::ServoStatus::Ok, "servoing")
-      .value("BRAKING", visp_active::ServoStatus::Braking, "no measurement yet")
-      .value("TARGET_LOST", visp_active::ServoStatus::TargetLost, "no measurement for tracking.lost_timeout")
+      .value("BRAKING", visp_active::ServoStatus::Braking, "no measurement yet: waiting for the first")
+      .value("TARGET_LOST", visp_active::ServoStatus::TargetLost,
+             "no measurement for tracking.lost_timeout, or none at all for tracking.startup_timeout")
       .value("DIVERGED", visp_active::ServoStatus::Diverged, "an estimate or the command left its bounds");
   m.def("servo_status_name", &visp_active::servoStatusName, py::arg("status"));
 

@@ -49,6 +49,8 @@ void bindServoSettings(py::module_ &m)
                      "switching.swirl_limit (rad/s): above it the alignment law takes over the norm phase")
       .def_readwrite("align_when_inactive", &ServoSettings::alignWhenInactive, "switching.align_when_inactive")
       .def_readwrite("lost_timeout", &ServoSettings::lostTimeout, "tracking.lost_timeout (s)")
+      .def_readwrite("startup_timeout", &ServoSettings::startupTimeout,
+                     "tracking.startup_timeout (s): how long to wait for the first measurement; 0: however long")
       .def_readwrite("brake_rate", &ServoSettings::brakeRate, "tracking.brake_rate (1/s)")
       .def_readwrite("max_latency", &ServoSettings::maxLatency,
                      "tracking.max_latency (s): how late a measurement may come; 0: none")

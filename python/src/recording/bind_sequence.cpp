@@ -11,9 +11,15 @@ using visp_active::Sequence;
 void bindSequence(py::module_ &m)
 {
   py::class_<Sequence>(m, "Sequence",
-                       "A recording in memory, in SI units and pixels (docs/recordings.md); "
-                       "visp_active.recording reads a folder into one")
+                       "A recording in memory, in SI units and pixels (docs/recordings.md): load() reads a "
+                       "folder into one, save() writes one")
       .def(py::init<>())
+      .def(py::init<const Sequence &>(), py::arg("other"), "a copy of another sequence")
+      .def_static("load", &Sequence::load, py::arg("folder"), py::call_guard<py::gil_scoped_release>(),
+                  "reads a recording folder; ValueError naming the file, the row or key and what is wrong")
+      .def("save", &Sequence::save, py::arg("folder"), py::call_guard<py::gil_scoped_release>(),
+           "writes the recording folder (created); ValueError for what validate() refuses, OSError when a file "
+           "cannot be written")
       .def_readwrite("px", &Sequence::px)
       .def_readwrite("py", &Sequence::py)
       .def_readwrite("u0", &Sequence::u0)
@@ -30,7 +36,13 @@ void bindSequence(py::module_ &m)
       .def_readwrite("frame_stamp", &Sequence::frameStamp, "frames.csv stamp: exposure times (s)")
       .def_readwrite("frame_arrival", &Sequence::frameArrival, "frames.csv arrival (s)")
       .def_property(
-          "frame_image", [](const Sequence &q) { return py::cast(q.frameImage); },
+          "frame_image",
+          [](const Sequence &q) {
+            py::list names;
+            for (const std::string &name : q.frameImage)
+              names.append(name);
+            return names;
+          },
           [](Sequence &q, const py::list &names) {
             std::vector<std::string> out;
             out.reserve(names.size());

@@ -267,7 +267,10 @@ const vpColVector &ActiveServo::period(const vpColVector *s, double stamp, const
     m_chiLaw = m_chiTrue;
   }
   remember(u);
-  if (!stopped && m_time - m_lastMeasurement > m_settings.lostTimeout) {
+  // the lost-target timeout counts from the last measurement; before the first, only startup_timeout
+  const bool timedOut = m_measuredOnce ? m_time - m_lastMeasurement > m_settings.lostTimeout
+                                       : m_settings.startupTimeout > 0 && m_time > m_settings.startupTimeout;
+  if (!stopped && timedOut) {
     m_lost = true;
     m_lostTime = m_time;
     m_message = m_measuredOnce ? "no measurement since t = " + formatNumber(m_lastMeasurement) + " s"

@@ -71,6 +71,7 @@ void ServoSettings::validate() const
   const std::pair<double, const char *> optional[] = {{maxTranslationSpeed, "control.max_translation_speed"},
                                                       {maxRotationSpeed, "control.max_rotation_speed"},
                                                       {maxLatency, "tracking.max_latency"},
+                                                      {startupTimeout, "tracking.startup_timeout"},
                                                       {kE, "active.k_e"}};
   for (const auto &[value, key] : optional)
     if (!(value >= 0) || !std::isfinite(value))

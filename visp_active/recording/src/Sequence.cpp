@@ -1,8 +1,9 @@
+#include "ImageHeader.h"
+
 #include <visp_active/internal/Checks.h>
 #include <visp_active/recording/Sequence.h>
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -60,41 +61,6 @@ bool insideFolder(const std::string &name)
   return true;
 }
 
-unsigned int bigEndian(const unsigned char *b) { return (b[0] << 24) | (b[1] << 16) | (b[2] << 8) | b[3]; }
-
-// The width and height in a PNG (its IHDR chunk) or PGM (P2, P5) header; false when \p in is neither.
-bool imageSize(std::istream &in, unsigned int &width, unsigned int &height)
-{
-  unsigned char head[24] = {};
-  in.read(reinterpret_cast<char *>(head), 2);
-  if (in.gcount() == 2 && head[0] == 'P' && (head[1] == '5' || head[1] == '2')) {
-    unsigned long values[2];
-    for (unsigned long &value : values) { // whitespace and # comments, then the number
-      int c = in.get();
-      while (c != EOF && (std::isspace(c) || c == '#')) {
-        if (c == '#')
-          while (c != EOF && c != '\n')
-            c = in.get();
-        c = in.get();
-      }
-      if (c == EOF || !std::isdigit(c))
-        return false;
-      value = 0;
-      for (; c != EOF && std::isdigit(c) && value < 1000000; c = in.get())
-        value = 10 * value + static_cast<unsigned long>(c - '0');
-    }
-    width = static_cast<unsigned int>(values[0]);
-    height = static_cast<unsigned int>(values[1]);
-    return true;
-  }
-  in.read(reinterpret_cast<char *>(head) + 2, 22);
-  static const unsigned char png[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  if (in.gcount() != 22 || !std::equal(png, png + 8, head) || !std::equal(head + 12, head + 16, "IHDR"))
-    return false;
-  width = bigEndian(head + 16);
-  height = bigEndian(head + 20);
-  return true;
-}
 } // namespace
 
 void Sequence::frameFeatures(unsigned int k, vpColVector &s) const
@@ -227,7 +193,7 @@ void Sequence::validateFrames() const
     if (!in.good())
       refuse("frames.csv", r, "image '" + name + "': no such file (" + path + ")");
     unsigned int w = 0, h = 0;
-    if (!imageSize(in, w, h))
+    if (readImageHeader(in, w, h) == ImageFormat::None)
       refuse("frames.csv", r, "image '" + name + "': not a PNG or PGM file");
     if (w != width || h != height)
       refuse("frames.csv", r, "image '" + name + "' is " + std::to_string(w) + "x" + std::to_string(h) +

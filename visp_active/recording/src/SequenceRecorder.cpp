@@ -1,3 +1,5 @@
+#include "TomlReader.h"
+
 #include <visp_active/internal/Checks.h>
 #include <visp_active/recording/SequenceRecorder.h>
 
@@ -16,15 +18,6 @@ namespace visp_active
 namespace
 {
 const char *const kFramesFile = "frames.csv", *const kTwistsFile = "twists.csv", *const kPosesFile = "poses.csv";
-
-/*! A TOML float: exactNumber(), with ".0" where it would read as an integer. */
-std::string tomlFloat(double value)
-{
-  std::string text = exactNumber(value);
-  if (text.find_first_of(".eEn") == std::string::npos) // n: inf and nan, which validate() has refused
-    text += ".0";
-  return text;
-}
 
 /*! The error of a write that failed: the errno the failing call left (EIO when none), and the
     file's path as its what_arg (the bindings make it the OSError's filename). */
@@ -108,23 +101,23 @@ SequenceRecorder::SequenceRecorder(const std::string &folder, const Sequence &he
   openFile(toml, folder + "/sequence.toml");
   toml << "# A visp-active recording (docs/recordings.md), written by visp_active::SequenceRecorder\n"
        << "version = 1\n\n[units]\nlength = \"m\"\nangle = \"rad\"\ntime = \"s\"\nimage = \"px\"\n\n"
-       << "[camera]\npx = " << tomlFloat(h.px) << "\npy = " << tomlFloat(h.py) << "\nu0 = " << tomlFloat(h.u0)
-       << "\nv0 = " << tomlFloat(h.v0) << "\nwidth = " << h.width << "\nheight = " << h.height
-       << "\nrate = " << tomlFloat(h.rate) << "  # frames per second; 0: one at every control period"
-       << "\nlatency = " << tomlFloat(h.latency) << "\n\n[target]\npoints = "
+       << "[camera]\npx = " << toml::floatText(h.px) << "\npy = " << toml::floatText(h.py) << "\nu0 = " << toml::floatText(h.u0)
+       << "\nv0 = " << toml::floatText(h.v0) << "\nwidth = " << h.width << "\nheight = " << h.height
+       << "\nrate = " << toml::floatText(h.rate) << "  # frames per second; 0: one at every control period"
+       << "\nlatency = " << toml::floatText(h.latency) << "\n\n[target]\npoints = "
        << tomlRows(n, [&](unsigned int i) {
-            return "[" + tomlFloat(h.points[i][0]) + ", " + tomlFloat(h.points[i][1]) + ", " +
-                   tomlFloat(h.points[i][2]) + "]";
+            return "[" + toml::floatText(h.points[i][0]) + ", " + toml::floatText(h.points[i][1]) + ", " +
+                   toml::floatText(h.points[i][2]) + "]";
           })
        << "\n\n[desired]\nfeatures = "
        << tomlRows(n, [&](unsigned int i) {
-            return "[" + tomlFloat(h.px * h.desiredFeatures[2 * i] + h.u0) + ", " +
-                   tomlFloat(h.py * h.desiredFeatures[2 * i + 1] + h.v0) + "]";
+            return "[" + toml::floatText(h.px * h.desiredFeatures[2 * i] + h.u0) + ", " +
+                   toml::floatText(h.py * h.desiredFeatures[2 * i + 1] + h.v0) + "]";
           })
        << "  # pixels\n";
   if (h.desiredDepths.size())
-    toml << "depths = " << tomlRows(n, [&](unsigned int i) { return tomlFloat(1 / h.desiredDepths[i]); }) << "\n";
-  toml << "\n[control]\ndt = " << tomlFloat(h.dt) << "\n";
+    toml << "depths = " << tomlRows(n, [&](unsigned int i) { return toml::floatText(1 / h.desiredDepths[i]); }) << "\n";
+  toml << "\n[control]\ndt = " << toml::floatText(h.dt) << "\n";
   toml.close();
   if (!toml)
     writeFailed(folder + "/sequence.toml");
@@ -239,10 +232,16 @@ void SequenceRecorder::pose(double stamp, const vpHomogeneousMatrix &cMo)
   vpRotationMatrix R;
   cMo.extract(R);
   const vpThetaUVector tu(R);
-  const double row[7] = {stamp, cMo[0][3], cMo[1][3], cMo[2][3], tu[0], tu[1], tu[2]};
+  const double pose[6] = {cMo[0][3], cMo[1][3], cMo[2][3], tu[0], tu[1], tu[2]};
+  poseRow(stamp, pose);
+}
+
+void SequenceRecorder::poseRow(double stamp, const double *pose)
+{
+  const double row[7] = {stamp, pose[0], pose[1], pose[2], pose[3], pose[4], pose[5]};
   writeRow(m_posesFile, kPosesFile, row, 7);
   m_poseStamp.push_back(stamp);
-  append(m_pose, row + 1, 6);
+  append(m_pose, pose, 6);
 }
 
 void SequenceRecorder::close()

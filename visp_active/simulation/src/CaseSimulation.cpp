@@ -338,6 +338,12 @@ bool CaseSimulation::ended(double t, double nu, const vpColVector &u)
   if (!atRest && m_k != m_steps)
     return false;
   std::ostringstream msg;
+  if (!m_servo.measured() && !lost) { // the servo waited for a first frame that never came
+    msg << "the target was never detected in the " << t << " s of the run (tracking.startup_timeout = 0: the servo "
+        << "waits for it)";
+    finish("target_lost", msg.str());
+    return true;
+  }
   if (lost) {
     msg << (m_servo.measured() ? "no measurement since t = " + formatNumber(m_servo.lastMeasurementTime()) + " s"
                                : std::string("the target was never detected"))

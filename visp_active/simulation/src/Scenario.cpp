@@ -56,21 +56,7 @@ void Scenario::seenFrom(const vpHomogeneousMatrix &M, double t, vpHomogeneousMat
 
 int Scenario::project(const vpHomogeneousMatrix &M, vpColVector &s, vpColVector &chi) const
 {
-  const unsigned int n = pointCount();
-  s.resize(2 * n, false);
-  chi.resize(n, false);
-  for (unsigned int i = 0; i < n; ++i) {
-    const double *p = points[i];
-    double c[3];
-    for (unsigned int r = 0; r < 3; ++r)
-      c[r] = M[r][0] * p[0] + M[r][1] * p[1] + M[r][2] * p[2] + M[r][3];
-    if (!(c[2] > 0))
-      return static_cast<int>(i);
-    chi[i] = 1 / c[2];
-    s[2 * i] = c[0] * chi[i];
-    s[2 * i + 1] = c[1] * chi[i];
-  }
-  return -1;
+  return projectPoints(points, M, s, chi);
 }
 
 void Scenario::validate() const

@@ -43,8 +43,8 @@ enum class DepthSource {
 /*! What ActiveServo is doing; in every state but Ok it brakes, \f$ \dot{\mathbf{u}} = -b\,\mathbf{u} \f$. */
 enum class ServoStatus {
   Ok,         //!< servoing
-  Braking,    //!< no measurement yet: holding still until the first one
-  TargetLost, //!< no measurement for tracking.lost_timeout: braking to rest, for good
+  Braking,    //!< no measurement yet: holding still until the first one (however long, or startup_timeout)
+  TargetLost, //!< no measurement for tracking.lost_timeout (or none for startup_timeout): braking to rest, for good
   Diverged    //!< an estimate or the command left its bounds (limits.*), or a law became singular: for good
 };
 
@@ -86,9 +86,10 @@ std::string servoStatusName(ServoStatus status);
   No exception leaves update() for what the run does (an estimate leaving (0, limits.max_inverse_depth],
   a command beyond limits.max_speed or limits.max_rotation_speed, a singular law): the servo brakes
   and status() says why (ServoStatus::Diverged, message()). Without a measurement for
-  lostTimeout seconds it brakes too (ServoStatus::TargetLost), and before the first one
-  (ServoStatus::Braking). Only calls that cannot be used are refused, with std::invalid_argument,
-  and leave the servo as it was.
+  lostTimeout seconds it brakes too (ServoStatus::TargetLost); before the first one it brakes and
+  waits (ServoStatus::Braking), however long unless ServoSettings::startupTimeout bounds the wait.
+  Only calls that cannot be used are refused, with std::invalid_argument, and leave the servo as
+  it was.
 
   The loop of examples/servo-camera (built and run by `make test`), with ViSP's vpSimulatorCamera,
   whose executed twist is the last command after its saturation (it has no getVelocity(); with a
@@ -190,7 +191,7 @@ public:
   bool measured() const { return m_measuredOnce; }
   /*! True while braking: status() is not ServoStatus::Ok. */
   bool braking() const { return status() != ServoStatus::Ok; }
-  /*! True once no measurement came for lostTimeout (then for good). */
+  /*! True once no measurement came for lostTimeout, or none at all for startupTimeout (then for good). */
   bool targetLost() const { return m_lost; }
   /*! Time the target was declared lost (NaN if never). */
   double lostTime() const { return m_lostTime; }

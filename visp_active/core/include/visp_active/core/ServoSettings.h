@@ -101,6 +101,10 @@ struct ServoSettings {
   */
   bool alignWhenInactive = false;
   double lostTimeout = 0.2;        //!< tracking.lost_timeout: run on predictions this long without a measurement (s)
+  /*! tracking.startup_timeout (s): before the first measurement the servo brakes (ServoStatus::Braking)
+      and waits for it this long at most, then declares the target lost; 0, the default: it waits
+      however long the camera takes (a camera warming up, a tracker initialising). */
+  double startupTimeout = 0;
   double brakeRate = 10;           //!< tracking.brake_rate: then u' = -brake_rate u until at rest (1/s)
   /*! tracking.max_latency (s): how late a measurement may come (its stamp before now); the servo
       keeps this much history of its states and of the twists to use it at its stamp. 0: none. */

@@ -20,9 +20,13 @@ namespace visp_active
   header of sequence.toml, then one row per frame (frames.csv), per control period (twists.csv)
   and per ground-truth pose (poses.csv), held as columns.
 
-  SequenceRecorder writes one while a loop runs (and keeps it: SequenceRecorder::sequence());
-  visp_active.recording.Sequence.load() reads a folder into one; SequenceReplay runs it through
-  ActiveServo. The comment after each member names its file and key or column.
+  Sequence::load() reads a recording folder into one, save() writes one out; SequenceRecorder
+  writes one while a loop runs (and keeps it: SequenceRecorder::sequence()); SequenceReplay runs it
+  through ActiveServo. The same reader, validator and writer serve Python (visp_active.Sequence).
+  \code
+  visp_active::Sequence seq = visp_active::Sequence::load("examples/replay-log");
+  std::cout << seq.frameCount() << " frames, " << seq.periodCount() << " periods\n";
+  \endcode The comment after each member names its file and key or column.
 
   A frame is exposed at its stamp and reaches the controller at its arrival; it is either an
   image file (frameImage, for the tag detector) or the 2N pixel coordinates of the points
@@ -78,6 +82,28 @@ struct Sequence {
     file of the camera's size (its header is read, not its pixels).
   */
   void validate() const;
+
+  /*!
+    Reads the recording folder \p folder (docs/recordings.md): sequence.toml (its keys, their types
+    and [units], converted to SI units), frames.csv, twists.csv and, when it is there, poses.csv
+    (each with its header row; columns in any order, each known), then validate(). The optional
+    keys and columns default as the format says (arrival = stamp + camera.latency, period = the
+    stamps' difference, camera.rate from the median interval of the exposures). Throws
+    std::invalid_argument whose message starts with the file's path, then the row (1 for the first
+    under the header) or the key, and says what is wrong: one line, nothing read in part.
+  */
+  static Sequence load(const std::string &folder);
+
+  /*!
+    Writes this sequence as the recording folder \p folder (created; its parent must exist), in SI
+    units, every number the shortest text that reads back as the same double: load() of it gives
+    this sequence again, but for the desired features, which go through pixels (they round once),
+    and camera.rate, which is written. Image frames are copied from folder() under the recorder's
+    names (images/000000.png, ...; PNG or PGM as they are, one format for all). Throws
+    std::invalid_argument for what validate() refuses (before anything is written) or images of
+    two formats, std::system_error (errno, the file's path) when a file cannot be written.
+  */
+  void save(const std::string &folder) const;
 
 private:
   void validateHeader() const;

@@ -92,10 +92,12 @@ public:
   bool isOpen() const { return m_open; }
 
 private:
+  friend struct Sequence; // Sequence::save() writes its rows as they are (pixels, poses as (t, theta-u))
   void require(Frames frames, const char *what) const;
   void writeRow(std::ofstream &out, const char *file, const double *values, unsigned int count,
                 const std::string &last = std::string());
   void frameRow(double stamp, double arrival, const double *pixels, const std::string &image);
+  void poseRow(double stamp, const double *pose);
 
   std::string m_folder, m_imageFormat;
   Frames m_frames;

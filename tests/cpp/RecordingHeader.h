@@ -1,0 +1,23 @@
+// The header of a recording of a Scenario's run, for the tests that record one.
+#pragma once
+
+#include <visp_active/recording/Sequence.h>
+#include <visp_active/simulation/Scenario.h>
+
+namespace visp_active_test
+{
+/*! The header of a run of \p sc whose sensor takes \p rate frames per second (0: every period). */
+inline visp_active::Sequence headerOf(const visp_active::Scenario &sc, double rate)
+{
+  visp_active::Sequence h;
+  h.points = sc.points;
+  vpColVector s, chi;
+  sc.project(sc.cdMo, s, chi);
+  h.desiredFeatures = s;
+  h.desiredDepths = chi;
+  h.dt = sc.dt;
+  h.latency = sc.cameraLatency;
+  h.rate = rate;
+  return h;
+}
+} // namespace visp_active_test
