@@ -18,6 +18,7 @@
 
 #include <visp3/core/vpPoint.h>
 #include <visp3/core/vpPoseVector.h>
+#include <visp3/core/vpTime.h>
 #include <visp3/robot/vpSimulatorCamera.h>
 #include <visp3/visual_features/vpFeatureBuilder.h>
 
@@ -82,9 +83,13 @@ int main(int argc, char **argv)
   vpColVector u(6, 0.0), chi(points.size());
   double nu0 = 0;
   const unsigned int periods = 12000; // 12 s at 1 kHz
+  // The loop's clock: a real loop reads vpTime::measureTimeSecond() each period; this simulated one
+  // starts there and advances by dt (the servo's times are relative to its first now: the run is
+  // the same whatever the clock reads).
+  const double start = vpTime::measureTimeSecond();
   //! [loop]
   for (unsigned int k = 0; k <= periods; ++k) {
-    const double t = k * settings.dt;
+    const double t = k * settings.dt, now = start + t;
     const vpHomogeneousMatrix cMo = robot.getPosition().inverse();
     for (size_t i = 0; i < points.size(); ++i) {
       points[i].track(cMo);
@@ -93,7 +98,7 @@ int main(int argc, char **argv)
     }
     // a measurement every period, exposed now; u is the twist the camera executes (vpSimulatorCamera
     // has no getVelocity(): it executes the last command, after its saturation below)
-    servo.update(current, t, u);
+    servo.updateAt(now, current, now, u);
     if (recorder) { // what the servo was given: the period, the twist, the frame; and the truth
       for (unsigned int i = 0; i < points.size(); ++i) {
         s[2 * i] = current[i].get_x();

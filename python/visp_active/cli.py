@@ -66,7 +66,8 @@ def _parser() -> argparse.ArgumentParser:
                        help="initial cMo: metres and theta-u degrees")
     paper.add_argument("--robot", choices=ROBOTS, help="robot carrying the camera (default: the configuration's robot.kind)")
     paper.add_argument("--camera-rate", type=float, metavar="HZ",
-                       help="image mode: frames per second (default: the configuration's camera.rate)")
+                       help="frames per second: image mode's camera.rate, or geometric mode's exact features "
+                            "(camera.geometric_rate; default: the configuration's)")
     paper.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
                        help="progress bar on stderr (default: when stderr is a terminal)")
     paper.add_argument("--record", metavar="DIR",
@@ -195,6 +196,8 @@ def _run_paper(args) -> int:
     except ConfigError as err:
         say(f"visp-active: {err}")
         return 2
+    if exp.unused_keys:  # a configuration holds every key: those this mode does not read, said once
+        say(f"visp-active: {args.mode} mode does not read {', '.join(exp.unused_keys)} (from {args.config})", sys.stdout)
     try:
         target = _io.OutputSet(args.out, kind="paper")  # checked and locked before anything runs
     except ValueError as err:

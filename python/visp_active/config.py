@@ -240,6 +240,7 @@ KEYS: dict[str, tuple[str, str, Callable[[Any], Any], Callable[[Any], Any]]] = {
     "camera.v0": ("scenario", "camera.v0", parse_number, float),
     "camera.rate": ("image", "rate", parse_number, float),
     "camera.latency": ("scenario", "camera_latency", parse_number, float),
+    "camera.geometric_rate": ("scenario", "geometric_rate", parse_number, float),
     "faults.noise_sigma": ("image", "faults.noise_sigma", parse_number, float),
     "faults.blur_sigma": ("image", "faults.blur_sigma", parse_number, float),
     "faults.drop_rate": ("image", "drop_rate", parse_number, float),
@@ -248,6 +249,8 @@ KEYS: dict[str, tuple[str, str, Callable[[Any], Any], Callable[[Any], Any]]] = {
     "detector.threads": ("image", "detector.threads", _counts_upto(MAX_DETECTOR_THREADS), int),
     "detector.search_window": ("image", "search_window", _boolean, bool),
 }
+# the keys only a geometric run reads (the "image" keys of KEYS only an image run reads)
+GEOMETRIC_ONLY = ("camera.geometric_rate",)
 
 
 def default_texture() -> str:
@@ -280,6 +283,14 @@ class Config:
         self.source = source
         self._image = image
         self._image_keys: dict[str, Any] = {}  # image-mode key -> its parsed value, set when image is made
+        self.given: list[str] = []  # the keys the file or dict gave, in its order
+
+    def unused(self, mode: str) -> list[str]:
+        """The keys given that a run in ``mode`` does not read: the image-mode keys in geometric
+        mode, camera.geometric_rate in image mode."""
+        if mode == "geometric":
+            return [k for k in self.given if KEYS[k][0] == "image"]
+        return [k for k in self.given if k in GEOMETRIC_ONLY]
 
     @property
     def image(self):
@@ -375,6 +386,8 @@ def load_config(path: str | Path | dict | None = None, *, initial_pose: Sequence
 
     ``mode``: "image" checks the image-mode settings now, "geometric" leaves them unmade (a
     geometric run does not need them), None checks them now when ``path`` or ``camera_rate`` sets one.
+    ``camera_rate`` is the mode's frame rate: camera.geometric_rate in geometric mode, camera.rate
+    otherwise. ``Config.unused(mode)`` lists the keys of ``path`` that the mode does not read.
 
     ``path`` is a TOML file, or a dict of the same keys: as a TOML table ({"control": {"kp": 2}})
     or dotted ({"control.kp": 2}); ``source`` names it in messages (default "dict").
@@ -395,6 +408,7 @@ def load_config(path: str | Path | dict | None = None, *, initial_pose: Sequence
             if key not in KEYS:
                 raise ConfigError(f"{source}: unknown key '{key}' (known: {', '.join(KEYS)})")
             obj, attribute, parse, _ = KEYS[key]
+            config.given.append(key)
             try:
                 if obj == "image":
                     config._image_keys[key] = parse(value)
@@ -408,17 +422,21 @@ def load_config(path: str | Path | dict | None = None, *, initial_pose: Sequence
             config.scenario.cMo = pose_from_list(initial_pose)
         except (ValueError, TypeError) as err:
             raise ConfigError(f"--initial-pose: {err}") from None
-    if camera_rate is not None:
+    if camera_rate is not None:  # the mode's rate: image mode's camera.rate, geometric mode's geometric_rate
+        key = "camera.geometric_rate" if mode == "geometric" else "camera.rate"
         try:
             rate = parse_number(camera_rate)  # the one parser of numbers: NaN, 5e-324, 1e308 refused
         except ValueError as err:
-            raise ConfigError(f"--camera-rate: frames per second (camera.rate): {err}") from None
+            raise ConfigError(f"--camera-rate: frames per second ({key}): {err}") from None
         if rate <= 0:
-            raise ConfigError(f"--camera-rate: camera.rate must be positive (frames per second), got {rate:g}")
+            raise ConfigError(f"--camera-rate: {key} must be positive (frames per second), got {rate:g}")
         if rate * config.scenario.dt > 1 + 1e-9:
-            raise ConfigError(f"--camera-rate: camera.rate = {rate:g} /s is faster than the control loop "
+            raise ConfigError(f"--camera-rate: {key} = {rate:g} /s is faster than the control loop "
                               f"(1 / simulation.dt = {1 / config.scenario.dt:g} /s)")
-        config._image_keys["camera.rate"] = rate
+        if mode == "geometric":
+            config.scenario.geometric_rate = rate
+        else:
+            config._image_keys["camera.rate"] = rate
     if robot is not None:
         try:
             config.scenario.robot.kind = _robot_kind(robot)

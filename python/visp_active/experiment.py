@@ -50,6 +50,7 @@ class PaperExperiment:
         if mode == "image":
             check_image_mode(self.scenario, self.image)
         self.results: dict[int, CaseResult] = {}
+        self.unused_keys: list[str] = []  # from_config: the configuration's keys this mode does not read
 
     @property
     def image(self):
@@ -67,16 +68,18 @@ class PaperExperiment:
         "free_camera" or "viper850" (robot.kind)."""
         config = load_config(path, initial_pose=initial_pose, camera_rate=camera_rate, robot=robot, mode=mode)
         try:
-            return cls(config.scenario, mode=mode, image=config.image if mode == "image" else None)
+            exp = cls(config.scenario, mode=mode, image=config.image if mode == "image" else None)
         except ValueError as err:
             raise ConfigError(f"{path if path is not None else 'defaults'}: {err}") from None
+        exp.unused_keys = config.unused(mode)
+        return exp
 
     def _sensor(self):
         if self.mode == "image":
             from ._vision import ImageSensor
 
             return ImageSensor(self.image, self.scenario.camera, self.scenario.points)
-        return None  # geometric: exact features at every step (late by camera.latency, CaseSimulation)
+        return None  # geometric: exact features at camera.geometric_rate (late by camera.latency, CaseSimulation)
 
     def run(self, cases: Iterable[int] = CASES, progress: bool | None = None,
             threads: int | None = None, record: str | Path | _io.OutputSet | None = None) -> "PaperExperiment":
@@ -113,7 +116,8 @@ class PaperExperiment:
         from .recording import recording_header
 
         image = self.mode == "image"
-        header = recording_header(self.scenario, self.scenario.camera, self.image.rate if image else 0.0)
+        header = recording_header(self.scenario, self.scenario.camera,
+                                  self.image.rate if image else self.scenario.geometric_rate)
         frames = SequenceRecorder.Frames.IMAGES if image else SequenceRecorder.Frames.CORNERS
         return SequenceRecorder(str(target.tmp / f"case{case}"), header, frames)
 
@@ -170,6 +174,8 @@ class PaperExperiment:
         }
         if self.mode == "image":
             doc["camera_rate"] = self.image.rate
+        elif self.scenario.geometric_rate > 0:
+            doc["camera_rate"] = self.scenario.geometric_rate
         return doc
 
     def plot_fig1(self, path: str | Path | None = None):

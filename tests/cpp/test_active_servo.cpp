@@ -145,6 +145,90 @@ TEST(ActiveServo, ACameraWarmingUpBeforeItsFirstFrameIsWaitedForThenServoed)
   EXPECT_EQ(waiting.message(), "the target was never detected");
 }
 
+namespace
+{
+/*! A closed loop of the default scenario on the caller's clock: the free camera, a camera at
+    \p rate frames/s whose frames reach the loop \p delay periods after their exposure, and the
+    loop's time of period k from \p clock (s). Returns nu and chi_hat at every period (5 values). */
+template <class Clock> std::vector<double> callersLoop(Clock clock, double rate, unsigned int delay, unsigned int steps)
+{
+  Scenario sc;
+  vpColVector sStar, chiStar, s, chi;
+  desired(sc, sStar, chiStar);
+  ActiveServo servo(sStar, chiStar, ControlLaw::Active, DepthSource::Observer, sc);
+  servo.setMeasurementPeriod(1 / rate);
+  FreeCamera camera(sc.cMo);
+  std::vector<vpColVector> frames(steps); // the features as exposed at each period
+  std::vector<double> out;
+  auto exposed = [&](unsigned int k) { return std::floor(k * sc.dt * rate + 1e-9) > std::floor((k - 1.0) * sc.dt * rate + 1e-9); };
+  for (unsigned int k = 0; k < steps; ++k) {
+    sc.project(camera.cMo(), frames[k], chi);
+    if (k >= delay && exposed(k - delay))
+      servo.updateAt(clock(k), frames[k - delay], clock(k - delay), camera.velocity());
+    else
+      servo.updateAt(clock(k), camera.velocity());
+    out.push_back(servo.nu());
+    for (unsigned int i = 0; i < 4; ++i)
+      out.push_back(servo.chiHat()[i]);
+    camera.move(sc.dt);
+    camera.setVelocity(servo.command());
+  }
+  return out;
+}
+} // namespace
+
+TEST(ActiveServo, ALoopOnAnEpochClockRunsAsALoopFromZero)
+{
+  // A 30 Hz camera 33 ms late, the loop's times from vpTime::measureTimeSecond() (1.7e9 s) or
+  // from 0: the same run. The epoch clock's readings round to 2.4e-7 s, which the stamp tolerance
+  // absorbs (it does not grow with the clock: 1e-9 of 1.7e9 s would be 1.7 s, three periods of
+  // this camera); the tolerance below is 1e-9 relative, the issue's: what is left is rounding.
+  const double dt = Scenario().dt, epoch = 1.7e9;
+  const unsigned int steps = 6000;
+  const std::vector<double> fromZero = callersLoop([&](unsigned int k) { return k * dt; }, 30, 33, steps);
+  const std::vector<double> onEpoch = callersLoop([&](unsigned int k) { return epoch + k * dt; }, 30, 33, steps);
+  ASSERT_EQ(fromZero.size(), onEpoch.size());
+  double worst = 0;
+  for (size_t i = 0; i < fromZero.size(); ++i)
+    if (std::isfinite(fromZero[i]))
+      worst = std::max(worst, std::abs(onEpoch[i] - fromZero[i]) / std::abs(fromZero[i]));
+    else
+      ASSERT_FALSE(std::isfinite(onEpoch[i])) << "value " << i << ": nu before the first frame, in both";
+  EXPECT_LE(worst, 1e-9);
+  EXPECT_LT(fromZero[5 * (steps - 1)], 0.005 * fromZero[5 * 40]) << "the run converges (nu under 0.005 nu0)";
+}
+
+TEST(ActiveServo, ARefusedFirstPeriodOnTheCallersClockCostsNothing)
+{
+  // The first frame is refused (a tracker's NaN); the loop goes on with its clock: its next
+  // now becomes the origin and every later frame, stamped on the same clock, is accepted.
+  Scenario sc;
+  vpColVector sStar, chiStar, s, chi;
+  desired(sc, sStar, chiStar);
+  ActiveServo servo(sStar, chiStar, ControlLaw::Active, DepthSource::Observer, sc);
+  FreeCamera camera(sc.cMo);
+  const double start = 1.7e9;
+  EXPECT_THROW(servo.updateAt(start, vpColVector(8, NAN), start, camera.velocity()), std::invalid_argument);
+  EXPECT_EQ(servo.periods(), 0u);
+  double nu0 = 0;
+  for (unsigned int k = 1; k <= 10000; ++k) {
+    sc.project(camera.cMo(), s, chi);
+    const double now = start + k * sc.dt;
+    ASSERT_NO_THROW(servo.updateAt(now, s, now, camera.velocity())) << "period " << k;
+    nu0 = k == 1 ? servo.nu() : nu0;
+    camera.move(sc.dt);
+    camera.setVelocity(servo.command());
+  }
+  EXPECT_EQ(servo.origin(), start + sc.dt);
+  EXPECT_EQ(servo.time(), start + 10000 * sc.dt);
+  EXPECT_EQ(servo.lastMeasurementTime(), servo.time());
+  EXPECT_EQ(servo.status(), ServoStatus::Ok) << servo.message();
+  EXPECT_LT(servo.nu(), sc.convergedTolerance * nu0);
+  // one clock per servo: the periods' API is refused once the caller's clock runs it
+  EXPECT_THROW(servo.update(camera.velocity()), std::invalid_argument);
+  EXPECT_THROW(servo.updateAt(servo.time(), camera.velocity()), std::invalid_argument) << "now must advance";
+}
+
 TEST(ActiveServo, RejectsWhatItCannotUse)
 {
   Scenario sc;

@@ -194,6 +194,32 @@ TEST(CaseSimulation, ALateCameraDeliversEachFrameAfterItsLatencyStampedAtItsExpo
   EXPECT_THROW(CaseSimulation(tooLate, Case::Observer, sensor), std::invalid_argument);
 }
 
+TEST(CaseSimulation, TheScenariosGeometricRateIsTheDefaultSensorsRate)
+{
+  // camera.geometric_rate: the default sensor samples the exact features at that rate, as a
+  // GeometricSensor given the rate does; 0 (the default) is a measurement every period.
+  Scenario sc;
+  sc.duration = 1;
+  Scenario at30 = sc;
+  at30.geometricRate = 30;
+  const CaseLog keyed = CaseSimulation(at30, Case::Active).run();
+  const CaseLog given = CaseSimulation(sc, Case::Active, std::make_shared<GeometricSensor>(sc, 30)).run();
+  const CaseLog every = CaseSimulation(sc, Case::Active).run();
+  ASSERT_EQ(keyed.size(), given.size());
+  unsigned int frames = 0;
+  for (size_t k = 0; k < keyed.size(); ++k) {
+    ASSERT_EQ(keyed.nu[k], given.nu[k]) << "step " << k;
+    frames += keyed.frame[k];
+  }
+  EXPECT_EQ(frames, 31u) << "a frame every 1/30 s of the 1 s run, at 0 and at 1 s included";
+  EXPECT_NE(every.nu.back(), keyed.nu.back());
+  for (double bad : {-1.0, 1001.0, std::nan("")}) {
+    Scenario refused = sc;
+    refused.geometricRate = bad;
+    EXPECT_THROW(refused.validate(), std::invalid_argument) << bad;
+  }
+}
+
 TEST(CaseSimulation, APeriodThatJittersIsDrawnInItsBandAndTheClockSumsThePeriods)
 {
   Scenario sc;

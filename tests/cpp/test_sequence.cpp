@@ -127,13 +127,56 @@ TEST(SequenceRecorder, NamesItsImagesAndRefusesTheOtherKindOfFrame)
   EXPECT_EQ(recorder.nextImageName(), "images/000001.pgm");
   EXPECT_THROW(recorder.frame(0.1, header().desiredFeatures), std::invalid_argument);
   EXPECT_THROW(recorder.pose(0.1, vpHomogeneousMatrix()), std::logic_error) << "made without poses";
-  recorder.close();
+  recorder.period(0.0, 0, vpColVector(6, 0.0));
+  // close() validates the recording as replay reads it: the caller never wrote the image
+  try {
+    recorder.close();
+    ADD_FAILURE() << "close() accepted a frame whose image is missing";
+  } catch (const std::invalid_argument &err) {
+    EXPECT_NE(std::string(err.what()).find("frames.csv row 1: image 'images/000000.pgm': no such file"),
+              std::string::npos)
+        << err.what();
+  }
+  EXPECT_FALSE(recorder.isOpen());
   EXPECT_FALSE(fs::exists(dir / "poses.csv"));
   EXPECT_EQ(lines(dir / "frames.csv")[1], "0,0.05,images/000000.pgm");
   EXPECT_EQ(recorder.sequence().frameImage, std::vector<std::string>{"images/000000.pgm"});
   EXPECT_THROW(SequenceRecorder(freshFolder("test_sequence", "jpeg").string(), header(),
                                 SequenceRecorder::Frames::Images, true, "jpg"),
                std::invalid_argument);
+}
+
+TEST(SequenceRecorder, RefusesAtTheCallTheRowsReplayWouldRefuse)
+{
+  // One convention with ActiveServo::update(): a period of 0 is dt. What the validator refuses in
+  // the file is refused at the call, and nothing is written; close() refuses what rows cannot show.
+  const fs::path dir = freshFolder("test_sequence", "rows");
+  const Sequence h = header();
+  SequenceRecorder recorder(dir.string(), h);
+  const vpColVector u(6, 0.0);
+  recorder.period(0.0, 0, u);
+  EXPECT_EQ(recorder.sequence().period[0], h.dt) << "0 reads as dt, as the servo reads it";
+  auto refusal = [&](auto call) {
+    try {
+      call();
+    } catch (const std::invalid_argument &err) {
+      return std::string(err.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(refusal([&] { recorder.period(h.dt, -h.dt, u); }).find("twists.csv row 2: period = -"), std::string::npos);
+  EXPECT_NE(refusal([&] { recorder.period(0.0, h.dt, u); }).find("a duplicated row"), std::string::npos);
+  EXPECT_NE(refusal([&] { recorder.period(2 * h.dt, h.dt, u); }).find("the stamps are"), std::string::npos);
+  vpColVector bad = u;
+  bad[4] = NAN;
+  EXPECT_NE(refusal([&] { recorder.period(h.dt, h.dt, bad); }).find("wy = nan is not finite"), std::string::npos);
+  EXPECT_NE(refusal([&] { recorder.frame(0.0, h.desiredFeatures, -1.0); }).find("before its exposure"),
+            std::string::npos);
+  EXPECT_EQ(recorder.sequence().periodCount(), 1u) << "nothing refused was recorded";
+  EXPECT_EQ(recorder.sequence().frameCount(), 0u);
+  EXPECT_NE(refusal([&] { recorder.close(); }).find("frames.csv: no rows"), std::string::npos)
+      << "a recording without a frame is refused at close()";
+  EXPECT_EQ(lines(dir / "twists.csv").size(), 2u) << "the header and the one row";
 }
 
 TEST(SequenceRecorder, RefusesAHeaderTheValidatorRefuses)

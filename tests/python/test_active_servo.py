@@ -137,6 +137,30 @@ def test_refused_stamps_name_the_times_and_change_nothing():
     assert servo.periods == before[1] + 1 and servo.status == ServoStatus.OK
 
 
+def test_a_loop_on_an_epoch_clock_runs_as_the_loop_on_the_servos_clock():
+    """update_at(now, ...) with time.time()-like times (1.7e9 s) gives the run that update() with
+    periods gives from 0: the servo keeps times relative to its origin, and a period within the
+    clock's resolution of dt is dt (exact: the same operations on the same numbers)."""
+    sc, s, u = _open_loop(300)
+    s_star, chi_star = sc.project(sc.cdMo)
+    own = ActiveServo(s_star, chi_star, ControlLaw.ACTIVE, DepthSource.OBSERVER, sc)
+    epoch = ActiveServo(s_star, chi_star, ControlLaw.ACTIVE, DepthSource.OBSERVER, sc)
+    start = 1.7e9
+    with pytest.raises(ValueError, match="not finite"):
+        epoch.update_at(start, np.full(8, np.nan), start, u[0])  # refused: the next now is the origin
+    for k in range(300):
+        now = start + (k + 1) * sc.dt
+        own.update(s[k], k * sc.dt, u[k])
+        epoch.update_at(now, s[k], now, u[k])
+        np.testing.assert_array_equal(epoch.chi_hat, own.chi_hat)
+        assert epoch.nu == own.nu
+    assert epoch.origin == start + sc.dt and epoch.time == start + 300 * sc.dt
+    with pytest.raises(ValueError, match="own clock"):
+        own.update_at(1.0, u[0])
+    with pytest.raises(ValueError, match="caller's clock"):
+        epoch.update(u[0])
+
+
 def test_status_nu_and_divergence_without_an_exception():
     sc, s, u = _open_loop(2000)
     s_star, chi_star = sc.project(sc.cdMo)

@@ -2,6 +2,8 @@
 10 Hz. The populations are measured by benchmarks/tables/loops.py (figures in docs); these are the
 checks that fail when a mechanism is taken away."""
 import collections
+import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -11,6 +13,7 @@ from visp_active import (ActiveServo, Case, CaseSimulation, ControlLaw, DepthSou
 from visp_active.sweep import claim_poses
 
 POSES = claim_poses()
+PAPER_TOML = Path(__file__).resolve().parents[2] / "data" / "paper.toml"
 
 
 def _late_camera_loop(pose, honest: bool, latency=0.033, rate=60.0, duration=5.0):
@@ -91,6 +94,31 @@ def test_a_geometric_run_can_be_late_too():
     first = int(np.argmax(r.frame))
     assert r.t[first] == pytest.approx(0.033)
     assert r.status == "completed" and r.figures.nu_final <= 1e-4 * r.figures.nu0
+
+
+def test_a_geometric_run_at_a_camera_rate_is_the_rate_s_run_never_the_every_period_one(tmp_path, capsys):
+    """camera.geometric_rate (or --camera-rate in geometric mode) gives GeometricSensor(scenario,
+    rate)'s run: exact features at 30 Hz; 0, the default, a measurement every period (Fig. 1)."""
+    from visp_active.cli import main
+
+    sc = load_config().scenario
+    at30 = CaseSimulation(sc, Case(1), GeometricSensor(sc, 30.0)).run()
+    every = CaseSimulation(sc, Case(1)).run()
+    config = load_config({"camera": {"geometric_rate": 30.0}})
+    keyed = CaseSimulation(config.scenario, Case(1)).run()
+    np.testing.assert_array_equal(keyed.nu, at30.nu)
+    assert not np.array_equal(every.nu, at30.nu), "the rate changes the run"
+    assert keyed.frame.sum() == pytest.approx(30 * sc.duration, abs=1), "30 frames a second"
+    assert main(["paper", "--out", str(tmp_path / "a"), "--camera-rate", "30"]) == 0
+    doc = json.loads((tmp_path / "a" / "metrics.json").read_text())
+    assert doc["mode"] == "geometric" and doc["camera_rate"] == 30.0
+    assert doc["cases"]["1"]["nu_final"] == pytest.approx(float(at30.nu[-1]), rel=1e-12, abs=0)
+    capsys.readouterr()
+    # a file of every key: those geometric mode does not read are listed once, the run goes on
+    assert main(["paper", "--out", str(tmp_path / "b"), "--config", str(PAPER_TOML)]) == 0
+    out = capsys.readouterr().out
+    assert out.count("geometric mode does not read camera.rate, ") == 1, out
+    assert "detector.decimation" in out and "camera.geometric_rate" not in out.split("does not read")[1].split("\n")[0]
 
 
 def test_on_the_viper_the_criterion_sees_the_error_the_observer_has():

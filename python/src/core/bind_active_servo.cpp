@@ -48,9 +48,18 @@ void bindActiveServo(py::module_ &m)
            "the executed twist u and the time elapsed since the previous update (0: dt); returns the command")
       .def("update", py::overload_cast<const vpColVector &, double>(&ActiveServo::update), py::arg("u"),
            py::arg("period") = 0.0, "one control period without a measurement; returns the command")
+      .def("update_at",
+           py::overload_cast<double, const vpColVector &, double, const vpColVector &>(&ActiveServo::updateAt),
+           py::arg("now"), py::arg("s"), py::arg("stamp"), py::arg("u"),
+           "one control period at now on the caller's clock (time.time(), a driver's clock: its first accepted "
+           "now is the origin) with a measurement s exposed at stamp on the same clock; returns the command")
+      .def("update_at", py::overload_cast<double, const vpColVector &>(&ActiveServo::updateAt), py::arg("now"),
+           py::arg("u"), "one control period at now on the caller's clock without a measurement")
+      .def_property_readonly("origin", &ActiveServo::origin,
+                             "the caller's time of the first period (0 on the servo's own clock)")
       .def_property_readonly("command", &ActiveServo::command, "u_{k+1} = u_k + dt u'_k")
       .def_property_readonly("acceleration", &ActiveServo::acceleration, "u'_k of the last period")
-      .def_property_readonly("time", &ActiveServo::time, "time of the last period, the sum of the periods (s)")
+      .def_property_readonly("time", &ActiveServo::time, "time of the last period (s): the sum of the periods, or the caller's now (update_at)")
       .def_property_readonly("status", &ActiveServo::status)
       .def_property_readonly("message", &ActiveServo::message, "why it diverged or lost the target")
       .def_property_readonly("criterion", &ActiveServo::criterion, py::return_value_policy::reference_internal)

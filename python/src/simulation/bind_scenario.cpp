@@ -28,6 +28,8 @@ void bindScenario(py::module_ &m)
                      "simulation.period_jitter: each period drawn in [(1 - j) dt, (1 + j) dt]; 0: every period dt")
       .def_readwrite("camera_latency", &Scenario::cameraLatency,
                      "camera.latency (s): from a frame's exposure to its arrival at the servo; 0: on time")
+      .def_readwrite("geometric_rate", &Scenario::geometricRate,
+                     "camera.geometric_rate: frames/s of a geometric run's exact features; 0: every control period")
       .def_readwrite("simulation_seed", &Scenario::simulationSeed, "simulation.seed: of the period jitter's draws")
       .def_readwrite("displacement", &Scenario::displacement,
                      "target.displacement: at displacement_time the target moves by this (m, object frame)")

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -46,7 +47,8 @@ constexpr double kStuckRatio = 0.3;
 // Rate (1/s) at which the seed brings the speed along its direction up to ServoSettings::seed.
 constexpr double kSeedRate = 40;
 // A stamp within this of now, relative to max(1 s, now), is now: the caller's clock and the servo's
-// sums of the periods may round differently.
+// sums of the periods may round differently. Times are relative to the servo's origin, so this does
+// not grow with a caller's clock (ActiveServo::updateAt adds the resolution of its readings).
 constexpr double kStampTolerance = 1e-9;
 // The directions of L that law (3) leaves to the optimisation below nu_switch: the two orbits about
 // the target, L's weakest by a factor 15 at the default desired pose (SecondOrderIbvs).
@@ -191,12 +193,8 @@ double ActiveServo::nu() const
 
 const vpColVector &ActiveServo::update(const vpColVector &s, double stamp, const vpColVector &u, double period)
 {
-  if (s.size() != m_sStar.size())
-    throw std::invalid_argument("ActiveServo::update: the features have " + std::to_string(s.size()) +
-                                " entries, s* has " + std::to_string(m_sStar.size()));
-  requireFinite(s.data, s.size(), "ActiveServo: the measured features s");
-  if (!std::isfinite(stamp))
-    throw std::invalid_argument("ActiveServo::update: the time stamp is not finite");
+  checkMeasurement(s, stamp);
+  requireOwnClock();
   return this->period(&s, stamp, u, period);
 }
 
@@ -208,28 +206,112 @@ const vpColVector &ActiveServo::update(const std::vector<vpFeaturePoint> &s, dou
 
 const vpColVector &ActiveServo::update(const vpColVector &u, double period)
 {
+  requireOwnClock();
   return this->period(nullptr, 0, u, period);
+}
+
+void ActiveServo::requireOwnClock() const
+{
+  if (m_callersClock)
+    throw std::invalid_argument("ActiveServo::update: the servo runs on the caller's clock (its first period was "
+                                "updateAt()); pass each period's now to updateAt()");
+}
+
+const vpColVector &ActiveServo::updateAt(double now, const vpColVector &s, double stamp, const vpColVector &u)
+{
+  checkMeasurement(s, stamp);
+  return callersPeriod(now, &s, stamp, u);
+}
+
+const vpColVector &ActiveServo::updateAt(double now, const std::vector<vpFeaturePoint> &s, double stamp,
+                                         const vpColVector &u)
+{
+  return updateAt(now, stackFeatures(s), stamp, u);
+}
+
+const vpColVector &ActiveServo::updateAt(double now, const vpColVector &u) { return callersPeriod(now, nullptr, 0, u); }
+
+void ActiveServo::checkMeasurement(const vpColVector &s, double stamp) const
+{
+  if (s.size() != m_sStar.size())
+    throw std::invalid_argument("ActiveServo::update: the features have " + std::to_string(s.size()) +
+                                " entries, s* has " + std::to_string(m_sStar.size()));
+  requireFinite(s.data, s.size(), "ActiveServo: the measured features s");
+  if (!std::isfinite(stamp))
+    throw std::invalid_argument("ActiveServo::update: the time stamp is not finite");
+}
+
+const vpColVector &ActiveServo::callersPeriod(double now, const vpColVector *s, double stamp, const vpColVector &u)
+{
+  if (!std::isfinite(now))
+    throw std::invalid_argument("ActiveServo::updateAt: now is not finite");
+  if (m_k > 0 && !m_callersClock)
+    throw std::invalid_argument("ActiveServo::updateAt: the servo runs on its own clock (its first period was "
+                                "update() with a period); use updateAt() from the first period on");
+  // The origin is the first accepted period's now; every time inside is relative to it.
+  const double origin = m_k == 0 ? now : m_origin;
+  // Two readings of the caller's clock each round to half its ulp there: a difference within this
+  // is the same time (a period of dt, a frame exposed now).
+  const double magnitude = std::max(std::abs(now), std::abs(origin));
+  const double resolution = 2 * (std::nextafter(magnitude, std::numeric_limits<double>::infinity()) - magnitude);
+  double h = 0;
+  if (m_k > 0) {
+    h = (now - origin) - m_time;
+    if (!(now > m_callersNow) || !(h > 0))
+      throw std::invalid_argument("ActiveServo::updateAt: now = " + formatTime(now) +
+                                  " s is not after the previous period's " + formatTime(m_callersNow) + " s");
+    if (std::abs(h - m_settings.dt) <= resolution)
+      h = m_settings.dt;
+  }
+  const double savedOrigin = m_origin, savedResolution = m_clockResolution;
+  m_origin = origin;
+  m_clockResolution = resolution;
+  try {
+    const vpColVector &command = period(s, stamp - origin, u, h);
+    m_callersClock = true;
+    m_callersNow = now;
+    return command;
+  } catch (...) { // refused: the servo as it was, the next call's now may be its first again
+    m_origin = savedOrigin;
+    m_clockResolution = savedResolution;
+    throw;
+  }
+}
+
+double ActiveServo::stampTolerance(double now) const
+{
+  return kStampTolerance * std::max(1.0, std::abs(now)) + m_clockResolution;
+}
+
+std::string ActiveServo::formatTime(double t)
+{
+  if (std::abs(t) < 1e5)
+    return formatNumber(t);
+  std::ostringstream out; // a caller's epoch time, to the microsecond
+  out << std::fixed << std::setprecision(6) << t;
+  return out.str();
 }
 
 void ActiveServo::checkStamp(double stamp, double now) const
 {
-  const double tolerance = kStampTolerance * std::max(1.0, std::abs(now));
+  const double tolerance = stampTolerance(now);
+  // (the message is made only when refusing: a period allocates nothing)
+  auto stamped = [&] { return "ActiveServo::update: the measurement is stamped " + formatTime(m_origin + stamp) + " s"; };
   if (stamp > now + tolerance)
-    throw std::invalid_argument("ActiveServo::update: the measurement is stamped " + formatNumber(stamp) +
-                                " s, later than now (" + formatNumber(now) + " s on the servo's clock)");
+    throw std::invalid_argument(stamped() + ", later than now (" + formatTime(m_origin + now) + " s)");
   if (m_measuredOnce && stamp <= m_lastMeasurement)
-    throw std::invalid_argument("ActiveServo::update: the measurement is stamped " + formatNumber(stamp) +
-                                " s, not after the previous one's " + formatNumber(m_lastMeasurement) + " s");
+    throw std::invalid_argument(stamped() + ", not after the previous one's " +
+                                formatTime(m_origin + m_lastMeasurement) + " s");
   if (stamp >= now - tolerance)
     return;
+  // at the first period nothing is known of the motion before it: a late frame is taken as now
   const double oldest = m_historyCount ? m_history[((m_historyHead + m_historySlots - m_historyCount) % m_historySlots) *
                                                    m_historyStride]
-                                       : now;
+                                       : now - m_settings.maxLatency - tolerance;
   if (stamp < oldest || now - stamp > m_settings.maxLatency + tolerance)
-    throw std::invalid_argument("ActiveServo::update: the measurement is stamped " + formatNumber(stamp) + " s, " +
-                                formatNumber(now - stamp) + " s before now (" + formatNumber(now) +
-                                " s): later than tracking.max_latency = " + formatNumber(m_settings.maxLatency) +
-                                " s allows");
+    throw std::invalid_argument(stamped() + ", " + formatNumber(now - stamp) + " s before now (" +
+                                formatTime(m_origin + now) + " s): later than tracking.max_latency = " +
+                                formatNumber(m_settings.maxLatency) + " s allows");
 }
 
 const vpColVector &ActiveServo::period(const vpColVector *s, double stamp, const vpColVector &u, double h)
@@ -273,7 +355,7 @@ const vpColVector &ActiveServo::period(const vpColVector *s, double stamp, const
   if (!stopped && timedOut) {
     m_lost = true;
     m_lostTime = m_time;
-    m_message = m_measuredOnce ? "no measurement since t = " + formatNumber(m_lastMeasurement) + " s"
+    m_message = m_measuredOnce ? "no measurement since t = " + formatTime(lastMeasurementTime()) + " s"
                                : std::string("the target was never detected");
   }
 
@@ -325,11 +407,12 @@ void ActiveServo::advance(double h)
 
 void ActiveServo::takeMeasurement(const vpColVector &s, double stamp, const vpColVector &u)
 {
-  const double tolerance = kStampTolerance * std::max(1.0, std::abs(m_time));
-  const bool late = stamp < m_time - tolerance;
+  const bool late = m_historyCount > 0 && stamp < m_time - stampTolerance(m_time);
+  if (!late) // exposed now, whichever way the caller's clock and the periods' sum rounded; or the first period's
+    stamp = m_time;
   m_sMeasured = s;
   if (late) {
-    replayFrom(s, stamp); // the observer corrected (or started) at the stamp, carried to now
+    stamp = replayFrom(s, stamp); // the observer corrected (or started) at the stamp, carried to now
     if (m_observer)
       m_observer->predict(u);
   } else {
@@ -356,7 +439,7 @@ void ActiveServo::correctObserver(const vpColVector &s, const vpColVector &u, do
   // time since the previous one (Observer::correct, exact at any rate), at most a measurement
   // interval (period + dt, as measurements fall on control periods) so that the correction after
   // dropped frames stays what the camera's rate makes it.
-  if (m_measurementPeriod == 0 && stamp >= m_time - kStampTolerance * std::max(1.0, std::abs(m_time)))
+  if (m_measurementPeriod == 0 && stamp >= m_time - stampTolerance(m_time))
     m_observer->computeDerivatives(s, u);
   else
     m_observer->correct(s, u, std::min(stamp - m_lastCorrection, m_measurementPeriod + m_settings.dt));
@@ -791,7 +874,7 @@ bool ActiveServo::feasibleStart(const vpColVector &u)
 void ActiveServo::diverge(const std::string &message)
 {
   m_diverged = true;
-  m_message = message + " at t = " + formatNumber(m_time) + " s";
+  m_message = message + " at t = " + formatTime(time()) + " s";
 }
 
 bool ActiveServo::checkDivergence()
@@ -843,7 +926,7 @@ void ActiveServo::remember(const vpColVector &u)
   m_historyCount = std::min(m_historyCount + 1, m_historySlots);
 }
 
-void ActiveServo::replayFrom(const vpColVector &s, double stamp)
+double ActiveServo::replayFrom(const vpColVector &s, double stamp)
 {
   // The periods of the history, oldest first: slot(i) for i in [0, count); the last is the
   // previous period (this one is remembered after its measurement).
@@ -854,11 +937,13 @@ void ActiveServo::replayFrom(const vpColVector &s, double stamp)
   // the period the stamp falls in; a stamp within kStampTolerance of a period's time is at that
   // period, as checkStamp() has it (a caller's clock and the sums of the periods round differently:
   // one ulp earlier must not take the period before, its twist and its state)
-  const double tolerance = kStampTolerance * std::max(1.0, std::abs(m_time));
+  const double tolerance = stampTolerance(m_time);
   unsigned int j = m_historyCount - 1;
   while (j > 0 && slot(j)[0] > stamp + tolerance)
     --j;
   double *at = slot(j);
+  if (stamp - at[0] <= tolerance) // at the period's time, as the loop that exposed it meant
+    stamp = at[0];
   std::copy(at + 1, at + 7, m_uHistory.data);
   if (m_observer) {
     if (!m_measuredOnce) { // the first measurement starts the observer at its stamp
@@ -898,6 +983,7 @@ void ActiveServo::replayFrom(const vpColVector &s, double stamp)
     if (m_observer)
       m_observer->integrate(h);
   }
+  return stamp;
 }
 
 Phase ActiveServo::phase() const { return m_law == ControlLaw::Active ? m_phases.phase() : Phase::Classical; }

@@ -25,28 +25,37 @@ constexpr double kStampTolerance = 1e-9;
   throw std::invalid_argument(std::string(file) + " row " + std::to_string(row + 1) + ": " + what);
 }
 
-void requireFiniteRow(const vpMatrix &M, unsigned int r, const char *file, const char *const *columns)
+void requireFiniteRow(const double *row, unsigned int n, unsigned int r, const char *file, const char *const *columns)
 {
-  for (unsigned int c = 0; c < M.getCols(); ++c)
-    if (!std::isfinite(M[r][c]))
-      refuse(file, r, std::string(columns ? columns[c] : "a coordinate") + " = " + formatNumber(M[r][c]) +
+  for (unsigned int c = 0; c < n; ++c)
+    if (!std::isfinite(row[c]))
+      refuse(file, r, std::string(columns ? columns[c] : "a coordinate") + " = " + formatNumber(row[c]) +
                           " is not finite");
 }
 
-// Stamps strictly increasing and finite; a duplicate is said so, with the row it repeats.
+void requireFiniteRow(const vpMatrix &M, unsigned int r, const char *file, const char *const *columns)
+{
+  requireFiniteRow(M[r], M.getCols(), r, file, columns);
+}
+
+// A stamp finite and after the previous row's (row r > 0); a duplicate is said so, with the row it repeats.
+void requireAfter(double stamp, double previous, unsigned int r, const char *file, const char *column)
+{
+  if (!std::isfinite(stamp))
+    refuse(file, r, std::string(column) + " = " + formatNumber(stamp) + " is not finite");
+  if (r == 0 || stamp > previous)
+    return;
+  const std::string at = std::string(column) + " " + exactNumber(stamp) + " s";
+  if (stamp == previous)
+    refuse(file, r, at + " is the same as row " + std::to_string(r) + "'s: a duplicated row");
+  refuse(file, r, at + " is before row " + std::to_string(r) + "'s " + exactNumber(previous) +
+                      " s: the rows must be in time order");
+}
+
 void requireIncreasing(const vpColVector &stamps, const char *file, const char *column)
 {
-  for (unsigned int r = 0; r < stamps.size(); ++r) {
-    if (!std::isfinite(stamps[r]))
-      refuse(file, r, std::string(column) + " = " + formatNumber(stamps[r]) + " is not finite");
-    if (r == 0 || stamps[r] > stamps[r - 1])
-      continue;
-    const std::string at = std::string(column) + " " + exactNumber(stamps[r]) + " s";
-    if (stamps[r] == stamps[r - 1])
-      refuse(file, r, at + " is the same as row " + std::to_string(r) + "'s: a duplicated row");
-    refuse(file, r, at + " is before row " + std::to_string(r) + "'s " + exactNumber(stamps[r - 1]) +
-                        " s: the rows must be in time order");
-  }
+  for (unsigned int r = 0; r < stamps.size(); ++r)
+    requireAfter(stamps[r], r ? stamps[r - 1] : 0.0, r, file, column);
 }
 
 // What leaves a relative name inside its folder: not absolute, no ".." component, not empty.
@@ -133,7 +142,6 @@ void Sequence::validateHeader() const
 
 void Sequence::validatePeriods() const
 {
-  static const char *const columns[6] = {"vx", "vy", "vz", "wx", "wy", "wz"};
   const unsigned int K = periodCount();
   if (K == 0)
     throw std::invalid_argument("twists.csv: no rows: a sequence has at least one control period");
@@ -141,16 +149,35 @@ void Sequence::validatePeriods() const
     throw std::invalid_argument("twists.csv: " + std::to_string(K) + " stamps, " + std::to_string(period.size()) +
                                 " periods and " + std::to_string(twist.getRows()) + " x " +
                                 std::to_string(twist.getCols()) + " twists: one of each per row, 6 twist columns");
-  requireIncreasing(periodStamp, "twists.csv", "stamp");
-  for (unsigned int r = 0; r < K; ++r) {
-    if (!(period[r] > 0) || !std::isfinite(period[r]))
-      refuse("twists.csv", r, "period = " + formatNumber(period[r]) + " s is not a positive time");
-    const double elapsed = r ? periodStamp[r] - periodStamp[r - 1] : period[r];
-    if (std::abs(elapsed - period[r]) > kStampTolerance * std::max(1.0, std::abs(periodStamp[r])))
-      refuse("twists.csv", r, "period = " + exactNumber(period[r]) + " s, but the stamps are " + exactNumber(elapsed) +
-                                  " s apart: the servo's clock is the sum of the periods");
-    requireFiniteRow(twist, r, "twists.csv", columns);
-  }
+  for (unsigned int r = 0; r < K; ++r)
+    checkPeriodRow(r, periodStamp[r], r ? periodStamp[r - 1] : 0.0, period[r], twist[r]);
+}
+
+void Sequence::checkPeriodRow(unsigned int r, double stamp, double previousStamp, double period, const double *twist)
+{
+  static const char *const columns[6] = {"vx", "vy", "vz", "wx", "wy", "wz"};
+  requireAfter(stamp, previousStamp, r, "twists.csv", "stamp");
+  if (!(period > 0) || !std::isfinite(period))
+    refuse("twists.csv", r, "period = " + formatNumber(period) + " s is not a positive time");
+  const double elapsed = r ? stamp - previousStamp : period;
+  if (std::abs(elapsed - period) > kStampTolerance * std::max(1.0, std::abs(stamp)))
+    refuse("twists.csv", r, "period = " + exactNumber(period) + " s, but the stamps are " + exactNumber(elapsed) +
+                                " s apart: the servo's clock is the sum of the periods");
+  requireFiniteRow(twist, 6, r, "twists.csv", columns);
+}
+
+void Sequence::checkFrameRow(unsigned int r, double stamp, double previousStamp, double arrival, double start,
+                             const double *corners, unsigned int count)
+{
+  requireAfter(stamp, previousStamp, r, "frames.csv", "stamp");
+  if (stamp < start - kStampTolerance * std::max(1.0, std::abs(start)))
+    refuse("frames.csv", r, "stamp " + exactNumber(stamp) + " s is before the first control period "
+                            "(twists.csv row 1, " + exactNumber(start) + " s): no controller was there to take it");
+  if (!std::isfinite(arrival) || arrival < stamp)
+    refuse("frames.csv", r, "arrival " + exactNumber(arrival) + " s is before its exposure (stamp " +
+                                exactNumber(stamp) + " s)");
+  if (corners)
+    requireFiniteRow(corners, count, r, "frames.csv", nullptr);
 }
 
 void Sequence::validateFrames() const
@@ -171,19 +198,11 @@ void Sequence::validateFrames() const
                                 " points need " + std::to_string(F) + " x " + std::to_string(2 * n) + " corners, got " +
                                 std::to_string(frameCorners.getRows()) + " x " +
                                 std::to_string(frameCorners.getCols()));
-  requireIncreasing(frameStamp, "frames.csv", "stamp");
-  const double start = periodStamp[0];
   for (unsigned int r = 0; r < F; ++r) {
-    if (frameStamp[r] < start - kStampTolerance * std::max(1.0, std::abs(start)))
-      refuse("frames.csv", r, "stamp " + exactNumber(frameStamp[r]) + " s is before the first control period "
-                              "(twists.csv row 1, " + exactNumber(start) + " s): no controller was there to take it");
-    if (!std::isfinite(frameArrival[r]) || frameArrival[r] < frameStamp[r])
-      refuse("frames.csv", r, "arrival " + exactNumber(frameArrival[r]) + " s is before its exposure (stamp " +
-                                  exactNumber(frameStamp[r]) + " s)");
-    if (!images) {
-      requireFiniteRow(frameCorners, r, "frames.csv", nullptr);
+    checkFrameRow(r, frameStamp[r], r ? frameStamp[r - 1] : 0.0, frameArrival[r], periodStamp[0],
+                  images ? nullptr : frameCorners[r], 2 * n);
+    if (!images)
       continue;
-    }
     const std::string &name = frameImage[r];
     if (!insideFolder(name))
       refuse("frames.csv", r,

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <stdexcept>
 #include <system_error>
 
@@ -24,6 +25,16 @@ const char *const kFramesFile = "frames.csv", *const kTwistsFile = "twists.csv",
 [[noreturn]] void writeFailed(const std::string &path)
 {
   throw std::system_error(errno ? errno : EIO, std::generic_category(), path);
+}
+
+/*! What Sequence::validate() would refuse in the file, refused at the call: nothing is written. */
+template <typename Check> void refusedAtTheCall(const char *what, Check check)
+{
+  try {
+    check();
+  } catch (const std::invalid_argument &err) {
+    throw std::invalid_argument(std::string("SequenceRecorder::") + what + ": " + err.what() + " (not recorded)");
+  }
 }
 
 void openFile(std::ofstream &out, const std::string &path)
@@ -174,6 +185,10 @@ void SequenceRecorder::period(double stamp, double elapsed, const vpColVector &u
   require(m_frames, "period");
   if (u.size() != 6)
     throw std::invalid_argument("SequenceRecorder::period: the twist has 6 entries, got " + std::to_string(u.size()));
+  if (elapsed == 0) // as ActiveServo::update() reads it
+    elapsed = m_header.dt;
+  const unsigned int r = static_cast<unsigned int>(m_periodStamp.size());
+  refusedAtTheCall("period", [&] { Sequence::checkPeriodRow(r, stamp, r ? m_periodStamp.back() : 0.0, elapsed, u.data); });
   const double row[8] = {stamp, elapsed, u[0], u[1], u[2], u[3], u[4], u[5]};
   writeRow(m_twistsFile, kTwistsFile, row, 8);
   m_periodStamp.push_back(stamp);
@@ -185,8 +200,14 @@ void SequenceRecorder::frameRow(double stamp, double arrival, const double *pixe
 {
   if (std::isnan(arrival))
     arrival = stamp + m_header.latency;
-  std::vector<double> row = {stamp, arrival};
   const unsigned int count = pixels ? 2 * m_header.pointCount() : 0;
+  const unsigned int r = static_cast<unsigned int>(m_frameStamp.size());
+  // (a frame may come before its period's row; one before the first period is close()'s to refuse)
+  const double start = m_periodStamp.empty() ? -std::numeric_limits<double>::infinity() : m_periodStamp.front();
+  refusedAtTheCall(pixels ? "frame" : "imageFrame", [&] {
+    Sequence::checkFrameRow(r, stamp, r ? m_frameStamp.back() : 0.0, arrival, start, pixels, count);
+  });
+  std::vector<double> row = {stamp, arrival};
   row.insert(row.end(), pixels, pixels + count);
   writeRow(m_framesFile, kFramesFile, row.data(), static_cast<unsigned int>(row.size()), image);
   m_frameStamp.push_back(stamp);
@@ -258,6 +279,13 @@ void SequenceRecorder::close()
     files[f]->close();
     if (!*files[f])
       writeFailed(m_folder + "/" + names[f]);
+  }
+  // the recording as replay will read it: what the rows' checks cannot see (no period, no frame,
+  // poses out of order, an image the caller did not write) is refused now, not at the replay
+  try {
+    sequence().validate();
+  } catch (const std::invalid_argument &err) {
+    throw std::invalid_argument("SequenceRecorder::close: " + m_folder + ": " + err.what());
   }
 }
 

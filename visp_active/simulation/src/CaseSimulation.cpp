@@ -92,7 +92,7 @@ bool CaseSimulation::measure(const vpHomogeneousMatrix &cMo)
 CaseSimulation::CaseSimulation(const Scenario &scenario, Case c, std::shared_ptr<FeatureSensor> sensor,
                                std::shared_ptr<Robot> robot, std::shared_ptr<SequenceRecorder> recorder)
   : m_scenario(validated(scenario)), m_case(checkedCase(c)),
-    m_sensor(sensor ? std::move(sensor) : std::make_shared<GeometricSensor>(scenario)),
+    m_sensor(sensor ? std::move(sensor) : std::make_shared<GeometricSensor>(scenario, scenario.geometricRate)),
     m_robot(robotOrUnreachable(std::move(robot))), m_recorder(std::move(recorder)),
     m_servo(desired(scenario, false), desired(scenario, true), caseLaw(c), caseDepthSource(c), scenario),
     m_zeroTwist(6, 0.0), m_jitterRng(scenario.simulationSeed),

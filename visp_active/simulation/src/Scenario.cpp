@@ -97,6 +97,13 @@ void Scenario::validate() const
   if (cameraLatency > maxLatency)
     throw std::invalid_argument("camera.latency = " + formatNumber(cameraLatency) + " s is beyond tracking.max_latency = " +
                                 formatNumber(maxLatency) + " s, the history the servo keeps to use a late frame");
+  if (!(geometricRate >= 0) || !std::isfinite(geometricRate))
+    throw std::invalid_argument("camera.geometric_rate must be frames per second >= 0 (0: every control period), got " +
+                                formatNumber(geometricRate));
+  if (geometricRate * dt > 1 + 1e-9)
+    throw std::invalid_argument("camera.geometric_rate = " + formatNumber(geometricRate) +
+                                " /s is faster than the control loop (1 / simulation.dt = " + formatNumber(1 / dt) +
+                                " /s): a frame is read at a control period");
   if (!(periodJitter >= 0 && periodJitter <= 0.5))
     throw std::invalid_argument("simulation.period_jitter must lie in [0, 0.5], got " + formatNumber(periodJitter));
   if (duration < dt)

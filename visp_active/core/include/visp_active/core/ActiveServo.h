@@ -95,13 +95,17 @@ std::string servoStatusName(ServoStatus status);
   whose executed twist is the last command after its saturation (it has no getVelocity(); with a
   real vpRobot pass vpRobot::getVelocity(vpRobot::CAMERA_FRAME)):
   \snippet servo-camera/main.cpp loop
-  A late camera passes each frame's exposure time as its stamp; a loop whose period varies passes
-  the time that elapsed; an arm passes its limits first (examples/servo-viper850):
+  The loop passes its own clock's times (updateAt(); the servo's origin is the first accepted now):
+  a late camera passes each frame's exposure time as its stamp, and a period that jitters is the
+  time between two nows. An arm passes its limits first (examples/servo-viper850):
   \code
+  const double now = vpTime::measureTimeSecond();
   robot.motionLimits(limits);          // visp_active::MotionLimits, the arm's at its configuration
   servo.setMotionLimits(limits);
-  servo.update(features, exposure, robot.velocity(), elapsed);
+  servo.updateAt(now, features, exposure, robot.velocity());
   \endcode
+  update() with periods runs the servo on its own clock instead (the sum of the periods from 0 at
+  its first update), as a simulation does.
 */
 class ActiveServo
 {
@@ -134,10 +138,11 @@ public:
   void setMotionLimits(const MotionLimits &limits);
 
   /*!
-    One control period with a new measurement s (2N) exposed at time \p stamp on the servo's clock
-    (time() after this period: stamp <= time(); earlier for a late frame), and the twist u (6) the
-    robot executed over the last period. \p period: the time elapsed since the previous update
-    (s; 0: ServoSettings::dt), ignored at the first update, whose time is 0. Returns command().
+    One control period on the servo's own clock with a new measurement s (2N) exposed at time
+    \p stamp (time() after this period: stamp <= time(); earlier for a late frame), and the twist u
+    (6) the robot executed over the last period. \p period: the time elapsed since the previous
+    update (s; 0: ServoSettings::dt), ignored at the first update, whose time is 0. A loop with a
+    clock of its own calls updateAt() instead. Returns command().
   */
   const vpColVector &update(const vpColVector &s, double stamp, const vpColVector &u, double period = 0);
   /*! The same with the features as vpFeaturePoint (their x, y). */
@@ -146,12 +151,35 @@ public:
   /*! One control period without a measurement (between frames). Returns command(). */
   const vpColVector &update(const vpColVector &u, double period = 0);
 
+  /*!
+    One control period on the caller's clock: \p now is this period's time as the loop reads it
+    (vpTime::measureTimeSecond(), a camera driver's clock: any origin), \p stamp the measurement's
+    exposure time on the same clock (<= now; earlier for a late frame), u the twist executed over
+    the last period. The servo's origin is the now of its first accepted period; every later period
+    lasts now minus the previous accepted period's now, so a refused call (std::invalid_argument)
+    costs nothing: the next valid now and stamps are accepted. Inside, times are relative to the
+    origin: the stamp tolerance does not grow with an epoch clock (it is 1e-9 s per second since the
+    origin plus the resolution of the clock's readings, 4.8e-7 s at 1.7e9 s), and a period within
+    that resolution of ServoSettings::dt is dt. A servo runs on one clock: once its first period was
+    updateAt(), update() is refused, and the other way round. time(), lastMeasurementTime() and
+    lostTime() are on the caller's clock; switching() counts from the origin. Returns command().
+  */
+  const vpColVector &updateAt(double now, const vpColVector &s, double stamp, const vpColVector &u);
+  /*! The same with the features as vpFeaturePoint (their x, y). */
+  const vpColVector &updateAt(double now, const std::vector<vpFeaturePoint> &s, double stamp, const vpColVector &u);
+  /*! One control period at \p now on the caller's clock without a measurement (between frames). */
+  const vpColVector &updateAt(double now, const vpColVector &u);
+
   /*! Velocity command for the coming period (6): \f$ \mathbf{u}_k + dt\,\dot{\mathbf{u}}_k \f$, bounded. */
   const vpColVector &command() const { return m_command; }
   /*! \f$ \dot{\mathbf{u}}_k \f$ of the last period (6), before the bounds. */
   const vpColVector &acceleration() const { return m_uDot; }
-  /*! Time of the last period on the servo's clock (s): the sum of the periods, k dt when all are nominal. */
-  double time() const { return m_time; }
+  /*! Time of the last period (s): on the servo's own clock (update()) the sum of the periods, k dt
+      when all are nominal; on the caller's (updateAt()) the now it passed. */
+  double time() const { return m_origin + m_time; }
+  /*! The caller's time of the servo's first period (0 on the servo's own clock): the origin of
+      switching()'s times. */
+  double origin() const { return m_origin; }
   /*! Periods done. */
   unsigned int periods() const { return m_k; }
 
@@ -194,9 +222,9 @@ public:
   /*! True once no measurement came for lostTimeout, or none at all for startupTimeout (then for good). */
   bool targetLost() const { return m_lost; }
   /*! Time the target was declared lost (NaN if never). */
-  double lostTime() const { return m_lostTime; }
-  /*! Time stamp of the last measurement. */
-  double lastMeasurementTime() const { return m_lastMeasurement; }
+  double lostTime() const { return m_origin + m_lostTime; }
+  /*! Time stamp of the last measurement (a frame within the stamp tolerance of now counts as now). */
+  double lastMeasurementTime() const { return m_origin + m_lastMeasurement; }
   /*! The switching phases (times of the switches, forced alignment). */
   const SwitchingPhases &switching() const { return m_phases; }
   /*! The observer (nullptr unless DepthSource::Observer). */
@@ -224,10 +252,15 @@ public:
 
 private:
   const vpColVector &period(const vpColVector *s, double stamp, const vpColVector &u, double period);
+  const vpColVector &callersPeriod(double now, const vpColVector *s, double stamp, const vpColVector &u);
+  void checkMeasurement(const vpColVector &s, double stamp) const;
+  void requireOwnClock() const;
+  double stampTolerance(double now) const;
+  static std::string formatTime(double t);                      // to the microsecond on an epoch clock
   void checkStamp(double stamp, double now) const;
   void advance(double h);                                        // carries the state over the elapsed period
   void takeMeasurement(const vpColVector &s, double stamp, const vpColVector &u);
-  void replayFrom(const vpColVector &s, double stamp);           // a late measurement
+  double replayFrom(const vpColVector &s, double stamp);         // a late measurement; the stamp it used
   void correctObserver(const vpColVector &s, const vpColVector &u, double stamp);
   void remember(const vpColVector &u);                           // the history for late measurements
   void lawAcceleration(const vpColVector &u, bool fresh);        // into m_uDot; fresh: a measurement came in
@@ -271,8 +304,10 @@ private:
   // the history of the last max_latency seconds, a ring of periods: time, twist, observer state
   std::vector<double> m_history;
   unsigned int m_historySlots = 0, m_historyCount = 0, m_historyHead = 0, m_historyStride = 0;
+  // times relative to m_origin, the caller's time of the first period; m_clockResolution: of its readings
   double m_measurementPeriod = 0, m_time = 0, m_timeOffset = 0, m_lastMeasurement = 0, m_lastCorrection, m_lostTime;
-  bool m_measuredOnce = false, m_lost = false, m_diverged = false, m_active = false, m_seeding = false,
+  double m_origin = 0, m_clockResolution = 0, m_callersNow = 0;
+  bool m_callersClock = false, m_measuredOnce = false, m_lost = false, m_diverged = false, m_active = false, m_seeding = false,
        m_projecting = false, m_wasActive = false;
   std::string m_message;
   unsigned int m_k = 0, m_boundedPeriods = 0, m_fallbacks = 0;

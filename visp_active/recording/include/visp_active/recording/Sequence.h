@@ -106,6 +106,12 @@ struct Sequence {
   void save(const std::string &folder) const;
 
 private:
+  friend class SequenceRecorder; // refuses at the call the row validate() would refuse in the file
+  // one row of twists.csv (r: its index; previousStamp: the row before's, unused at r = 0)
+  static void checkPeriodRow(unsigned int r, double stamp, double previousStamp, double period, const double *twist);
+  // one row of frames.csv; start: the first control period's stamp; corners (count) or nullptr for an image
+  static void checkFrameRow(unsigned int r, double stamp, double previousStamp, double arrival, double start,
+                            const double *corners, unsigned int count);
   void validateHeader() const;
   void validateFrames() const;
   void validatePeriods() const;

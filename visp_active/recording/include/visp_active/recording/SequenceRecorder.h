@@ -61,11 +61,16 @@ public:
   SequenceRecorder(const SequenceRecorder &) = delete;
   SequenceRecorder &operator=(const SequenceRecorder &) = delete;
 
-  /*! A control period at time \p stamp, \p elapsed since the previous one, with the twist \p u
-      (6) given to ActiveServo::update() there. */
+  /*! A control period at time \p stamp, \p elapsed since the previous one (0: the header's dt, as
+      ActiveServo::update() reads it), with the twist \p u (6) given to the servo there.
+      Throws std::invalid_argument, writing nothing, for a row Sequence::validate() would refuse
+      (a stamp not after the previous, a period not positive or not the stamps' difference, a
+      value not finite). */
   void period(double stamp, double elapsed, const vpColVector &u);
   /*! A frame of normalized features \p s (2N), exposed at \p stamp, written in pixels; it reached
-      the controller at \p arrival (NaN: stamp + the header's latency). Frames::Corners only. */
+      the controller at \p arrival (NaN: stamp + the header's latency). Frames::Corners only.
+      Refused as period() is (a frame before the first period, out of order, arriving before its
+      exposure). */
   void frame(double stamp, const vpColVector &s, double arrival = std::numeric_limits<double>::quiet_NaN());
   /*! The name (relative to folder()) under which the next image frame is to be written, by the
       caller: images/000000.png, images/000001.png, ... */
@@ -75,8 +80,9 @@ public:
   void imageFrame(double stamp, double arrival = std::numeric_limits<double>::quiet_NaN());
   /*! The true pose cMo at \p stamp (when constructed with poses). */
   void pose(double stamp, const vpHomogeneousMatrix &cMo);
-  /*! Flushes and closes the files; throws std::system_error naming the file when one failed.
-      Later rows are refused (std::logic_error). */
+  /*! Flushes and closes the files; throws std::system_error naming the file when one failed, then
+      validates the recording as a replay reads it (Sequence::validate(): std::invalid_argument
+      naming the folder, the file and the row). Later rows are refused (std::logic_error). */
   void close();
 
   /*! What was recorded so far, in memory: the header and every row (as read back, to the rounding

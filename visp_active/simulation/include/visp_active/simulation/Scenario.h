@@ -49,6 +49,10 @@ struct Scenario : ServoSettings {
       CaseSimulation delivers it that much later, stamped with its exposure time (at most
       tracking.max_latency, the history the servo keeps). 0: on time. */
   double cameraLatency = 0;
+  /*! camera.geometric_rate: frames per second of the exact features of a geometric run (CaseSimulation's
+      default sensor, a GeometricSensor at this rate), the loop of a camera without its image. 0 (the
+      default): a measurement every control period, the paper's setting. At most 1 / dt. */
+  double geometricRate = 0;
   unsigned int simulationSeed = 1; //!< simulation.seed: of the simulation's random draws (the period jitter)
   /*! target.displacement: at displacementTime the target moves by this (m, object frame, 3). */
   vpColVector displacement = vpColVector(3, 0.0);
