@@ -63,7 +63,8 @@ cpp-test: install
 # with find_package(visp_active 0.3 REQUIRED COMPONENTS ...) and run: it exits 0 only when it converged;
 # tests/outside/core-only asks for COMPONENTS core alone.
 # Then recordings replayed (docs/recordings.md): servo-camera's own loop recorded by SequenceRecorder,
-# and examples/replay-log, whose figure is build/examples/replay-log/replay.png.
+# and examples/replay-log, whose figure is build/examples/replay-log/replay.png, by the command line
+# and by examples/replay-sequence (C++).
 examples: install
 	cmake -S . -B $(LIB_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DBUILD_SHARED_LIBS=ON -DVISP_ACTIVE_BUILD_TESTS=OFF > /dev/null
 	cmake --build $(LIB_BUILD)
@@ -77,6 +78,8 @@ examples: install
 	build/examples/servo-camera/servo-camera --record build/examples/servo-camera-record > /dev/null
 	$(VENV)/bin/visp-active replay build/examples/servo-camera-record --out build/examples/servo-camera-replay
 	$(VENV)/bin/visp-active replay examples/replay-log --out build/examples/replay-log
+	cmake -S examples/replay-sequence -B build/examples/replay-sequence -G Ninja -DCMAKE_PREFIX_PATH=$(PREFIX) > /dev/null
+	cmake --build build/examples/replay-sequence && build/examples/replay-sequence/replay-sequence examples/replay-log
 
 # The C++ tests under AddressSanitizer and UndefinedBehaviorSanitizer (float-cast-overflow included),
 # any report fatal (halt_on_error) but the suppressed ones; run by .ci/run after `make test`.

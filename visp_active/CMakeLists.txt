@@ -12,7 +12,9 @@ function(visp_active_add_module name)
   set(target visp_active_${name})
   add_library(${target} ${M_SOURCES})
   add_library(visp_active::${name} ALIAS ${target})
-  set_target_properties(${target} PROPERTIES EXPORT_NAME ${name} POSITION_INDEPENDENT_CODE ON)
+  # INSTALL_RPATH: a shared module finds the modules it needs beside it, so an application that links
+  # only vision (whose RUNPATH covers its direct dependencies alone) finds core through it
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${name} POSITION_INDEPENDENT_CODE ON INSTALL_RPATH "$ORIGIN")
   if(NOT SKBUILD) # a wheel holds no symbolic links: one file per library there, versioned elsewhere
     set_target_properties(${target} PROPERTIES VERSION ${PROJECT_VERSION}
                           SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})

@@ -59,7 +59,7 @@ int main(int argc, char **argv)
 
   std::unique_ptr<visp_active::SequenceRecorder> recorder;
   vpColVector s(2 * static_cast<unsigned int>(points.size()));
-  if (recordPath) { // the header: ViSP's default camera for the pixels, the target, s* and Z*, the period
+  if (recordPath) { // the header: ViSP's default camera for the pixels, the target, s* and Z*, the period, the servo
     visp_active::Sequence header;
     header.points.resize(static_cast<unsigned int>(points.size()), 3);
     header.desiredFeatures.resize(2 * static_cast<unsigned int>(points.size()));
@@ -73,6 +73,7 @@ int main(int argc, char **argv)
       header.desiredDepths[i] = 1 / desired[i].get_Z();
     }
     header.dt = settings.dt;
+    header.servo = settings; // what `visp-active replay` runs the recording through
     recorder = std::make_unique<visp_active::SequenceRecorder>(recordPath, header);
   }
   std::ofstream csv;

@@ -45,7 +45,7 @@ _HOME = {
     "_core": (
         "ActivationCriterion", "ActiveCost", "ActiveServo", "AlignmentTask", "CameraSettings", "ControlLaw",
         "DepthSource", "ExcitationMode", "FeatureSensor", "InteractionMatrix", "MotionLimits", "NormTask", "Observer",
-        "OrbitExcitation", "Phase", "SecondOrderIbvs", "ServoSettings", "ServoStatus", "SfmModel",
+        "OrbitExcitation", "Phase", "SecondOrderIbvs", "ServoSettings", "ServoStatus", "SettingValue", "SfmModel",
         "SwitchingPhases", "TwistProjection", "excitation_mode_from_name", "excitation_mode_name", "phase_name",
         "servo_status_name",
         "square_corners", "square_side",

@@ -2,7 +2,7 @@
 and the controller offline, and see what they would have done.
 
 >>> seq = Sequence.load("examples/replay-log")
->>> result = seq.replay()                 # the paper's defaults; or a TOML file, a dict, a ServoSettings
+>>> result = seq.replay()                 # the settings it ran with; or a TOML file, a dict, a ServoSettings
 >>> result.chi_hat[-1], result.depth_error[-1]
 >>> result.plot("replay.png")             # the estimate against the truth, the excitation, the commands
 
@@ -64,16 +64,18 @@ class Sequence(_Sequence):
     def replay(self, settings=None, *, case: int = 1) -> "ReplayResult":
         """Runs the sequence through ActiveServo (SequenceReplay, in C++) and returns what it did.
 
-        ``settings``: None (the defaults of data/paper.toml), a ServoSettings (a Scenario is one), or
-        a TOML file or dict of data/paper.toml's keys in the sections REPLAY_KEYS (the controller's
-        and the detector's; the recording gives the rest, and control.dt). ``case``: the law and
+        ``settings``: None (the settings the servo ran with, ``self.servo``; the defaults of
+        data/paper.toml for a recording without them), a ServoSettings (a Scenario is one), or a
+        TOML file or dict of data/paper.toml's keys in the sections REPLAY_KEYS (the controller's
+        and the detector's), which change those the recording carries (the recording gives the
+        rest, and control.dt). ``case``: the law and
         depth source of the paper's case (1 active, 2 observer, 3 chi*, 4 the truth of poses.csv).
         ConfigError for settings or a sequence the replay cannot take (naming the file and row)."""
         from ._vision import DetectorSettings, SequenceReplay
 
         if case not in CASES:
             raise ConfigError(f"case must be 1, 2, 3 or 4, got {case!r}")
-        servo, detector, window = replay_settings(settings)
+        servo, detector, window = replay_settings(settings, self.servo)
         law, depth = CASES[case]
         where = self.folder or "sequence"  # a sequence filled in memory has no folder
         try:
@@ -88,11 +90,12 @@ class Sequence(_Sequence):
         return ReplayResult(self, replay, log, case, time.perf_counter() - start)
 
 
-def replay_settings(settings=None) -> tuple[ServoSettings, Any, bool]:
-    """(ServoSettings, DetectorSettings or None, search_window) from what Sequence.replay takes;
-    ConfigError for a key outside REPLAY_KEYS (the recording's camera, target and dt are its own)."""
+def replay_settings(settings=None, recorded: ServoSettings | None = None) -> tuple[ServoSettings, Any, bool]:
+    """(ServoSettings, DetectorSettings or None, search_window) from what Sequence.replay takes, over
+    the ``recorded`` settings (a recording's [servo]; None: the defaults); ConfigError for a key
+    outside REPLAY_KEYS (the recording's camera, target and dt are its own)."""
     if settings is None:
-        return ServoSettings(), None, True
+        return recorded if recorded is not None else ServoSettings(), None, True
     if isinstance(settings, ServoSettings):
         try:
             settings.validate()
@@ -114,6 +117,8 @@ def replay_settings(settings=None) -> tuple[ServoSettings, Any, bool]:
                               f"([{'], ['.join(REPLAY_KEYS)}]); the recording gives the camera, the target, the "
                               f"desired features, the latency and control.dt")
     mode = "image" if any(key.startswith("detector.") for key in flat) else "geometric"
+    if recorded is not None:  # the file's keys change the recorded ones
+        flat = {**recorded.key_values, **flat}
     config = load_config(flat, source=source, mode=mode)
     if mode == "geometric":
         return config.scenario, None, True
@@ -227,11 +232,12 @@ class ReplayResult:
 def recording_header(scenario, camera, rate: float) -> _Sequence:
     """The header of a recording of a run of ``scenario`` (a Scenario): the camera's intrinsics
     (a CameraSettings), its ``rate`` (frames per second; 0: every control period), the latency,
-    dt, the points and the desired features and depths at poses.desired."""
+    dt, the servo's settings, the points and the desired features and depths at poses.desired."""
     h = _Sequence()
     for key in ("px", "py", "u0", "v0", "width", "height"):
         setattr(h, key, getattr(camera, key))
     h.rate, h.latency, h.dt = rate, scenario.camera_latency, scenario.dt
+    h.servo = scenario  # its ServoSettings: the settings the replay runs
     h.points = scenario.points
     h.desired_features, h.desired_depths = scenario.project(scenario.cdMo)
     return h

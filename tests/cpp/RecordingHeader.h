@@ -6,10 +6,13 @@
 
 namespace visp_active_test
 {
-/*! The header of a run of \p sc whose sensor takes \p rate frames per second (0: every period). */
-inline visp_active::Sequence headerOf(const visp_active::Scenario &sc, double rate)
+/*! The header of a run of \p sc whose sensor takes \p rate frames per second (0: every period),
+    with the servo's settings when \p settings. */
+inline visp_active::Sequence headerOf(const visp_active::Scenario &sc, double rate, bool settings = true)
 {
   visp_active::Sequence h;
+  if (settings)
+    h.servo = sc;
   h.points = sc.points;
   vpColVector s, chi;
   sc.project(sc.cdMo, s, chi);

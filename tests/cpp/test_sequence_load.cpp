@@ -203,6 +203,36 @@ TEST(SequenceLoad, TheSpellingsOfTomlItTakesReadAsTheRecordersOwn)
   EXPECT_EQ(spelled.rate, plain.rate);
 }
 
+TEST(SequenceLoad, TheServosSettingsAreReadBackOrRefusedNamingTheKey)
+{
+  // [servo.*] holds ServoSettings::keyValues(): each read back as written; a key not among them, a
+  // value of another kind or out of range is refused naming the key; one left out keeps its default.
+  const fs::path dir = freshFolder("test_sequence_load", "servo");
+  fs::copy(kExampleLog, dir, fs::copy_options::recursive);
+  const std::string good = readText(dir / "sequence.toml");
+  const std::string toml = (dir / "sequence.toml").string();
+  EXPECT_FALSE(Sequence::load(dir.string()).servo.has_value()) << "examples/replay-log carries none";
+  writeText(dir / "sequence.toml", good + "\n[servo.control]\nkp = 3\n[servo.active]\nexcitation = \"gradient\"\n");
+  const Sequence read = Sequence::load(dir.string());
+  ASSERT_TRUE(read.servo.has_value());
+  EXPECT_EQ(read.servo->kp, 3.0);
+  EXPECT_EQ(read.servo->excitation, ExcitationMode::Gradient);
+  EXPECT_EQ(read.servo->kv, ServoSettings().kv) << "a key left out keeps its default";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"[servo.control]\nkq = 1.0\n", "unknown key 'servo.control.kq'"},
+      {"[servo.control]\nkp = \"fast\"\n", "key 'servo.control.kp': expected a number, got \"fast\""},
+      {"[servo.switching]\nalign_when_inactive = 1\n", "key 'servo.switching.align_when_inactive': expected true or false"},
+      {"[servo.active]\nexcitation = \"wild\"\n", "unknown excitation 'wild'"},
+      {"[servo.control]\nkp = -1.0\n", "sequence.toml [servo]: control.kp"},
+      {"[servo.control]\ndt = 0.002\n", "unknown key 'servo.control.dt'"},
+  };
+  for (const auto &[appended, message] : cases) {
+    writeText(dir / "sequence.toml", good + "\n" + appended);
+    const std::string err = loadError(dir);
+    EXPECT_NE(err.find(message), std::string::npos) << appended << " -> " << err;
+  }
+}
+
 TEST(SequenceLoad, WhatIsNotTomlOrNotOfTheSubsetIsRefusedNamingTheLine)
 {
   const fs::path dir = freshFolder("test_sequence_load", "not-toml");

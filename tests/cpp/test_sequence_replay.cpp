@@ -13,6 +13,7 @@
 #include <string>
 
 #include <visp_active/simulation/CaseSimulation.h>
+#include <visp_active/simulation/GeometricSensor.h>
 #include <visp_active/vision/ImageSensor.h>
 #include <visp_active/vision/SequenceReplay.h>
 
@@ -78,6 +79,59 @@ TEST(SequenceReplay, AGeometricRunWithJitterAndLatencyReplaysToItsEstimatesAndCo
   EXPECT_LT(command, 1e-12);
   EXPECT_LT(relativeDifference(open.chi, closed.chi, 4), 1e-12) << "the truth, from poses.csv";
   EXPECT_EQ(open.status, "ok");
+}
+
+TEST(SequenceReplay, ARecordingCarriesTheSettingsItRanWithSoItsReplayNeedsNone)
+{
+  // A loop with the servo's own speed bounds, a camera 33 ms late at 30 Hz and periods that jitter:
+  // read back from its folder and replayed with no settings given, the commands are the loop's;
+  // with the defaults instead (what a replay had before the recordings carried their settings)
+  // they are not.
+  Scenario sc;
+  sc.duration = 2;
+  sc.periodJitter = 0.2;
+  sc.cameraLatency = 0.033;
+  sc.maxTranslationSpeed = 0.05; // m/s: the bound is reached in the active phase
+  sc.kp = 3;
+  sc.alpha = 300;
+  const fs::path dir = freshFolder("test_replay", "settings");
+  auto recorder = std::make_shared<SequenceRecorder>(dir.string(), headerOf(sc, 30));
+  CaseSimulation sim(sc, Case::Active, std::make_shared<GeometricSensor>(sc, 30), nullptr, recorder);
+  const CaseLog &closed = sim.run();
+  ASSERT_EQ(closed.status, "completed") << closed.message;
+  const Sequence loaded = Sequence::load(dir.string());
+  ASSERT_TRUE(loaded.servo.has_value()) << "sequence.toml's [servo]";
+  const auto written = sc.keyValues(), read = loaded.servo->keyValues();
+  ASSERT_EQ(written.size(), read.size());
+  for (size_t i = 0; i < written.size(); ++i) {
+    EXPECT_EQ(read[i].first, written[i].first);
+    EXPECT_EQ(read[i].second.number, written[i].second.number) << read[i].first;
+    EXPECT_EQ(read[i].second.flag, written[i].second.flag) << read[i].first;
+    EXPECT_EQ(read[i].second.name, written[i].second.name) << read[i].first;
+  }
+  SequenceReplay replay(loaded);
+  const ReplayLog &open = replay.run();
+  ASSERT_EQ(open.size(), closed.size());
+  // the settings it carries are the run's: the same replay as with the run's settings given, bit for bit
+  SequenceReplay given(loaded, sc);
+  EXPECT_EQ(given.run().command, open.command);
+  // against the closed loop, 1e-12 m/s (rad/s): the corners go through pixels (x = (u - u0) / px
+  // rounds once, 1e-16 of x), which the bounded law's pseudo-inverse carries to about 1e-13 of a
+  // command (the same with the recorder's sequence in memory: the pixels, not the files)
+  double worst = 0;
+  for (size_t k = 0; k + 1 < open.size(); ++k)
+    for (size_t j = 0; j < 6; ++j)
+      worst = std::max(worst, std::abs(open.command[6 * k + j] - closed.u[6 * (k + 1) + j]));
+  std::cout << "bounded loop round trip: commands " << worst << " apart at most (m/s, rad/s)\n";
+  EXPECT_LT(worst, 1e-12);
+  SequenceReplay defaults(loaded, ServoSettings());
+  EXPECT_GT(relativeDifference(defaults.run().command, closed.u, 6, 1), 1e-3) << "another servo, other commands";
+  // a recorder whose settings are not the run's is refused: its replay would run another servo
+  Scenario other = sc;
+  other.kp = 4;
+  auto wrong = std::make_shared<SequenceRecorder>(freshFolder("test_replay", "other").string(), headerOf(other, 30));
+  EXPECT_THROW(CaseSimulation(sc, Case::Active, std::make_shared<GeometricSensor>(sc, 30), nullptr, wrong),
+               std::invalid_argument);
 }
 
 TEST(SequenceReplay, AnImageRunAt30HzReplaysItsImagesToTheSameEstimates)

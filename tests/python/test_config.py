@@ -109,3 +109,21 @@ def test_scenario_setters_reject_bad_arrays():
         sc.cMo = np.ones((4, 4))
     with pytest.raises(ValueError, match="2-D"):
         sc.points = np.zeros(3)
+
+
+def test_a_recordings_servo_keys_are_the_configurations_keys_of_servo_settings():
+    """ServoSettings.key_values (what a recording's [servo] holds, written and read in C++) names
+    each field of ServoSettings by its data/paper.toml key, as config.KEYS does: every field but the
+    camera and dt (the recording's header has them), each once, with the value KEYS would write."""
+    from visp_active import ServoSettings
+    from visp_active.config import KEYS
+
+    settings = ServoSettings()
+    settings.kp, settings.align_when_inactive = 2.5, True
+    values = settings.key_values
+    fields = {name for name in dir(settings)
+              if not name.startswith("_") and not callable(getattr(settings, name))} - {"camera", "dt", "key_values"}
+    assert sorted(KEYS[key][1] for key in values) == sorted(fields)
+    for key, value in values.items():
+        _, attribute, _, show = KEYS[key]
+        assert show(getattr(settings, attribute)) == value, key

@@ -232,6 +232,52 @@ def test_a_cpp_loop_recorded_with_sequence_recorder_replays_to_its_commands(tmp_
     assert relative(result.command[:-1], result.twist[1:]) < 1e-12
 
 
+def test_a_users_bounded_loop_replays_to_its_commands_with_no_config(tmp_path):
+    """A user's loop through the public API (ActiveServo, SequenceRecorder): the servo's own speed
+    bound, a 30 Hz camera 33 ms late, periods that jitter by 20 %. The recording carries the
+    settings the servo ran with, so `visp-active replay` with no --config gives its commands."""
+    import collections
+
+    from visp_active import ActiveServo, ControlLaw, DepthSource, FreeCamera, SequenceRecorder, ServoSettings
+    from visp_active.recording import recording_header
+
+    sc = load_config({"control": {"max_translation_speed": 0.05, "kp": 3.0}, "observer": {"alpha": 300.0}}).scenario
+    rng = np.random.default_rng(2626)
+    periods = sc.dt * (1 + 0.2 * (2 * rng.random(2001) - 1))
+    s_star, chi_star = sc.project(sc.cdMo)
+    servo = ActiveServo(s_star, chi_star, ControlLaw.ACTIVE, DepthSource.OBSERVER, sc)
+    servo.set_measurement_period(1 / 30)
+    camera, pending, commands = FreeCamera(sc.cMo), collections.deque(), []
+    recorder = SequenceRecorder(str(tmp_path / "rec"), recording_header(sc, sc.camera, 30.0))
+    t = 0.0
+    for k in range(2000):
+        t += periods[k] if k else 0.0
+        if k == 0 or np.floor(t * 30) > np.floor((t - periods[k]) * 30):
+            pending.append((t, sc.project(camera.cMo)[0]))  # exposed now, arriving 33 ms later
+        u = camera.velocity.copy()
+        recorder.period(t, periods[k], u)
+        if pending and pending[0][0] + 0.033 <= t:
+            exposed, s = pending.popleft()
+            recorder.frame(exposed, s, t)
+            servo.update(s, exposed, u, periods[k])
+        else:
+            servo.update(u, periods[k])
+        commands.append(servo.command.copy())
+        camera.move(periods[k + 1])
+        camera.set_velocity(servo.command)
+    recorder.close()
+    assert np.abs(np.array(commands)[:, :3]).max() <= 0.05 + 1e-12, "the bound was reached and held"
+    assert main(["replay", str(tmp_path / "rec"), "--out", str(tmp_path / "out")]) == 0
+    import pandas as pd
+
+    replayed = pd.read_csv(tmp_path / "out" / "replay.csv")[[f"cmd_{c}" for c in ("vx", "vy", "vz", "wx", "wy", "wz")]]
+    # 1e-12 m/s (rad/s): the corners go through pixels (x = (u - u0) / px rounds once), which the
+    # bounded law carries to about 1e-13 of a command
+    assert np.abs(replayed.to_numpy() - np.array(commands)).max() < 1e-12
+    defaults = Sequence.load(tmp_path / "rec").replay(ServoSettings())
+    assert np.abs(defaults.command - np.array(commands)).max() > 1e-3, "the defaults are another servo"
+
+
 def test_from_python_objects_and_arrays(geometric):
     _, rec = geometric
     seq = Sequence.load(rec / "case1")

@@ -13,6 +13,17 @@ void bindServoSettings(py::module_ &m)
              "the orbit of OrbitExcitation projected within the bounds and the main task (TwistProjection)");
   m.def("excitation_mode_name", &visp_active::excitationModeName, py::arg("mode"));
   m.def("excitation_mode_from_name", &visp_active::excitationModeFromName, py::arg("name"));
+  py::class_<visp_active::SettingValue> value(m, "SettingValue",
+                                              "a setting's value as data/paper.toml writes it: a number, a flag or a name");
+  py::enum_<visp_active::SettingValue::Kind>(value, "Kind", "which of the three it is")
+      .value("NUMBER", visp_active::SettingValue::Kind::Number)
+      .value("FLAG", visp_active::SettingValue::Kind::Flag)
+      .value("NAME", visp_active::SettingValue::Kind::Name);
+  value.def(py::init<>())
+      .def_readwrite("kind", &visp_active::SettingValue::kind)
+      .def_readwrite("number", &visp_active::SettingValue::number)
+      .def_readwrite("flag", &visp_active::SettingValue::flag)
+      .def_readwrite("name", &visp_active::SettingValue::name);
   auto servo = py::class_<ServoSettings>(m, "ServoSettings",
                             "Gains and switches of ActiveServo (the paper gives the laws; the defaults are ours). "
                             "Each field's TOML key is in data/paper.toml.")
@@ -67,6 +78,20 @@ void bindServoSettings(py::module_ &m)
                      "limits.max_rotation_speed (rad/s)")
       .def_readwrite("max_inverse_depth", &ServoSettings::maxInverseDepth,
                      "limits.max_inverse_depth (1/m): chi_hat must stay in (0, this]")
-      .def("validate", &ServoSettings::validate, "raises ValueError naming the TOML key of a value out of range");
+      .def("validate", &ServoSettings::validate, "raises ValueError naming the TOML key of a value out of range")
+      .def("set_key", &ServoSettings::setKey, py::arg("key"), py::arg("value"),
+           "sets the setting of key (one of key_values') to a SettingValue; ValueError naming the key")
+      .def_property_readonly(
+          "key_values",
+          [](const ServoSettings &s) {
+            py::dict values;
+            for (const auto &[key, v] : s.keyValues())
+              values[py::str(key)] = v.kind == visp_active::SettingValue::Kind::Number ? py::object(py::float_(v.number))
+                                     : v.kind == visp_active::SettingValue::Kind::Flag ? py::object(py::bool_(v.flag))
+                                                                                        : py::object(py::str(v.name));
+            return values;
+          },
+          "data/paper.toml's keys of the servo but camera.* and simulation.dt, each with its value as Python "
+          "reads the file's (float, bool or str): what a recording carries ([servo])");
   visp_active_py::definePickle<ServoSettings>(servo);
 }

@@ -29,6 +29,16 @@ void bindSequence(py::module_ &m)
       .def_readwrite("rate", &Sequence::rate, "camera.rate: frames per second, 0 for one at every control period")
       .def_readwrite("latency", &Sequence::latency, "camera.latency (s): the arrival when frames.csv gives none")
       .def_readwrite("dt", &Sequence::dt, "control.dt: the nominal control period (s)")
+      .def_property(
+          "servo",
+          [](const Sequence &q) -> py::object { return q.servo ? py::cast(*q.servo) : py::none(); },
+          [](Sequence &q, const py::object &settings) {
+            if (settings.is_none())
+              q.servo.reset();
+            else
+              q.servo = settings.cast<visp_active::ServoSettings>(); // a Scenario gives its servo's part
+          },
+          "[servo]: the ServoSettings the servo ran with (a replay runs them), None when not recorded")
       .def_readwrite("points", &Sequence::points, "target.points (N x 3, m)")
       .def_readwrite("desired_features", &Sequence::desiredFeatures, "s* (2N, normalized)")
       .def_readwrite("desired_depths", &Sequence::desiredDepths, "chi* (N, 1/m), empty when not known")

@@ -39,6 +39,12 @@ void bindSequenceReplay(py::module_ &m)
            py::arg("sequence"), py::arg("settings"), py::arg("law") = visp_active::ControlLaw::Active,
            py::arg("depth") = visp_active::DepthSource::Observer,
            py::arg("detector") = visp_active::DetectorSettings(), py::arg("search_window") = true)
+      .def(py::init<const visp_active::Sequence &, visp_active::ControlLaw, visp_active::DepthSource,
+                    const visp_active::DetectorSettings &, bool>(),
+           py::arg("sequence"), py::arg("law") = visp_active::ControlLaw::Active,
+           py::arg("depth") = visp_active::DepthSource::Observer,
+           py::arg("detector") = visp_active::DetectorSettings(), py::arg("search_window") = true,
+           "with the settings the recording carries (sequence.servo; the defaults without them)")
       .def_property_readonly("_address", visp_active_py::address<SequenceReplay>())
       .def("step", &SequenceReplay::step, "one control period; False once every period is done")
       .def(

@@ -88,4 +88,102 @@ void ServoSettings::validate() const
     throw std::invalid_argument("switching.nu_floor must lie in (0, switching.nu_switch), got " +
                                 formatNumber(nuFloor));
 }
+
+namespace
+{
+// One key of keyValues(): a number or a flag member, or one of the two named modes.
+struct Key {
+  const char *name;
+  double ServoSettings::*number;
+  bool ServoSettings::*flag;
+  enum class Mode { None, Excitation, Activation } mode;
+};
+
+// data/paper.toml's order; camera.* and simulation.dt are the recording header's
+const Key kKeys[] = {
+    {"observer.alpha", &ServoSettings::alpha, nullptr, Key::Mode::None},
+    {"observer.d", &ServoSettings::d, nullptr, Key::Mode::None},
+    {"observer.chi_hat0", &ServoSettings::chiHat0, nullptr, Key::Mode::None},
+    {"control.kp", &ServoSettings::kp, nullptr, Key::Mode::None},
+    {"control.kv", &ServoSettings::kv, nullptr, Key::Mode::None},
+    {"control.max_translation_speed", &ServoSettings::maxTranslationSpeed, nullptr, Key::Mode::None},
+    {"control.max_rotation_speed", &ServoSettings::maxRotationSpeed, nullptr, Key::Mode::None},
+    {"active.excitation", nullptr, nullptr, Key::Mode::Excitation},
+    {"active.k", &ServoSettings::k, nullptr, Key::Mode::None},
+    {"active.gamma", &ServoSettings::gamma, nullptr, Key::Mode::None},
+    {"active.k_sigma", &ServoSettings::kSigma, nullptr, Key::Mode::None},
+    {"active.k_d", &ServoSettings::kD, nullptr, Key::Mode::None},
+    {"active.k_e", &ServoSettings::kE, nullptr, Key::Mode::None},
+    {"active.activation", nullptr, nullptr, Key::Mode::Activation},
+    {"active.threshold_on", &ServoSettings::thresholdOn, nullptr, Key::Mode::None},
+    {"active.threshold_off", &ServoSettings::thresholdOff, nullptr, Key::Mode::None},
+    {"active.seed", &ServoSettings::seed, nullptr, Key::Mode::None},
+    {"active.limit_rate", &ServoSettings::limitRate, nullptr, Key::Mode::None},
+    {"active.orbit_speed", &ServoSettings::orbitSpeed, nullptr, Key::Mode::None},
+    {"active.turn_rate", &ServoSettings::turnRate, nullptr, Key::Mode::None},
+    {"active.fov_margin", &ServoSettings::fovMargin, nullptr, Key::Mode::None},
+    {"switching.nu_switch", &ServoSettings::nuSwitch, nullptr, Key::Mode::None},
+    {"switching.align_ratio", &ServoSettings::alignRatio, nullptr, Key::Mode::None},
+    {"switching.nu_floor", &ServoSettings::nuFloor, nullptr, Key::Mode::None},
+    {"switching.k_align", &ServoSettings::kAlign, nullptr, Key::Mode::None},
+    {"switching.swirl_limit", &ServoSettings::swirlLimit, nullptr, Key::Mode::None},
+    {"switching.align_when_inactive", nullptr, &ServoSettings::alignWhenInactive, Key::Mode::None},
+    {"tracking.lost_timeout", &ServoSettings::lostTimeout, nullptr, Key::Mode::None},
+    {"tracking.startup_timeout", &ServoSettings::startupTimeout, nullptr, Key::Mode::None},
+    {"tracking.brake_rate", &ServoSettings::brakeRate, nullptr, Key::Mode::None},
+    {"tracking.max_latency", &ServoSettings::maxLatency, nullptr, Key::Mode::None},
+    {"limits.max_speed", &ServoSettings::divergenceSpeed, nullptr, Key::Mode::None},
+    {"limits.max_rotation_speed", &ServoSettings::divergenceRotationSpeed, nullptr, Key::Mode::None},
+    {"limits.max_inverse_depth", &ServoSettings::maxInverseDepth, nullptr, Key::Mode::None},
+};
+} // namespace
+
+std::vector<std::pair<std::string, SettingValue>> ServoSettings::keyValues() const
+{
+  std::vector<std::pair<std::string, SettingValue>> values;
+  for (const Key &key : kKeys) {
+    SettingValue v;
+    if (key.number) {
+      v.number = this->*key.number;
+    } else if (key.flag) {
+      v.kind = SettingValue::Kind::Flag;
+      v.flag = this->*key.flag;
+    } else {
+      v.kind = SettingValue::Kind::Name;
+      v.name = key.mode == Key::Mode::Excitation ? excitationModeName(excitation)
+                                                  : ActivationCriterion::modeName(activation);
+    }
+    values.emplace_back(key.name, std::move(v));
+  }
+  return values;
+}
+
+void ServoSettings::setKey(const std::string &name, const SettingValue &value)
+{
+  for (const Key &key : kKeys) {
+    if (name != key.name)
+      continue;
+    const SettingValue::Kind kind =
+        key.number ? SettingValue::Kind::Number : key.flag ? SettingValue::Kind::Flag : SettingValue::Kind::Name;
+    if (value.kind != kind)
+      throw std::invalid_argument(name + ": expected " +
+                                  (kind == SettingValue::Kind::Number ? "a number"
+                                   : kind == SettingValue::Kind::Flag ? "true or false"
+                                                                      : "a name"));
+    try {
+      if (key.number)
+        this->*key.number = value.number;
+      else if (key.flag)
+        this->*key.flag = value.flag;
+      else if (key.mode == Key::Mode::Excitation)
+        excitation = excitationModeFromName(value.name);
+      else
+        activation = ActivationCriterion::modeFromName(value.name);
+    } catch (const std::invalid_argument &err) {
+      throw std::invalid_argument(name + ": " + err.what());
+    }
+    return;
+  }
+  throw std::invalid_argument("unknown setting '" + name + "'");
+}
 } // namespace visp_active

@@ -96,6 +96,21 @@ vpHomogeneousMatrix Sequence::poseAt(unsigned int k) const
 void Sequence::validate() const
 {
   validateHeader();
+  if (servo) {
+    ServoSettings ran = *servo; // its period and image are the header's
+    ran.dt = dt;
+    ran.camera.width = width;
+    ran.camera.height = height;
+    ran.camera.px = px;
+    ran.camera.py = py;
+    ran.camera.u0 = u0;
+    ran.camera.v0 = v0;
+    try {
+      ran.validate();
+    } catch (const std::invalid_argument &err) {
+      throw std::invalid_argument(std::string("sequence.toml [servo]: ") + err.what());
+    }
+  }
   validatePeriods();
   validateFrames();
   validatePoses();

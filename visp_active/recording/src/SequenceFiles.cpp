@@ -12,10 +12,12 @@
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <system_error>
 
@@ -64,6 +66,14 @@ const HeaderKey kHeaderKeys[] = {
     {"camera.latency", false}, {"target.points", true},   {"desired.features", false}, {"desired.pose", false},
     {"desired.depths", false}, {"control.dt", true}};
 
+// [servo.SECTION] key = value: the settings the servo ran with (ServoSettings::keyValues())
+const char *const kServo = "servo.";
+const std::vector<std::pair<std::string, SettingValue>> &servoKeyList()
+{
+  static const std::vector<std::pair<std::string, SettingValue>> keys = ServoSettings().keyValues();
+  return keys;
+}
+
 // The folder's path as the messages name it: no trailing '/'. A NUL byte would cut the path the
 // system sees short of the one named: refused.
 std::string folderName(const std::string &folder)
@@ -94,9 +104,17 @@ public:
     for (toml::Entry &entry : entries) {
       if (entry.value.kind == Value::Kind::Table)
         continue; // an inline table: its keys are entries of their own
+      if (entry.key.rfind(kServo, 0) == 0) { // [servo.*]: ServoSettings::keyValues()'s keys
+        const std::string setting = entry.key.substr(std::strlen(kServo));
+        if (std::none_of(servoKeyList().begin(), servoKeyList().end(), [&](const auto &k) { return k.first == setting; }))
+          refuse("unknown key '" + shortened(entry.key) + "' ([servo] holds data/paper.toml's keys of the servo: " +
+                 servoKeys() + ")");
+        m_servo.emplace_back(setting, std::move(entry.value));
+        continue;
+      }
       if (std::none_of(std::begin(kHeaderKeys), std::end(kHeaderKeys),
                        [&](const HeaderKey &k) { return entry.key == k.key; }))
-        refuse("unknown key '" + shortened(entry.key) + "' (known: " + knownKeys() + ")");
+        refuse("unknown key '" + shortened(entry.key) + "' (known: " + knownKeys() + ", servo.*)");
       m_values.emplace(entry.key, std::move(entry.value));
     }
     for (const HeaderKey &k : kHeaderKeys)
@@ -129,6 +147,34 @@ public:
     refuse("key '" + key + "': " + what);
   }
   bool has(const std::string &key) const { return m_values.count(key) != 0; }
+
+  /*! The [servo] tables as ServoSettings (from the defaults: a key not there keeps its default), or
+      none when the header has no [servo] table. */
+  std::optional<ServoSettings> servo() const
+  {
+    if (m_servo.empty())
+      return std::nullopt;
+    ServoSettings settings;
+    for (const auto &[setting, v] : m_servo) {
+      const std::string key = kServo + setting;
+      SettingValue value;
+      if (v.kind == Value::Kind::Boolean) {
+        value.kind = SettingValue::Kind::Flag;
+        value.flag = v.boolean;
+      } else if (v.kind == Value::Kind::String) {
+        value.kind = SettingValue::Kind::Name;
+        value.name = v.text;
+      } else {
+        value.number = number(key, v);
+      }
+      try {
+        settings.setKey(setting, value);
+      } catch (const std::invalid_argument &err) {
+        refuse(key, std::string(err.what()).substr(setting.size() + 2) + ", got " + v.show());
+      }
+    }
+    return settings;
+  }
   const Value &at(const std::string &key) const { return m_values.at(key); }
   /*! The factor of [units] \p name ("length", "angle", "time") to SI. */
   double scale(const char *name) const { return m_scale.at(name); }
@@ -203,8 +249,17 @@ private:
     return keys;
   }
 
+  static std::string servoKeys()
+  {
+    std::string keys;
+    for (const auto &k : servoKeyList())
+      keys += (keys.empty() ? "" : ", ") + k.first;
+    return shortened(keys);
+  }
+
   std::string m_path;
   std::map<std::string, Value> m_values;
+  std::vector<std::pair<std::string, Value>> m_servo; // [servo.*] without "servo."
   std::map<std::string, double> m_scale;
 };
 
@@ -339,6 +394,7 @@ void readHeader(const Header &h, Sequence &seq)
   seq.rate = h.has("camera.rate") ? h.number("camera.rate") / time : -1; // -1: from the frames, below
   seq.latency = h.has("camera.latency") ? h.number("camera.latency") * time : 0;
   seq.dt = h.number("control.dt") * time;
+  seq.servo = h.servo();
   seq.points = h.rows("target.points", 3, "[X, Y, Z] points", 0, length);
   const unsigned int n = seq.pointCount();
 

@@ -129,6 +129,21 @@ SequenceRecorder::SequenceRecorder(const std::string &folder, const Sequence &he
   if (h.desiredDepths.size())
     toml << "depths = " << tomlRows(n, [&](unsigned int i) { return toml::floatText(1 / h.desiredDepths[i]); }) << "\n";
   toml << "\n[control]\ndt = " << toml::floatText(h.dt) << "\n";
+  if (h.servo) { // [servo.observer], [servo.control], ...: a table per section of data/paper.toml
+    toml << "\n# the settings the servo ran with, in data/paper.toml's keys and units: a replay runs them\n";
+    std::string section;
+    for (const auto &[key, value] : h.servo->keyValues()) {
+      const std::string table = key.substr(0, key.find('.')), name = key.substr(key.find('.') + 1);
+      if (table != section)
+        toml << (section.empty() ? "" : "\n") << "[servo." << table << "]\n";
+      section = table;
+      toml << name << " = "
+           << (value.kind == SettingValue::Kind::Number ? toml::floatText(value.number)
+               : value.kind == SettingValue::Kind::Flag ? std::string(value.flag ? "true" : "false")
+                                                        : "\"" + value.name + "\"")
+           << "\n";
+    }
+  }
   toml.close();
   if (!toml)
     writeFailed(folder + "/sequence.toml");

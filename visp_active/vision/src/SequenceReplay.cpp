@@ -51,6 +51,12 @@ void append(std::vector<double> &dst, const vpColVector &v, unsigned int size)
 std::string row(unsigned int k) { return std::to_string(k + 1); }
 } // namespace
 
+SequenceReplay::SequenceReplay(const Sequence &sequence, ControlLaw law, DepthSource depth,
+                               const DetectorSettings &detector, bool searchWindow)
+  : SequenceReplay(sequence, sequence.servo.value_or(ServoSettings()), law, depth, detector, searchWindow)
+{
+}
+
 SequenceReplay::SequenceReplay(const Sequence &sequence, const ServoSettings &settings, ControlLaw law,
                                DepthSource depth, const DetectorSettings &detector, bool searchWindow)
   : m_sequence(validated(sequence)),

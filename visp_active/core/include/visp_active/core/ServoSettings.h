@@ -5,6 +5,8 @@
 #pragma once
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <visp_active/core/ActivationCriterion.h>
 #include <visp_active/core/CameraSettings.h>
@@ -26,6 +28,15 @@ enum class ExcitationMode {
 std::string excitationModeName(ExcitationMode mode);
 /*! Inverse of excitationModeName; throws std::invalid_argument listing the valid names. */
 ExcitationMode excitationModeFromName(const std::string &name);
+
+/*! A setting's value as data/paper.toml writes it: a number, a flag or a mode's name. */
+struct SettingValue {
+  /*! Which of the three it is. */
+  enum class Kind { Number, Flag, Name } kind = Kind::Number;
+  double number = 0; //!< Kind::Number
+  bool flag = false; //!< Kind::Flag
+  std::string name;  //!< Kind::Name: "bounded", "excitation", ...
+};
 
 /*!
   \struct ServoSettings
@@ -123,5 +134,15 @@ struct ServoSettings {
 
   /*! Throws std::invalid_argument naming the TOML key of the first value out of range. */
   void validate() const;
+
+  /*! The keys of data/paper.toml the servo's behaviour depends on, but for its image (camera.*) and
+      its period (simulation.dt), which a recording's header holds: each with its value, in the
+      file's order ("observer.alpha", 500, ...). What a recording carries ([servo]) so that a replay
+      runs the servo that ran. */
+  std::vector<std::pair<std::string, SettingValue>> keyValues() const;
+  /*! Sets the setting of \p key (one of keyValues()'s) to \p value. Throws std::invalid_argument
+      naming the key for another key, a value of another kind or an unknown mode name; the range is
+      validate()'s to check. */
+  void setKey(const std::string &key, const SettingValue &value);
 };
 } // namespace visp_active

@@ -5,12 +5,15 @@
 */
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <visp3/core/vpColVector.h>
 #include <visp3/core/vpHomogeneousMatrix.h>
 #include <visp3/core/vpMatrix.h>
+
+#include <visp_active/core/ServoSettings.h>
 
 namespace visp_active
 {
@@ -43,6 +46,10 @@ struct Sequence {
   double rate = 0;            //!< camera.rate: frames per second, 0 for one at every control period
   double latency = 0;         //!< camera.latency (s): a frame's arrival when frames.csv gives none is stamp + this
   double dt = 1e-3;           //!< control.dt: the nominal control period (s), ServoSettings::dt
+  /*! [servo]: the settings the servo ran with (data/paper.toml's keys and units, ServoSettings::keyValues()),
+      which a replay runs unless given others; its dt and camera are the header's. Empty for a
+      recording that does not carry them (the replay then takes the defaults or what it is given). */
+  std::optional<ServoSettings> servo;
   vpMatrix points;            //!< target.points: N x 3, the target's points in its frame (m)
   vpColVector desiredFeatures; //!< desired.features: s* (2N, normalized: x, y per point)
   vpColVector desiredDepths;  //!< desired.depths: chi* (N, 1/m; inverse depths), empty when not known

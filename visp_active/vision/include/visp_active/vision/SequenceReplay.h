@@ -59,11 +59,12 @@ struct ReplayLog {
   recorded twist and period. The servo's commands are logged, not executed: the twists are the
   recording's (open loop).
 
-  So a sequence recorded from CaseSimulation replays to the same estimates and commands as its
-  closed loop, to the rounding of the pixel coordinates (frames.csv), with these differences: the
-  robot's motion limits are not in the format, and a replay has none (the servo's own bounds,
-  control.max_translation_speed and max_rotation_speed, apply): the estimates, the phases and the
-  activation are the same, the commands differ where an arm's limits bounded them. The settings'
+  So a sequence recorded from CaseSimulation replays, with the settings it carries
+  (Sequence::servo), to the same estimates and commands as its closed loop, to the rounding of the
+  pixel coordinates (frames.csv), with this difference: the robot's motion limits are not in the
+  format, and a replay has none (the servo's own bounds, control.max_translation_speed and
+  max_rotation_speed, apply): the estimates, the phases and the activation are the same, the
+  commands differ where an arm's limits bounded them. The settings'
   dt is the sequence's control.dt. Frames exposed after the servo declared the target lost are not
   searched, as CaseSimulation takes none then.
 
@@ -85,6 +86,11 @@ public:
   SequenceReplay(const Sequence &sequence, const ServoSettings &settings, ControlLaw law = ControlLaw::Active,
                  DepthSource depth = DepthSource::Observer, const DetectorSettings &detector = DetectorSettings(),
                  bool searchWindow = true);
+  /*! With the settings the servo ran with, Sequence::servo (the defaults of data/paper.toml for a
+      recording that does not carry them): the replay of what ran. */
+  explicit SequenceReplay(const Sequence &sequence, ControlLaw law = ControlLaw::Active,
+                          DepthSource depth = DepthSource::Observer, const DetectorSettings &detector = DetectorSettings(),
+                          bool searchWindow = true);
 
   /*! Replays one control period; false once every period is done. Throws std::invalid_argument
       naming the row of frames.csv whose image cannot be read or that the servo refuses (a frame
