@@ -190,6 +190,8 @@ def _run_bench(args) -> int:
 
 
 def _run_paper(args) -> int:
+    from .analysis.text import NEVER
+
     try:
         exp = PaperExperiment.from_config(args.config, initial_pose=args.initial_pose, mode=args.mode,
                                           camera_rate=args.camera_rate, robot=args.robot)
@@ -221,12 +223,13 @@ def _run_paper(args) -> int:
     columns = [("case", 12, None), ("nu_final/nu0", 13, ".2e"), ("t_nu_1pct", 10, ".3f"), ("z_final", 10, ".2e"),
                ("t_z_10pct", 10, ".3f"), ("t_switch", 9, ".3f"), ("v_max", 9, ".3g"), ("w_max", 9, ".3g")]
     print(" ".join(f"{name:<{w}}" if fmt is None else f"{name:>{w}}" for name, w, fmt in columns) + "  status")
-    cell = lambda x, spec, w: f"{'-' if x is None else format(x, spec):>{w}}"  # noqa: E731
+    times = {"t_nu_1pct", "t_z_10pct", "t_switch"}  # None: never reached; the others: not measured
+    cell = lambda x, name, spec, w: f"{(NEVER if name in times else '-') if x is None else format(x, spec):>{w}}"  # noqa: E731
     for key, m in metrics.items():
         ratio = m["nu_final"] / m["nu0"] if m["nu_final"] is not None and m["nu0"] else None
         values = [ratio, m["t_nu_1pct"], m["z_final"], m["t_z_10pct"], m["t_switch"], m["v_max"], m["w_max"]]
         status = m["status"] + ("" if m["converged"] or m["status"] != "completed" else ", not converged")
-        print(" ".join([f"{key + ' ' + m['name']:<12}"] + [cell(v, fmt, w) for v, (_, w, fmt) in zip(values, columns[1:])])
+        print(" ".join([f"{key + ' ' + m['name']:<12}"] + [cell(v, name, fmt, w) for v, (name, w, fmt) in zip(values, columns[1:])])
               + f"  {status}")
     say(f"simulated {len(metrics)} cases in {wall:.2f} s; wrote {', '.join(str(p) for p in paths.values())}"
         f"{recorded}", sys.stdout)
@@ -342,6 +345,8 @@ def _run_compare(args) -> int:
     print(f"{'case':<12}{'metric':<14}{'pairs':>6}  {'median B/A [95 %]':<28}{'B lower':>8}{'B higher':>9}"
           f"{'equal':>6}{'sign p':>9}")
     for case, d in s["per_case"].items():
+        if case in comparison.identical:
+            continue
         for m in (m for m in HEADLINE if m in d["metrics"]):
             doc = d["metrics"][m]
             print(f"{case + ' ' + d['name']:<12}{m:<14}{doc['pairs']:>6}  {interval_text(doc['ratio']):<28}"
@@ -349,6 +354,8 @@ def _run_compare(args) -> int:
         c = d["converged"]
         print(f"{'':<12}{'converged':<14}A {converged_text(c, 'a')}, B {converged_text(c, 'b')}; A only {c['a_only']}, "
               f"B only {c['b_only']}; p {p_text(c['sign_test_p'])}")
+    if comparison.identical:
+        print(comparison.identical_text())
     say(f"times never reached count as the duration; every metric in compare.json; wrote "
         f"{', '.join(str(p) for p in paths.values())}", sys.stdout)
     return 0

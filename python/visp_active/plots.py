@@ -68,8 +68,9 @@ def decimated(t: np.ndarray, y: np.ndarray, columns: int = 1000) -> tuple[np.nda
 
 @drawing
 def fig1(results: dict[int, CaseResult], path=None):
-    """(a) nu(t), (b) |z(t)|; cases in blue, red, green, black; the switch (4)->(3) dashed blue. A
-    saved figure draws each line decimated (see decimated) to what its 840 pixels can show."""
+    """(a) nu(t), (b) |z(t)|; cases in blue, red, green, black; case 1 leaving law (4) dashed blue
+    (the alignment phase follows, then (3)). A saved figure draws each line decimated (see
+    decimated) to what its 840 pixels can show."""
     # Fixed margins: a layout engine measures every tick label of both panels (0.4 s) to find the same.
     fig = new_figure(path, figsize=(7, 6))
     fig.subplots_adjust(left=0.12, right=0.97, bottom=0.08, top=0.95, hspace=0.22)

@@ -10,6 +10,7 @@ from figure_check import clipped_text, overlapping_text, small_text
 from report_check import check_report, open_in_browser, shows
 from visp_active import Comparison, ConfigError, Study, StudySpec
 from visp_active import _io
+from visp_active.analysis.report import SCREEN_PX
 from visp_active.cli import main
 
 BOX = {"low": [-0.05, -0.05, 0.55, -20, -20, -45], "high": [0.05, 0.05, 0.8, 20, 20, 45]}
@@ -135,6 +136,21 @@ def test_a_partial_side_is_matched_on_the_scenarios_done_in_both(studies, tmp_pa
     assert "2 of 4 scenarios done in both" in (tmp_path / "c" / "report.html").read_text()
 
 
+def test_the_cases_the_setting_does_not_touch_are_one_line(studies, tmp_path, capsys):
+    """active.orbit_speed is read by case 1 alone (the active law): case 2 is B = A in every pair,
+    folded into one line in the console and the report; case 1 keeps its rows."""
+    root, _, _ = studies
+    assert main(["compare", str(root / "a"), str(root / "b"), "--out", str(tmp_path / "c")]) == 0
+    out = capsys.readouterr().out.splitlines()
+    folded = [line for line in out if "B = A in every pair" in line]
+    assert folded == ["case 2 observer: B = A in every pair (4 pairs), every metric and the convergence"], out
+    assert [line.split()[0] for line in out[2:] if line[:1].isdigit()] == ["1"] * 4, "case 1's rows alone (4 metrics)"
+    page = check_report(tmp_path / "c" / "report.html")
+    paired = page.tables[3]
+    assert {row[0] for row in paired[1:]} == {"1 active"}
+    assert folded[0] in (tmp_path / "c" / "report.html").read_text()
+
+
 def test_the_cases_of_both_are_compared(studies):
     _, a, _ = studies
     b = Study.from_spec(_spec(0.6, cases=[1])).run(workers=1)  # in memory, case 1 alone
@@ -241,5 +257,6 @@ def test_the_report_is_well_formed_and_self_contained_and_opens_in_a_browser(com
     dom, screenshot = open_in_browser(compared / "report.html", tmp_path)
     assert dom.sections == page.sections and [len(t) for t in dom.tables] == [len(t) for t in page.tables]
     assert shows(screenshot, page.images[0]), "the browser drew the figure"
+    assert page.images[0].shape[1] >= SCREEN_PX, "rendered for a screen (compare.png stays one column wide)"
     text = (compared / "report.html").read_text()
     assert "active.orbit_speed" in text and "median B / A [95 %]" in text

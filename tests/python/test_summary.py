@@ -15,6 +15,7 @@ from figure_check import clipped_text, overlapping_text, small_text
 from report_check import check_report, open_in_browser, shows
 from visp_active import ConfigError, PaperExperiment, Study, StudySpec, bench
 from visp_active.analysis import figures, stats, summary
+from visp_active.analysis.report import SCREEN_PX
 from visp_active.analysis.claims import claim_lines
 from visp_active.cli import main
 from visp_active.studies.journal import read_journal
@@ -275,7 +276,9 @@ def test_report_holds_the_outcomes_claims_figure_and_failures_and_opens_in_a_bro
     assert [(int(r[0]), int(r[1]), r[2]) for r in failures[1:]] == failed
     figure, = page.images
     png = np.asarray(Image.open(out / "summary.png").convert("RGBA"))
-    assert np.array_equal(figure, png), "the report embeds summary.png"
+    # summary.png's drawing, rendered for a screen: at least SCREEN_PX wide, the same proportions
+    assert figure.shape[1] >= SCREEN_PX and png.shape[1] < SCREEN_PX
+    assert figure.shape[0] / figure.shape[1] == pytest.approx(png.shape[0] / png.shape[1], abs=2 / png.shape[1])
     dom, screenshot = open_in_browser(out / "report.html", tmp_path)
     assert dom.sections == page.sections and dom.title == page.title
     assert [len(t) for t in dom.tables] == [len(t) for t in page.tables], "the browser read every row"

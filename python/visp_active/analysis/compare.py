@@ -26,7 +26,7 @@ from ..studies.journal import StudyRecords, load_records
 from ..studies.spec import StudySpec
 from ..studies.table import STRICT, results_frame
 from . import report, stats
-from .text import fraction_text
+from .text import estimate_text, fraction_text
 
 __all__ = ["Comparison", "check_comparable", "run_settings"]
 
@@ -258,14 +258,32 @@ class Comparison:
             _io.write_text(tmp / "compare.json", json.dumps({**self.summary, "by": by}, indent=1) + "\n")
             with _io.atomic_path(tmp / "compare.parquet") as parquet:
                 self.table.to_parquet(parquet, index=False)
-            self.plot(tmp / "compare.png", by)
-            report.write(tmp / "report.html", self.report(tmp / "compare.png"))
+            fig = self.plot(tmp / "compare.png", by)
+            report.write(tmp / "report.html", self.report(fig))
             published = target.publish("compare")
         return {name: published / name for name in FILES}
 
-    def report(self, figure: str | Path) -> str:
+    @property
+    def identical(self) -> list[str]:
+        """The cases where B = A in every pair, for every metric and the convergence (a setting the
+        case does not read): the console and the report fold them into one line."""
+        return [c for c, d in self.summary["per_case"].items()
+                if d["pairs"] and all(doc["equal"] == doc["pairs"] for doc in d["metrics"].values())
+                and d["converged"]["a_only"] == d["converged"]["b_only"] == 0]
+
+    def identical_text(self) -> str:
+        """The one line of the identical cases ("" when none)."""
+        cases = self.identical
+        if not cases:
+            return ""
+        d = self.summary["per_case"]
+        names = ", ".join(f"{c} {d[c]['name']}" for c in cases)
+        return (f"case{'s' if len(cases) > 1 else ''} {names}: B = A in every pair "
+                f"({', '.join(str(d[c]['pairs']) for c in cases)} pairs), every metric and the convergence")
+
+    def report(self, figure) -> str:
         """report.html's text: both specs and what differs, the matching, the converged
-        fractions, the paired metrics with their intervals, and the figure (a PNG file)."""
+        fractions, the paired metrics with their intervals, and the figure (plot()'s Figure)."""
         s, names = self.summary, self.names
         studies = report.table(
             [[side.upper(), names[j], s[side]["spec_hash"][:16], s[side]["done"]] for j, side in enumerate("ab")],
@@ -276,13 +294,17 @@ class Comparison:
                                    converged_text(d["converged"], "b"), d["converged"]["a_only"], d["converged"]["b_only"],
                                    p_text(d["converged"]["sign_test_p"])] for c, d in s["per_case"].items()],
                                  ["case", "pairs", "A converged", "B converged", "A only", "B only", "p"])
-        rows = []
+        rows, identical = [], self.identical
         for c, d in s["per_case"].items():
+            if c in identical:
+                continue
             for m, doc in d["metrics"].items():
                 rows.append([f"{c} {d['name']}", m, doc["pairs"], interval_text(doc["ratio"]), interval_text(doc["difference"]),
                              doc["b_lower"], doc["b_higher"], doc["equal"], p_text(doc["sign_test_p"])])
         paired = report.table(rows, ["case", "metric", "pairs", "median B / A [95 %]", "median B - A [95 %]",
                                      "B lower", "B higher", "equal", "sign test p"])
+        if identical:
+            paired += report.paragraph(self.identical_text())
         means = "; ".join(f"{k}: {v}" for k, v in s["means"].items())
         return report.page(f"Comparison: {names[1]} against {names[0]}", [
             report.section("Studies", studies, report.paragraph(
@@ -344,11 +366,9 @@ def converged_text(doc: dict, side: str) -> str:
 
 
 def interval_text(doc: dict) -> str:
-    """A paired ratio's median [its interval], to 4 digits."""
-    if doc["median"] is None:
-        return "-"
-    low, high = doc["median_ci"]
-    return f"{doc['median']:.4g} [{low:.4g}, {high:.4g}]"  # 4 digits: ratios near 1 differ in the third
+    """A paired ratio's median [its interval] as every estimate is written (estimate_text), to 4
+    significant digits: ratios near 1 differ in the third."""
+    return estimate_text(doc["median"], doc["median_ci"], digits=4)
 
 
 def p_text(p: float | None) -> str:

@@ -7,12 +7,15 @@ import base64
 import html
 import io
 import json
+import math
 from pathlib import Path
 from typing import Any, Iterable, Sequence
 
 from .. import _io
 
-__all__ = ["page", "section", "paragraph", "table", "figure", "preformatted", "write"]
+__all__ = ["page", "section", "paragraph", "table", "figure", "preformatted", "write", "SCREEN_PX"]
+
+SCREEN_PX = 1600  # the width of a report's figures, pixels: a screen's, not a paper column's
 
 _STYLE = """
 body { font-family: sans-serif; margin: 2em auto; max-width: 70em; color: #222; }
@@ -51,19 +54,16 @@ def table(rows: Iterable[Sequence[Any]], header: Sequence[str]) -> str:
     return f"<table>\n<thead>{head}</thead>\n<tbody>\n{body}</tbody>\n</table>"
 
 
-def figure(fig_or_png: Any, alt: str) -> str:
-    """A matplotlib Figure, or PNG bytes, or a PNG file's path, embedded as data (base64)."""
-    if isinstance(fig_or_png, (str, Path)):
-        data = Path(fig_or_png).read_bytes()
-    elif isinstance(fig_or_png, (bytes, bytearray)):
-        data = bytes(fig_or_png)
-    else:
-        buffer = io.BytesIO()
-        fig_or_png.savefig(buffer, format="png", dpi=110)
-        data = buffer.getvalue()
-    if not data.startswith(b"\x89PNG\r\n\x1a\n"):
-        raise ValueError(f"figure {alt!r}: not PNG data")
-    encoded = base64.b64encode(data).decode("ascii")
+def figure(fig: Any, alt: str) -> str:
+    """A matplotlib Figure embedded as PNG data (base64), rendered SCREEN_PX wide at least: the
+    figures are drawn at a paper column's size (summary.png, compare.png: 3.5 in at 200 dpi, 700
+    pixels), which a lab meeting's screen would show blurred."""
+    from ..plots import FIGURE_LOCK
+
+    buffer = io.BytesIO()
+    with FIGURE_LOCK:  # the one lock of every figure: matplotlib is not thread-safe
+        fig.savefig(buffer, format="png", dpi=math.ceil(SCREEN_PX / fig.get_figwidth()))
+    encoded = base64.b64encode(buffer.getvalue()).decode("ascii")
     return f'<figure><img alt="{_text(alt)}" src="data:image/png;base64,{encoded}"></figure>'
 
 

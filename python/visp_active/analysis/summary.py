@@ -203,11 +203,11 @@ def write_summary(out: Path, spec: StudySpec | None = None, records: dict[int, d
 
             with FIGURE_LOCK:
                 finish_figure(fig, out / f"summary.{extra}", dpi=DPI)
-    report.write(out / "report.html", report_page(out, spec, records, doc, (out / "summary.png").read_bytes(), by))
+    report.write(out / "report.html", report_page(out, spec, records, doc, fig, by))
     return doc
 
 
-def report_page(out: Path, spec: StudySpec, records: dict[int, dict], doc: dict, png: bytes,
+def report_page(out: Path, spec: StudySpec, records: dict[int, dict], doc: dict, fig,
                 by: str | None = None) -> str:
     """report.html: the outcome table with its intervals, the paired ratios, the claims (when the
     summary has them), the figure, each failed scenario's index, case, status and message, and the
@@ -238,7 +238,7 @@ def report_page(out: Path, spec: StudySpec, records: dict[int, dict], doc: dict,
         sections.append(report.section("Claims", report.table(
             rows, ["claim", "what", "met [95 %]", "evaluable", "scenarios not meeting it", "not evaluable"])))
     alt = f"ECDFs of t_nu_1pct and z_final and the converged fractions, {'by ' + by if by else 'per case'}"
-    sections.append(report.section("Figure", report.figure(png, alt)))
+    sections.append(report.section("Figure", report.figure(fig, alt)))
     failed = [[i, int(case), m["status"], m["message"]] for i, r in sorted(records.items())
               for case, m in sorted(r["cases"].items()) if m["status"] != "completed"]
     sections.append(report.section(

@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import math
 
-__all__ = ["aligned", "estimate_text", "fraction_text"]
+__all__ = ["NEVER", "aligned", "estimate_text", "fraction_text"]
+
+NEVER = "never"  # a time a run never reached, in the console and the reports (null in the JSON files)
 
 
 def fraction_text(p: float | None, ci) -> str:
@@ -13,17 +15,17 @@ def fraction_text(p: float | None, ci) -> str:
     return f"{100 * p:.1f}% [{100 * ci[0]:.1f}, {100 * ci[1]:.1f}]"
 
 
-def estimate_text(x: float | None, ci) -> str:
-    """x [low, high]: x to 3 significant digits and its interval to the same decimals; a small or
-    large x with its power of ten written once ("1.17 [0.89, 1.63]e-04")."""
+def estimate_text(x: float | None, ci, digits: int = 3) -> str:
+    """x [low, high]: x to ``digits`` significant digits and its interval to the same decimals; a
+    small or large x with its power of ten written once ("1.17 [0.89, 1.63]e-04")."""
     if x is None:
         return "-"
     if x == 0:
-        return f"0 [{ci[0]:.3g}, {ci[1]:.3g}]"
+        return f"0 [{ci[0]:.{digits}g}, {ci[1]:.{digits}g}]"
     e = math.floor(math.log10(abs(x)))
     scaled = not 1e-2 <= abs(x) < 1e3
     scale = 10.0 ** e if scaled else 1.0
-    decimals = max(0, 2 - math.floor(math.log10(abs(x) / scale)))
+    decimals = max(0, digits - 1 - math.floor(math.log10(abs(x) / scale)))
     low, mid, high = (f"{v / scale:.{decimals}f}" for v in (ci[0], x, ci[1]))
     return f"{mid} [{low}, {high}]" + (f"e{e:+03d}" if scaled else "")
 
