@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 
 #include <visp3/core/vpPoint.h>
 #include <visp3/visual_features/vpFeatureBuilder.h>
@@ -16,6 +17,32 @@ namespace
 {
 /*! s* and chi* of the default scenario. */
 void desired(const Scenario &sc, vpColVector &sStar, vpColVector &chiStar) { sc.project(sc.cdMo, sStar, chiStar); }
+
+/*! A user's closed loop of case 1: the default scenario's servo and the free camera at its initial
+    pose; the loop measures (s, chi) and steps the camera by dt at the servo's command. */
+struct CaseOneLoop {
+  Scenario sc;
+  vpColVector sStar, chiStar, s, chi;
+  std::unique_ptr<ActiveServo> servo;
+  FreeCamera camera{sc.cMo};
+  CaseOneLoop()
+  {
+    desired(sc, sStar, chiStar);
+    servo = std::make_unique<ActiveServo>(sStar, chiStar, ControlLaw::Active, DepthSource::Observer, sc);
+  }
+  /*! The exact features at the camera's pose, into s (and chi). */
+  const vpColVector &measure()
+  {
+    sc.project(camera.cMo(), s, chi);
+    return s;
+  }
+  /*! The camera moved by dt, then given the servo's command. */
+  void move()
+  {
+    camera.move(sc.dt);
+    camera.setVelocity(servo->command());
+  }
+};
 } // namespace
 
 TEST(ActiveServo, DrivenByHandItGivesCaseSimulationsRunBitForBit)
@@ -111,24 +138,21 @@ TEST(ActiveServo, ACameraWarmingUpBeforeItsFirstFrameIsWaitedForThenServoed)
 {
   // 0.5 s of update(u) before the first frame (a camera warming up): the servo brakes and waits;
   // then a frame every period on the same clock, and the run converges as without the wait.
-  Scenario sc;
-  vpColVector sStar, chiStar, s, chi;
-  desired(sc, sStar, chiStar);
-  ActiveServo servo(sStar, chiStar, ControlLaw::Active, DepthSource::Observer, sc);
-  FreeCamera camera(sc.cMo);
+  CaseOneLoop loop;
+  const Scenario &sc = loop.sc;
+  const vpColVector &sStar = loop.sStar, &chiStar = loop.chiStar;
+  ActiveServo &servo = *loop.servo;
   const unsigned int warmUp = 500, steps = warmUp + 10000;
   double nu0 = 0;
   for (unsigned int k = 0; k < steps; ++k) {
     if (k < warmUp) {
-      servo.update(camera.velocity());
+      servo.update(loop.camera.velocity());
       ASSERT_EQ(servo.status(), ServoStatus::Braking) << "period " << k << ": waiting, not lost";
     } else {
-      sc.project(camera.cMo(), s, chi);
-      servo.update(s, k * sc.dt, camera.velocity());
+      servo.update(loop.measure(), k * sc.dt, loop.camera.velocity());
       nu0 = k == warmUp ? servo.nu() : nu0;
     }
-    camera.move(sc.dt);
-    camera.setVelocity(servo.command());
+    loop.move();
   }
   EXPECT_EQ(servo.status(), ServoStatus::Ok) << servo.message();
   // converged as simulation.converged_tolerance says of a run (nu_final <= 0.005 nu0)
@@ -152,26 +176,23 @@ namespace
     loop's time of period k from \p clock (s). Returns nu and chi_hat at every period (5 values). */
 template <class Clock> std::vector<double> callersLoop(Clock clock, double rate, unsigned int delay, unsigned int steps)
 {
-  Scenario sc;
-  vpColVector sStar, chiStar, s, chi;
-  desired(sc, sStar, chiStar);
-  ActiveServo servo(sStar, chiStar, ControlLaw::Active, DepthSource::Observer, sc);
+  CaseOneLoop loop;
+  ActiveServo &servo = *loop.servo;
   servo.setMeasurementPeriod(1 / rate);
-  FreeCamera camera(sc.cMo);
   std::vector<vpColVector> frames(steps); // the features as exposed at each period
   std::vector<double> out;
-  auto exposed = [&](unsigned int k) { return std::floor(k * sc.dt * rate + 1e-9) > std::floor((k - 1.0) * sc.dt * rate + 1e-9); };
+  const double dt = loop.sc.dt;
+  auto exposed = [&](unsigned int k) { return std::floor(k * dt * rate + 1e-9) > std::floor((k - 1.0) * dt * rate + 1e-9); };
   for (unsigned int k = 0; k < steps; ++k) {
-    sc.project(camera.cMo(), frames[k], chi);
+    frames[k] = loop.measure();
     if (k >= delay && exposed(k - delay))
-      servo.updateAt(clock(k), frames[k - delay], clock(k - delay), camera.velocity());
+      servo.updateAt(clock(k), frames[k - delay], clock(k - delay), loop.camera.velocity());
     else
-      servo.updateAt(clock(k), camera.velocity());
+      servo.updateAt(clock(k), loop.camera.velocity());
     out.push_back(servo.nu());
     for (unsigned int i = 0; i < 4; ++i)
       out.push_back(servo.chiHat()[i]);
-    camera.move(sc.dt);
-    camera.setVelocity(servo.command());
+    loop.move();
   }
   return out;
 }
@@ -202,22 +223,19 @@ TEST(ActiveServo, ARefusedFirstPeriodOnTheCallersClockCostsNothing)
 {
   // The first frame is refused (a tracker's NaN); the loop goes on with its clock: its next
   // now becomes the origin and every later frame, stamped on the same clock, is accepted.
-  Scenario sc;
-  vpColVector sStar, chiStar, s, chi;
-  desired(sc, sStar, chiStar);
-  ActiveServo servo(sStar, chiStar, ControlLaw::Active, DepthSource::Observer, sc);
-  FreeCamera camera(sc.cMo);
+  CaseOneLoop loop;
+  const Scenario &sc = loop.sc;
+  ActiveServo &servo = *loop.servo;
+  FreeCamera &camera = loop.camera;
   const double start = 1.7e9;
   EXPECT_THROW(servo.updateAt(start, vpColVector(8, NAN), start, camera.velocity()), std::invalid_argument);
   EXPECT_EQ(servo.periods(), 0u);
   double nu0 = 0;
   for (unsigned int k = 1; k <= 10000; ++k) {
-    sc.project(camera.cMo(), s, chi);
     const double now = start + k * sc.dt;
-    ASSERT_NO_THROW(servo.updateAt(now, s, now, camera.velocity())) << "period " << k;
+    ASSERT_NO_THROW(servo.updateAt(now, loop.measure(), now, camera.velocity())) << "period " << k;
     nu0 = k == 1 ? servo.nu() : nu0;
-    camera.move(sc.dt);
-    camera.setVelocity(servo.command());
+    loop.move();
   }
   EXPECT_EQ(servo.origin(), start + sc.dt);
   EXPECT_EQ(servo.time(), start + 10000 * sc.dt);
