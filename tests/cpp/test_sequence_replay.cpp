@@ -167,20 +167,42 @@ TEST(SequenceReplay, AnImageRunAt30HzReplaysItsImagesToTheSameEstimates)
   EXPECT_LT(command, 1e-9);
 }
 
-TEST(SequenceReplay, AnArmsLogGivesItsEstimatesExactlyAndCommandsWithoutItsLimits)
+TEST(SequenceReplay, AnArmsRecordingReplaysToItsCommandsWithTheLimitsItWasGiven)
 {
+  // A Viper 850 run: limits.csv holds the joint-speed and joint-limit rows the servo was given at
+  // each period, so that its replay (from the folder, no settings given) gives the arm's commands;
+  // without them, those of a robot without limits.
   Scenario sc;
   sc.duration = 1;
   sc.robot.kind = RobotKind::Viper850;
   const fs::path dir = freshFolder("test_replay", "viper850");
   auto recorder = std::make_shared<SequenceRecorder>(dir.string(), headerOf(sc, 0));
   CaseSimulation sim(sc, Case::Active, nullptr, nullptr, recorder);
-  const CaseLog &closed = sim.run();
+  std::vector<double> commands; // the servo's, before the arm's own saturation makes them the executed twist
+  bool more = true;
+  while (more) {
+    more = sim.step();
+    commands.insert(commands.end(), sim.servo().command().data, sim.servo().command().data + 6);
+  }
+  const CaseLog &closed = sim.log();
   ASSERT_EQ(closed.status, "completed") << closed.message;
-  SequenceReplay replay(recorder->sequence(), sc);
+  Sequence loaded = Sequence::load(dir.string());
+  ASSERT_EQ(loaded.limits.size(), loaded.periodCount());
+  EXPECT_EQ(loaded.limits[0].rates.getRows(), 6u) << "a row per joint";
+  SequenceReplay replay(loaded);
   const ReplayLog &open = replay.run();
   EXPECT_LT(relativeDifference(open.chiHat, closed.chiHat, 4), 1e-12) << "the observer sees the executed twists";
   EXPECT_EQ(open.phase, closed.phase);
+  // 1e-12 m/s (rad/s): the corners go through pixels (x = (u - u0) / px rounds once)
+  ASSERT_EQ(open.command.size(), commands.size());
+  double worst = 0;
+  for (size_t i = 0; i < commands.size(); ++i)
+    worst = std::max(worst, std::abs(open.command[i] - commands[i]));
+  std::cout << "arm round trip: commands " << worst << " apart at most (m/s, rad/s)\n";
+  EXPECT_LT(worst, 1e-12);
+  loaded.limits.clear();
+  SequenceReplay unbounded(loaded);
+  EXPECT_GT(relativeDifference(unbounded.run().command, commands, 6), 1e-6) << "the limits shape the commands";
 }
 
 TEST(SequenceReplay, RefusesWhatTheSequenceCannotGive)

@@ -121,6 +121,21 @@ def test_a_geometric_run_at_a_camera_rate_is_the_rate_s_run_never_the_every_peri
     assert "detector.decimation" in out and "camera.geometric_rate" not in out.split("does not read")[1].split("\n")[0]
 
 
+def test_a_study_sweeps_the_geometric_rate(tmp_path):
+    """camera.geometric_rate is a key as any other: a grid over it runs each rate's loop (the 30 Hz
+    run's metrics are GeometricSensor(scenario, 30)'s, the 0 one's every period's)."""
+    from visp_active import Study
+
+    spec = {"study": {"scenarios": 1, "seed": 3, "cases": [1]}, "base": {"simulation.duration": 2.0},
+            "vary": {"camera.geometric_rate": {"grid": [0.0, 30.0]}}}
+    records = Study.from_spec(spec).run(out=tmp_path / "s", workers=1).results
+    by_rate = {row["camera.geometric_rate"]: row for _, row in records.iterrows()}
+    sc = load_config({"simulation": {"duration": 2.0}}).scenario
+    for rate in (0.0, 30.0):
+        log = CaseSimulation(sc, Case(1), GeometricSensor(sc, rate)).run()
+        assert by_rate[rate]["nu_final"] == pytest.approx(float(log.nu[-1]), rel=1e-12, abs=0), rate
+
+
 def test_on_the_viper_the_criterion_sees_the_error_the_observer_has():
     """The excitation criterion's indicator is the observer's predicted error: it follows the
     actual fraction of the depth error left, max_i |z_i| / |z_i(0)|, also where the arm's joint

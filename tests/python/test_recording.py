@@ -278,6 +278,34 @@ def test_a_users_bounded_loop_replays_to_its_commands_with_no_config(tmp_path):
     assert np.abs(defaults.command - np.array(commands)).max() > 1e-3, "the defaults are another servo"
 
 
+def test_an_arms_recording_replays_to_its_commands_with_the_limits_it_was_given(tmp_path):
+    """A Viper 850 run records the limits the servo was given at each period (limits.csv):
+    `visp-active replay` gives the servo's commands of the closed loop (not the executed twists,
+    which the arm's own saturation may cut), and without limits.csv other commands."""
+    from visp_active import Case, CaseSimulation, SequenceRecorder
+    from visp_active.recording import recording_header
+
+    sc = load_config({"robot": {"kind": "viper850"}, "simulation": {"duration": 1.0}}).scenario
+    recorder = SequenceRecorder(str(tmp_path / "rec"), recording_header(sc, sc.camera, 0.0))
+    sim, commands = CaseSimulation(sc, Case(1), recorder=recorder), []
+    while True:
+        more = sim.step()
+        commands.append(sim.servo.command.copy())
+        if not more:
+            break
+    assert sim.log.status == "completed"
+    assert len(Sequence.load(tmp_path / "rec").limits) == len(commands), "a row of limits per period"
+    assert main(["replay", str(tmp_path / "rec"), "--out", str(tmp_path / "out")]) == 0
+    import pandas as pd
+
+    replayed = pd.read_csv(tmp_path / "out" / "replay.csv")[[f"cmd_{c}" for c in ("vx", "vy", "vz", "wx", "wy", "wz")]]
+    # 1e-12 m/s (rad/s): the corners go through pixels (x = (u - u0) / px rounds once)
+    assert np.abs(replayed.to_numpy() - np.array(commands)).max() < 1e-12
+    (tmp_path / "rec" / "limits.csv").unlink()
+    unbounded = Sequence.load(tmp_path / "rec").replay()
+    assert np.abs(unbounded.command - np.array(commands)).max() > 1e-6, "the limits shape the commands"
+
+
 def test_from_python_objects_and_arrays(geometric):
     _, rec = geometric
     seq = Sequence.load(rec / "case1")

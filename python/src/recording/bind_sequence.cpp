@@ -61,6 +61,22 @@ void bindSequence(py::module_ &m)
             q.frameImage = std::move(out);
           },
           "frames.csv image: names relative to folder (a list of str); empty for corner frames")
+      .def_property(
+          "limits",
+          [](const Sequence &q) {
+            py::list out;
+            for (const visp_active::MotionLimits &l : q.limits)
+              out.append(py::cast(l));
+            return out;
+          },
+          [](Sequence &q, const py::list &limits) {
+            std::vector<visp_active::MotionLimits> out;
+            out.reserve(limits.size());
+            for (py::handle l : limits)
+              out.push_back(l.cast<visp_active::MotionLimits>());
+            q.limits = std::move(out);
+          },
+          "limits.csv: the robot's MotionLimits the servo was given at each period (a list); empty without")
       .def_readwrite("frame_corners", &Sequence::frameCorners, "frames.csv u_i, v_i (F x 2N pixels)")
       .def_readwrite("period_stamp", &Sequence::periodStamp, "twists.csv stamp (s)")
       .def_readwrite("period", &Sequence::period, "twists.csv period (s)")

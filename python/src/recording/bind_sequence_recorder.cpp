@@ -52,6 +52,8 @@ void bindSequenceRecorder(py::module_ &m)
       .def("image_frame", &SequenceRecorder::imageFrame, py::arg("stamp"),
            py::arg("arrival") = std::numeric_limits<double>::quiet_NaN(), "an image frame written at next_image_name")
       .def("pose", &SequenceRecorder::pose, py::arg("stamp"), py::arg("cMo"), "the true pose at stamp")
+      .def("limits", &SequenceRecorder::limits, py::arg("stamp"), py::arg("limits"),
+           "the robot's MotionLimits given to the servo at the period of stamp (limits.csv), after its period()")
       .def("close", &SequenceRecorder::close, "flushes and closes the files; OSError when one failed")
       .def_property_readonly("sequence", &SequenceRecorder::sequence, "what was recorded so far, in memory (a copy)")
       .def_property_readonly("folder", &SequenceRecorder::folder)

@@ -114,6 +114,29 @@ void Sequence::validate() const
   validatePeriods();
   validateFrames();
   validatePoses();
+  validateLimits();
+}
+
+void Sequence::validateLimits() const
+{
+  if (limits.empty())
+    return;
+  if (limits.size() != periodCount())
+    throw std::invalid_argument("limits.csv: " + std::to_string(limits.size()) + " rows for the " +
+                                std::to_string(periodCount()) + " of twists.csv: one per control period");
+  for (unsigned int r = 0; r < limits.size(); ++r)
+    checkLimitsRow(r, limits[r], limits[0]);
+}
+
+void Sequence::checkLimitsRow(unsigned int r, const MotionLimits &limits, const MotionLimits &first)
+{
+  if (limits.rates.getRows() != first.rates.getRows() || limits.marginRates.getRows() != first.marginRates.getRows())
+    refuse("limits.csv", r, "another number of rates or margins than row 1's: one robot for the recording");
+  try {
+    limits.validate();
+  } catch (const std::invalid_argument &err) {
+    refuse("limits.csv", r, err.what());
+  }
 }
 
 void Sequence::validateHeader() const

@@ -263,6 +263,13 @@ private:
   std::map<std::string, double> m_scale;
 };
 
+// A cell without the white space around it (a column's name, a text cell).
+std::string trimmed(std::string_view s)
+{
+  const auto first = s.find_first_not_of(" \t\r\n\f\v"), last = s.find_last_not_of(" \t\r\n\f\v");
+  return first == std::string_view::npos ? std::string() : std::string(s.substr(first, last - first + 1));
+}
+
 /*! A CSV file of the recording, read: its header names known columns, once each, the required
     ones all there; every row of the header's width; each cell a number but in the text columns.
     The errors name the file and the row (1 for the first under the header). */
@@ -360,11 +367,6 @@ public:
   const std::vector<std::string> &text(const std::string &name) const { return m_text[m_index.at(name)]; }
 
 private:
-  static std::string trimmed(std::string_view s)
-  {
-    const auto first = s.find_first_not_of(" \t\r\n\f\v"), last = s.find_last_not_of(" \t\r\n\f\v");
-    return first == std::string_view::npos ? std::string() : std::string(s.substr(first, last - first + 1));
-  }
   static std::string joined(const std::vector<std::string> &names)
   {
     std::string out;
@@ -512,6 +514,66 @@ void readPoses(const fs::path &folder, const Header &h, Sequence &seq)
   seq.poseStamp = table.column("stamp", h.scale("time"));
   seq.pose = table.columns(pose, {length, length, length, angle, angle, angle});
 }
+
+// limits.csv (optional): its header says how many rates (bound0, bound1, ...) and margins (band0,
+// ...) the robot has, and then which columns each row must hold; values as MotionLimits holds them.
+void readLimits(const fs::path &folder, const Header &h, Sequence &seq)
+{
+  const fs::path path = folder / "limits.csv";
+  std::error_code err;
+  if (!fs::exists(fs::symlink_status(path, err)))
+    return; // optional: a free camera, or a loop that did not record its robot's limits
+  unsigned int m = 0, p = 0;
+  try { // the header row alone (Table reads and checks the whole file below)
+    const std::string text = readRecordingFile(path.string(), kMaxTableBytes, "CSV");
+    const CsvRows header(text.substr(0, text.find('\n')));
+    for (std::size_t c = 0; header.size() && c < header.width(0); ++c) {
+      const std::string name = trimmed(header.cell(0, c));
+      m += name == "bound" + std::to_string(m);
+      p += name == "band" + std::to_string(p);
+    }
+  } catch (const std::invalid_argument &) { // Table names what is wrong with it
+  }
+  static const char *const twist[6] = {"vx", "vy", "vz", "wx", "wy", "wz"};
+  std::vector<std::string> rates, bounds, marginRates, margins, bands, required = {"stamp"};
+  for (unsigned int j = 0; j < m; ++j) {
+    for (const char *c : twist)
+      rates.push_back("rate" + std::to_string(j) + "_" + c);
+    bounds.push_back("bound" + std::to_string(j));
+  }
+  for (unsigned int j = 0; j < p; ++j) {
+    for (const char *c : twist)
+      marginRates.push_back("margin" + std::to_string(j) + "_" + c);
+    margins.push_back("margin" + std::to_string(j));
+    bands.push_back("band" + std::to_string(j));
+  }
+  for (const auto *names : {&rates, &bounds, &marginRates, &margins, &bands})
+    required.insert(required.end(), names->begin(), names->end());
+  const Table table(path.string(), required, {});
+  const vpColVector stamp = table.column("stamp", h.scale("time"));
+  const vpMatrix A = table.columns(rates, std::vector<double>(rates.size(), 1.0)),
+                 b = table.columns(bounds, std::vector<double>(m, 1.0)),
+                 G = table.columns(marginRates, std::vector<double>(marginRates.size(), 1.0)),
+                 margin = table.columns(margins, std::vector<double>(p, 1.0)),
+                 band = table.columns(bands, std::vector<double>(p, 1.0));
+  seq.limits.resize(table.rows());
+  for (unsigned int r = 0; r < table.rows(); ++r) {
+    if (r >= seq.periodCount() || stamp[r] != seq.periodStamp[r])
+      table.refuse(r + 1, "stamp " + exactNumber(stamp[r]) + " s is not the period's of twists.csv row " +
+                              std::to_string(r + 1) + ": one row of limits per control period, in order");
+    MotionLimits &l = seq.limits[r];
+    l.rates.resize(m, 6);
+    l.rateBound.resize(m);
+    l.marginRates.resize(p, 6);
+    l.margins.resize(p);
+    l.bands.resize(p);
+    std::copy(A[r], A[r] + 6 * m, l.rates.data);
+    std::copy(b[r], b[r] + m, l.rateBound.data);
+    std::copy(G[r], G[r] + 6 * p, l.marginRates.data);
+    std::copy(margin[r], margin[r] + p, l.margins.data);
+    std::copy(band[r], band[r] + p, l.bands.data);
+  }
+}
 } // namespace
 
 Sequence Sequence::load(const std::string &where)
@@ -531,6 +593,7 @@ Sequence Sequence::load(const std::string &where)
   readTwists(folder, header, seq);
   readFrames(folder, header, seq);
   readPoses(folder, header, seq);
+  readLimits(folder, header, seq);
   try {
     seq.validate();
   } catch (const std::invalid_argument &e) { // "twists.csv row 7: ...": the file in the folder
@@ -571,6 +634,8 @@ void Sequence::save(const std::string &where) const
   }
   for (unsigned int k = 0; k < poseCount(); ++k)
     out.poseRow(poseStamp[k], pose[k]);
+  for (unsigned int k = 0; k < limits.size(); ++k)
+    out.limits(periodStamp[k], limits[k]);
   out.close();
 }
 } // namespace visp_active

@@ -18,7 +18,8 @@ namespace visp_active
 {
 namespace
 {
-const char *const kFramesFile = "frames.csv", *const kTwistsFile = "twists.csv", *const kPosesFile = "poses.csv";
+const char *const kFramesFile = "frames.csv", *const kTwistsFile = "twists.csv", *const kPosesFile = "poses.csv",
+                 *const kLimitsFile = "limits.csv";
 
 /*! The error of a write that failed: the errno the failing call left (EIO when none), and the
     file's path as its what_arg (the bindings make it the OSError's filename). */
@@ -280,14 +281,54 @@ void SequenceRecorder::poseRow(double stamp, const double *pose)
   append(m_pose, pose, 6);
 }
 
+void SequenceRecorder::limits(double stamp, const MotionLimits &limits)
+{
+  require(m_frames, "limits");
+  const unsigned int r = static_cast<unsigned int>(m_limits.size());
+  refusedAtTheCall("limits", [&] {
+    if (r >= m_periodStamp.size() || stamp != m_periodStamp[r])
+      throw std::invalid_argument(std::string("limits.csv row ") + std::to_string(r + 1) + ": stamp " +
+                                  exactNumber(stamp) + " s is not the next period's (twists.csv row " +
+                                  std::to_string(r + 1) +
+                                  (r < m_periodStamp.size() ? ", " + exactNumber(m_periodStamp[r]) + " s)" : ", not recorded yet)"));
+    Sequence::checkLimitsRow(r, limits, r ? m_limits.front() : limits);
+  });
+  const unsigned int m = limits.rates.getRows(), p = limits.marginRates.getRows();
+  if (r == 0) { // the header row: a rate row and its bound per rate, a margin's rate row, margin and band per margin
+    openFile(m_limitsFile, m_folder + "/" + kLimitsFile);
+    m_limitsFile << "stamp";
+    for (unsigned int j = 0; j < m; ++j)
+      for (const char *c : {"vx", "vy", "vz", "wx", "wy", "wz"})
+        m_limitsFile << ",rate" << j << "_" << c;
+    for (unsigned int j = 0; j < m; ++j)
+      m_limitsFile << ",bound" << j;
+    for (unsigned int j = 0; j < p; ++j)
+      for (const char *c : {"vx", "vy", "vz", "wx", "wy", "wz"})
+        m_limitsFile << ",margin" << j << "_" << c;
+    for (unsigned int j = 0; j < p; ++j)
+      m_limitsFile << ",margin" << j << ",band" << j;
+    m_limitsFile << "\n";
+  }
+  std::vector<double> row = {stamp};
+  row.insert(row.end(), limits.rates.data, limits.rates.data + 6 * m);
+  row.insert(row.end(), limits.rateBound.data, limits.rateBound.data + m);
+  row.insert(row.end(), limits.marginRates.data, limits.marginRates.data + 6 * p);
+  for (unsigned int j = 0; j < p; ++j) {
+    row.push_back(limits.margins[j]);
+    row.push_back(limits.bands[j]);
+  }
+  writeRow(m_limitsFile, kLimitsFile, row.data(), static_cast<unsigned int>(row.size()));
+  m_limits.push_back(limits);
+}
+
 void SequenceRecorder::close()
 {
   if (!m_open)
     return;
   m_open = false;
-  const char *names[3] = {kFramesFile, kTwistsFile, kPosesFile};
-  std::ofstream *files[3] = {&m_framesFile, &m_twistsFile, &m_posesFile};
-  for (unsigned int f = 0; f < 3; ++f) {
+  const char *names[4] = {kFramesFile, kTwistsFile, kPosesFile, kLimitsFile};
+  std::ofstream *files[4] = {&m_framesFile, &m_twistsFile, &m_posesFile, &m_limitsFile};
+  for (unsigned int f = 0; f < 4; ++f) {
     if (!files[f]->is_open())
       continue;
     errno = 0;
@@ -317,6 +358,7 @@ Sequence SequenceRecorder::sequence() const
   s.twist = rows(m_twist, 6);
   s.poseStamp = column(m_poseStamp);
   s.pose = rows(m_pose, 6);
+  s.limits = m_limits;
   return s;
 }
 } // namespace visp_active

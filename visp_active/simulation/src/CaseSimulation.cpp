@@ -248,7 +248,7 @@ bool CaseSimulation::step()
   const bool fresh = sense(t, stamp);
   const vpColVector &u = m_robot->velocity(); // the twist executed over this period (changes in advance())
   recordPeriod(t, u);
-  control(fresh, stamp, u);
+  control(t, fresh, stamp, u);
   const double nu = account(t, fresh, u);
   if (ended(t, nu, u))
     return false;
@@ -316,11 +316,14 @@ void CaseSimulation::recordPeriod(double t, const vpColVector &u)
     m_recorder->pose(t, m_cMoSeen);
 }
 
-void CaseSimulation::control(bool fresh, double stamp, const vpColVector &u)
+void CaseSimulation::control(double t, bool fresh, double stamp, const vpColVector &u)
 {
   m_servo.setTrueDepths(m_chi);
-  if (m_robot->motionLimits(m_limits))
+  if (m_robot->motionLimits(m_limits)) {
     m_servo.setMotionLimits(m_limits);
+    if (m_recorder)
+      m_recorder->limits(t, m_limits); // after the period's row: what a replay gives the servo
+  }
   if (fresh)
     m_servo.update(m_measured, stamp, u, m_period);
   else

@@ -160,6 +160,8 @@ bool SequenceReplay::step()
   if (q.poseCount() > 0 && m_nextPose > 0 && std::all_of(m_chi.data, m_chi.data + m_chi.size(),
                                                          [](double c) { return std::isfinite(c); }))
     m_servo.setTrueDepths(m_chi);
+  if (!q.limits.empty()) // the robot's limits the servo was given at this period
+    m_servo.setMotionLimits(q.limits[m_k]);
   for (unsigned int j = 0; j < 6; ++j)
     m_u[j] = q.twist[m_k][j];
   if (fresh) {

@@ -13,6 +13,7 @@
 #include <visp3/core/vpHomogeneousMatrix.h>
 #include <visp3/core/vpMatrix.h>
 
+#include <visp_active/core/MotionLimits.h>
 #include <visp_active/core/ServoSettings.h>
 
 namespace visp_active
@@ -63,6 +64,10 @@ struct Sequence {
   vpMatrix twist;             //!< twists.csv vx ... wz: the executed twist (m/s, rad/s), one period a row (K x 6)
   vpColVector poseStamp;      //!< poses.csv stamp (s)
   vpMatrix pose;              //!< poses.csv tx ... rz: the true cMo as (t, theta-u) in m and rad, one a row (P x 6)
+  /*! limits.csv: the robot's limits the servo was given at each period (ActiveServo::setMotionLimits),
+      one per twists.csv row, in the units MotionLimits holds them; empty when the recording has
+      none (a free camera, or a loop that did not record them). */
+  std::vector<MotionLimits> limits;
 
   /*! N, the number of points. */
   unsigned int pointCount() const { return points.getRows(); }
@@ -119,9 +124,12 @@ private:
   // one row of frames.csv; start: the first control period's stamp; corners (count) or nullptr for an image
   static void checkFrameRow(unsigned int r, double stamp, double previousStamp, double arrival, double start,
                             const double *corners, unsigned int count);
+  // one row of limits.csv; first: row 1's (the same numbers of rates and margins)
+  static void checkLimitsRow(unsigned int r, const MotionLimits &limits, const MotionLimits &first);
   void validateHeader() const;
   void validateFrames() const;
   void validatePeriods() const;
   void validatePoses() const;
+  void validateLimits() const;
 };
 } // namespace visp_active

@@ -78,6 +78,12 @@ public:
   /*! An image frame written at folder() / nextImageName(), exposed at \p stamp, arrived at
       \p arrival (NaN: stamp + latency). Frames::Images only. */
   void imageFrame(double stamp, double arrival = std::numeric_limits<double>::quiet_NaN());
+  /*! The robot's limits \p limits given to the servo at the period of \p stamp (one call per
+      period, in order, after that period's period(); an arm's, ActiveServo::setMotionLimits()):
+      limits.csv, which a replay gives the servo again. The first call fixes the number of rates
+      and margins. Refused as period() is (a stamp that is not the next period's, limits that
+      MotionLimits::validate() refuses). */
+  void limits(double stamp, const MotionLimits &limits);
   /*! The true pose cMo at \p stamp (when constructed with poses). */
   void pose(double stamp, const vpHomogeneousMatrix &cMo);
   /*! Flushes and closes the files; throws std::system_error naming the file when one failed, then
@@ -108,10 +114,11 @@ private:
   std::string m_folder, m_imageFormat;
   Frames m_frames;
   Sequence m_header;
-  std::ofstream m_framesFile, m_twistsFile, m_posesFile;
+  std::ofstream m_framesFile, m_twistsFile, m_posesFile, m_limitsFile;
   bool m_poses, m_open = true;
   // the rows kept for sequence(): columns growing by push_back (a vpMatrix would copy at each row)
   std::vector<double> m_frameStamp, m_frameArrival, m_corners, m_periodStamp, m_period, m_twist, m_poseStamp, m_pose;
   std::vector<std::string> m_images;
+  std::vector<MotionLimits> m_limits;
 };
 } // namespace visp_active

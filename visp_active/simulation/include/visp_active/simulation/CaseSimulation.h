@@ -182,7 +182,7 @@ private:
   bool sense(double t, double &stamp);
   void sendOnItsWay(double t);
   void recordPeriod(double t, const vpColVector &u);
-  void control(bool fresh, double stamp, const vpColVector &u);
+  void control(double t, bool fresh, double stamp, const vpColVector &u);
   double account(double t, bool fresh, const vpColVector &u);
   bool ended(double t, double nu, const vpColVector &u);
   void advance();

@@ -60,11 +60,11 @@ struct ReplayLog {
   recording's (open loop).
 
   So a sequence recorded from CaseSimulation replays, with the settings it carries
-  (Sequence::servo), to the same estimates and commands as its closed loop, to the rounding of the
-  pixel coordinates (frames.csv), with this difference: the robot's motion limits are not in the
-  format, and a replay has none (the servo's own bounds, control.max_translation_speed and
-  max_rotation_speed, apply): the estimates, the phases and the activation are the same, the
-  commands differ where an arm's limits bounded them. The settings'
+  (Sequence::servo) and the robot's limits of each period (Sequence::limits, given to the servo
+  again), to the same estimates and commands as its closed loop, to the rounding of the pixel
+  coordinates (frames.csv). A recording without limits replays as a robot without them: the
+  estimates, the phases and the activation are the same, the commands differ where an arm's
+  limits bounded them. The settings'
   dt is the sequence's control.dt. Frames exposed after the servo declared the target lost are not
   searched, as CaseSimulation takes none then.
 
