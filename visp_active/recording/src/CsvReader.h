@@ -26,6 +26,8 @@ public:
   /*! Parses \p text; throws std::invalid_argument "not a CSV file: line L: what" for a quote that
       is not closed or text after a closing quote. */
   explicit CsvRows(const std::string &text);
+  /*! Refused: the cells are views of \p text, which must outlive the rows (a temporary would not). */
+  explicit CsvRows(std::string &&text) = delete;
   /*! The number of rows, the header included. */
   std::size_t size() const { return m_start.size() - 1; }
   /*! The number of cells of row \p r. */

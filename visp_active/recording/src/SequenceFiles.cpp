@@ -526,7 +526,8 @@ void readLimits(const fs::path &folder, const Header &h, Sequence &seq)
   unsigned int m = 0, p = 0;
   try { // the header row alone (Table reads and checks the whole file below)
     const std::string text = readRecordingFile(path.string(), kMaxTableBytes, "CSV");
-    const CsvRows header(text.substr(0, text.find('\n')));
+    const std::string line = text.substr(0, text.find('\n')); // CsvRows' cells are views of it: kept alive
+    const CsvRows header(line);
     for (std::size_t c = 0; header.size() && c < header.width(0); ++c) {
       const std::string name = trimmed(header.cell(0, c));
       m += name == "bound" + std::to_string(m);
