@@ -223,7 +223,7 @@ def _run_paper(args) -> int:
     columns = [("case", 12, None), ("nu_final/nu0", 13, ".2e"), ("t_nu_1pct", 10, ".3f"), ("z_final", 10, ".2e"),
                ("t_z_10pct", 10, ".3f"), ("t_switch", 9, ".3f"), ("v_max", 9, ".3g"), ("w_max", 9, ".3g")]
     print(" ".join(f"{name:<{w}}" if fmt is None else f"{name:>{w}}" for name, w, fmt in columns) + "  status")
-    times = {"t_nu_1pct", "t_z_10pct", "t_switch"}  # None: never reached; the others: not measured
+    times = {"t_nu_1pct", "t_z_10pct"}  # None: never reached; the others: none (no switch in cases 2-4)
     cell = lambda x, name, spec, w: f"{(NEVER if name in times else '-') if x is None else format(x, spec):>{w}}"  # noqa: E731
     for key, m in metrics.items():
         ratio = m["nu_final"] / m["nu0"] if m["nu_final"] is not None and m["nu0"] else None

@@ -31,8 +31,13 @@ ExcitationMode excitationModeFromName(const std::string &name);
 
 /*! A setting's value as data/paper.toml writes it: a number, a flag or a mode's name. */
 struct SettingValue {
-  /*! Which of the three it is. */
-  enum class Kind { Number, Flag, Name } kind = Kind::Number;
+  /*! Which of the three a value is. */
+  enum class Kind {
+    Number, //!< a number: a gain, a time, a speed
+    Flag,   //!< true or false
+    Name    //!< a mode's name
+  };
+  Kind kind = Kind::Number; //!< which of the three this value is
   double number = 0; //!< Kind::Number
   bool flag = false; //!< Kind::Flag
   std::string name;  //!< Kind::Name: "bounded", "excitation", ...
