@@ -60,6 +60,12 @@ class PaperExperiment:
             self._image = image_settings()
         return self._image
 
+    @property
+    def camera_rate(self) -> float:
+        """The frames per second of this mode's sensor: image mode's camera.rate, geometric mode's
+        camera.geometric_rate (0: a measurement every control period)."""
+        return self.image.rate if self.mode == "image" else self.scenario.geometric_rate
+
     @classmethod
     def from_config(cls, path: str | Path | None = None, *, initial_pose: Sequence[float] | None = None,
                     mode: str = "geometric", camera_rate: float | None = None,
@@ -116,8 +122,7 @@ class PaperExperiment:
         from .recording import recording_header
 
         image = self.mode == "image"
-        header = recording_header(self.scenario, self.scenario.camera,
-                                  self.image.rate if image else self.scenario.geometric_rate)
+        header = recording_header(self.scenario, self.scenario.camera, self.camera_rate)
         frames = SequenceRecorder.Frames.IMAGES if image else SequenceRecorder.Frames.CORNERS
         return SequenceRecorder(str(target.tmp / f"case{case}"), header, frames)
 
@@ -172,10 +177,8 @@ class PaperExperiment:
             "robot": robot_kind_name(self.scenario.robot.kind),
             "cases": {str(c): r.metrics() for c, r in sorted(self.results.items())},
         }
-        if self.mode == "image":
-            doc["camera_rate"] = self.image.rate
-        elif self.scenario.geometric_rate > 0:
-            doc["camera_rate"] = self.scenario.geometric_rate
+        if self.camera_rate > 0:  # (image mode's always is)
+            doc["camera_rate"] = self.camera_rate
         return doc
 
     def plot_fig1(self, path: str | Path | None = None):

@@ -8,6 +8,27 @@
 namespace py = pybind11;
 using visp_active::Sequence;
 
+namespace
+{
+// A vector member of Sequence as Python sees it: a list of copies, set from a list of its items.
+template <class T> py::list toList(const std::vector<T> &items)
+{
+  py::list out;
+  for (const T &item : items)
+    out.append(py::cast(item));
+  return out;
+}
+
+template <class T> std::vector<T> fromList(const py::list &items)
+{
+  std::vector<T> out;
+  out.reserve(items.size());
+  for (py::handle item : items)
+    out.push_back(item.cast<T>());
+  return out;
+}
+} // namespace
+
 void bindSequence(py::module_ &m)
 {
   py::class_<Sequence>(m, "Sequence",
@@ -39,6 +60,8 @@ void bindSequence(py::module_ &m)
               q.servo = settings.cast<visp_active::ServoSettings>(); // a Scenario gives its servo's part
           },
           "[servo]: the ServoSettings the servo ran with (a replay runs them), None when not recorded")
+      .def("of_recording", &Sequence::ofRecording, py::arg("settings"),
+           "settings with the recording's dt and camera: the servo a replay runs")
       .def_readwrite("points", &Sequence::points, "target.points (N x 3, m)")
       .def_readwrite("desired_features", &Sequence::desiredFeatures, "s* (2N, normalized)")
       .def_readwrite("desired_depths", &Sequence::desiredDepths, "chi* (N, 1/m), empty when not known")
@@ -46,36 +69,12 @@ void bindSequence(py::module_ &m)
       .def_readwrite("frame_stamp", &Sequence::frameStamp, "frames.csv stamp: exposure times (s)")
       .def_readwrite("frame_arrival", &Sequence::frameArrival, "frames.csv arrival (s)")
       .def_property(
-          "frame_image",
-          [](const Sequence &q) {
-            py::list names;
-            for (const std::string &name : q.frameImage)
-              names.append(name);
-            return names;
-          },
-          [](Sequence &q, const py::list &names) {
-            std::vector<std::string> out;
-            out.reserve(names.size());
-            for (py::handle name : names)
-              out.push_back(name.cast<std::string>());
-            q.frameImage = std::move(out);
-          },
+          "frame_image", [](const Sequence &q) { return toList(q.frameImage); },
+          [](Sequence &q, const py::list &names) { q.frameImage = fromList<std::string>(names); },
           "frames.csv image: names relative to folder (a list of str); empty for corner frames")
       .def_property(
-          "limits",
-          [](const Sequence &q) {
-            py::list out;
-            for (const visp_active::MotionLimits &l : q.limits)
-              out.append(py::cast(l));
-            return out;
-          },
-          [](Sequence &q, const py::list &limits) {
-            std::vector<visp_active::MotionLimits> out;
-            out.reserve(limits.size());
-            for (py::handle l : limits)
-              out.push_back(l.cast<visp_active::MotionLimits>());
-            q.limits = std::move(out);
-          },
+          "limits", [](const Sequence &q) { return toList(q.limits); },
+          [](Sequence &q, const py::list &limits) { q.limits = fromList<visp_active::MotionLimits>(limits); },
           "limits.csv: the robot's MotionLimits the servo was given at each period (a list); empty without")
       .def_readwrite("frame_corners", &Sequence::frameCorners, "frames.csv u_i, v_i (F x 2N pixels)")
       .def_readwrite("period_stamp", &Sequence::periodStamp, "twists.csv stamp (s)")

@@ -307,7 +307,7 @@ void ActiveServo::checkStamp(double stamp, double now) const
   // at the first period nothing is known of the motion before it: a late frame is taken as now
   const double oldest = m_historyCount ? m_history[((m_historyHead + m_historySlots - m_historyCount) % m_historySlots) *
                                                    m_historyStride]
-                                       : now - m_settings.maxLatency - tolerance;
+                                       : -std::numeric_limits<double>::infinity(); // max_latency bounds it
   if (stamp < oldest || now - stamp > m_settings.maxLatency + tolerance)
     throw std::invalid_argument(stamped() + ", " + formatNumber(now - stamp) + " s before now (" +
                                 formatTime(m_origin + now) + " s): later than tracking.max_latency = " +

@@ -97,16 +97,8 @@ void Sequence::validate() const
 {
   validateHeader();
   if (servo) {
-    ServoSettings ran = *servo; // its period and image are the header's
-    ran.dt = dt;
-    ran.camera.width = width;
-    ran.camera.height = height;
-    ran.camera.px = px;
-    ran.camera.py = py;
-    ran.camera.u0 = u0;
-    ran.camera.v0 = v0;
     try {
-      ran.validate();
+      ofRecording(*servo).validate();
     } catch (const std::invalid_argument &err) {
       throw std::invalid_argument(std::string("sequence.toml [servo]: ") + err.what());
     }
@@ -115,6 +107,18 @@ void Sequence::validate() const
   validateFrames();
   validatePoses();
   validateLimits();
+}
+
+ServoSettings Sequence::ofRecording(ServoSettings settings) const
+{
+  settings.dt = dt;
+  settings.camera.width = width;
+  settings.camera.height = height;
+  settings.camera.px = px;
+  settings.camera.py = py;
+  settings.camera.u0 = u0;
+  settings.camera.v0 = v0;
+  return settings;
 }
 
 void Sequence::validateLimits() const

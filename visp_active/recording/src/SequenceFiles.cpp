@@ -1,6 +1,7 @@
 // Sequence::load() and Sequence::save(): the one reader and writer of a recording folder.
 #include "CsvReader.h"
 #include "ImageHeader.h"
+#include "LimitsColumns.h"
 #include "RecordingFile.h"
 #include "TomlReader.h"
 
@@ -15,6 +16,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -276,7 +278,17 @@ std::string trimmed(std::string_view s)
 class Table
 {
 public:
+  /*! The required columns of a file whose columns its header says (limits.csv: how many rates and
+      margins), from the header's names (none for an empty file). */
+  using RequiredOf = std::function<std::vector<std::string>(const std::vector<std::string> &header)>;
+
   Table(const std::string &path, const std::vector<std::string> &required, const std::vector<std::string> &optional,
+        const std::vector<std::string> &text = {})
+    : Table(path, [&required](const std::vector<std::string> &) { return required; }, optional, text)
+  {
+  }
+
+  Table(const std::string &path, const RequiredOf &requiredOf, const std::vector<std::string> &optional = {},
         const std::vector<std::string> &text = {})
     : m_path(path)
   {
@@ -289,7 +301,11 @@ public:
     }
     const CsvRows &rows = *parsed;
     if (rows.size() == 0)
-      refuse("empty: expected the header row " + joined(required));
+      refuse("empty: expected the header row " + joined(requiredOf({})));
+    std::vector<std::string> names;
+    for (std::size_t c = 0; c < rows.width(0); ++c)
+      names.push_back(trimmed(rows.cell(0, c)));
+    const std::vector<std::string> required = requiredOf(names);
     std::map<std::string, bool> known; // name -> a text column
     for (const std::string &name : required)
       known[name] = false;
@@ -298,8 +314,7 @@ public:
     for (const std::string &name : text)
       known[name] = true;
     std::vector<bool> isText;
-    for (std::size_t c = 0; c < rows.width(0); ++c) {
-      const std::string name = trimmed(rows.cell(0, c));
+    for (const std::string &name : names) {
       const auto k = known.find(name);
       if (k == known.end())
         refuse("header: unknown column " + singleQuoted(name) + " (columns: " + shortened(joined(required) + "," +
@@ -523,40 +538,19 @@ void readLimits(const fs::path &folder, const Header &h, Sequence &seq)
   std::error_code err;
   if (!fs::exists(fs::symlink_status(path, err)))
     return; // optional: a free camera, or a loop that did not record its robot's limits
-  unsigned int m = 0, p = 0;
-  try { // the header row alone (Table reads and checks the whole file below)
-    const std::string text = readRecordingFile(path.string(), kMaxTableBytes, "CSV");
-    const std::string line = text.substr(0, text.find('\n')); // CsvRows' cells are views of it: kept alive
-    const CsvRows header(line);
-    for (std::size_t c = 0; header.size() && c < header.width(0); ++c) {
-      const std::string name = trimmed(header.cell(0, c));
-      m += name == "bound" + std::to_string(m);
-      p += name == "band" + std::to_string(p);
-    }
-  } catch (const std::invalid_argument &) { // Table names what is wrong with it
-  }
-  static const char *const twist[6] = {"vx", "vy", "vz", "wx", "wy", "wz"};
-  std::vector<std::string> rates, bounds, marginRates, margins, bands, required = {"stamp"};
-  for (unsigned int j = 0; j < m; ++j) {
-    for (const char *c : twist)
-      rates.push_back("rate" + std::to_string(j) + "_" + c);
-    bounds.push_back("bound" + std::to_string(j));
-  }
-  for (unsigned int j = 0; j < p; ++j) {
-    for (const char *c : twist)
-      marginRates.push_back("margin" + std::to_string(j) + "_" + c);
-    margins.push_back("margin" + std::to_string(j));
-    bands.push_back("band" + std::to_string(j));
-  }
-  for (const auto *names : {&rates, &bounds, &marginRates, &margins, &bands})
-    required.insert(required.end(), names->begin(), names->end());
-  const Table table(path.string(), required, {});
+  LimitsColumns columns(0, 0); // from the header: how many rates and margins
+  const Table table(path.string(), [&columns](const std::vector<std::string> &header) {
+    columns = LimitsColumns::of(header);
+    return columns.all();
+  });
+  const unsigned int m = static_cast<unsigned int>(columns.bounds.size()),
+                     p = static_cast<unsigned int>(columns.bands.size());
   const vpColVector stamp = table.column("stamp", h.scale("time"));
-  const vpMatrix A = table.columns(rates, std::vector<double>(rates.size(), 1.0)),
-                 b = table.columns(bounds, std::vector<double>(m, 1.0)),
-                 G = table.columns(marginRates, std::vector<double>(marginRates.size(), 1.0)),
-                 margin = table.columns(margins, std::vector<double>(p, 1.0)),
-                 band = table.columns(bands, std::vector<double>(p, 1.0));
+  const vpMatrix A = table.columns(columns.rates, std::vector<double>(6 * m, 1.0)),
+                 b = table.columns(columns.bounds, std::vector<double>(m, 1.0)),
+                 G = table.columns(columns.marginRates, std::vector<double>(6 * p, 1.0)),
+                 margin = table.columns(columns.margins, std::vector<double>(p, 1.0)),
+                 band = table.columns(columns.bands, std::vector<double>(p, 1.0));
   seq.limits.resize(table.rows());
   for (unsigned int r = 0; r < table.rows(); ++r) {
     if (r >= seq.periodCount() || stamp[r] != seq.periodStamp[r])

@@ -1,3 +1,4 @@
+#include "LimitsColumns.h"
 #include "TomlReader.h"
 
 #include <visp_active/internal/Checks.h>
@@ -294,29 +295,19 @@ void SequenceRecorder::limits(double stamp, const MotionLimits &limits)
     Sequence::checkLimitsRow(r, limits, r ? m_limits.front() : limits);
   });
   const unsigned int m = limits.rates.getRows(), p = limits.marginRates.getRows();
-  if (r == 0) { // the header row: a rate row and its bound per rate, a margin's rate row, margin and band per margin
+  if (r == 0) { // the header row, LimitsColumns' names
     openFile(m_limitsFile, m_folder + "/" + kLimitsFile);
-    m_limitsFile << "stamp";
-    for (unsigned int j = 0; j < m; ++j)
-      for (const char *c : {"vx", "vy", "vz", "wx", "wy", "wz"})
-        m_limitsFile << ",rate" << j << "_" << c;
-    for (unsigned int j = 0; j < m; ++j)
-      m_limitsFile << ",bound" << j;
-    for (unsigned int j = 0; j < p; ++j)
-      for (const char *c : {"vx", "vy", "vz", "wx", "wy", "wz"})
-        m_limitsFile << ",margin" << j << "_" << c;
-    for (unsigned int j = 0; j < p; ++j)
-      m_limitsFile << ",margin" << j << ",band" << j;
+    const std::vector<std::string> names = LimitsColumns(m, p).all();
+    for (size_t c = 0; c < names.size(); ++c)
+      m_limitsFile << (c ? "," : "") << names[c];
     m_limitsFile << "\n";
   }
-  std::vector<double> row = {stamp};
+  std::vector<double> row = {stamp}; // in LimitsColumns' order: A, b, G, m, beta
   row.insert(row.end(), limits.rates.data, limits.rates.data + 6 * m);
   row.insert(row.end(), limits.rateBound.data, limits.rateBound.data + m);
   row.insert(row.end(), limits.marginRates.data, limits.marginRates.data + 6 * p);
-  for (unsigned int j = 0; j < p; ++j) {
-    row.push_back(limits.margins[j]);
-    row.push_back(limits.bands[j]);
-  }
+  row.insert(row.end(), limits.margins.data, limits.margins.data + p);
+  row.insert(row.end(), limits.bands.data, limits.bands.data + p);
   writeRow(m_limitsFile, kLimitsFile, row.data(), static_cast<unsigned int>(row.size()));
   m_limits.push_back(limits);
 }

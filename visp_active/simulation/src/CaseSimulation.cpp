@@ -136,19 +136,6 @@ CaseSimulation::CaseSimulation(const Scenario &scenario, Case c, std::shared_ptr
   recordJointMargins();
 }
 
-namespace
-{
-// The same servo: every key of ServoSettings::keyValues() equal (dt and the camera are the header's).
-bool sameSettings(const ServoSettings &a, const ServoSettings &b)
-{
-  const auto x = a.keyValues(), y = b.keyValues();
-  return std::equal(x.begin(), x.end(), y.begin(), [](const auto &p, const auto &q) {
-    return p.second.kind == q.second.kind && p.second.number == q.second.number && p.second.flag == q.second.flag &&
-           p.second.name == q.second.name;
-  });
-}
-} // namespace
-
 void CaseSimulation::checkRecorder() const
 {
   if (!m_recorder)
@@ -172,7 +159,7 @@ void CaseSimulation::checkRecorder() const
     what = "camera.latency is not the scenario's";
   else if (header.rate != m_sensor->rate())
     what = "camera.rate is not the sensor's";
-  else if (header.servo && !sameSettings(*header.servo, m_scenario))
+  else if (header.servo && header.servo->keyValues() != m_scenario.keyValues())
     what = "[servo] settings are not the scenario's: the replay would run another servo";
   else if (m_recorder->frames() == SequenceRecorder::Frames::Images && m_sensor->mode() != "image")
     what = "records images, and the sensor has none (a geometric sensor): record its corners (Frames::Corners)";

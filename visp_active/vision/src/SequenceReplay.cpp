@@ -27,19 +27,6 @@ const Sequence &validated(const Sequence &sequence)
   return sequence;
 }
 
-// the servo's settings with the recording's period and camera: the image its features must stay in
-ServoSettings ofRecording(ServoSettings settings, const Sequence &sequence)
-{
-  settings.dt = sequence.dt;
-  settings.camera.width = sequence.width;
-  settings.camera.height = sequence.height;
-  settings.camera.px = sequence.px;
-  settings.camera.py = sequence.py;
-  settings.camera.u0 = sequence.u0;
-  settings.camera.v0 = sequence.v0;
-  return settings;
-}
-
 void append(std::vector<double> &dst, const vpColVector &v, unsigned int size)
 {
   if (v.size() == size)
@@ -61,7 +48,7 @@ SequenceReplay::SequenceReplay(const Sequence &sequence, const ServoSettings &se
                                DepthSource depth, const DetectorSettings &detector, bool searchWindow)
   : m_sequence(validated(sequence)),
     m_needsTruth(depth == DepthSource::External || settings.activation == ActivationCriterion::Mode::Oracle),
-    m_servo(sequence.desiredFeatures, sequence.desiredDepths, law, depth, ofRecording(settings, sequence)),
+    m_servo(sequence.desiredFeatures, sequence.desiredDepths, law, depth, sequence.ofRecording(settings)),
     m_chi(sequence.pointCount(), kNaN), m_u(6)
 {
   if (m_needsTruth && (sequence.poseCount() == 0 || sequence.poseStamp[0] > sequence.periodStamp[0] +

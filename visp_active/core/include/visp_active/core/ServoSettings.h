@@ -41,6 +41,12 @@ struct SettingValue {
   double number = 0; //!< Kind::Number
   bool flag = false; //!< Kind::Flag
   std::string name;  //!< Kind::Name: "bounded", "excitation", ...
+
+  /*! The same kind and the same value (all three members, as keyValues() fills them). */
+  bool operator==(const SettingValue &other) const
+  {
+    return kind == other.kind && number == other.number && flag == other.flag && name == other.name;
+  }
 };
 
 /*!

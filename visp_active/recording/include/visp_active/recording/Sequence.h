@@ -95,6 +95,10 @@ struct Sequence {
   */
   void validate() const;
 
+  /*! \p settings with the recording's period (dt) and camera (the image the features must stay
+      in): the servo a replay runs, and what validate() checks servo against. */
+  ServoSettings ofRecording(ServoSettings settings) const;
+
   /*!
     Reads the recording folder \p folder (docs/recordings.md): sequence.toml (its keys, their types
     and [units], converted to SI units), frames.csv, twists.csv and, when it is there, poses.csv
