@@ -248,7 +248,7 @@ def _run_paper(args) -> int:
 
 def _print_summary(doc: dict) -> None:
     """The outcome table (a column per case, [95 % intervals]), the paired ratios and the claims."""
-    from .analysis.claims import claim_lines
+    from .analysis.claims import CLAIMS_FLOOR_NOTE, claim_lines
     from .analysis.summary import outcome_table, paired_lines
     from .analysis.text import aligned
 
@@ -262,6 +262,7 @@ def _print_summary(doc: dict) -> None:
         print(line)
     if "claims" in doc:
         print("claims: the fraction of scenarios meeting each [95 % Wilson interval]")
+        print(CLAIMS_FLOOR_NOTE)
         for line in claim_lines(doc["claims"]):
             print("  " + line)
 
@@ -289,9 +290,10 @@ def _run_batch(args) -> int:
     runs = doc["done"] * len(study.spec.cases)
     last = study.last_run
     resumed = f"{last['found']} found done, " if last["found"] else ""
+    stopped = sum(m.get("early_stop") is True for r in study.records.values() for m in r["cases"].values())
     say(f"{doc['done']} of {doc['scenarios']} scenarios ({resumed}{last['ran']} run in {last['seconds']:.1f} s; "
-        f"{runs} case runs, {doc['failed']} with a case ended early); wrote {args.out}/runs.jsonl, runs.parquet, "
-        f"summary.json, summary.png, report.html", sys.stdout)
+        f"{runs} case runs, {stopped} stopped early once converged; {doc['failed']} scenarios with a case that did "
+        f"not complete); wrote {args.out}/runs.jsonl, runs.parquet, summary.json, summary.png, report.html", sys.stdout)
     if args.scheduler:
         died = sum(any(m["status"] == "worker_died" for m in r["cases"].values()) for r in study.records.values())
         say(f"Dask: {_count(last['workers_lost'], 'worker')} lost, {_count(last['retried'], 'task')} retried, "

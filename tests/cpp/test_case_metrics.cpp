@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -63,6 +64,13 @@ TEST(CaseMetrics, AccumulatedFiguresAreThoseOfTheWholeSeries)
     for (size_t k = k0 + 1; k < log.size(); ++k)
       monotone = monotone && log.nu[k] <= log.nu[k - 1];
     EXPECT_EQ(m.nuMonotoneAfterNorm, monotone) << "case " << static_cast<int>(c);
+    double lowest = k0 < log.size() ? log.nu[k0] : kNaN, rise = k0 < log.size() ? 0 : kNaN;
+    for (size_t k = k0 + 1; k < log.size(); ++k) {
+      lowest = std::min(lowest, log.nu[k]);
+      rise = std::max(rise, log.nu[k] - lowest);
+    }
+    expectSame(m.nuRiseAfterNorm, rise, "nu_rise_after_norm");
+    expectSame(m.tNuReached, m.tNu1pct, "t_nu_reached with exact features (nu_floor 0)");
   }
 }
 
@@ -86,6 +94,46 @@ TEST(CaseMetrics, NuMonotoneAfterNormFollowsEveryStepFromTheFirstOutsideTheNormP
   unmeasured.add(0.0, 2.0, 2.0, 1.0, false, u, false);
   unmeasured.add(0.1, kNaN, 2.0, 1.0, false, u, false);
   EXPECT_FALSE(unmeasured.nuMonotoneAfterNorm) << "a step without a measured nu";
+}
+
+TEST(CaseMetrics, NuRiseAfterNormIsTheLargestRiseAboveTheLowestNuSince)
+{
+  const vpColVector u(6, 0.0);
+  CaseMetrics m;
+  m.add(0.0, 3.0, 3.0, 1.0, true, u, true);
+  m.add(0.1, 4.0, 4.0, 1.0, true, u, true); // a rise inside law (4) does not count
+  EXPECT_TRUE(std::isnan(m.nuRiseAfterNorm)) << "the norm phase has not ended";
+  m.add(0.2, 2.0, 2.0, 1.0, false, u, false);
+  EXPECT_EQ(m.nuRiseAfterNorm, 0.0);
+  m.add(0.3, 1.0, 1.0, 1.0, false, u, false);
+  m.add(0.4, 1.25, 1.0, 1.0, false, u, false); // 0.25 above the lowest, 1
+  m.add(0.5, 0.5, 0.5, 1.0, false, u, false);
+  m.add(0.6, 0.875, 0.5, 1.0, false, u, false); // 0.375 above the lowest, now 0.5
+  m.add(0.7, 0.75, 0.5, 1.0, false, u, false);  // below the last, still 0.25 above the lowest
+  EXPECT_EQ(m.nuRiseAfterNorm, 0.375);
+  EXPECT_FALSE(m.nuMonotoneAfterNorm);
+  CaseMetrics falling;
+  for (int k = 0; k < 5; ++k)
+    falling.add(0.1 * k, 5.0 - k, 5.0 - k, 1.0, false, u, false);
+  EXPECT_EQ(falling.nuRiseAfterNorm, 0.0) << "monotone: no rise";
+  EXPECT_TRUE(falling.nuMonotoneAfterNorm);
+  falling.add(0.5, kNaN, 1.0, 1.0, false, u, false);
+  falling.add(0.6, 0.5, 0.5, 1.0, false, u, false);
+  EXPECT_TRUE(std::isnan(falling.nuRiseAfterNorm)) << "a step without a measured nu: not known, for good";
+}
+
+TEST(CaseMetrics, TNuReachedIsTNu1pctUnlessTheFloorsBandLiesAbove)
+{
+  const vpColVector u(6, 0.0);
+  for (double floor : {0.0, 0.01}) { // band 0 or 0.03 against 1 % of nu0 = 0.02
+    CaseMetrics m;
+    m.nuFloor = floor;
+    const double nus[] = {2.0, 0.5, 0.025, 0.015, 0.001};
+    for (int k = 0; k < 5; ++k)
+      m.add(0.1 * k, nus[k], nus[k], 1.0, false, u, false);
+    EXPECT_DOUBLE_EQ(m.tNu1pct, 0.3);
+    EXPECT_DOUBLE_EQ(m.tNuReached, floor > 0 ? 0.2 : 0.3) << "floor " << floor;
+  }
 }
 
 TEST(CaseMetrics, MetricsOnlyRunsKeepNoSeriesAndTheSameFigures)

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
+#include <random>
 
 #include <visp_active/simulation/CaseSimulation.h>
 #include <visp_active/simulation/GeometricSensor.h>
@@ -178,5 +180,106 @@ TEST(ImageSensor, BlurWiderThanTheImageIsRefused)
     FAIL() << "blur_sigma 85 accepted at 640x480";
   } catch (const std::invalid_argument &err) {
     EXPECT_NE(std::string(err.what()).find("faults.blur_sigma"), std::string::npos) << err.what();
+  }
+}
+
+namespace
+{
+/*! A sensor that says nothing of its error (FeatureSensor's default errorFloor). */
+class SilentSensor : public FeatureSensor
+{
+public:
+  bool measure(const vpHomogeneousMatrix &, vpColVector &) override { return false; }
+  std::string mode() const override { return "silent"; }
+};
+
+/*! The RMS norm of the detected corners' error over \p views views within a pixel of \p cdMo,
+    drawn from \p seed, each detected in the whole image: errorFloor's quantity, computed apart. */
+double detectedErrorRms(const ImageSettings &settings, const Scenario &sc, unsigned int views, unsigned int seed)
+{
+  ImageSettings whole = settings;
+  whole.searchWindow = false;
+  ImageSensor sensor(whole, sc.camera, sc.points);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> within(-1, 1);
+  const double pixel = 1 / sc.camera.parameters().get_px();
+  double squares = 0;
+  for (unsigned int k = 0; k < views; ++k) {
+    const vpTranslationVector t(within(rng) * 0.5 * pixel, within(rng) * 0.5 * pixel, within(rng) * 0.5 * pixel);
+    const vpThetaUVector r(within(rng) * pixel, within(rng) * pixel, within(rng) * pixel);
+    const vpHomogeneousMatrix cMo = vpHomogeneousMatrix(t, r) * sc.cdMo; // the tag 0.5 m away at cdMo
+    vpColVector s, sTrue, chi;
+    sc.project(cMo, sTrue, chi);
+    EXPECT_TRUE(sensor.measure(cMo, s));
+    squares += (s - sTrue).sumSquare();
+  }
+  return std::sqrt(squares / views);
+}
+} // namespace
+
+TEST(FeatureSensor, ErrorFloorIsZeroForExactFeaturesAndUnknownByDefault)
+{
+  const Scenario sc;
+  EXPECT_EQ(GeometricSensor(sc).errorFloor(sc.cdMo), 0.0);
+  EXPECT_TRUE(std::isnan(SilentSensor().errorFloor(sc.cdMo)));
+}
+
+TEST(ImageSensor, ErrorFloorIsTheDetectorsRmsErrorNearTheGoal)
+{
+  const Scenario sc;
+  ImageSensor sensor(imageSettings(), sc.camera, sc.points);
+  const double floor = sensor.errorFloor(sc.cdMo);
+  EXPECT_EQ(sensor.frames(), 0u) << "measured by a sensor of its own";
+  EXPECT_EQ(sensor.errorFloor(sc.cdMo), floor) << "seeded: the same floor";
+  // The same quantity from other views: if the 8 coordinates' errors were Gaussian, each RMS over
+  // 32 views would be off by 4.4 % (sqrt(2 / 256) / 2), their ratio by 6 %: 4 of those, 25 %.
+  const double apart = detectedErrorRms(imageSettings(), sc, ImageSensor::kFloorViews, 77);
+  EXPECT_GT(floor, 0.0);
+  EXPECT_NEAR(floor / apart, 1.0, 0.25) << "floor " << floor << ", apart " << apart;
+  std::cout << "errorFloor " << floor << ", from 32 other views searched in the whole image " << apart << std::endl;
+  ImageSettings noisy = imageSettings();
+  noisy.faults.noiseSigma = 20; // grey levels of pixel noise move the corners further
+  EXPECT_GT(ImageSensor(noisy, sc.camera, sc.points).errorFloor(sc.cdMo), floor);
+  vpHomogeneousMatrix behind = sc.cdMo;
+  behind[2][3] = -0.5;
+  EXPECT_TRUE(std::isnan(sensor.errorFloor(behind))) << "no view of the tag";
+}
+
+TEST(ImageSensor, EarlyStopAtTheFloorKeepsTheFullRunsMetrics)
+{
+  // A 30 Hz camera's features carry the detector's error: nu and the twist never reach the
+  // geometric stop's tolerances, the floor rule stops each case once nu and the estimate are
+  // stationary at it. The runs are the same up to the stop: what the rest of the full run changes
+  // is what the early one misses.
+  ImageSettings settings = imageSettings();
+  settings.rate = 30;
+  for (Case c : {Case::Active, Case::Observer, Case::Constant, Case::Truth}) {
+    Scenario sc;
+    CaseSimulation full(sc, c, std::make_shared<ImageSensor>(settings, sc.camera, sc.points));
+    sc.earlyStop = true;
+    CaseSimulation early(sc, c, std::make_shared<ImageSensor>(settings, sc.camera, sc.points));
+    const CaseLog &all = full.run(), &cut = early.run();
+    const CaseMetrics &a = all.metrics, &b = cut.metrics;
+    const double band = CaseMetrics::kFloorBand * a.nuFloor;
+    ASSERT_TRUE(b.earlyStop) << caseName(c) << ": " << cut.message;
+    EXPECT_LT(b.tEnd, sc.duration - 1) << caseName(c);
+    EXPECT_EQ(b.tNu1pct, a.tNu1pct) << caseName(c);
+    EXPECT_TRUE(b.tZ10pct == a.tZ10pct || (std::isnan(a.tZ10pct) && std::isnan(b.tZ10pct))) << caseName(c);
+    // both at the floor: nu, measured or true, within the band of it
+    EXPECT_LE(b.nuFinal, band) << caseName(c);
+    EXPECT_LE(a.nuFinal, band) << caseName(c);
+    EXPECT_LE(std::abs(b.nuTrueFinal - a.nuTrueFinal), band) << caseName(c);
+    // the estimate drifts by at most stop_tolerance of itself after the stop; z also moves with
+    // the true inverse depths, which the camera's motion at its floor changes
+    const size_t k = static_cast<size_t>(std::lround(b.tEnd / sc.dt)), n = sc.pointCount(), last = all.size() - 1;
+    vpColVector chiHatStop(n), chiStop(n), chiEnd(n);
+    for (size_t i = 0; i < n; ++i) {
+      chiHatStop[i] = all.chiHat[k * n + i];
+      chiStop[i] = all.chi[k * n + i];
+      chiEnd[i] = all.chi[last * n + i];
+    }
+    EXPECT_LE(std::abs(b.zFinal - a.zFinal),
+              sc.stopTolerance * chiHatStop.frobeniusNorm() + (chiEnd - chiStop).frobeniusNorm() + 1e-15)
+        << caseName(c); // 1e-15: case 4's z is 0 (its estimate is the truth)
   }
 }

@@ -19,7 +19,7 @@ from visp_active.analysis.report import SCREEN_PX
 from visp_active.analysis.claims import claim_lines
 from visp_active.cli import main
 from visp_active.studies.journal import read_journal
-from visp_active.sweep import CLAIMS, check_claims
+from visp_active.sweep import CLAIMS, FLOOR_BAND, FLOOR_CLAIMS, check_claims
 
 BOX = {"low": [-0.05, -0.05, 0.55, -20, -20, -45], "high": [0.05, 0.05, 0.8, 20, 20, 45]}
 SMALL = {"study": {"scenarios": 40, "seed": 7, "cases": [1, 2, 3, 4]}, "base": {"simulation.duration": 12.0},
@@ -139,6 +139,24 @@ def test_the_claims_of_a_study_are_check_claims_of_its_scenarios_run_alone(tmp_p
         assert f"{100 * c['fraction']:.1f}% [{100 * low:.1f}, {100 * high:.1f}] of {s.total}" in line, line
 
 
+def test_an_image_study_tells_every_claim_against_the_detectors_floor_and_stops_at_it(tmp_path, capsys):
+    # a 30 Hz camera: nu settles at the detector's floor, far above 1e-4 nu0
+    spec = {"study": {"scenarios": 3, "seed": 26, "mode": "image", "early_stop": True},
+            "base": {"camera.rate": 30.0}, "vary": {"poses.initial": BOX}}
+    study = Study.from_spec(spec).run(out=tmp_path / "out", workers=1)
+    claims = study.claims()
+    for key in CLAIMS:
+        assert claims[key]["evaluable"] == 3, (key, claims[key]["why_not"])
+        if key in FLOOR_CLAIMS:
+            assert claims[key]["nu_floor"]["min"] > 0, "image mode's thresholds are in its floor"
+    cases = [m for r in study.records.values() for m in r["cases"].values()]
+    assert all(m["nu_final"] > 1e-4 * m["nu0"] for m in cases), "the geometric threshold lies under the floor"
+    assert all(m["nu_final"] <= FLOOR_BAND * m["nu_floor"] for m in cases if m["early_stop"])
+    assert sum(m["early_stop"] for m in cases) >= len(cases) / 2, [m["t_end"] for m in cases]
+    assert main(["summarize", str(tmp_path / "out"), "--claims"]) == 0
+    assert re.search(r"cases_1_3_4_converge .* nu_floor \d", capsys.readouterr().out), "the console states the floor"
+
+
 def test_a_claim_whose_cases_did_not_run_is_not_evaluable(synthetic, tmp_path, capsys):
     spec = {**SMALL, "study": {**SMALL["study"], "scenarios": 6, "cases": [1, 2]}}
     out = tmp_path / "study"
@@ -149,24 +167,31 @@ def test_a_claim_whose_cases_did_not_run_is_not_evaluable(synthetic, tmp_path, c
     assert claims["fast_servo"]["evaluable"] == 0 and "case 4" in claims["fast_servo"]["why_not"]
     assert "cases 3, 4" in claims["cases_1_3_4_converge"]["why_not"]
     assert claims["better_estimate"]["evaluable"] == 6
-    assert claims["monotone"]["evaluable"] == 6, "from each record's nu_monotone_after_norm"
+    assert claims["monotone"]["evaluable"] == 6, "from each record's nu_rise_after_norm"
     assert re.search(r"fast_servo\s+not evaluable: needs case 4, which this study did not run", console), console
 
 
-def test_monotone_is_not_evaluable_from_records_written_before_its_metric(synthetic, tmp_path, capsys):
+@pytest.mark.parametrize("field, claims_reading_it", [("nu_rise_after_norm", ("monotone",)),
+                                                      ("nu_floor", FLOOR_CLAIMS)])
+def test_a_claim_is_not_evaluable_from_records_written_before_a_metric_it_reads(synthetic, tmp_path, capsys, field,
+                                                                                claims_reading_it):
     out = _copy(synthetic, tmp_path)
     lines = []
     for line in (out / "runs.jsonl").read_text().splitlines():
         record = json.loads(line)
         for m in record["cases"].values():
-            del m["nu_monotone_after_norm"]
+            del m[field]
         lines.append(json.dumps(record))
     (out / "runs.jsonl").write_text("\n".join(lines) + "\n")
     assert main(["summarize", str(out), "--claims"]) == 0
+    console = capsys.readouterr().out
     claims = json.loads((out / "summary.json").read_text())["claims"]
-    assert claims["monotone"]["evaluable"] == 0 and "nu_monotone_after_norm" in claims["monotone"]["why_not"]
-    assert claims["fast_servo"]["evaluable"] == 40, "the other claims are told as before"
-    assert re.search(r"monotone\s+not evaluable: records without nu_monotone_after_norm", capsys.readouterr().out)
+    for key in CLAIMS:
+        if key in claims_reading_it:
+            assert claims[key]["evaluable"] == 0 and f"metrics without {field}" in claims[key]["why_not"]
+            assert re.search(rf"{key}\s+not evaluable: metrics without {field}", console), console
+        else:
+            assert claims[key]["evaluable"] == 40, "the other claims are told as before"
 
 
 def test_the_console_lists_the_first_scenarios_not_meeting_a_claim_and_counts_the_rest():

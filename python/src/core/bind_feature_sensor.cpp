@@ -21,6 +21,9 @@ void bindFeatureSensor(py::module_ &m)
             return py::cast(s);
           },
           py::arg("cMo"), "the features seen from cMo (2N, normalized), None when there is no measurement")
+      .def("error_floor", &FeatureSensor::errorFloor, py::arg("cdMo"),
+           "the floor this sensor sets on nu near the goal cdMo (RMS error norm of its features; 0 for exact "
+           "features, NaN when it cannot tell)")
       .def("predict", &FeatureSensor::predict, py::arg("s"), "where the controller expects the features next")
       .def("write_frame", &FeatureSensor::writeFrame, py::arg("path"),
            "writes the last frame's image to path; False when the sensor has none")

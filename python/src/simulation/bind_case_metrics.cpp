@@ -13,6 +13,8 @@ void bindCaseMetrics(py::module_ &m)
       .def_readonly("nu_final", &CaseMetrics::nuFinal)
       .def_readonly("nu_true_final", &CaseMetrics::nuTrueFinal)
       .def_readonly("t_nu_1pct", &CaseMetrics::tNu1pct)
+      .def_readonly("t_nu_reached", &CaseMetrics::tNuReached,
+                    "first time nu < max(1 % of nu0, FLOOR_BAND nu_floor): t_nu_1pct when the floor lies below")
       .def_readonly("z0", &CaseMetrics::z0)
       .def_readonly("z_final", &CaseMetrics::zFinal)
       .def_readonly("t_z_10pct", &CaseMetrics::tZ10pct)
@@ -30,7 +32,13 @@ void bindCaseMetrics(py::module_ &m)
                     "periods whose command the bounded excitation projected within the bounds")
       .def_readonly("excitation_fallbacks", &CaseMetrics::excitationFallbacks,
                     "periods of the bounded excitation that fell back on the gradient law")
+      .def_readonly("nu_rise_after_norm", &CaseMetrics::nuRiseAfterNorm,
+                    "after the norm phase, the largest rise of nu above its lowest value since (0: monotone)")
+      .def_readonly("nu_floor", &CaseMetrics::nuFloor,
+                    "the sensor's floor on nu near the goal (0 for exact features, NaN when unknown)")
       .def_readonly("samples", &CaseMetrics::samples)
       .def_property_readonly_static("DECAY_WINDOW", [](py::object) { return CaseMetrics::kDecayWindow; },
-                                    "seconds over which nu_decay_rate is fitted");
+                                    "seconds over which nu_decay_rate is fitted")
+      .def_property_readonly_static("FLOOR_BAND", [](py::object) { return CaseMetrics::kFloorBand; },
+                                    "nu within this many nu_floor is at the floor");
 }

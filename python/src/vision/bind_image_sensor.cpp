@@ -41,6 +41,8 @@ void bindImageSensor(py::module_ &m)
                              "the detection step (TagTracker)")
       .def("scene", &ImageSensor::scene, py::return_value_policy::reference_internal, "the rendered scene")
       .def_property_readonly_static("WINDOW_MARGIN", [](py::object) { return ImageSensor::kWindowMargin; })
+      .def_property_readonly_static("FLOOR_VIEWS", [](py::object) { return ImageSensor::kFloorViews; },
+                                    "views error_floor averages over")
       .def_property_readonly("frames", &ImageSensor::frames)
       .def_property_readonly("detections", &ImageSensor::detections)
       .def_property_readonly("window_detections", &ImageSensor::windowDetections,

@@ -23,7 +23,7 @@ from ..studies.journal import failed, load_records
 from ..studies.spec import StudySpec, chooser
 from ..studies.table import METRICS, STRICT, STRICT_TOLERANCE, TIMES, never_is_duration, results_frame
 from . import report, stats
-from .claims import study_claims, wilson_interval
+from .claims import CLAIMS_FLOOR_NOTE, floor_text, study_claims, wilson_interval
 from .figures import DPI, factor, plot_summary
 from .text import estimate_text, fraction_text
 
@@ -233,10 +233,12 @@ def report_page(out: Path, spec: StudySpec, records: dict[int, dict], doc: dict,
         rows = []
         for key, c in doc["claims"].items():
             fraction = fraction_text(c["fraction"], c["fraction_ci"]) if c["evaluable"] else "not evaluable"
-            rows.append([key, c["claim"], fraction, c["evaluable"], ", ".join(map(str, c["not_met"])) or "none",
+            rows.append([key, c["claim"], floor_text(c.get("nu_floor")) or "-", fraction, c["evaluable"],
+                         ", ".join(map(str, c["not_met"])) or "none",
                          f"{c['not_evaluable']}: {c['why_not']}" if c["not_evaluable"] or c["why_not"] else ""])
-        sections.append(report.section("Claims", report.table(
-            rows, ["claim", "what", "met [95 %]", "evaluable", "scenarios not meeting it", "not evaluable"])))
+        sections.append(report.section("Claims", report.paragraph(CLAIMS_FLOOR_NOTE), report.table(
+            rows, ["claim", "what", "threshold's floor", "met [95 %]", "evaluable", "scenarios not meeting it",
+                   "not evaluable"])))
     alt = f"ECDFs of t_nu_1pct and z_final and the converged fractions, {'by ' + by if by else 'per case'}"
     sections.append(report.section("Figure", report.figure(fig, alt)))
     failed = [[i, int(case), m["status"], m["message"]] for i, r in sorted(records.items())

@@ -2,6 +2,7 @@
 #include <visp_active/core/FeatureSensor.h>
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace visp_active
@@ -25,6 +26,12 @@ bool FeatureSensor::frameDueAt(double tPrevious, double t) const
     return true;
   // 1e-9: t r lands on an integer in exact arithmetic; keep floating-point rounding from missing it
   return std::floor(t * m_rate + 1e-9) > std::floor(tPrevious * m_rate + 1e-9);
+}
+
+double FeatureSensor::errorFloor(const vpHomogeneousMatrix &cdMo) const
+{
+  (void)cdMo;
+  return std::numeric_limits<double>::quiet_NaN();
 }
 
 } // namespace visp_active

@@ -12,8 +12,9 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 } // namespace
 
 CaseMetrics::CaseMetrics()
-  : nu0(kNaN), nuFinal(kNaN), nuTrueFinal(kNaN), tNu1pct(kNaN), z0(kNaN), zFinal(kNaN), tZ10pct(kNaN), tZ20pct(kNaN),
-    z3s(kNaN), tActiveEnd(kNaN), tEnd(kNaN), nuDecayRate(kNaN), m_firstMeasured(kNaN)
+  : nu0(kNaN), nuFinal(kNaN), nuTrueFinal(kNaN), tNu1pct(kNaN), tNuReached(kNaN), z0(kNaN), zFinal(kNaN), tZ10pct(kNaN), tZ20pct(kNaN),
+    z3s(kNaN), tActiveEnd(kNaN), tEnd(kNaN), nuDecayRate(kNaN), nuRiseAfterNorm(kNaN), nuFloor(kNaN),
+    m_firstMeasured(kNaN)
 {
 }
 
@@ -21,6 +22,15 @@ void CaseMetrics::add(double t, double nu, double nuTrue, double z, bool active,
 {
   if (m_normEnded || !normPhase) { // from the first step outside law (4) on, whatever the phase after
     nuMonotoneAfterNorm = std::isfinite(nu) && (!m_normEnded || (nuMonotoneAfterNorm && nu <= m_previousNu));
+    if (!m_normEnded) {
+      nuRiseAfterNorm = std::isfinite(nu) ? 0 : kNaN;
+      m_lowestNu = nu;
+    } else if (std::isfinite(nuRiseAfterNorm) && std::isfinite(nu)) {
+      m_lowestNu = std::min(m_lowestNu, nu);
+      nuRiseAfterNorm = std::max(nuRiseAfterNorm, nu - m_lowestNu);
+    } else {
+      nuRiseAfterNorm = kNaN;
+    }
     m_normEnded = true;
     m_previousNu = nu;
   }
@@ -35,6 +45,8 @@ void CaseMetrics::add(double t, double nu, double nuTrue, double z, bool active,
     nuFinal = nu;
     if (std::isnan(tNu1pct) && nu < 0.01 * nu0)
       tNu1pct = t;
+    if (std::isnan(tNuReached) && nu < std::max(0.01 * nu0, std::isnan(nuFloor) ? 0.0 : kFloorBand * nuFloor))
+      tNuReached = t;
     if (nu > 0) {
       if (std::isnan(m_firstMeasured))
         m_firstMeasured = t;

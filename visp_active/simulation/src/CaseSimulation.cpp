@@ -100,6 +100,7 @@ CaseSimulation::CaseSimulation(const Scenario &scenario, Case c, std::shared_ptr
     m_settledSince(kNaN)
 {
   const double latency = scenario.cameraLatency;
+  m_metrics.nuFloor = m_sensor->errorFloor(scenario.cdMo);
   checkRecorder();
   m_servo.setMeasurementPeriod(m_sensor->period());
   if (latency > 0) { // the frames exposed within one latency, and two more
@@ -440,16 +441,46 @@ void CaseSimulation::record(double t, double nu, double nuTrue, double z, bool f
 
 bool CaseSimulation::converged(double t, double nu, const vpColVector &u)
 {
+  const double floor = m_metrics.nuFloor;
+  const bool measured = floor > 0; // the sensor's error holds nu and the twist off zero: its floor is the goal
   const bool settled = m_scenario.earlyStop && t >= 3 && !(t < m_scenario.displacementTime) &&
-                       nu <= m_scenario.stopTolerance * m_metrics.nu0 && u.frobeniusNorm() <= m_scenario.stopSpeed &&
-                       m_servo.phase() == Phase::Classical && !m_servo.active() && !m_servo.braking();
+                       m_servo.phase() == Phase::Classical && !m_servo.active() && !m_servo.braking() &&
+                       (measured ? nu <= CaseMetrics::kFloorBand * floor
+                                 : nu <= m_scenario.stopTolerance * m_metrics.nu0 &&
+                                       u.frobeniusNorm() <= m_scenario.stopSpeed);
   if (!settled) {
     m_settledSince = kNaN;
     return false;
   }
   if (std::isnan(m_settledSince))
-    m_settledSince = t;
-  return t - m_settledSince >= m_scenario.stopHold - 0.5 * m_scenario.dt;
+    startHold(t);
+  const double held = t - m_settledSince;
+  const int half = held < 0.5 * m_scenario.stopHold ? 0 : 1;
+  m_holdNuSum[half] += nu;
+  ++m_holdSteps[half];
+  if (held < m_scenario.stopHold - 0.5 * m_scenario.dt)
+    return false;
+  if (!measured)
+    return true;
+  // At the floor, nu and the estimate stationary: their drift over the hold (nu: from its first
+  // half's mean to its second's), kept up to the end of the run, would move nu by at most the
+  // floor and the estimate by at most stopTolerance of itself. Otherwise, hold again from here.
+  const double remaining = m_scenario.duration - t;
+  const double nuDrift = std::abs(m_holdNuSum[1] / m_holdSteps[1] - m_holdNuSum[0] / m_holdSteps[0]) / (0.5 * held);
+  const vpColVector &chiHat = m_servo.chiHat();
+  const double chiDrift = (chiHat - m_settledChiHat).frobeniusNorm() / held;
+  if (nuDrift * remaining <= floor && chiDrift * remaining <= m_scenario.stopTolerance * chiHat.frobeniusNorm())
+    return true;
+  startHold(t);
+  return false;
+}
+
+void CaseSimulation::startHold(double t)
+{
+  m_settledSince = t;
+  m_settledChiHat = m_servo.chiHat();
+  m_holdNuSum[0] = m_holdNuSum[1] = 0;
+  m_holdSteps[0] = m_holdSteps[1] = 0;
 }
 
 void CaseSimulation::finish(const std::string &status, const std::string &message)

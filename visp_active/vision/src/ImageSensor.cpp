@@ -46,7 +46,7 @@ double tagSizeOf(const vpMatrix &points)
 } // namespace
 
 ImageSensor::ImageSensor(const ImageSettings &settings, const CameraSettings &camera, const vpMatrix &points)
-  : FeatureSensor((settings.validate(camera), settings.rate)), m_settings(settings),
+  : FeatureSensor((settings.validate(camera), settings.rate)), m_settings(settings), m_points(points),
     m_scene(settings.texture, tagSizeOf(points), camera, settings.faults),
     m_tracker(camera.parameters(), settings.detector, settings.searchWindow), m_dropRng(settings.faults.seed + 1)
 {
@@ -72,6 +72,36 @@ bool ImageSensor::measure(const vpHomogeneousMatrix &cMo, vpColVector &s)
     return false;
   }
   return m_tracker.track(m_image, s);
+}
+
+double ImageSensor::errorFloor(const vpHomogeneousMatrix &cdMo) const
+{
+  ImageSettings each = m_settings;
+  each.dropRate = 0;
+  ImageSensor probe(each, camera(), m_points);
+  vpColVector s, sTrue, chi;
+  if (projectPoints(m_points, cdMo, sTrue, chi) >= 0)
+    return std::numeric_limits<double>::quiet_NaN();
+  const double pixel = 1 / camera().parameters().get_px(), depth = chi.size() / chi.sum(); // the mean 1 / chi
+  std::mt19937 rng(m_settings.faults.seed + 2);
+  std::uniform_real_distribution<double> within(-1, 1);
+  double squares = 0;
+  unsigned int seen = 0;
+  for (unsigned int k = 0; k < kFloorViews; ++k) {
+    const double t[3] = {within(rng), within(rng), within(rng)}, r[3] = {within(rng), within(rng), within(rng)};
+    const vpHomogeneousMatrix near(vpTranslationVector(t[0] * depth * pixel, t[1] * depth * pixel, t[2] * depth * pixel),
+                                   vpThetaUVector(r[0] * pixel, r[1] * pixel, r[2] * pixel));
+    const vpHomogeneousMatrix cMo = near * cdMo;
+    if (projectPoints(m_points, cMo, sTrue, chi) >= 0)
+      continue;
+    if (m_settings.searchWindow)
+      probe.predict(sTrue); // searched as a run searches, around a prediction (here exact)
+    if (!probe.measure(cMo, s))
+      continue;
+    squares += (s - sTrue).sumSquare();
+    ++seen;
+  }
+  return seen ? std::sqrt(squares / seen) : std::numeric_limits<double>::quiet_NaN();
 }
 
 bool ImageSensor::writeFrame(const std::string &path) const

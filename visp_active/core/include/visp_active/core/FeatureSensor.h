@@ -41,6 +41,11 @@ public:
     (void)path;
     return false;
   }
+  /*! The floor this sensor sets on nu near the goal: the RMS norm of the error of its features
+      against the exact projection, over views around the desired pose \p cdMo (normalized
+      units; a converged servo's nu settles at about this level). NaN when the sensor cannot tell
+      (the default); 0 for exact features. */
+  virtual double errorFloor(const vpHomogeneousMatrix &cdMo) const;
   /*! Nominal time between frames (s); 0 for a sensor read at every control step. */
   double period() const { return m_rate > 0 ? 1 / m_rate : 0; }
   /*! Frames per second; 0 for a sensor read at every control step. */

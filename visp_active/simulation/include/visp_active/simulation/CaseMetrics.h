@@ -24,6 +24,9 @@ struct CaseMetrics {
   double nuFinal;          //!< nu at the last measurement
   double nuTrueFinal;      //!< error norm of the exact projection at the end
   double tNu1pct;          //!< first time nu < 1 % of nu0
+  /*! First time nu < max(1 % of nu0, kFloorBand nuFloor): tNu1pct where the sensor's floor lies
+      below 1 % of nu0, else the time nu reaches the floor's band (the servo's time, not the sensor's). */
+  double tNuReached;
   double z0;               //!< z at the first step
   double zFinal;           //!< z at the end
   double tZ10pct;          //!< first time z < 10 % of z0 (0 when z0 = 0)
@@ -40,6 +43,13 @@ struct CaseMetrics {
       it has not ended, or after a step without a measured nu): the monotone decrease the switching
       of the paper keeps, over every step, not only the recorded ones. */
   bool nuMonotoneAfterNorm = false;
+  /*! Once the norm phase has ended, the largest rise of nu above the lowest nu reached since (0:
+      monotone; NaN while the norm phase lasts, or for good after a step without a measured nu).
+      With measured features nu carries the sensor's error: its rise is compared with nuFloor. */
+  double nuRiseAfterNorm;
+  /*! The sensor's floor on nu near the goal (FeatureSensor::errorFloor; 0 for exact features, NaN
+      when the sensor cannot tell), set by CaseSimulation. */
+  double nuFloor;
   unsigned int samples = 0; //!< control steps added
   /*! Periods whose command the bounded excitation projected within the bounds
       (ActiveServo::boundedPeriods, ExcitationMode::Bounded). */
@@ -49,6 +59,10 @@ struct CaseMetrics {
   unsigned int excitationFallbacks = 0;
 
   static constexpr double kDecayWindow = 4; //!< seconds of nuDecayRate
+  /*! nu within this many nuFloor is at the floor (the early stop of a measured run, the claims of
+      visp_active.sweep): the norm of 8 Gaussian coordinates exceeds 3 times its RMS with
+      probability 3e-12 (chi-square of 8 degrees beyond 72), so a frame's error alone stays within it. */
+  static constexpr double kFloorBand = 3;
 
   CaseMetrics();
   /*! Adds the sample of one control step; \p normPhase: the servo was in the norm phase (law (4)). */
@@ -66,5 +80,6 @@ private:
   size_t m_head = 0;
   bool m_normEnded = false; // a step outside the norm phase was added: nu is followed from there on
   double m_previousNu = 0;
+  double m_lowestNu = 0; // since the norm phase ended
 };
 } // namespace visp_active

@@ -111,7 +111,12 @@ struct CaseLog {
   final phase (law (3), the optimisation off, not braking), after 3 s and after the target has
   moved: at rest the observer is no longer excited and nothing changes but the last digits, so
   every time metric has already fallen; the final values are those at the stop
-  (CaseMetrics::earlyStop).
+  (CaseMetrics::earlyStop). With a sensor whose features carry an error (FeatureSensor::errorFloor
+  > 0, image mode) nu and the twist never reach those tolerances: the run stops once nu has stayed
+  within CaseMetrics::kFloorBand times the floor for stopHold seconds, in the same phase, and nu
+  and the estimate are stationary: their drift over the hold (nu's from the mean of its first
+  half to that of its second), continued to the run's end, would move nu by at most the floor and
+  the estimate by at most stopTolerance of its norm (otherwise the hold starts again).
 
   With a SequenceRecorder the run is recorded as it goes (docs/recordings.md): each step's time,
   period and the twist given to the servo (twists.csv), each frame at its exposure (frames.csv:
@@ -185,6 +190,7 @@ private:
   void control(double t, bool fresh, double stamp, const vpColVector &u);
   double account(double t, bool fresh, const vpColVector &u);
   bool ended(double t, double nu, const vpColVector &u);
+  void startHold(double t);
   void advance();
   // The sensor's measurement into m_measured, its size checked (std::invalid_argument).
   bool measure(const vpHomogeneousMatrix &cMo);
@@ -221,6 +227,10 @@ private:
   std::mt19937 m_jitterRng;
   unsigned int m_k = 0, m_steps;
   double m_time = 0, m_timeOffset = 0, m_period, m_settledSince;
+  // the hold of the early stop: the estimate when it began, nu summed over its two halves
+  vpColVector m_settledChiHat;
+  double m_holdNuSum[2] = {0, 0};
+  unsigned int m_holdSteps[2] = {0, 0};
   CaseMetrics m_metrics;
   CaseLog m_log;
 };

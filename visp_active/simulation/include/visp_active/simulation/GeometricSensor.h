@@ -24,6 +24,12 @@ public:
   {
   }
   bool measure(const vpHomogeneousMatrix &cMo, vpColVector &s) override;
+  /*! 0: the features are exact. */
+  double errorFloor(const vpHomogeneousMatrix &cdMo) const override
+  {
+    (void)cdMo;
+    return 0;
+  }
   std::string mode() const override { return "geometric"; }
 
 private:

@@ -65,6 +65,16 @@ public:
   /*! Writes the last frame to \p path (PNG or PGM by its extension); false for a dropped frame or
       before the first. Throws std::system_error (its errno, \p path its what_arg) when it cannot be written. */
   bool writeFrame(const std::string &path) const override;
+  /*! The detector's floor at the goal: the RMS norm of the detected corners' error against their
+      projection, over kFloorViews views each within a pixel of \p cdMo (translations up to
+      Z / px, rotations up to 1 / px rad about each axis: the sub-pixel phases a converged servo
+      meets), rendered and detected by a sensor of its own with these settings (no frame dropped;
+      with searchWindow, each view searched around its exact projection), so that this sensor's
+      state is untouched. Seeded by
+      faults.seed: the same settings give the same floor. NaN when no view is detected. */
+  double errorFloor(const vpHomogeneousMatrix &cdMo) const override;
+  /*! Views errorFloor() averages over (32: the RMS of 8 coordinates to about 4 %). */
+  static constexpr unsigned int kFloorViews = 32;
   std::string mode() const override { return "image"; }
 
   /*! The settings it was built with. */
@@ -101,6 +111,7 @@ public:
 
 private:
   ImageSettings m_settings;
+  vpMatrix m_points;
   TagScene m_scene;
   TagTracker m_tracker;
   vpImage<unsigned char> m_image;
