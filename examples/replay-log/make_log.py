@@ -12,7 +12,7 @@ from pathlib import Path
 from visp_active import PaperExperiment
 
 HERE = Path(__file__).resolve().parent
-RECORDING = ("sequence.toml", "frames.csv", "twists.csv", "poses.csv", "images")
+RECORDING = ("sequence.toml", "frames.csv", "twists.csv", "poses.csv", "images", "complete.toml")
 
 
 def main() -> None:

@@ -50,6 +50,7 @@ class PaperExperiment:
         if mode == "image":
             check_image_mode(self.scenario, self.image)
         self.results: dict[int, CaseResult] = {}
+        self._recorded: list[int] = []
         self.unused_keys: list[str] = []  # from_config: the configuration's keys this mode does not read
 
     @property
@@ -110,9 +111,17 @@ class PaperExperiment:
         target = _io.OutputSet(record, "record", kind="recording") if owned else record
         with target if owned else nullcontext():
             self._run(cases, progress, threads, target)
-            if owned:
+            if owned and self.recorded:
                 target.publish()
+            elif owned:  # no case ran a control period (an unreachable pose): nothing to replay
+                target.discard()
         return self
+
+    @property
+    def recorded(self) -> list[int]:
+        """The cases the last run(record=...) recorded: those that ran a control period (a case
+        that ran none, at an unreachable pose, records nothing)."""
+        return list(self._recorded)
 
     def _recorder(self, case: int, target: _io.OutputSet | None):
         """The SequenceRecorder of a case into target/case<k>, None when the run is not recorded."""
@@ -162,6 +171,7 @@ class PaperExperiment:
         for c in cases:
             s = sensors[c]
             self.results[c] = CaseResult.from_log(c, sims[c].log, getattr(s, "frames", 0), getattr(s, "detections", 0))
+        self._recorded = [c for c in cases if target is not None and sims[c].recorder.period_count > 0]
 
     def _require(self) -> None:
         if not self.results:

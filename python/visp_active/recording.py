@@ -71,23 +71,31 @@ class Sequence(_Sequence):
         rest, and control.dt). ``case``: the law and
         depth source of the paper's case (1 active, 2 observer, 3 chi*, 4 the truth of poses.csv).
         ConfigError for settings or a sequence the replay cannot take (naming the file and row)."""
+        replay = self._replayer(settings, case)
+        start = time.perf_counter()
+        try:
+            log = replay.run()
+        except ValueError as err:  # frames.csv row N: ...
+            raise ConfigError(f"{self.folder or 'sequence'}/{err}") from None
+        return ReplayResult(self, replay, log, case, time.perf_counter() - start)
+
+    def check_replay(self, settings=None, *, case: int = 1) -> None:
+        """The checks replay() makes before it runs (the settings, the case, what the servo needs of
+        the recording), without running: ConfigError as replay() raises it. What only a run meets
+        (an image that cannot be decoded) is replay()'s to say."""
+        self._replayer(settings, case)
+
+    def _replayer(self, settings, case: int):
         from ._vision import DetectorSettings, SequenceReplay
 
         if case not in CASES:
             raise ConfigError(f"case must be 1, 2, 3 or 4, got {case!r}")
         servo, detector, window = replay_settings(settings, self.servo)
         law, depth = CASES[case]
-        where = self.folder or "sequence"  # a sequence filled in memory has no folder
         try:
-            replay = SequenceReplay(self, servo, law, depth, detector or DetectorSettings(), window)
+            return SequenceReplay(self, servo, law, depth, detector or DetectorSettings(), window)
         except ValueError as err:
-            raise ConfigError(f"{where}: {err}") from None
-        start = time.perf_counter()
-        try:
-            log = replay.run()
-        except ValueError as err:  # frames.csv row N: ...
-            raise ConfigError(f"{where}/{err}") from None
-        return ReplayResult(self, replay, log, case, time.perf_counter() - start)
+            raise ConfigError(f"{self.folder or 'sequence'}: {err}") from None
 
 
 def replay_settings(settings=None, recorded: ServoSettings | None = None) -> tuple[ServoSettings, Any, bool]:

@@ -7,7 +7,7 @@ set(simulation_tests
   sfm_model interaction_matrix observer second_order_ibvs norm_task alignment_task active_cost
   activation_criterion orbit_excitation active_servo scenario case_simulation case_metrics allocation_free free_camera
   viper850_robot afma6_robot sequence)
-set(vision_tests tag_scene tag_detector feature_sensor exclusive_use sequence_replay sequence_load) # with simulation: the sensors compared
+set(vision_tests tag_scene tag_detector feature_sensor exclusive_use sequence_replay sequence_load recording_files) # with simulation: the sensors compared
 
 function(visp_active_add_tests)
   cmake_parse_arguments(T "" "" "NAMES;MODULES" ${ARGN})

@@ -71,7 +71,7 @@ TEST(SequenceRecorder, WritesEveryNumberAsTheShortestTextThatReadsBackAsItself)
     u[k] = awkward[k];
     s[k] = awkward[k];
     recorder.period(k * 0.001, 0.001, u);
-    recorder.frame(k * 0.001, s);
+    recorder.frame(k / h.rate, s); // a camera at its rate
   }
   vpHomogeneousMatrix cMo(0.05, -0.03, 0.65, 0.17, -0.26, 0.52);
   recorder.pose(0.0, cMo);
@@ -121,7 +121,8 @@ TEST(SequenceRecorder, NamesItsImagesAndRefusesTheOtherKindOfFrame)
 {
   const fs::path dir = freshFolder("test_sequence", "images");
   SequenceRecorder recorder(dir.string(), header(), SequenceRecorder::Frames::Images, false, "pgm");
-  EXPECT_TRUE(fs::is_directory(dir / "images"));
+  EXPECT_TRUE(fs::is_directory(fs::path(recorder.nextImagePath()).parent_path())) << "images/ of the folder being written";
+  EXPECT_FALSE(fs::exists(dir)) << "published at close(), not before";
   EXPECT_EQ(recorder.nextImageName(), "images/000000.pgm");
   recorder.imageFrame(0.0, 0.05);
   EXPECT_EQ(recorder.nextImageName(), "images/000001.pgm");
@@ -138,8 +139,11 @@ TEST(SequenceRecorder, NamesItsImagesAndRefusesTheOtherKindOfFrame)
         << err.what();
   }
   EXPECT_FALSE(recorder.isOpen());
-  EXPECT_FALSE(fs::exists(dir / "poses.csv"));
-  EXPECT_EQ(lines(dir / "frames.csv")[1], "0,0.05,images/000000.pgm");
+  EXPECT_FALSE(fs::exists(dir)) << "refused at close(): not published";
+  const fs::path written = fs::path(recorder.nextImagePath()).parent_path().parent_path(); // kept, and said where
+  EXPECT_FALSE(fs::exists(written / "poses.csv"));
+  ASSERT_EQ(lines(written / "frames.csv").size(), 2u);
+  EXPECT_EQ(lines(written / "frames.csv")[1], "0,0.05,images/000000.pgm");
   EXPECT_EQ(recorder.sequence().frameImage, std::vector<std::string>{"images/000000.pgm"});
   EXPECT_THROW(SequenceRecorder(freshFolder("test_sequence", "jpeg").string(), header(),
                                 SequenceRecorder::Frames::Images, true, "jpg"),
@@ -176,7 +180,8 @@ TEST(SequenceRecorder, RefusesAtTheCallTheRowsReplayWouldRefuse)
   EXPECT_EQ(recorder.sequence().frameCount(), 0u);
   EXPECT_NE(refusal([&] { recorder.close(); }).find("frames.csv: no rows"), std::string::npos)
       << "a recording without a frame is refused at close()";
-  EXPECT_EQ(lines(dir / "twists.csv").size(), 2u) << "the header and the one row";
+  const fs::path written = fs::path(recorder.nextImagePath()).parent_path().parent_path(); // unpublished, kept
+  EXPECT_EQ(lines(written / "twists.csv").size(), 2u) << "the header and the one row";
 }
 
 TEST(SequenceRecorder, RefusesAHeaderTheValidatorRefuses)

@@ -25,11 +25,11 @@
 using namespace visp_active;
 using visp_active_test::freshFolder;
 using visp_active_test::headerOf;
+using visp_active_test::kExampleLog;
 namespace fs = std::filesystem;
 
 namespace
 {
-const std::string kExampleLog = std::string(VISP_ACTIVE_DATA_DIR) + "/../examples/replay-log";
 
 // A CSV file of numbers as {column: values}; "nan" reads as NaN.
 std::map<std::string, std::vector<double>> readColumns(const fs::path &file)

@@ -1,5 +1,6 @@
 """Malformed recordings, by category (issue 19): each kind gets exit status 2, one line naming the
 file (and the row or key) and what is wrong, and nothing written to --out."""
+import re
 import shutil
 from pathlib import Path
 
@@ -75,6 +76,15 @@ def truncated_png(folder):
     path.write_bytes(path.read_bytes()[:200])  # its header says 320 x 240; the pixels are cut
 
 
+def points_beyond_the_bound(folder):
+    """target.points of 10 001 points (SfmModel::kMaxPoints is 10 000): refused before frames.csv is read."""
+    text = (folder / "sequence.toml").read_text()
+    start = text.index("points = [")
+    end = text.index("]]", start) + 2
+    many = ", ".join(f"[{0.001 * i}, 0.0, 0.0]" for i in range(10001))
+    (folder / "sequence.toml").write_text(text[:start] + f"points = [{many}]" + text[end:])
+
+
 def folder_for_file(folder):
     (folder / "sequence.toml").unlink()
     (folder / "sequence.toml").mkdir()
@@ -100,6 +110,12 @@ KINDS = [
     ("desired features of 3 points", "corners", replace("sequence.toml", ", [240.0, 320.0]]", "]"),
      "key 'desired.features': expected 4 values"),
     ("an image of no pixel", "corners", replace("sequence.toml", "width = 640", "width = 0"), "key 'camera.width'"),
+    ("more points than the live path takes", "corners", points_beyond_the_bound,
+     "key 'target.points': at most 10000 points"),
+    ("a camera beyond the live path's 64 Mpx", "images",
+     lambda f: [replace("sequence.toml", old, new)(f) for old, new in (("width = 320", "width = 16384"),
+                                                                        ("height = 240", "height = 16384"))],
+     "16384 x 16384 pixels: at most 67108864 (64 Mpx)"),
     ("a negative latency", "corners", replace("sequence.toml", "latency = 0.033", "latency = -0.033"),
      "camera.latency must be >= 0"),
     # the tables' structure
@@ -135,6 +151,13 @@ KINDS = [
     ("an image outside the folder", "images", cell("frames.csv", 1, "image", "../images/000000.png"),
      "frames.csv row 1: image '../images/000000.png': not a name inside"),
     ("a truncated PNG", "images", truncated_png, "frames.csv row 2: image 'images/000001.png' cannot be read"),
+    # what ViSP's reader would take otherwise than it is (vpImageIo::readPGM: binary, levels unscaled)
+    ("a PGM of maxval 0", "images", write("images/000002.png", b"P5\n320 240\n0\n" + bytes(320 * 240)),
+     "frames.csv row 3: image 'images/000002.png': a PGM of maxval 0"),
+    ("a 16-bit PGM", "images", write("images/000002.png", b"P5\n320 240\n65535\n" + bytes(2 * 320 * 240)),
+     "a PGM of maxval 65535"),
+    ("a plain PGM", "images", write("images/000002.png", b"P2\n320 240\n255\n" + b"0 " * (320 * 240)),
+     "frames.csv row 3: image 'images/000002.png': a plain (P2) PGM"),
 ]
 
 
@@ -148,7 +171,9 @@ def test_a_malformed_recording_exits_2_naming_the_file_and_row_and_writes_nothin
     err = capsys.readouterr().err.strip()
     assert "\n" not in err, f"one line: {err}"
     assert str(folder) in err and message in err, f"{kind}: {err}"
-    assert not out.exists() and sorted(p.name for p in tmp_path.iterdir()) == ["rec"], "nothing written"
+    # nothing written; the lock beside --out, taken before the replay runs (an image is decoded only
+    # then), is not an output
+    assert not out.exists() and sorted(p.name for p in tmp_path.iterdir() if p.name != ".out.lock") == ["rec"]
 
 
 SETTINGS = [
@@ -163,7 +188,9 @@ SETTINGS = [
 @pytest.mark.parametrize("kind, config, message", SETTINGS, ids=[k[0] for k in SETTINGS])
 def test_settings_a_replay_cannot_use_exit_2(recordings, tmp_path, capsys, kind, config, message):
     folder = shutil.copytree(recordings / "corners" / "case1", tmp_path / "rec")
-    (folder / "poses.csv").unlink()
+    (folder / "poses.csv").unlink()  # a recording without the truth, as a real camera's is
+    marker = folder / "complete.toml"  # which counts the rows of each table: edited with them
+    marker.write_text(re.sub(r"(?m)^poses = \d+$", "poses = 0", marker.read_text()))
     out = tmp_path / "out"
     assert main(["replay", str(folder), "--out", str(out), "--config", str(_toml(tmp_path / "c.toml", config))]) == 2
     err = capsys.readouterr().err.strip()

@@ -273,6 +273,8 @@ LEFT_OUT = {
     "CameraSettings::parameters": "ViSP's vpCameraParameters has no Python type here: px, py, u0, v0 are the fields",
     "CaseLog::size": "len(log), Python's spelling of a size",
     "ReplayLog::size": "len(log), Python's spelling of a size",
+    "Sequence::readFrameImage": "a C++ decoder's hook: the path it gets is an open descriptor's, valid only in the "
+                                "call; Python's replay reads the images through SequenceReplay",
 }
 
 

@@ -5,8 +5,10 @@ Relative differences are |replay - closed loop| over the run against the largest
 each column: a command passes through 0, so a difference is measured against what it could be of."""
 import json
 import os
+import re
 import shutil
 import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -302,6 +304,8 @@ def test_an_arms_recording_replays_to_its_commands_with_the_limits_it_was_given(
     # 1e-12 m/s (rad/s): the corners go through pixels (x = (u - u0) / px rounds once)
     assert np.abs(replayed.to_numpy() - np.array(commands)).max() < 1e-12
     (tmp_path / "rec" / "limits.csv").unlink()
+    marker = tmp_path / "rec" / "complete.toml"  # the marker counts the limits: edited with them
+    marker.write_text(re.sub(r"(?m)^limits = \d+$", "limits = 0", marker.read_text()))
     unbounded = Sequence.load(tmp_path / "rec").replay()
     assert np.abs(unbounded.command - np.array(commands)).max() > 1e-6, "the limits shape the commands"
 
@@ -327,23 +331,31 @@ def test_from_python_objects_and_arrays(geometric):
 
 
 def test_a_recorder_that_cannot_write_raises_oserror_with_its_errno_and_file(tmp_path):
-    """A full disk (/dev/full behind frames.csv): the C++ recorder's std::system_error is an OSError
-    with ENOSPC and the file's name, what the command line turns into status 3."""
-    import errno
-
-    from visp_active import SequenceRecorder
-    from visp_active.recording import recording_header
-
-    config = load_config(mode="image")
-    folder = tmp_path / "rec"
-    folder.mkdir()
-    (folder / "frames.csv").symlink_to("/dev/full")
-    recorder = SequenceRecorder(str(folder), recording_header(config.scenario, config.scenario.camera, 0.0))
-    s, _ = config.scenario.project(config.scenario.cMo)
-    recorder.frame(0.0, s)
-    with pytest.raises(OSError) as err:
-        recorder.close()  # the rows were buffered: the full disk shows when they are flushed
-    assert err.value.errno == errno.ENOSPC and err.value.filename == str(folder / "frames.csv")
+    """A file-size limit (RLIMIT_FSIZE, SIGXFSZ ignored: to the writer, what a full disk is) met
+    when the buffered rows are flushed: the C++ recorder's std::system_error is an OSError with
+    the errno and the file's name, what the command line turns into status 3; nothing is published.
+    In a process of its own: the limit is the process's."""
+    script = """
+import errno, resource, signal, sys
+from visp_active import SequenceRecorder
+from visp_active.config import load_config
+from visp_active.recording import recording_header
+signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+config = load_config(mode="image")
+recorder = SequenceRecorder(sys.argv[1], recording_header(config.scenario, config.scenario.camera, 0.0))
+s, _ = config.scenario.project(config.scenario.cMo)
+resource.setrlimit(resource.RLIMIT_FSIZE, (4096, 4096))
+try:
+    for k in range(1000):
+        recorder.frame(1e-3 * k, s)
+    recorder.close()
+except OSError as err:
+    print(errno.errorcode[err.errno], err.filename)
+"""
+    out = subprocess.run([sys.executable, "-c", script, str(tmp_path / "rec")], capture_output=True, text=True,
+                         check=True).stdout.split()
+    assert out[0] == "EFBIG" and out[1].endswith("/frames.csv"), out
+    assert not (tmp_path / "rec").exists(), "a recording that could not be written is not published"
 
 
 def test_a_tag_tracker_finds_what_the_image_sensor_finds():

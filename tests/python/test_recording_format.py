@@ -37,6 +37,7 @@ def folder(tmp_path_factory):
     (rec / "twists.csv").write_text("stamp,vx,vy,vz,wx,wy,wz\n0,0,0,0,0,0,0\n0.001,0.1,0,0,0,0,0\n0.002,0,0,0,0,0,0\n")
     corners = ",".join(f"u_{i},v_{i}" for i in range(4))
     (rec / "frames.csv").write_text(f"stamp,{corners}\n0,{','.join(['100'] * 8)}\n0.001,{','.join(['101'] * 8)}\n")
+    (rec / "complete.toml").write_text("frames = 2\nperiods = 3\nposes = 0\nlimits = 0\n")  # a hand-written one's last file
     return rec
 
 

@@ -8,6 +8,8 @@ using visp_active::SfmModel;
 void bindSfmModel(py::module_ &m)
 {
   py::class_<SfmModel>(m, "SfmModel", "SfM model of point features, eq. (1). s = (x1, y1, ...), u = (v, w).")
+      .def_property_readonly_static("MAX_POINTS", [](py::object) { return SfmModel::kMaxPoints; },
+                                    "the most points a scene, a run or a recording may have")
       .def_static("point_count", &SfmModel::pointCount, py::arg("s"), "N of s = (x1, y1, ..., xN, yN)")
       .def_static("fm", &SfmModel::fm, py::arg("s"), py::arg("u"), "f_m(s, w), size 2N")
       .def_static("omega", &SfmModel::omega, py::arg("s"), py::arg("u"), "Omega(s, v), N x 2N")

@@ -48,13 +48,17 @@ void bindSequenceRecorder(py::module_ &m)
            py::arg("arrival") = std::numeric_limits<double>::quiet_NaN(),
            "a frame of normalized features (written in pixels); arrival NaN: stamp + latency")
       .def_property_readonly("next_image_name", &SequenceRecorder::nextImageName,
-                             "where the next image frame is to be written, relative to folder")
+                             "the next image frame's name in the recording (images/NNNNNN.png)")
+      .def_property_readonly("next_image_path", &SequenceRecorder::nextImagePath,
+                             "where the caller writes the next image frame now (published at folder by close())")
       .def("image_frame", &SequenceRecorder::imageFrame, py::arg("stamp"),
-           py::arg("arrival") = std::numeric_limits<double>::quiet_NaN(), "an image frame written at next_image_name")
+           py::arg("arrival") = std::numeric_limits<double>::quiet_NaN(), "an image frame written at next_image_path")
       .def("pose", &SequenceRecorder::pose, py::arg("stamp"), py::arg("cMo"), "the true pose at stamp")
       .def("limits", &SequenceRecorder::limits, py::arg("stamp"), py::arg("limits"),
            "the robot's MotionLimits given to the servo at the period of stamp (limits.csv), after its period()")
       .def("close", &SequenceRecorder::close, "flushes and closes the files; OSError when one failed")
+      .def("discard", &SequenceRecorder::discard, "closes the files and removes what was written: nothing published")
+      .def_property_readonly("period_count", &SequenceRecorder::periodCount, "the control periods recorded so far")
       .def_property_readonly("sequence", &SequenceRecorder::sequence, "what was recorded so far, in memory (a copy)")
       .def_property_readonly("folder", &SequenceRecorder::folder)
       .def_property_readonly("frames", &SequenceRecorder::frames)

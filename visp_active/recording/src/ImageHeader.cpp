@@ -10,12 +10,12 @@ namespace
 unsigned int bigEndian(const unsigned char *b) { return (b[0] << 24) | (b[1] << 16) | (b[2] << 8) | b[3]; }
 } // namespace
 
-ImageFormat readImageHeader(std::istream &in, unsigned int &width, unsigned int &height)
+ImageFormat readImageHeader(std::istream &in, unsigned int &width, unsigned int &height, unsigned long &pgmMaxValue)
 {
   unsigned char head[24] = {};
   in.read(reinterpret_cast<char *>(head), 2);
   if (in.gcount() == 2 && head[0] == 'P' && (head[1] == '5' || head[1] == '2')) {
-    unsigned long values[2];
+    unsigned long values[3]; // width, height, maxval
     for (unsigned long &value : values) { // whitespace and # comments, then the number
       int c = in.get();
       while (c != EOF && (std::isspace(c) || c == '#')) {
@@ -32,6 +32,7 @@ ImageFormat readImageHeader(std::istream &in, unsigned int &width, unsigned int 
     }
     width = static_cast<unsigned int>(values[0]);
     height = static_cast<unsigned int>(values[1]);
+    pgmMaxValue = values[2];
     return ImageFormat::Pgm;
   }
   in.read(reinterpret_cast<char *>(head) + 2, 22);

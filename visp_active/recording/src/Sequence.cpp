@@ -1,7 +1,9 @@
 #include "ImageHeader.h"
+#include "RecordingFile.h"
 
 #include <visp_active/internal/Checks.h>
 #include <visp_active/recording/Sequence.h>
+#include <visp_active/core/SfmModel.h>
 
 #include <algorithm>
 #include <cmath>
@@ -161,6 +163,9 @@ void Sequence::validateHeader() const
     throw std::invalid_argument("sequence.toml camera.rate = " + formatNumber(rate) + " frames/s is faster than "
                                 "the control loop (1 / control.dt = " + formatNumber(1 / dt) + "/s)");
   const unsigned int n = pointCount();
+  if (n > SfmModel::kMaxPoints) // the live path's bound: a period, and this validation, are linear in it
+    throw std::invalid_argument("sequence.toml target.points: at most " + std::to_string(SfmModel::kMaxPoints) +
+                                " points (SfmModel::kMaxPoints), got " + std::to_string(n));
   if (n < 3 || points.getCols() != 3)
     throw std::invalid_argument("sequence.toml target.points: at least 3 points of 3 coordinates, got " +
                                 std::to_string(n) + " x " + std::to_string(points.getCols()));
@@ -249,17 +254,60 @@ void Sequence::validateFrames() const
     if (!insideFolder(name))
       refuse("frames.csv", r,
              "image '" + name + "': not a name inside the recording's folder (absolute, or with '..')");
-    const std::string path = folder.empty() ? name : folder + "/" + name;
-    std::ifstream in(path, std::ios::binary);
-    if (!in.good())
-      refuse("frames.csv", r, "image '" + name + "': no such file (" + path + ")");
-    unsigned int w = 0, h = 0;
-    if (readImageHeader(in, w, h) == ImageFormat::None)
-      refuse("frames.csv", r, "image '" + name + "': not a PNG or PGM file");
-    if (w != width || h != height)
-      refuse("frames.csv", r, "image '" + name + "' is " + std::to_string(w) + "x" + std::to_string(h) +
-                                  " pixels, the camera's are " + std::to_string(width) + "x" + std::to_string(height) +
-                                  " (sequence.toml camera.width, camera.height)");
+    try {
+      openFrameImage(*this, r);
+    } catch (const std::invalid_argument &e) {
+      refuse("frames.csv", r, imageProblem(*this, r, e));
+    }
+  }
+}
+
+std::string imageProblem(const Sequence &seq, unsigned int k, const std::invalid_argument &e)
+{
+  const std::string &name = seq.frameImage[k], path = seq.folder.empty() ? name : seq.folder + "/" + name;
+  const std::string what = e.what();
+  // the file's own path is the row's image: said once; a folder above it (a link) stays named
+  return "image '" + name + "'" + (what.rfind(path, 0) == 0 ? what.substr(path.size()) : ": " + what);
+}
+
+RecordingFileHandle openFrameImage(const Sequence &seq, unsigned int k, ImageFormat *format)
+{
+  const unsigned int width = seq.width, height = seq.height;
+  RecordingFileHandle file(seq.folder, seq.frameImage[k], kMaxImageBytes, "image");
+  const std::string headText = file.head(kImageHeaderBytes);
+  std::istringstream head(headText);
+  unsigned int w = 0, h = 0;
+  unsigned long maxValue = 0;
+  const ImageFormat f = readImageHeader(head, w, h, maxValue);
+  if (f == ImageFormat::None)
+    throw std::invalid_argument(file.path() + ": not a PNG or PGM file");
+  // ViSP's reader (vpImageIo::readPGM) takes binary PGM only, its grey levels as they are,
+  // unscaled: another maxval is another image
+  if (f == ImageFormat::Pgm && headText[1] == '2')
+    throw std::invalid_argument(file.path() + ": a plain (P2) PGM; a frame is a binary (P5) PGM or a PNG");
+  if (f == ImageFormat::Pgm && maxValue != 255)
+    throw std::invalid_argument(file.path() + ": a PGM of maxval " + std::to_string(maxValue) +
+                                "; a frame is an 8-bit grey image (maxval 255)");
+  if (w != width || h != height)
+    throw std::invalid_argument(file.path() + " is " + std::to_string(w) + "x" + std::to_string(h) +
+                                " pixels, the camera's are " + std::to_string(width) + "x" + std::to_string(height) +
+                                " (sequence.toml camera.width, camera.height)");
+  if (format)
+    *format = f;
+  return file;
+}
+
+void Sequence::readFrameImage(unsigned int k, const std::function<void(const std::string &, bool)> &decode) const
+{
+  if (k >= frameImage.size())
+    throw std::invalid_argument("Sequence::readFrameImage: frame " + std::to_string(k) + " of " +
+                                std::to_string(frameImage.size()) + " image frames");
+  ImageFormat format = ImageFormat::None;
+  try {
+    const RecordingFileHandle file = openFrameImage(*this, k, &format);
+    decode(file.openedPath(), format == ImageFormat::Png);
+  } catch (const std::invalid_argument &e) {
+    throw std::invalid_argument(imageProblem(*this, k, e));
   }
 }
 

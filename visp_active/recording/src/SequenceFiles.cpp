@@ -7,6 +7,8 @@
 
 #include <visp_active/internal/Checks.h>
 #include <visp_active/internal/TargetPoints.h>
+#include <visp_active/core/CameraSettings.h>
+#include <visp_active/core/SfmModel.h>
 #include <visp_active/recording/Sequence.h>
 #include <visp_active/recording/SequenceRecorder.h>
 
@@ -37,7 +39,7 @@ constexpr std::size_t kMaxHeaderBytes = std::size_t(16) << 20; // as data/paper.
 constexpr std::size_t kMaxTableBytes = std::size_t(1) << 30;   // 1 GB: hours of control periods at 1 kHz
 // No setting is physical beyond this (m, s, pixels): larger is a typo (visp_active.config's MAX_MAGNITUDE).
 constexpr double kMaxSettingMagnitude = 1e15;
-constexpr long long kMaxImageSide = 32767; // TagDetector's largest side
+constexpr long long kMaxImageSide = CameraSettings::kMaxSide; // TagDetector's largest side
 
 constexpr int kVersion = 1;
 const char *const kTwistColumns[6] = {"vx", "vy", "vz", "wx", "wy", "wz"};
@@ -94,9 +96,9 @@ std::string folderName(const std::string &folder)
 class Header
 {
 public:
-  explicit Header(const std::string &path) : m_path(path)
+  explicit Header(const std::string &folder) : m_path(folder + "/sequence.toml")
   {
-    const std::string text = readRecordingFile(path, kMaxHeaderBytes, "TOML");
+    const std::string text = readRecordingFile(folder, "sequence.toml", kMaxHeaderBytes, "TOML");
     std::vector<toml::Entry> entries;
     try {
       entries = toml::parse(text);
@@ -282,17 +284,17 @@ public:
       margins), from the header's names (none for an empty file). */
   using RequiredOf = std::function<std::vector<std::string>(const std::vector<std::string> &header)>;
 
-  Table(const std::string &path, const std::vector<std::string> &required, const std::vector<std::string> &optional,
-        const std::vector<std::string> &text = {})
-    : Table(path, [&required](const std::vector<std::string> &) { return required; }, optional, text)
+  Table(const std::string &folder, const std::string &name, const std::vector<std::string> &required,
+        const std::vector<std::string> &optional, const std::vector<std::string> &text = {})
+    : Table(folder, name, [&required](const std::vector<std::string> &) { return required; }, optional, text)
   {
   }
 
-  Table(const std::string &path, const RequiredOf &requiredOf, const std::vector<std::string> &optional = {},
-        const std::vector<std::string> &text = {})
-    : m_path(path)
+  Table(const std::string &folder, const std::string &name, const RequiredOf &requiredOf,
+        const std::vector<std::string> &optional = {}, const std::vector<std::string> &text = {})
+    : m_path(folder + "/" + name)
   {
-    const std::string content = readRecordingFile(path, kMaxTableBytes, "CSV");
+    const std::string content = readRecordingFile(folder, name, kMaxTableBytes, "CSV");
     std::unique_ptr<CsvRows> parsed;
     try {
       parsed = std::make_unique<CsvRows>(content);
@@ -408,12 +410,19 @@ void readHeader(const Header &h, Sequence &seq)
   seq.v0 = h.number("camera.v0");
   seq.width = static_cast<unsigned int>(h.integer("camera.width", 1, kMaxImageSide));
   seq.height = static_cast<unsigned int>(h.integer("camera.height", 1, kMaxImageSide));
+  if (static_cast<double>(seq.width) * seq.height > CameraSettings::kMaxPixels) // before any frame is allocated
+    h.refuse("camera.width", std::to_string(seq.width) + " x " + std::to_string(seq.height) + " pixels: at most " +
+                                 std::to_string(static_cast<long long>(CameraSettings::kMaxPixels)) +
+                                 " (64 Mpx), the frames a live camera may have (CameraSettings::kMaxPixels)");
   seq.rate = h.has("camera.rate") ? h.number("camera.rate") / time : -1; // -1: from the frames, below
   seq.latency = h.has("camera.latency") ? h.number("camera.latency") * time : 0;
   seq.dt = h.number("control.dt") * time;
   seq.servo = h.servo();
   seq.points = h.rows("target.points", 3, "[X, Y, Z] points", 0, length);
   const unsigned int n = seq.pointCount();
+  if (n > SfmModel::kMaxPoints) // before frames.csv's 2N columns are read
+    h.refuse("target.points", "at most " + std::to_string(SfmModel::kMaxPoints) + " points (SfmModel::kMaxPoints), got " +
+                                  std::to_string(n));
 
   const bool features = h.has("desired.features"), pose = h.has("desired.pose");
   if (features == pose)
@@ -451,7 +460,7 @@ void readTwists(const fs::path &folder, const Header &h, Sequence &seq)
   const std::vector<std::string> twist(std::begin(kTwistColumns), std::end(kTwistColumns));
   std::vector<std::string> required = {"stamp"};
   required.insert(required.end(), twist.begin(), twist.end());
-  const Table table((folder / "twists.csv").string(), required, {"period"});
+  const Table table(folder.string(), "twists.csv", required, {"period"});
   const double time = h.scale("time"), linear = h.scale("length") / time, angular = h.scale("angle") / time;
   seq.periodStamp = table.column("stamp", time);
   if (table.has("period")) {
@@ -474,8 +483,7 @@ void readFrames(const fs::path &folder, const Header &h, Sequence &seq)
   }
   std::vector<std::string> optional = {"arrival"};
   optional.insert(optional.end(), corners.begin(), corners.end());
-  const std::string path = (folder / "frames.csv").string();
-  const Table table(path, {"stamp"}, optional, {"image"});
+  const Table table(folder.string(), "frames.csv", {"stamp"}, optional, {"image"});
   const bool images = table.has("image");
   const auto given = std::find_if(corners.begin(), corners.end(), [&](const std::string &c) { return table.has(c); });
   if (images && given != corners.end())
@@ -517,14 +525,12 @@ void readFrames(const fs::path &folder, const Header &h, Sequence &seq)
 
 void readPoses(const fs::path &folder, const Header &h, Sequence &seq)
 {
-  const fs::path path = folder / "poses.csv";
-  std::error_code err;
-  if (!fs::exists(fs::symlink_status(path, err)))
+  if (!existsInRecording(folder.string(), "poses.csv"))
     return; // optional: no truth recorded
   const std::vector<std::string> pose(std::begin(kPoseColumns), std::end(kPoseColumns));
   std::vector<std::string> required = {"stamp"};
   required.insert(required.end(), pose.begin(), pose.end());
-  const Table table(path.string(), required, {});
+  const Table table(folder.string(), "poses.csv", required, {});
   const double length = h.scale("length"), angle = h.scale("angle");
   seq.poseStamp = table.column("stamp", h.scale("time"));
   seq.pose = table.columns(pose, {length, length, length, angle, angle, angle});
@@ -534,12 +540,10 @@ void readPoses(const fs::path &folder, const Header &h, Sequence &seq)
 // ...) the robot has, and then which columns each row must hold; values as MotionLimits holds them.
 void readLimits(const fs::path &folder, const Header &h, Sequence &seq)
 {
-  const fs::path path = folder / "limits.csv";
-  std::error_code err;
-  if (!fs::exists(fs::symlink_status(path, err)))
+  if (!existsInRecording(folder.string(), "limits.csv"))
     return; // optional: a free camera, or a loop that did not record its robot's limits
   LimitsColumns columns(0, 0); // from the header: how many rates and margins
-  const Table table(path.string(), [&columns](const std::vector<std::string> &header) {
+  const Table table(folder.string(), "limits.csv", [&columns](const std::vector<std::string> &header) {
     columns = LimitsColumns::of(header);
     return columns.all();
   });
@@ -569,6 +573,44 @@ void readLimits(const fs::path &folder, const Header &h, Sequence &seq)
     std::copy(band[r], band[r] + p, l.bands.data);
   }
 }
+
+// complete.toml, written last by the recorder: without it the recording is partial (refused before
+// anything else is read, so that what is missing is what is named).
+void requireCompleteMarker(const std::string &folder)
+{
+  if (!existsInRecording(folder, kCompleteFile))
+    throw std::invalid_argument(folder + "/" + kCompleteFile + ": missing: a partial recording (its recorder was "
+                                "killed or never closed; one written by hand ends with this file, docs/recordings.md)");
+}
+
+// complete.toml's counts: the rows each table must have (a table cut short or edited is named).
+void readCompleteMarker(const fs::path &folder, const Sequence &seq)
+{
+  const std::string path = (folder / kCompleteFile).string();
+  std::vector<toml::Entry> entries;
+  try {
+    entries = toml::parse(readRecordingFile(folder.string(), kCompleteFile, kMaxHeaderBytes, "TOML"));
+  } catch (const std::invalid_argument &err) {
+    const std::string what = err.what();
+    throw std::invalid_argument(what.rfind(path, 0) == 0 ? what : path + ": not valid TOML: " + what);
+  }
+  const std::pair<const char *, std::size_t> counts[4] = {{"frames", seq.frameCount()},
+                                                          {"periods", seq.periodCount()},
+                                                          {"poses", seq.poseCount()},
+                                                          {"limits", seq.limits.size()}};
+  for (const auto &[key, rows] : counts) {
+    const auto e = std::find_if(entries.begin(), entries.end(), [&](const toml::Entry &x) { return x.key == key; });
+    if (e == entries.end() || e->value.kind != Value::Kind::Integer)
+      throw std::invalid_argument(path + ": key '" + key + "' " + (e == entries.end() ? "is missing" : "is not an integer") +
+                                  " (frames, periods, poses, limits: the rows of each table)");
+    if (static_cast<unsigned long long>(e->value.integer) != rows || e->value.integer < 0)
+      throw std::invalid_argument(path + ": " + key + " = " + std::to_string(e->value.integer) + ", the tables hold " +
+                                  std::to_string(rows) + ": a partial or edited recording");
+  }
+  for (const toml::Entry &e : entries)
+    if (std::none_of(std::begin(counts), std::end(counts), [&](const auto &c) { return e.key == c.first; }))
+      throw std::invalid_argument(path + ": unknown key '" + shortened(e.key) + "' (frames, periods, poses, limits)");
+}
 } // namespace
 
 Sequence Sequence::load(const std::string &where)
@@ -581,7 +623,8 @@ Sequence Sequence::load(const std::string &where)
                                 ": a recording is a folder of sequence.toml, frames.csv, twists.csv (and optionally "
                                 "poses.csv)");
   const fs::path folder(name);
-  const Header header((folder / "sequence.toml").string());
+  requireCompleteMarker(name);
+  const Header header(folder.string());
   Sequence seq;
   seq.folder = name;
   readHeader(header, seq);
@@ -594,6 +637,7 @@ Sequence Sequence::load(const std::string &where)
   } catch (const std::invalid_argument &e) { // "twists.csv row 7: ...": the file in the folder
     throw std::invalid_argument(name + "/" + e.what());
   }
+  readCompleteMarker(folder, seq); // last: a table cut at a row's end is valid, and shorter than the marker says
   return seq;
 }
 
@@ -602,9 +646,8 @@ void Sequence::save(const std::string &where) const
   validate();
   ImageFormat format = ImageFormat::None;
   for (unsigned int k = 0; k < frameImage.size(); ++k) { // validate() read each header: one format for all
-    std::ifstream in(fs::path(folder) / frameImage[k], std::ios::binary);
-    unsigned int w, h;
-    const ImageFormat f = readImageHeader(in, w, h);
+    ImageFormat f = ImageFormat::None;
+    openFrameImage(*this, k, &f);
     if (k > 0 && f != format)
       throw std::invalid_argument("Sequence::save: the images are PNG and PGM (frames.csv row " +
                                   std::to_string(k + 1) + "): the recorder writes one format");
@@ -620,11 +663,7 @@ void Sequence::save(const std::string &where) const
       out.frameRow(frameStamp[k], frameArrival[k], frameCorners[k], std::string());
       continue;
     }
-    const fs::path target = fs::path(name) / out.nextImageName();
-    std::error_code err;
-    fs::copy_file(fs::path(folder) / frameImage[k], target, fs::copy_options::overwrite_existing, err);
-    if (err)
-      throw std::system_error(err, target.string());
+    writeNewRecordingFile(out.nextImagePath(), openFrameImage(*this, k).read());
     out.frameRow(frameStamp[k], frameArrival[k], nullptr, out.nextImageName());
   }
   for (unsigned int k = 0; k < poseCount(); ++k)

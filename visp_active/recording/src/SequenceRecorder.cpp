@@ -1,4 +1,5 @@
 #include "LimitsColumns.h"
+#include "RecordingFile.h"
 #include "TomlReader.h"
 
 #include <visp_active/internal/Checks.h>
@@ -7,6 +8,8 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
+
+#include <sys/stat.h>
 #include <filesystem>
 #include <limits>
 #include <stdexcept>
@@ -100,18 +103,19 @@ SequenceRecorder::SequenceRecorder(const std::string &folder, const Sequence &he
   m_header.frameCorners = m_header.twist = m_header.pose = vpMatrix();
   m_header.folder = folder;
 
-  namespace fs = std::filesystem;
-  std::error_code err;
-  fs::create_directory(folder, err);
-  if (!err && frames == Frames::Images)
-    fs::create_directory(fs::path(folder) / "images", err);
-  if (err)
-    throw std::system_error(err, folder);
+  // nothing is written where something else is (a link, another's files, a partial recording):
+  // the rows go to a folder of our own beside it, published by close() once complete
+  const std::string problem = recordingTargetProblem(folder);
+  if (!problem.empty())
+    throw std::invalid_argument("SequenceRecorder: " + folder + ": " + problem);
+  m_staging = makeStagingFolder(folder);
+  if (frames == Frames::Images && ::mkdir((m_staging + "/images").c_str(), 0700) != 0)
+    writeFailed(m_staging + "/images");
 
   const Sequence &h = header;
   const unsigned int n = h.pointCount();
   std::ofstream toml;
-  openFile(toml, folder + "/sequence.toml");
+  openFile(toml, m_staging + "/sequence.toml");
   toml << "# A visp-active recording (docs/recordings.md), written by visp_active::SequenceRecorder\n"
        << "version = 1\n\n[units]\nlength = \"m\"\nangle = \"rad\"\ntime = \"s\"\nimage = \"px\"\n\n"
        << "[camera]\npx = " << toml::floatText(h.px) << "\npy = " << toml::floatText(h.py) << "\nu0 = " << toml::floatText(h.u0)
@@ -148,9 +152,9 @@ SequenceRecorder::SequenceRecorder(const std::string &folder, const Sequence &he
   }
   toml.close();
   if (!toml)
-    writeFailed(folder + "/sequence.toml");
+    writeFailed(m_staging + "/sequence.toml");
 
-  openFile(m_framesFile, folder + "/" + kFramesFile);
+  openFile(m_framesFile, m_staging + "/" + kFramesFile);
   m_framesFile << "stamp,arrival";
   if (frames == Frames::Images)
     m_framesFile << ",image";
@@ -158,20 +162,21 @@ SequenceRecorder::SequenceRecorder(const std::string &folder, const Sequence &he
     for (unsigned int i = 0; i < n; ++i)
       m_framesFile << ",u_" << i << ",v_" << i;
   m_framesFile << "\n";
-  openFile(m_twistsFile, folder + "/" + kTwistsFile);
+  openFile(m_twistsFile, m_staging + "/" + kTwistsFile);
   m_twistsFile << "stamp,period,vx,vy,vz,wx,wy,wz\n";
   if (poses) {
-    openFile(m_posesFile, folder + "/" + kPosesFile);
+    openFile(m_posesFile, m_staging + "/" + kPosesFile);
     m_posesFile << "stamp,tx,ty,tz,rx,ry,rz\n";
   }
 }
 
 SequenceRecorder::~SequenceRecorder()
 {
-  try {
-    close();
-  } catch (const std::exception &) { // a destructor does not throw: close() reports it
-  }
+  // not closed: the rows so far stay where they were written, a partial recording (no marker),
+  // never published as a complete one
+  for (std::ofstream *file : {&m_framesFile, &m_twistsFile, &m_posesFile, &m_limitsFile})
+    if (file->is_open())
+      file->close();
 }
 
 void SequenceRecorder::require(Frames frames, const char *what) const
@@ -194,7 +199,7 @@ void SequenceRecorder::writeRow(std::ofstream &out, const char *file, const doub
     out << ',' << last;
   out << '\n';
   if (!out)
-    writeFailed(m_folder + "/" + file);
+    writeFailed(m_staging + "/" + file);
 }
 
 void SequenceRecorder::period(double stamp, double elapsed, const vpColVector &u)
@@ -249,6 +254,8 @@ void SequenceRecorder::frame(double stamp, const vpColVector &s, double arrival)
   frameRow(stamp, arrival, pixels.data(), std::string());
 }
 
+std::string SequenceRecorder::nextImagePath() const { return m_staging + "/" + nextImageName(); }
+
 std::string SequenceRecorder::nextImageName() const
 {
   char name[40];
@@ -296,7 +303,7 @@ void SequenceRecorder::limits(double stamp, const MotionLimits &limits)
   });
   const unsigned int m = limits.rates.getRows(), p = limits.marginRates.getRows();
   if (r == 0) { // the header row, LimitsColumns' names
-    openFile(m_limitsFile, m_folder + "/" + kLimitsFile);
+    openFile(m_limitsFile, m_staging + "/" + kLimitsFile);
     const std::vector<std::string> names = LimitsColumns(m, p).all();
     for (size_t c = 0; c < names.size(); ++c)
       m_limitsFile << (c ? "," : "") << names[c];
@@ -325,15 +332,37 @@ void SequenceRecorder::close()
     errno = 0;
     files[f]->close();
     if (!*files[f])
-      writeFailed(m_folder + "/" + names[f]);
+      writeFailed(m_staging + "/" + names[f]);
   }
   // the recording as replay will read it: what the rows' checks cannot see (no period, no frame,
   // poses out of order, an image the caller did not write) is refused now, not at the replay
+  Sequence written = sequence();
+  written.folder = m_staging;
   try {
-    sequence().validate();
+    written.validate();
   } catch (const std::invalid_argument &err) {
-    throw std::invalid_argument("SequenceRecorder::close: " + m_folder + ": " + err.what());
+    throw std::invalid_argument("SequenceRecorder::close: " + m_folder + ": " + err.what() +
+                                " (not published: the rows are in " + m_staging + ")");
   }
+  // the marker last, once every file is whole: its counts are the tables' rows
+  const std::string marker = std::string("# written last by visp_active::SequenceRecorder::close(): the recording is "
+                                         "complete (docs/recordings.md)\nframes = ") +
+                             std::to_string(m_frameStamp.size()) + "\nperiods = " + std::to_string(m_periodStamp.size()) +
+                             "\nposes = " + std::to_string(m_poseStamp.size()) + "\nlimits = " +
+                             std::to_string(m_limits.size()) + "\n";
+  writeNewRecordingFile(m_staging + "/" + kCompleteFile, marker);
+  publishRecording(m_staging, m_folder);
+}
+
+void SequenceRecorder::discard()
+{
+  if (!m_open)
+    return;
+  m_open = false;
+  for (std::ofstream *file : {&m_framesFile, &m_twistsFile, &m_posesFile, &m_limitsFile})
+    if (file->is_open())
+      file->close();
+  removeRecording(m_staging);
 }
 
 Sequence SequenceRecorder::sequence() const

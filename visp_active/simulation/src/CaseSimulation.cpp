@@ -174,7 +174,7 @@ void CaseSimulation::recordFrame(double t, bool found)
   if (m_recorder->frames() == SequenceRecorder::Frames::Corners) {
     if (found)
       m_recorder->frame(t, m_measured);
-  } else if (m_sensor->writeFrame(m_recorder->folder() + "/" + m_recorder->nextImageName())) {
+  } else if (m_sensor->writeFrame(m_recorder->nextImagePath())) {
     m_recorder->imageFrame(t); // found or not: the replay searches it again
   }
 }
@@ -494,8 +494,10 @@ void CaseSimulation::finish(const std::string &status, const std::string &messag
   m_metrics.boundedPeriods = m_servo.boundedPeriods();
   m_metrics.excitationFallbacks = m_servo.excitationFallbacks();
   m_metrics.finish();
-  if (m_recorder)
+  if (m_recorder && m_recorder->periodCount())
     m_recorder->close();
+  else if (m_recorder) // no control period ran (an unreachable pose): nothing a replay could take
+    m_recorder->discard();
   m_metrics.converged = status == "completed" && m_metrics.nuFinal <= m_scenario.convergedTolerance * m_metrics.nu0;
   m_log.metrics = m_metrics;
 }

@@ -110,7 +110,9 @@ bool ImageSensor::writeFrame(const std::string &path) const
     return false;
   errno = 0;
   try {
-    vpImageIo::write(m_image, path);
+    // the embedded stb writer: libpng's, ViSP's default, prints its own lines on stderr when a
+    // write fails (a full disk), before ViSP's exception says it once
+    vpImageIo::write(m_image, path, vpImageIo::IO_STB_IMAGE_BACKEND);
   } catch (const vpException &) { // ViSP's message does not name the file; errno says what failed
     throw std::system_error(errno ? errno : EIO, std::generic_category(), path);
   }

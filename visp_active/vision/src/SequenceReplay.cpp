@@ -96,12 +96,18 @@ void SequenceReplay::expose(unsigned int k)
   if (m_servo.measured())
     m_tracker->predict(m_servo.predictedFeatures());
   const std::string &name = m_sequence.frameImage[k];
-  const std::string path = m_sequence.folder.empty() ? name : m_sequence.folder + "/" + name;
   try {
-    vpImageIo::read(m_image, path);
+    m_sequence.readFrameImage(k, [this](const std::string &opened, bool png) {
+      if (png)
+        vpImageIo::readPNG(m_image, opened);
+      else
+        vpImageIo::readPGM(m_image, opened);
+    });
   } catch (const vpException &e) { // ViSP's message does not name the file
-    throw std::invalid_argument("frames.csv row " + row(k) + ": image '" + name + "' cannot be read (" + path +
-                                "): " + e.getStringMessage());
+    throw std::invalid_argument("frames.csv row " + row(k) + ": image '" + name + "' cannot be read: " +
+                                e.getStringMessage());
+  } catch (const std::invalid_argument &e) { // "image 'NAME': ..."
+    throw std::invalid_argument("frames.csv row " + row(k) + ": " + e.what());
   }
   if (m_image.getWidth() != m_sequence.width || m_image.getHeight() != m_sequence.height)
     throw std::invalid_argument("frames.csv row " + row(k) + ": image '" + name + "' reads as " +

@@ -30,6 +30,9 @@ namespace visp_active
 class SfmModel
 {
 public:
+  /*! The most points a scene, a servo's run or a recording may have (a control period is linear in
+      their number, a validation too): Scenario's and the recording reader's bound. */
+  static constexpr unsigned int kMaxPoints = 10000;
   /*! Number of points in a stacked feature vector s (size 2N); throws std::invalid_argument if odd. */
   static unsigned int pointCount(const vpColVector &s);
 

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <optional>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -90,8 +91,8 @@ struct Sequence {
     lengths; a stamp not finite, or not after the previous row's (a duplicate said so); an arrival
     before its exposure; a frame exposed before the first control period; a period not positive
     or not the difference of its stamps (to 1e-9 of the time: ActiveServo's tolerance of stamps);
-    a value not finite; an image name that is absolute, leaves the folder or names no PNG or PGM
-    file of the camera's size (its header is read, not its pixels).
+    a value not finite; an image name that is absolute, leaves the folder or names no PNG or
+    binary PGM of maxval 255 of the camera's size (its header is read, not its pixels).
   */
   void validate() const;
 
@@ -120,6 +121,16 @@ struct Sequence {
     two formats, std::system_error (errno, the file's path) when a file cannot be written.
   */
   void save(const std::string &folder) const;
+
+  /*!
+    Reads frame \p k's image (image frames): the file opened as every file of a recording is (no
+    symbolic link from the folder down, a regular file, never a pipe waited on, bounded in size)
+    and its header checked (a PNG or a PGM of the camera's size) before \p decode gets the opened
+    file as a path (/proc/self/fd/N: what was checked is what is read) and whether it is a PNG
+    (else a PGM). Throws std::invalid_argument "image 'NAME': what is wrong" (no such file, a
+    symbolic link, not a PNG or PGM file, another size, ...), as validate() names it.
+  */
+  void readFrameImage(unsigned int k, const std::function<void(const std::string &openedPath, bool png)> &decode) const;
 
 private:
   friend class SequenceRecorder; // refuses at the call the row validate() would refuse in the file

@@ -33,8 +33,11 @@ namespace visp_active
   Numbers are written as the shortest text that reads back as the same double (as Python's repr),
   in m, rad, s and pixels ([units]); so a recording read back holds the values written, but for
   the corners and desired features, which go through pixels (x = (u - u0) / px rounds once).
-  The rows are flushed by close() (or the destructor); a folder whose writing failed has
-  incomplete files, which the reader refuses (a row of the wrong width).
+  The files are written in a folder of its own beside \p folder (".NAME.rec-XXXXXX") and published
+  at \p folder by close() in one rename, with complete.toml written last: a loop killed or a
+  recorder destroyed unclosed leaves that folder, a partial recording that replay refuses, and
+  never a recording that reads as complete. An existing \p folder is replaced only when it holds a
+  complete recording and nothing else; anything else there is refused at construction.
 */
 class SequenceRecorder
 {
@@ -46,7 +49,8 @@ public:
   };
 
   /*!
-    Creates \p folder (and folder/images for Frames::Images; their parent must exist) and writes
+    Starts the recording of \p folder (its parent must exist; \p folder absent, empty or a complete
+    recording, which close() replaces: else std::invalid_argument naming what is there) and writes
     sequence.toml from the header members of \p header (camera, rate, latency, dt, target,
     desired features and depths; its rows are not written), then the headers of frames.csv,
     twists.csv and, when \p poses, poses.csv. \p imageFormat: "png" or "pgm", the images'.
@@ -56,7 +60,7 @@ public:
   */
   SequenceRecorder(const std::string &folder, const Sequence &header, Frames frames = Frames::Corners,
                    bool poses = true, const std::string &imageFormat = "png");
-  /*! Flushes and closes the files (errors ignored: call close() to hear of them). */
+  /*! Closes the files; unless close() was called, the recording stays partial (unpublished). */
   ~SequenceRecorder();
   SequenceRecorder(const SequenceRecorder &) = delete;
   SequenceRecorder &operator=(const SequenceRecorder &) = delete;
@@ -75,7 +79,10 @@ public:
   /*! The name (relative to folder()) under which the next image frame is to be written, by the
       caller: images/000000.png, images/000001.png, ... */
   std::string nextImageName() const;
-  /*! An image frame written at folder() / nextImageName(), exposed at \p stamp, arrived at
+  /*! Where the next image frame is to be written now, by the caller: nextImageName() inside the
+      folder being written (published at folder() by close()). */
+  std::string nextImagePath() const;
+  /*! An image frame written at nextImagePath(), exposed at \p stamp, arrived at
       \p arrival (NaN: stamp + latency). Frames::Images only. */
   void imageFrame(double stamp, double arrival = std::numeric_limits<double>::quiet_NaN());
   /*! The robot's limits \p limits given to the servo at the period of \p stamp (one call per
@@ -88,19 +95,27 @@ public:
   void pose(double stamp, const vpHomogeneousMatrix &cMo);
   /*! Flushes and closes the files; throws std::system_error naming the file when one failed, then
       validates the recording as a replay reads it (Sequence::validate(): std::invalid_argument
-      naming the folder, the file and the row). Later rows are refused (std::logic_error). */
+      naming the folder, the file and the row), writes complete.toml and publishes the folder at
+      folder() (std::invalid_argument if something else has come there meanwhile: the recording is
+      kept, its folder named). Later rows are refused (std::logic_error). */
   void close();
+  /*! Closes the files and removes what was written: nothing is published (a run that ran no
+      control period, an unreachable pose's, has nothing a replay could take). Later rows are
+      refused (std::logic_error). */
+  void discard();
 
   /*! What was recorded so far, in memory: the header and every row (as read back, to the rounding
       of the pixels). */
   Sequence sequence() const;
-  /*! The folder it writes. */
+  /*! The folder it publishes at close(). */
   const std::string &folder() const { return m_folder; }
   /*! What its frames are. */
   Frames frames() const { return m_frames; }
   /*! True when it writes poses.csv. */
   bool poses() const { return m_poses; }
-  /*! True while rows may be added (until close()). */
+  /*! The control periods recorded so far. */
+  unsigned int periodCount() const { return static_cast<unsigned int>(m_periodStamp.size()); }
+  /*! True while rows may be added (until close() or discard()). */
   bool isOpen() const { return m_open; }
 
 private:
@@ -111,7 +126,7 @@ private:
   void frameRow(double stamp, double arrival, const double *pixels, const std::string &image);
   void poseRow(double stamp, const double *pose);
 
-  std::string m_folder, m_imageFormat;
+  std::string m_folder, m_staging, m_imageFormat; // m_staging: where the files are until close()
   Frames m_frames;
   Sequence m_header;
   std::ofstream m_framesFile, m_twistsFile, m_posesFile, m_limitsFile;

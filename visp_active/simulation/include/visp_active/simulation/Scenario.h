@@ -10,6 +10,7 @@
 
 #include <visp_active/robots/Robot.h>
 #include <visp_active/core/ServoSettings.h>
+#include <visp_active/core/SfmModel.h>
 
 namespace visp_active
 {
@@ -78,8 +79,8 @@ struct Scenario : ServoSettings {
 
   /*! The most control steps a run may take. */
   static constexpr double kMaxSteps = 1e9, kMaxRecordBytes = 4e9; //!< the most bytes its kept series may need
-  /*! The most target points (the control step is linear in their number, validation too). */
-  static constexpr unsigned int kMaxPoints = 10000;
+  /*! The most target points (SfmModel::kMaxPoints). */
+  static constexpr unsigned int kMaxPoints = SfmModel::kMaxPoints;
 
   /*! Number of points N. */
   unsigned int pointCount() const { return points.getRows(); }
