@@ -67,6 +67,11 @@ def say(message: str, stream=None) -> None:
     print(escape(str(message)), file=sys.stderr if stream is None else stream)
 
 
+def show(message: str) -> None:
+    """Prints one line of a command's results on stdout, through say() (the one printer)."""
+    say(message, sys.stdout)
+
+
 class _ReaderMayLeave:
     """stdout or stderr of the program: once its reader has gone (``visp-active summarize D | head``)
     the rest of what it prints is dropped instead of raising BrokenPipeError, so the command still

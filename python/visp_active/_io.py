@@ -319,6 +319,32 @@ def check_output_folder(out: Path, kind: str, what: str) -> None:
                           f"the folder whole: move them away or give another folder")
 
 
+def check_apart(outputs, inputs=()) -> None:
+    """The one check that a command's folders do not overlap, before it locks or computes anything:
+    ``outputs`` and ``inputs`` are (path, what) pairs (None paths skipped). An output inside an
+    input, or an input inside an output (a set replaced whole deletes what it read; a study appends
+    into it), or one output inside another, is refused (BadPath, both named). Paths compared as
+    they resolve, links and '..' followed."""
+    def real(path):
+        return Path(os.path.realpath(os.fspath(path)))
+
+    def within(a: Path, b: Path) -> bool:
+        return a == b or b in a.parents
+
+    outs = [(real(p), what, p) for p, what in outputs if p is not None]
+    ins = [(real(p), what, p) for p, what in inputs if p is not None]
+    for i, (out, what, given) in enumerate(outs):
+        for other, other_what, other_given in ins + [(o, w, g) for o, w, g in outs[i + 1:]]:
+            role = "it reads" if any(other is x[0] for x in ins) else "another output of the command"
+            if out == other:
+                raise BadPath(f"{what} {given}: is {other_what} {other_given}, {role}; give another folder")
+            if within(out, other):
+                raise BadPath(f"{what} {given}: inside {other_what} {other_given}, {role}; give a folder outside it")
+            if within(other, out):
+                raise BadPath(f"{what} {given}: holds {other_what} {other_given}, {role} (an output is replaced "
+                              f"whole); give a folder apart from it")
+
+
 def stale_temporaries(parent: Path, prefix: str) -> list[Path]:
     """The temporary folders ``tempfile.mkdtemp(prefix=prefix)`` made in ``parent`` (and the
     "old" one of a publish without an atomic swap): the names compared as text, the prefix then

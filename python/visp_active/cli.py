@@ -12,12 +12,13 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 import time
 from contextlib import nullcontext
 
 from . import __version__, _errors, _io
-from ._errors import say
+from ._errors import say, show
 from .config import ConfigError
 from .experiment import MODES, PaperExperiment
 
@@ -78,6 +79,8 @@ def _parser() -> argparse.ArgumentParser:
                                                     "report.html")
     batch.add_argument("--workers", type=int, help="local processes (default: the cores)")
     batch.add_argument("--scheduler", metavar="ADDRESS", help="a Dask scheduler, tcp://HOST:PORT, instead of local processes")
+    batch.add_argument("--no-worker-timeout", type=float, default=60.0, metavar="S",
+                       help="with --scheduler: end (exit 3) once the cluster has had no worker this long (default 60)")
     batch.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
                        help="progress bar on stderr (default: when stderr is a terminal)")
     summarize = sub.add_parser("summarize", help="runs.parquet, summary.json, summary.png and report.html of a study folder")
@@ -137,51 +140,51 @@ def _run_bench(args) -> int:
         return 2
     d = figures["details"]
     w, h = d["image_loop"]["resolution"]
-    print(f"{'figure':<52}{'median':>10}{'min':>10}{'max':>10}")
-    print(_row("(a) our case-1 step (us)", d["step"]["ours_s"], 1e6))
-    print(_row("    ViSP vpServo 4-point IBVS step (us)", d["step"]["visp_s"], 1e6))
-    print(f"    ratio ours / ViSP{figures['step_ratio_vs_visp']:>43.2f}")
-    print(_row("    a bounded period on the Viper 850, the servo alone (us)", d["bounded_step"]["bounded_s"], 1e6))
-    print(f"    at the reference machine's speed (x 8.93 us / ViSP's step){figures['bounded_step_us']:>4.1f}")
-    print(_row("(b) machinevision-toolbox IBVS step (us)", d["mvtb_step_s"], 1e6))
+    show(f"{'figure':<52}{'median':>10}{'min':>10}{'max':>10}")
+    show(_row("(a) our case-1 step (us)", d["step"]["ours_s"], 1e6))
+    show(_row("    ViSP vpServo 4-point IBVS step (us)", d["step"]["visp_s"], 1e6))
+    show(f"    ratio ours / ViSP{figures['step_ratio_vs_visp']:>43.2f}")
+    show(_row("    a bounded period on the Viper 850, the servo alone (us)", d["bounded_step"]["bounded_s"], 1e6))
+    show(f"    at the reference machine's speed (x 8.93 us / ViSP's step){figures['bounded_step_us']:>4.1f}")
+    show(_row("(b) machinevision-toolbox IBVS step (us)", d["mvtb_step_s"], 1e6))
     if figures["step_speedup_vs_mvtb"] is not None:
-        print(f"    speed-up of ours{figures['step_speedup_vs_mvtb']:>44.0f}x")
+        show(f"    speed-up of ours{figures['step_speedup_vs_mvtb']:>44.0f}x")
     def shares(loop: dict) -> str:
         share = loop["share"]
         return (f"    shares: render {share['render']:.0%}, detect {share['detect']:.0%}, "
                 f"control and the rest {share['control']:.0%}")
 
-    print(_row(f"(c) image loop {w}x{h}, frames/s, 1 thread", d["image_loop"]["fps"], 1, ".1f"))
-    print(shares(d["image_loop"]))
-    print(_row("    searching the predicted window first (ROI)", d["image_loop_roi"]["fps"], 1, ".1f"))
-    print(shares(d["image_loop_roi"]) + f", {d['image_loop_roi']['found_in_window']:.1%} found in the window")
-    print(_row("(d) paper experiment, 4 cases, geometric (s)", d["paper_wall_s"], 1, ".3f"))
-    print(_row("    visp-active paper --out DIR, files and fig1.png (s)", d["paper_cli_wall_s"], 1, ".3f"))
-    print(_row("(g) import visp_active, fresh interpreter (s)", d["import"]["visp_active_s"], 1, ".3f"))
-    print(_row("    import numpy, the same way (s)", d["import"]["numpy_s"], 1, ".3f"))
-    print(f"    visp_active over numpy (s){d['import']['extra_s']:>34.3f}")
-    print(_row("    import visp_active and use ActiveServo (loads core) (s)", d["import"]["core_s"], 1, ".3f"))
+    show(_row(f"(c) image loop {w}x{h}, frames/s, 1 thread", d["image_loop"]["fps"], 1, ".1f"))
+    show(shares(d["image_loop"]))
+    show(_row("    searching the predicted window first (ROI)", d["image_loop_roi"]["fps"], 1, ".1f"))
+    show(shares(d["image_loop_roi"]) + f", {d['image_loop_roi']['found_in_window']:.1%} found in the window")
+    show(_row("(d) paper experiment, 4 cases, geometric (s)", d["paper_wall_s"], 1, ".3f"))
+    show(_row("    visp-active paper --out DIR, files and fig1.png (s)", d["paper_cli_wall_s"], 1, ".3f"))
+    show(_row("(g) import visp_active, fresh interpreter (s)", d["import"]["visp_active_s"], 1, ".3f"))
+    show(_row("    import numpy, the same way (s)", d["import"]["numpy_s"], 1, ".3f"))
+    show(f"    visp_active over numpy (s){d['import']['extra_s']:>34.3f}")
+    show(_row("    import visp_active and use ActiveServo (loads core) (s)", d["import"]["core_s"], 1, ".3f"))
     base = d["scaling_s"]["4"]["median"]
     for n, v in d["scaling_s"].items():
-        print(_row(f"(e) step with N = {n} points (us), x{v['median'] / base:.1f} of N = 4", v, 1e6))
+        show(_row(f"(e) step with N = {n} points (us), x{v['median'] / base:.1f} of N = 4", v, 1e6))
     b = d["batch"]
-    print(_row(f"(f) batch, {b['scenarios']} scenarios x 4 cases on {b['workers']} processes, case runs/s",
+    show(_row(f"(f) batch, {b['scenarios']} scenarios x 4 cases on {b['workers']} processes, case runs/s",
                b["runs_per_s"], 1, ".1f"))
-    print(_row("    one case run alone (ms)", b["single_run_s"], 1e3))
-    print(f"    efficiency (runs/s over cores / single-run time){figures['batch_efficiency']:>12.2f}")
+    show(_row("    one case run alone (ms)", b["single_run_s"], 1e3))
+    show(f"    efficiency (runs/s over cores / single-run time){figures['batch_efficiency']:>12.2f}")
     sm = d["summarize"]
-    print(_row(f"(h) summarize, {sm['rows']} rows, a fresh process (s)", sm["wall_s"], 1, ".3f"))
-    print(_row("    with --claims --by observer.alpha (s)", sm["claims_by_s"], 1, ".3f"))
-    print(_row(f"    baseline: summarize, {sm['baseline_rows']} rows (s)", sm["baseline_s"], 1, ".3f"))
-    print(f"    ratio {sm['rows']} rows / {sm['baseline_rows']} rows{sm['ratio']:>34.2f}")
+    show(_row(f"(h) summarize, {sm['rows']} rows, a fresh process (s)", sm["wall_s"], 1, ".3f"))
+    show(_row("    with --claims --by observer.alpha (s)", sm["claims_by_s"], 1, ".3f"))
+    show(_row(f"    baseline: summarize, {sm['baseline_rows']} rows (s)", sm["baseline_s"], 1, ".3f"))
+    show(f"    ratio {sm['rows']} rows / {sm['baseline_rows']} rows{sm['ratio']:>34.2f}")
     k = d["dask"]
-    print(_row(f"(i) the batch of (f) on Dask, {k['workers']} local workers of 1 thread, case runs/s",
+    show(_row(f"(i) the batch of (f) on Dask, {k['workers']} local workers of 1 thread, case runs/s",
                k["dask_runs_per_s"], 1, ".1f"))
-    print(_row(f"    the local pool beside it, {k['workers']} processes, case runs/s", k["pool_runs_per_s"], 1, ".1f"))
-    print(f"    dask_efficiency (Dask / pool, median of {k['dask_runs_per_s']['repeats']} pairs)"
+    show(_row(f"    the local pool beside it, {k['workers']} processes, case runs/s", k["pool_runs_per_s"], 1, ".1f"))
+    show(f"    dask_efficiency (Dask / pool, median of {k['dask_runs_per_s']['repeats']} pairs)"
           f"{figures['dask_efficiency']:>21.2f}")
     i = d["batch_image"]
-    print(_row(f"(j) batch, image mode at {i['camera_rate']:g} Hz, {i['scenarios']} scenarios x 4 cases on "
+    show(_row(f"(j) batch, image mode at {i['camera_rate']:g} Hz, {i['scenarios']} scenarios x 4 cases on "
                f"{i['workers']} processes, case runs/s", i["runs_per_s"], 1, ".1f"))
     if args.json:
         _io.write_text(args.json, json.dumps(figures, indent=2) + "\n")
@@ -201,6 +204,7 @@ def _run_paper(args) -> int:
     if exp.unused_keys:  # a configuration holds every key: those this mode does not read, said once
         say(f"visp-active: {args.mode} mode does not read {', '.join(exp.unused_keys)} (from {args.config})", sys.stdout)
     try:
+        _io.check_apart([(args.out, "--out"), (args.record, "--record")], [(args.config, "--config")])
         target = _io.OutputSet(args.out, kind="paper")  # checked and locked before anything runs
     except ValueError as err:
         say(f"visp-active: {err}")
@@ -218,18 +222,24 @@ def _run_paper(args) -> int:
         exp.run(progress=args.progress, record=record)
         wall = time.perf_counter() - start
         paths = exp.save(target)
-        recorded = f"; recorded {record.publish()}/case1 ... case4" if record is not None else ""
+        recorded = ""
+        if record is not None and exp.recorded:
+            folder = record.publish()
+            recorded = f"; recorded {', '.join(str(folder / f'case{c}') for c in exp.recorded)}"
+        elif record is not None:  # no case ran a control period (an unreachable pose)
+            record.discard()
+            recorded = "; nothing recorded (no case ran a control period)"
     metrics = exp.metrics()["cases"]
     columns = [("case", 12, None), ("nu_final/nu0", 13, ".2e"), ("t_nu_1pct", 10, ".3f"), ("z_final", 10, ".2e"),
                ("t_z_10pct", 10, ".3f"), ("t_switch", 9, ".3f"), ("v_max", 9, ".3g"), ("w_max", 9, ".3g")]
-    print(" ".join(f"{name:<{w}}" if fmt is None else f"{name:>{w}}" for name, w, fmt in columns) + "  status")
+    show(" ".join(f"{name:<{w}}" if fmt is None else f"{name:>{w}}" for name, w, fmt in columns) + "  status")
     times = {"t_nu_1pct", "t_z_10pct"}  # None: never reached; the others: none (no switch in cases 2-4)
     cell = lambda x, name, spec, w: f"{(NEVER if name in times else '-') if x is None else format(x, spec):>{w}}"  # noqa: E731
     for key, m in metrics.items():
         ratio = m["nu_final"] / m["nu0"] if m["nu_final"] is not None and m["nu0"] else None
         values = [ratio, m["t_nu_1pct"], m["z_final"], m["t_z_10pct"], m["t_switch"], m["v_max"], m["w_max"]]
         status = m["status"] + ("" if m["converged"] or m["status"] != "completed" else ", not converged")
-        print(" ".join([f"{key + ' ' + m['name']:<12}"] + [cell(v, name, fmt, w) for v, (name, w, fmt) in zip(values, columns[1:])])
+        show(" ".join([f"{key + ' ' + m['name']:<12}"] + [cell(v, name, fmt, w) for v, (name, w, fmt) in zip(values, columns[1:])])
               + f"  {status}")
     say(f"simulated {len(metrics)} cases in {wall:.2f} s; wrote {', '.join(str(p) for p in paths.values())}"
         f"{recorded}", sys.stdout)
@@ -254,17 +264,17 @@ def _print_summary(doc: dict) -> None:
 
     if doc["cases"]:
         for line in aligned(*outcome_table(doc)):
-            print(line)
-        print("fractions [95 % Wilson interval], medians [95 % bootstrap interval]; never = the duration; converged: "
+            show(line)
+        show("fractions [95 % Wilson interval], medians [95 % bootstrap interval]; never = the duration; converged: "
               "nu_final <= simulation.converged_tolerance nu0 (runs.parquet 'converged'); reached 1e-4: nu_final <= "
               "1e-4 nu0 ('reached_1e-4')")
     for line in paired_lines(doc):
-        print(line)
+        show(line)
     if "claims" in doc:
-        print("claims: the fraction of scenarios meeting each [95 % Wilson interval]")
-        print(CLAIMS_FLOOR_NOTE)
+        show("claims: the fraction of scenarios meeting each [95 % Wilson interval]")
+        show(CLAIMS_FLOOR_NOTE)
         for line in claim_lines(doc["claims"]):
-            print("  " + line)
+            show("  " + line)
 
 
 def _run_batch(args) -> int:
@@ -272,8 +282,12 @@ def _run_batch(args) -> int:
 
     study = None
     try:
+        _io.check_apart([(args.out, "--out")], [(args.spec, "--spec")])
         study = Study.from_spec(args.spec)
-        study.run(out=args.out, workers=args.workers, client=args.scheduler, progress=args.progress)
+        if not (args.no_worker_timeout > 0 and math.isfinite(args.no_worker_timeout)):
+            raise ConfigError(f"--no-worker-timeout: expected a positive number of seconds, got {args.no_worker_timeout!r}")
+        study.run(out=args.out, workers=args.workers, client=args.scheduler, progress=args.progress,
+                  no_worker_timeout=args.no_worker_timeout)
     except ConfigError as err:
         say(f"visp-active: {err}")
         return 2
@@ -323,8 +337,11 @@ def _run_summarize(args) -> int:
     from .analysis.summary import write_summary
 
     formats = tuple(f.strip() for f in args.figure_format.split(","))
+    out = _io.check_path_text(args.out, "DIR")
     try:
-        doc = write_summary(Path(args.out), claims=args.claims, by=args.by, formats=formats)
+        # the study's own lock before its journal is read: a batch still writing it is refused
+        with _io.output_lock(out.absolute(), "summarize") if out.is_dir() else nullcontext():
+            doc = write_summary(out, claims=args.claims, by=args.by, formats=formats)
     except ConfigError as err:
         say(f"visp-active: {err}")
         return 2
@@ -338,26 +355,29 @@ def _run_summarize(args) -> int:
 def _run_compare(args) -> int:
     from .analysis.compare import HEADLINE, Comparison, converged_text, interval_text, p_text
 
-    comparison = Comparison.from_folders(args.a, args.b)  # refusals: ConfigError, exit 2 (main)
-    paths = comparison.write(args.out, by=args.by, what="--out")
+    _io.check_apart([(args.out, "--out")], [(args.a, "DIR_A"), (args.b, "DIR_B")])
+    target = _io.OutputSet(args.out, "--out", kind="compare")  # locked before the journals are read
+    with target:
+        comparison = Comparison.from_folders(args.a, args.b)  # refusals: ConfigError, exit 2 (main)
+        paths = comparison.write(target, by=args.by)
     s = comparison.summary
     changed = ", ".join(f"{k} {v['a']} -> {v['b']}" for k, v in s["differences"].items())
-    print(f"B against A: {changed}; {s['matched']} of {s['scenarios']} scenarios matched "
+    show(f"B against A: {changed}; {s['matched']} of {s['scenarios']} scenarios matched "
           f"(done: A {s['a']['done']}, B {s['b']['done']})")
-    print(f"{'case':<12}{'metric':<14}{'pairs':>6}  {'median B/A [95 %]':<28}{'B lower':>8}{'B higher':>9}"
+    show(f"{'case':<12}{'metric':<14}{'pairs':>6}  {'median B/A [95 %]':<28}{'B lower':>8}{'B higher':>9}"
           f"{'equal':>6}{'sign p':>9}")
     for case, d in s["per_case"].items():
         if case in comparison.identical:
             continue
         for m in (m for m in HEADLINE if m in d["metrics"]):
             doc = d["metrics"][m]
-            print(f"{case + ' ' + d['name']:<12}{m:<14}{doc['pairs']:>6}  {interval_text(doc['ratio']):<28}"
+            show(f"{case + ' ' + d['name']:<12}{m:<14}{doc['pairs']:>6}  {interval_text(doc['ratio']):<28}"
                   f"{doc['b_lower']:>8}{doc['b_higher']:>9}{doc['equal']:>6}{p_text(doc['sign_test_p']):>9}")
         c = d["converged"]
-        print(f"{'':<12}{'converged':<14}A {converged_text(c, 'a')}, B {converged_text(c, 'b')}; A only {c['a_only']}, "
+        show(f"{'':<12}{'converged':<14}A {converged_text(c, 'a')}, B {converged_text(c, 'b')}; A only {c['a_only']}, "
               f"B only {c['b_only']}; p {p_text(c['sign_test_p'])}")
     if comparison.identical:
-        print(comparison.identical_text())
+        show(comparison.identical_text())
     say(f"times never reached count as the duration; every metric in compare.json; wrote "
         f"{', '.join(str(p) for p in paths.values())}", sys.stdout)
     return 0
@@ -366,19 +386,22 @@ def _run_compare(args) -> int:
 def _run_replay(args) -> int:
     from .recording import Sequence
 
+    _io.check_apart([(args.out, "--out")], [(args.sequence, "the recording"), (args.config, "--config")])
     sequence = Sequence.load(args.sequence)  # ConfigError (status 2) naming the file and row
-    out = _io.check_output_path(args.out, "replay")  # before the replay: a refused input writes nothing
-    result = sequence.replay(args.config, case=args.case)
-    paths = result.save(_io.OutputSet(out, kind="replay"))
+    sequence.check_replay(args.config, case=args.case)  # the inputs checked: a refused one leaves nothing
+    target = _io.OutputSet(args.out, kind="replay")  # locked before the replay runs
+    with target:
+        result = sequence.replay(args.config, case=args.case)
+        paths = result.save(target)
     m = result.metrics()
     f = m["frames"]
-    print(f"{m['periods']} periods ({m['duration']:.3f} s), frames: {f['recorded']} recorded, {f['delivered']} "
+    show(f"{m['periods']} periods ({m['duration']:.3f} s), frames: {f['recorded']} recorded, {f['delivered']} "
           f"delivered, {f['missed']} without the tag, {f['skipped']} after the target was lost; servo "
           f"{m['status']}{': ' + m['message'] if m['message'] else ''}, phase {m['phase_final']} at the end")
-    print(f"{'point':<7}{'chi_hat (1/m)':>15}" + (f"{'chi (1/m)':>12}{'Z_hat - Z (m)':>15}" if result.has_truth else ""))
+    show(f"{'point':<7}{'chi_hat (1/m)':>15}" + (f"{'chi (1/m)':>12}{'Z_hat - Z (m)':>15}" if result.has_truth else ""))
     for i, chi_hat in enumerate(result.chi_hat[-1]):
         truth = f"{result.chi[-1, i]:>12.5g}{result.depth_error[-1, i]:>15.3e}" if result.has_truth else ""
-        print(f"{i:<7}{chi_hat:>15.5g}{truth}")
+        show(f"{i:<7}{chi_hat:>15.5g}{truth}")
     say(f"replayed case {args.case} in {result.seconds:.2f} s; wrote {', '.join(str(p) for p in paths.values())}",
         sys.stdout)
     return 0

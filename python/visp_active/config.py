@@ -363,18 +363,25 @@ def read_toml(path: str | Path, source: str | None = None) -> dict:
 
 
 def flatten_table(table: dict, source: str) -> dict[str, Any]:
-    """{"control": {"kp": 2}} or {"control.kp": 2} -> {"control.kp": 2}."""
-    flat = {}
+    """{"control": {"kp": 2}} or {"control.kp": 2} -> {"control.kp": 2}. A key given in both
+    spellings is refused, naming both: one setting is said once."""
+    flat, spelled = {}, {}
+
+    def put(key, value, spelling):
+        if key in flat:
+            raise ConfigError(f"{source}: key '{key}' is given twice, as {spelled[key]} and as {spelling}: keep one")
+        flat[key], spelled[key] = value, spelling
+
     for section, body in table.items():
         if not isinstance(section, str):
             raise ConfigError(f"{source}: key {section!r}: keys are strings")
         if "." in section:
-            flat[section] = body
+            put(section, body, f"\"{section}\"")
             continue
         if not isinstance(body, dict):
             raise ConfigError(f"{source}: key '{section}': expected a [{section}] table, got a value")
         for key, value in body.items():
-            flat[f"{section}.{key}"] = value
+            put(f"{section}.{key}", value, f"{key} in [{section}]")
     return flat
 
 

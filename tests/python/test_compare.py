@@ -199,8 +199,8 @@ def test_studies_that_cannot_be_paired_are_refused_in_one_line(studies, tmp_path
     (["{a}", "{root}/missing"], "not a folder"),
     (["{a}", "{b}", "--by", "control.kp"], "--by 'control.kp': not a varied key"),
     (["{a}", "{b}", "--by", "poses.initial"], "a vector of 6; give one component, poses.initial[0] to poses.initial[5]"),
-    (["{a}", "{b}", "--out", "{a}"], "holds visp-active's study output, not a compare set"),
-    (["{a}", "{b}", "--out", "{a}/inside"], "which holds visp-active's study output"),
+    (["{a}", "{b}", "--out", "{a}"], "is DIR_A"),  # an output folder apart from the inputs (_io.check_apart)
+    (["{a}", "{b}", "--out", "{a}/inside"], "inside DIR_A"),
 ])
 def test_bad_arguments_are_refused_in_one_line(studies, tmp_path, capsys, args, message):
     root, _, _ = studies

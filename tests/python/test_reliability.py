@@ -3,6 +3,7 @@ each test here covers a category with a table of kinds, not one case.
 
 `python tests/python/test_reliability.py` prints the tables with what each kind gets.
 """
+import ast
 import errno
 import inspect
 import json
@@ -95,6 +96,48 @@ def test_control_characters_in_paths_are_escaped_in_every_message(tmp_path, caps
     err = capsys.readouterr().err
     assert code == 2 and err.count("\n") == 1, err
     assert not any(ord(c) < 32 or 0x7f <= ord(c) < 0xa0 or c == "\u2028" for c in err[:-1]), repr(err)
+
+
+# The printer itself, and the toolbox's probe, which runs in the toolbox's own interpreter and
+# speaks JSON to its parent
+PRINTERS = {"_errors.py", "mvtb_probe.py"}
+
+
+def _bare_writes(tree):
+    """The calls of print() and of write() on sys.stdout or sys.stderr (or their buffers) in a module."""
+    def std_stream(node):
+        if isinstance(node, ast.Attribute) and node.attr == "buffer":
+            node = node.value
+        return (isinstance(node, ast.Attribute) and node.attr in ("stdout", "stderr")
+                and isinstance(node.value, ast.Name) and node.value.id == "sys")
+
+    for node in ast.walk(tree):
+        if not isinstance(node, ast.Call):
+            continue
+        if isinstance(node.func, ast.Name) and node.func.id == "print":
+            yield node.lineno, "print()"
+        elif isinstance(node.func, ast.Attribute) and node.func.attr in ("write", "writelines") \
+                and std_stream(node.func.value):
+            yield node.lineno, ast.unparse(node.func)
+
+
+def test_every_line_the_package_prints_goes_through_the_escaping_printer():
+    package = Path(va.__file__).parent
+    bare = [f"{path.relative_to(package)}:{line}: {what}" for path in sorted(package.rglob("*.py"))
+            if path.name not in PRINTERS for line, what in _bare_writes(ast.parse(path.read_text()))]
+    assert not bare, "print through visp_active._errors.say or show, which escape control characters:\n" + \
+        "\n".join(bare)
+    probe = ast.parse("import sys\nprint('x')\nsys.stdout.write('y')\nsys.stderr.buffer.write(b'z')\n")
+    assert [w for _, w in _bare_writes(probe)] == ["print()", "sys.stdout.write", "sys.stderr.buffer.write"], \
+        "the scan finds each kind of bare write"
+
+
+@pytest.mark.parametrize("text", ["B\nvisp-active: all cases converged", "esc\x1b[2J", "cr\rover", "\u2028sep"])
+def test_show_writes_one_line_whatever_the_text(capsys, text):
+    va._errors.show(text)
+    out = capsys.readouterr().out
+    assert out.count("\n") == 1 and out.endswith("\n"), repr(out)
+    assert not any(ord(c) < 32 or 0x7f <= ord(c) < 0xa0 or c == "\u2028" for c in out[:-1]), repr(out)
 
 
 # --- the exit-status contract --------------------------------------------------------------------

@@ -247,12 +247,12 @@ class Comparison:
                      fontsize=LABEL_PT)
         return finish_figure(fig, path)
 
-    def write(self, out: str | Path, by: str | None = None, what: str = "out") -> dict[str, Path]:
+    def write(self, out: str | Path | _io.OutputSet, by: str | None = None, what: str = "out") -> dict[str, Path]:
         """compare.json, compare.parquet, compare.png and report.html in the folder ``out``,
         published whole (_io.OutputSet: new, empty, or an earlier comparison's; BadPath
-        otherwise). ``by`` is checked before anything is written."""
+        otherwise; an OutputSet the caller took). ``by`` is checked before anything is written."""
         self.groups(by)  # a wrong key refused before the folder is touched
-        target = _io.OutputSet(out, what, kind="compare")
+        target = out if isinstance(out, _io.OutputSet) else _io.OutputSet(out, what, kind="compare")
         with target:
             tmp = target.tmp
             _io.write_text(tmp / "compare.json", json.dumps({**self.summary, "by": by}, indent=1) + "\n")
