@@ -337,7 +337,8 @@ class LocalDaskProcesses:
     multiprocessing's resource tracker); they stay in this session, whose share of the cores Linux's
     autogroup scheduling gives them under a load, as it gives the local pool's processes (in a
     session of their own, each would get a share as large as this whole session's). ``env``: variables added to every process's environment;
-    ``worker_args``: more arguments of ``dask worker``.
+    ``worker_args``: more arguments of ``dask worker``; ``workers = 0``: a scheduler alone (a cluster that
+    never gets a worker).
 
     A context manager: entering waits until every worker has joined and imported visp_active's
     study module and extension (a warm cluster); leaving kills every process group and waits for them. BenchError when
@@ -380,7 +381,7 @@ class LocalDaskProcesses:
                                                 f"worker{k}.log"))
             join = ("import sys\nfrom distributed import Client\n"
                     "with Client(sys.argv[1], timeout=sys.argv[3]) as c:\n"
-                    "    c.wait_for_workers(int(sys.argv[2]), timeout=float(sys.argv[3]))\n"
+                    "    if int(sys.argv[2]): c.wait_for_workers(int(sys.argv[2]), timeout=float(sys.argv[3]))\n"
                     "    c.run(lambda: __import__('visp_active.studies.runners') and __import__('visp_active._simulation'))\n")
             try:
                 subprocess.run([sys.executable, "-c", join, self.address, str(self.count), str(DASK_START_S)],

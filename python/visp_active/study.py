@@ -32,7 +32,7 @@ from pathlib import Path
 
 from ._progress import ProgressBar
 from .studies.journal import failed, open_study_dir, write_series
-from .studies.runners import connect_scheduler, execute
+from .studies.runners import NO_WORKER_TIMEOUT_S, connect_scheduler, execute, quiet_distributed_logs
 from .studies.spec import StudySpec
 from .studies.table import results_frame
 
@@ -56,7 +56,7 @@ class Study:
         return cls(StudySpec.from_dict(spec) if isinstance(spec, dict) else StudySpec.from_file(spec))
 
     def run(self, out: str | Path | None = None, workers: int | None = None, client=None,
-            progress: bool | None = None) -> "Study":
+            progress: bool | None = None, no_worker_timeout: float = NO_WORKER_TIMEOUT_S) -> "Study":
         """Runs every scenario not done yet.
 
         ``out``: a folder for runs.jsonl (appended as scenarios finish, resumed on the next call,
@@ -65,8 +65,16 @@ class Study:
         ``client``: a ``distributed.Client`` (or a scheduler address, "tcp://host:port") to run on
         a Dask cluster instead, in chunks of scenarios; ``last_run`` then counts the workers lost and
         the tasks retried, and a scenario that kills its worker is recorded "worker_died"
-        (studies.runners). ``progress``: tqdm bar (default: when stderr is a terminal).
+        (studies.runners); a cluster without a worker for ``no_worker_timeout`` s, or a scheduler
+        lost mid-batch, ends it (EnvironmentFailure, exit 3) with the journal whole.
+        ``progress``: tqdm bar (default: when stderr is a terminal).
         """
+        if isinstance(client, str):  # distributed's own log lines kept off the console: what went wrong is our one line
+            with quiet_distributed_logs():
+                return self._run(out, workers, client, progress, no_worker_timeout)
+        return self._run(out, workers, client, progress, no_worker_timeout)
+
+    def _run(self, out, workers, client, progress, no_worker_timeout) -> "Study":
         own_client = None
         if isinstance(client, str):  # checked (2) and reached (3) before the folder is touched
             own_client = client = connect_scheduler(client)
@@ -87,7 +95,8 @@ class Study:
             inherited = (journal.fd, journal.lock.fileno()) if journal else ()
             self.last_run = {"found": len(done), "ran": 0, "seconds": 0.0, "workers_lost": 0, "retried": 0}
             start = time.perf_counter()
-            for record in execute(self.spec, todo, remaining, workers, client, inherited, self.last_run):
+            for record in execute(self.spec, todo, remaining, workers, client, inherited, self.last_run,
+                                  no_worker_timeout):
                 series = record.pop("series", None)
                 if journal:
                     if series is not None:

@@ -1,6 +1,7 @@
 """Studies on a real Dask cluster (issue 18): a ``dask scheduler`` and two ``dask worker``
 processes, a batch through ``--scheduler``, workers killed under it."""
 import json
+import os
 import subprocess
 import sys
 import time
@@ -76,3 +77,95 @@ def test_a_scenario_that_kills_its_worker_twice_is_recorded_failed_and_the_other
     assert lost >= 2, stdout  # twice alone, and twice more if it first ran in a chunk
     summary = json.loads((tmp_path / "dask" / "summary.json").read_text())
     assert summary["failed"] == 1 and summary["cases"]["1"]["status"]["worker_died"] == 1
+
+
+# --- the Dask path fails as the rest does: one line, exit 3 (2 for what cannot be used), resumable -----
+FAIL_S = 30  # the issue's bound on each failure: a hang guard, not a speed target
+
+
+def _one_line_failure(status, stdout, expected_status):
+    lines = [line for line in stdout.splitlines() if line.strip()]
+    assert status == expected_status, stdout
+    assert "Traceback" not in stdout and len(lines) == 1, stdout
+
+
+def _timed_batch(spec, out, address, *extra):
+    start = time.monotonic()
+    proc = subprocess.run([sys.executable, "-m", "visp_active.cli", "batch", "--spec", str(spec), "--out", str(out),
+                           "--scheduler", address, "--no-progress", *extra], stdout=subprocess.PIPE,
+                          stderr=subprocess.STDOUT, text=True, timeout=BATCH_S)
+    return proc.returncode, proc.stdout, time.monotonic() - start
+
+
+def test_a_listener_that_never_answers_exits_3_within_the_handshakes_bound(tmp_path):
+    import socket
+    import threading
+
+    server = socket.create_server(("127.0.0.1", 0))
+    accepted = []
+    threading.Thread(target=lambda: accepted.append(server.accept()), daemon=True).start()
+    spec = _write(tmp_path, _spec(4, duration=0.3))
+    status, stdout, seconds = _timed_batch(spec, tmp_path / "out", f"tcp://127.0.0.1:{server.getsockname()[1]}")
+    server.close()
+    _one_line_failure(status, stdout, 3)
+    assert seconds < FAIL_S, seconds
+    assert not (tmp_path / "out").exists(), "refused before the folder is touched"
+
+
+def test_a_listener_announcing_a_huge_frame_exits_3_in_one_line(tmp_path):
+    """A peer that answers Dask's handshake with a frame header claiming 2^64 - 1 bytes, then
+    nothing: refused or timed out, never read into memory, one line, exit 3."""
+    import socket
+    import threading
+
+    server = socket.create_server(("127.0.0.1", 0))
+
+    def answer():
+        conn, _ = server.accept()
+        conn.sendall(b"\xff" * 8 + b"\xff" * 8)  # the count of frames, then a frame's length: 2^64 - 1
+        time.sleep(FAIL_S)
+        conn.close()
+
+    threading.Thread(target=answer, daemon=True).start()
+    spec = _write(tmp_path, _spec(4, duration=0.3))
+    status, stdout, seconds = _timed_batch(spec, tmp_path / "out", f"tcp://127.0.0.1:{server.getsockname()[1]}")
+    server.close()
+    _one_line_failure(status, stdout, 3)
+    assert seconds < FAIL_S, seconds
+
+
+def test_tls_without_certificates_exits_3_and_ucx_not_installed_exits_2(tmp_path):
+    spec = _write(tmp_path, _spec(4, duration=0.3))
+    with LocalDaskProcesses(0) as cluster:
+        port = cluster.address.rsplit(":", 1)[1]
+        status, stdout, seconds = _timed_batch(spec, tmp_path / "tls", f"tls://127.0.0.1:{port}")
+        _one_line_failure(status, stdout, 3)
+        assert seconds < FAIL_S and "tls://" in stdout, stdout
+        status, stdout, seconds = _timed_batch(spec, tmp_path / "ucx", f"ucx://127.0.0.1:{port}")
+        _one_line_failure(status, stdout, 2)
+        assert "ucx" in stdout and seconds < FAIL_S, stdout
+
+
+def test_a_cluster_without_a_worker_ends_after_no_worker_timeout_and_the_journal_resumes(tmp_path):
+    spec = _write(tmp_path, _spec(4, duration=0.3))
+    with LocalDaskProcesses(0) as cluster:
+        status, stdout, seconds = _timed_batch(spec, tmp_path / "out", cluster.address, "--no-worker-timeout", "3")
+    _one_line_failure(status, stdout, 3)
+    assert "no worker for 3 s" in stdout and seconds < FAIL_S, stdout
+    assert main(["batch", "--spec", str(spec), "--out", str(tmp_path / "out"), "--workers", "1"]) == 0
+
+
+def test_a_scheduler_killed_mid_batch_exits_3_and_the_journal_resumes_locally(tmp_path):
+    total = 60
+    spec = _write(tmp_path, _spec(total, duration=2.0))
+    out = tmp_path / "out"
+    with LocalDaskProcesses(1) as cluster:
+        start = time.monotonic()
+        status, stdout = _batch(spec, out, cluster.address, kill=lambda: os.killpg(cluster.scheduler.pid, 9), after=4)
+        seconds = time.monotonic() - start
+    _one_line_failure(status, stdout, 3)
+    assert "lost mid-batch" in stdout and seconds < FAIL_S + 60, stdout
+    done = len(_records(out / "runs.jsonl"))
+    assert 4 <= done < total
+    assert main(["batch", "--spec", str(spec), "--out", str(out), "--workers", "2"]) == 0
+    assert len(_records(out / "runs.jsonl")) == total

@@ -203,6 +203,8 @@ def write_summary(out: Path, spec: StudySpec | None = None, records: dict[int, d
 
             with FIGURE_LOCK:
                 finish_figure(fig, out / f"summary.{extra}", dpi=DPI)
+    for stale in sorted(set(FIGURE_FORMATS) - set(formats) - {"png"}):  # an earlier summary's: not of this one
+        (out / f"summary.{stale}").unlink(missing_ok=True)
     report.write(out / "report.html", report_page(out, spec, records, doc, fig, by))
     return doc
 

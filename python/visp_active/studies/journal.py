@@ -19,7 +19,7 @@ from ..results import CASE_NAMES
 from .spec import StudySpec, chooser, in_box
 
 __all__ = ["Journal", "StudyRecords", "check_record", "failed", "failed_record", "load_records", "open_study_dir", "read_journal",
-           "write_series"]
+           "representable", "write_series"]
 
 RECORD_FIELDS = ("status", "message", "nu0", "nu_final", "t_nu_1pct", "z0", "z_final", "t_z_10pct", "converged")
 RECORD_KEYS = {"scenario", "spec", "parameters", "cases"}  # a journal line's keys (series go to series/)
@@ -28,9 +28,30 @@ LEGACY_SCENARIO = "index"
 MAX_MESSAGE = 4096  # a case's message, in characters: the C++ messages are one line
 
 
+# A metric's magnitude: 0, or within [METRIC_TINY, METRIC_HUGE]. Every quantity the summary,
+# compare and the figures derive from metrics, up to four of them multiplied or divided (compare's
+# ratio of two studies' nu_final / nu0, a decade of a log axis, a bootstrap interpolation), then
+# stays a finite float of full precision (1e-200 to 1e200); no run's metric is near either end (a
+# time in s, an error or a speed that went anywhere near 1e50 diverged long before; a converged
+# error stops at rounding's 1e-18 or at 0).
+METRIC_TINY, METRIC_HUGE = 1e-50, 1e50
+
+
+def representable(x: float) -> float:
+    """A run's metric as the journal holds it: magnitudes under METRIC_TINY are 0 and over
+    METRIC_HUGE are METRIC_HUGE (with its sign), so that every record a run writes is one its
+    readers take (check_record). Not finite: as it is (json_safe makes it null)."""
+    if not math.isfinite(x):
+        return x
+    if abs(x) < METRIC_TINY:
+        return 0.0
+    return math.copysign(METRIC_HUGE, x) if abs(x) > METRIC_HUGE else x
+
+
 def _real(low: float | None = None, optional: bool = True) -> Callable[[Any], bool]:
-    """A metric field that is a JSON number (not a boolean), finite, within a float's range (an
-    integer of 400 digits is not), at least ``low``; or null when ``optional``."""
+    """A metric field that is a JSON number (not a boolean), 0 or of a magnitude within
+    [METRIC_TINY, METRIC_HUGE] (an integer of 400 digits is not), at least ``low``; or null when
+    ``optional``."""
     def check(value):
         if value is None:
             return optional
@@ -40,7 +61,7 @@ def _real(low: float | None = None, optional: bool = True) -> Callable[[Any], bo
             x = float(value)
         except OverflowError:
             return False
-        return math.isfinite(x) and (low is None or x >= low)
+        return (x == 0 or METRIC_TINY <= abs(x) <= METRIC_HUGE) and (low is None or x >= low)
 
     return check
 
@@ -75,7 +96,7 @@ def check_record(record: Any, spec: StudySpec, where: str, spec_hash: str, choos
     keys; its index an integer among the spec's scenarios; the spec's hash; its parameters keys
     of data/paper.toml, each varied key's value one the spec can produce (a value of its list or
     grid, inside its box); the spec's cases, each with its metrics of their types and bounds
-    (METRIC_FIELDS: numbers finite and within a float's range, no unknown field that would
+    (METRIC_FIELDS: numbers 0 or within [METRIC_TINY, METRIC_HUGE] in magnitude, no unknown field that would
     shadow a column). Returns the index; ConfigError naming the file, the line and the field."""
     def bad(reason):
         raise ConfigError(f"{where}: {reason}; not a record of this study (move the folder away to start again)")
@@ -123,8 +144,9 @@ def check_record(record: Any, spec: StudySpec, where: str, spec_hash: str, choos
             if check is None:
                 bad(f"case {case}: unknown field {short(key)}")
             if not check(value):
-                kind = FIELD_KINDS.get(key, "a finite number or null" if key in ("nu_decay_rate", "joint_margin_min_deg")
-                                       else "a finite number >= 0 or null")
+                size = f"0 or of a magnitude from {METRIC_TINY:g} to {METRIC_HUGE:g}"
+                kind = FIELD_KINDS.get(key, f"a number ({size}) or null" if key in ("nu_decay_rate", "joint_margin_min_deg")
+                                       else f"a number >= 0 ({size}) or null")
                 bad(f"case {case}: field '{key}' = {short(value)} is not {kind}")
         if m["name"] != CASE_NAMES[int(case)]:
             bad(f"case {case}: named {short(m['name'])}, not {CASE_NAMES[int(case)]!r}")

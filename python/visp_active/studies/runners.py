@@ -2,13 +2,16 @@
 chunks of scenarios; each yields the records as they finish."""
 from __future__ import annotations
 
+import contextlib
 import ctypes
 import importlib.machinery
 import itertools
 import json
+import logging
 import math
 import multiprocessing.context
 import os
+import re
 import signal
 import statistics
 import sys
@@ -21,7 +24,7 @@ from typing import Any, Iterable, Iterator
 from .. import _io
 from ..config import ConfigError, config_items, short
 from ..experiment import PaperExperiment
-from .journal import failed_record
+from .journal import failed_record, representable
 from .spec import StudySpec, spec_from_canonical
 
 __all__ = ["check_scheduler_address", "connect_scheduler", "execute", "run_scenario", "workers_for"]
@@ -41,8 +44,10 @@ def run_scenario(spec: str | dict, index: int) -> dict:
     image = config.image if spec.mode == "image" else None
     exp = PaperExperiment(config.scenario, mode=spec.mode, image=image)
     exp.run(cases=spec.cases, progress=False, threads=1)
+    cases = {str(c): {k: representable(v) if isinstance(v, float) else v for k, v in r.metrics().items()}
+             for c, r in sorted(exp.results.items())}
     record = {"scenario": index, "spec": spec.hash()[:16], "parameters": config_items(config.scenario, image),
-              "cases": {str(c): r.metrics() for c, r in sorted(exp.results.items())}}
+              "cases": cases}
     if index in spec.series:
         record["series"] = {str(c): {"t": r.t, "nu": r.nu, "z_norm": r.z_norm, "phase": r.phase, "u": r.u}
                             for c, r in exp.results.items()}
@@ -63,17 +68,24 @@ def workers_for(workers: int | None, remaining: int) -> int:
     return max(1, min(workers, remaining, WORKERS_PER_CORE * cores))
 
 
+CONNECT_TIMEOUT_S = 10  # distributed.Client's timeout to reach the scheduler
+HANDSHAKE_MARGIN_S = 5  # the handshake after it, bounded as a whole with it
+NO_WORKER_TIMEOUT_S = 60  # a batch with no worker this long ends (exit 3) instead of waiting forever
+
+
 def execute(spec: StudySpec, todo: Iterable[int], remaining: int, workers: int | None, client,
-             inherited: tuple[int, ...] = (), stats: dict | None = None) -> Iterator[dict]:
+             inherited: tuple[int, ...] = (), stats: dict | None = None,
+             no_worker_timeout: float = NO_WORKER_TIMEOUT_S) -> Iterator[dict]:
     """Records of the scenarios ``todo`` (``remaining`` of them), as they finish; ``inherited``:
     this process's file descriptors that the workers must not keep open (the study folder's lock
-    and journal); ``stats``: on a Dask ``client``, gets what the cluster lost (_DaskBatch)."""
+    and journal); ``stats``: on a Dask ``client``, gets what the cluster lost (_DaskBatch), which
+    ends (EnvironmentFailure) after ``no_worker_timeout`` s without a worker."""
     workers = workers_for(workers, max(1, remaining))
     if remaining == 0:
         return
     text = json.dumps(spec.canonical(), sort_keys=True)
     if client is not None:
-        yield from _DaskBatch(spec, text, todo, remaining, client, {} if stats is None else stats)
+        yield from _DaskBatch(spec, text, todo, remaining, client, {} if stats is None else stats, no_worker_timeout)
         return
     if workers == 1:
         for i in todo:
@@ -180,6 +192,12 @@ def check_scheduler_address(address: Any) -> str:
         scheme, rest = "tcp", address
     if scheme not in SCHEDULER_SCHEMES:
         bad(f"unknown scheme {scheme!r} (known: {', '.join(SCHEDULER_SCHEMES)})")
+    if scheme == "ucx":  # refused before connecting: distributed would fail deep inside its comm layer
+        import importlib.util
+
+        if importlib.util.find_spec("ucp") is None:
+            raise ConfigError(f"--scheduler {short(address)}: ucx:// needs the ucx-py package (ucp), which is not "
+                              f"installed here; use tcp:// or tls://")
     match = re.fullmatch(r"(\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9](?:[A-Za-z0-9._-]{0,252}))(?::([0-9]{1,5}))?", rest)
     if match is None:
         bad("not a host and a port")
@@ -187,6 +205,38 @@ def check_scheduler_address(address: Any) -> str:
     if port is None or not 1 <= int(port) <= 65535:
         bad(f"the port must be 1 to 65535, got {port or 'none'}")
     return address
+
+
+@contextlib.contextmanager
+def quiet_distributed_logs():
+    """distributed's loggers silenced while a batch on a scheduler we connected to runs: its own
+    lines (reconnect attempts, errors of a lost scheduler) would come before ours, which says what
+    went wrong once (EnvironmentFailure). Restored after, for a caller's own use of distributed."""
+    try:
+        import distributed  # noqa: F401  (its loggers and their handlers exist once it is imported)
+    except ImportError:  # connect_scheduler says so
+        yield
+        return
+
+    # distributed's config gives its child loggers levels of their own and a handler on the parent:
+    # each logger is disabled, and each handler filters, since a child's record reaches the
+    # parent's handlers whatever the parent's level
+    loggers = [logging.getLogger(name) for name in list(logging.Logger.manager.loggerDict)
+               if name == "distributed" or name.startswith("distributed.")]
+    handlers = {h for lg in loggers for h in lg.handlers}
+    was = [lg.disabled for lg in loggers]
+    drop = logging.Filter("visp-active: none")  # a name no record has: every record is dropped
+    for lg in loggers:
+        lg.disabled = True
+    for h in handlers:
+        h.addFilter(drop)
+    try:
+        yield
+    finally:
+        for lg, disabled in zip(loggers, was):
+            lg.disabled = disabled
+        for h in handlers:
+            h.removeFilter(drop)
 
 
 def connect_scheduler(address: str):
@@ -199,12 +249,35 @@ def connect_scheduler(address: str):
         from .._errors import EnvironmentFailure
 
         raise EnvironmentFailure(f"--scheduler {address}: the distributed package is not installed") from None
-    try:
-        return Client(address, timeout=10)
-    except (OSError, TimeoutError, ValueError) as err:
-        from .._errors import EnvironmentFailure
+    from .._errors import EnvironmentFailure
 
-        raise EnvironmentFailure(f"--scheduler {address}: cannot reach the Dask scheduler ({err})") from None
+    # the whole handshake bounded, not only the connection: a listener that accepts and never
+    # answers would otherwise hold the batch past Client's own timeout
+    outcome: dict = {}
+
+    def connect() -> None:
+        try:
+            outcome["client"] = Client(address, timeout=CONNECT_TIMEOUT_S)
+        except BaseException as err:  # whatever distributed raises at connect is the environment's
+            outcome["error"] = err
+
+    thread = threading.Thread(target=connect, name="visp-active-connect", daemon=True)
+    thread.start()
+    thread.join(CONNECT_TIMEOUT_S + HANDSHAKE_MARGIN_S)
+    if thread.is_alive():
+        raise EnvironmentFailure(f"--scheduler {address}: no Dask scheduler answered within "
+                                 f"{CONNECT_TIMEOUT_S + HANDSHAKE_MARGIN_S:g} s (something listens there, and does "
+                                 f"not speak Dask's protocol)")
+    if "error" in outcome:
+        err = outcome["error"]
+        raise EnvironmentFailure(f"--scheduler {address}: cannot reach the Dask scheduler ({_one_line(err)})")
+    return outcome["client"]
+
+
+def _one_line(err: BaseException, width: int = 200) -> str:
+    """An exception of distributed's as one short line (its own messages span pages)."""
+    text = " ".join(str(err).split()) or type(err).__name__
+    return text if len(text) <= width else text[: width - 3] + "..."
 
 
 # A Dask task is a chunk of scenarios, sized from their measured time (docs/performance.md: with a
@@ -214,6 +287,7 @@ DASK_TAIL = 4  # scenarios not sent yet go in at least this many tasks per worke
 DASK_QUEUED = 2  # tasks in flight per worker thread: the one it runs and the next, already on the worker
 DASK_TIMINGS = 256  # the latest scenarios' times, whose median sizes the chunks (a worker's first, which loads
 # ViSP's libraries, is not typical)
+DASK_POLL_S = 0.005  # how often the batch looks for a finished task (a task is ~0.5 s: 1 % of its time at most)
 MAX_DEATHS = 2  # a scenario run alone whose worker died under it this many times is recorded "worker_died"
 
 
@@ -247,7 +321,8 @@ class _DaskBatch:
     cluster unannounced after running one) and "retried" (task attempts started again after their
     worker died, and tasks sent again in place of one the scheduler gave up on)."""
 
-    def __init__(self, spec: StudySpec, text: str, todo: Iterable[int], remaining: int, client, stats: dict):
+    def __init__(self, spec: StudySpec, text: str, todo: Iterable[int], remaining: int, client, stats: dict,
+                 no_worker_timeout: float = NO_WORKER_TIMEOUT_S):
         import uuid
         from collections import Counter, deque
 
@@ -263,6 +338,7 @@ class _DaskBatch:
         self.again: deque[list[int]] = deque()  # chunks to send before new ones
         self.deaths: Counter[int] = Counter()  # scenario run alone -> attempts whose worker died under it
         self.timings: deque[float] = deque(maxlen=DASK_TIMINGS)
+        self.no_worker_timeout = no_worker_timeout
 
     def _started(self, event) -> None:
         """In the client's event loop, before the task's result: an attempt began on a worker."""
@@ -337,20 +413,46 @@ class _DaskBatch:
     def __iter__(self) -> Iterator[dict]:
         from distributed import as_completed
 
+        from concurrent.futures import CancelledError
+
+        from .._errors import EnvironmentFailure
+
         self.stats.update(workers_lost=0, retried=0)
-        self.client.subscribe_topic(self.topic, self._started)
         try:
+            self.client.subscribe_topic(self.topic, self._started)
             done = as_completed()
             self._fill(done)
-            for future in done:
-                records = self._finished(future)
-                self._fill(done)  # before the records are journaled: the workers are not kept waiting
-                yield from records
+            seen_worker = checked = time.monotonic()
+            while not done.is_empty():
+                if not done.has_ready():  # polled: a cluster without workers is noticed, not waited on forever
+                    time.sleep(DASK_POLL_S)
+                    now = time.monotonic()
+                    if now - checked >= 1:
+                        checked = now
+                        if self.client.nthreads():
+                            seen_worker = now
+                        elif now - seen_worker > self.no_worker_timeout:
+                            raise EnvironmentFailure(
+                                f"the Dask cluster has had no worker for {self.no_worker_timeout:g} s "
+                                f"(--no-worker-timeout); the journal holds every scenario done: run again to resume")
+                    continue
+                for future in done.next_batch(block=False):
+                    records = self._finished(future)
+                    self._fill(done)  # before the records are journaled: the workers are not kept waiting
+                    yield from records
             self._count_gone()
+        except (OSError, TimeoutError, CancelledError) as err:  # the cluster's, not a scenario's: exit 3
+            reason = re.search(r"reason: ([\w-]+)", str(err)) if isinstance(err, CancelledError) else None
+            what = f"its tasks were cancelled: {reason.group(1)}" if reason else _one_line(err)
+            raise EnvironmentFailure(f"the Dask scheduler was lost mid-batch ({what}); the journal holds "
+                                     f"every scenario done: run again to resume") from None
         finally:
-            self.client.unsubscribe_topic(self.topic)
-            if self.tasks:  # interrupted, or a task failed: the rest is not wanted
-                self.client.cancel([f for f, _ in self.tasks.values()])
+            try:
+                self.client.unsubscribe_topic(self.topic)
+                if self.tasks:  # interrupted, or a task failed: the rest is not wanted
+                    self.client.cancel([f for f, _ in self.tasks.values()])
+            except (OSError, TimeoutError, CancelledError):  # the scheduler is gone: nothing to cancel there
+                pass
 
 
 def _bounded(pool: ProcessPoolExecutor, text: str, todo: Iterable[int], width: int) -> Iterator[dict]:
