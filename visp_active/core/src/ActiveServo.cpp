@@ -330,6 +330,8 @@ const vpColVector &ActiveServo::period(const vpColVector *s, double stamp, const
   const double now = m_k * m_settings.dt + offset;
   if (s)
     checkStamp(stamp, now);
+  if (m_depth == DepthSource::External && m_chiTrue.size() == 0) // External has no observer: the law reads them
+    throw std::logic_error("ActiveServo: DepthSource::External needs setTrueDepths() before update()");
 
   if (m_k > 0)
     advance(h);
@@ -343,11 +345,8 @@ const vpColVector &ActiveServo::period(const vpColVector *s, double stamp, const
     m_observer->predict(u); // the model runs on, braking or not
   if (m_observer && m_measuredOnce)
     m_chiLaw = m_observer->chiHat();
-  else if (m_depth == DepthSource::External) {
-    if (m_chiTrue.size() == 0)
-      throw std::logic_error("ActiveServo: DepthSource::External needs setTrueDepths() before update()");
+  else if (m_depth == DepthSource::External)
     m_chiLaw = m_chiTrue;
-  }
   remember(u);
   // the lost-target timeout counts from the last measurement; before the first, only startup_timeout
   const bool timedOut = m_measuredOnce ? m_time - m_lastMeasurement > m_settings.lostTimeout

@@ -106,6 +106,20 @@ void Scenario::validate() const
                                 " /s): a frame is read at a control period");
   if (!(periodJitter >= 0 && periodJitter <= 0.5))
     throw std::invalid_argument("simulation.period_jitter must lie in [0, 0.5], got " + formatNumber(periodJitter));
+  // a frame reaches the servo at the first period after its arrival: the oldest it can be there
+  // is the latency rounded up to the periods (nominal ones), or, jittered, the latency and up to
+  // two of the longest periods (the one it arrives in, and the one whose end the servo's now is)
+  if (cameraLatency > 0) {
+    const double oldest = periodJitter > 0 ? cameraLatency + 2 * dt * (1 + periodJitter)
+                                           : std::ceil(cameraLatency / dt - 1e-9) * dt;
+    if (oldest > maxLatency * (1 + 1e-9))
+      throw std::invalid_argument(
+          "camera.latency = " + formatNumber(cameraLatency) + " s: a frame reaches the servo up to " +
+          formatNumber(oldest) + " s after its exposure (at the first period after it arrives" +
+          (periodJitter > 0 ? ", periods up to simulation.dt (1 + simulation.period_jitter)" : "") +
+          "), beyond tracking.max_latency = " + formatNumber(maxLatency) + " s: raise tracking.max_latency to " +
+          formatNumber(oldest) + " s or more");
+  }
   if (duration < dt)
     throw std::invalid_argument("simulation.duration must be at least simulation.dt");
   const double steps = std::round(duration / dt);
