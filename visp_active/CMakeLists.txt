@@ -56,6 +56,8 @@ visp_active_add_module(recording
   SOURCES recording/src/Sequence.cpp recording/src/SequenceFiles.cpp recording/src/SequenceRecorder.cpp
           recording/src/CsvReader.cpp recording/src/ImageHeader.cpp recording/src/RecordingFile.cpp recording/src/TomlReader.cpp
   PUBLIC visp_active_core visp_core)
+# the writer of a recording's files (NewFile.h), for vision's image frames too: in the build tree only
+target_include_directories(visp_active_recording PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/recording/internal>)
 
 visp_active_add_module(robots
   SOURCES robots/src/Robot.cpp robots/src/FreeCamera.cpp robots/src/ArmRobot.cpp robots/src/Viper850Robot.cpp robots/src/Afma6Robot.cpp

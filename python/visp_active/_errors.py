@@ -31,7 +31,7 @@ import unicodedata
 OK, OUTCOME, BAD_INPUT, ENVIRONMENT, INTERNAL, SIGINT, SIGTERM = 0, 1, 2, 3, 4, 130, 143
 
 # errno values that say the machine, not the input or visp-active, failed
-ENVIRONMENT_ERRNOS = {errno.ENOSPC, errno.EDQUOT, errno.EROFS, errno.EACCES, errno.EPERM, errno.EIO, errno.EMFILE,
+ENVIRONMENT_ERRNOS = {errno.ENOSPC, errno.EDQUOT, errno.EFBIG, errno.EROFS, errno.EACCES, errno.EPERM, errno.EIO, errno.EMFILE,
                        errno.ENFILE, errno.ENOMEM, errno.ETXTBSY, errno.EBUSY, errno.ECONNREFUSED, errno.EHOSTUNREACH,
                        errno.ENETUNREACH, errno.ETIMEDOUT, errno.ECONNRESET}
 

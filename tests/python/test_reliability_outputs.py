@@ -195,6 +195,28 @@ def test_a_figure_of_an_earlier_summary_is_not_kept_beside_a_newer_one(tmp_path,
     assert not (out / "summary.svg").exists() and not (out / "summary.pdf").exists(), "stale figures removed"
 
 
+def test_a_full_disk_while_recording_images_is_one_line_and_exit_3(tmp_path):
+    """A file-size limit (RLIMIT_FSIZE, SIGXFSZ ignored: to the writers, a full disk) met while an
+    image-mode run records: exit 3, one line naming the recording's file (not the hidden folder it
+    is written in), no line of libpng's; nothing published."""
+    import resource
+
+    def limit():  # under a 1280 x 960 frame's PNG, over the tables' first 8 KB of buffered rows
+        resource.setrlimit(resource.RLIMIT_FSIZE, (12000, 12000))
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+
+    config = tmp_path / "c.toml"
+    config.write_text("[simulation]\nduration = 0.1\n[camera]\nwidth = 1280\nheight = 960\npx = 1600.0\npy = 1600.0\n"
+                      "u0 = 640.0\nv0 = 480.0\n")
+    proc = subprocess.run([sys.executable, "-m", "visp_active.cli", "paper", "--mode", "image", "--config", str(config),
+                           "--out", str(tmp_path / "out"), "--record", str(tmp_path / "rec"), "--no-progress"],
+                          capture_output=True, text=True, preexec_fn=limit, timeout=300)
+    assert proc.returncode == 3 and proc.stderr.count("\n") == 1, proc.stderr
+    assert "libpng" not in proc.stderr and ".rec-" not in proc.stderr, proc.stderr
+    assert str(tmp_path / "rec" / "case") in proc.stderr and "/images/" in proc.stderr, proc.stderr
+    assert not (tmp_path / "rec").exists() and not (tmp_path / "out").exists()
+
+
 # --- recordings published whole: kill -9 at random points of paper --record -------------------
 def test_paper_record_killed_at_random_points_leaves_no_recording_or_a_complete_one(tmp_path):
     config = tmp_path / "c.toml"

@@ -68,6 +68,7 @@ public:
   Descriptor(const Descriptor &) = delete;
   Descriptor &operator=(const Descriptor &) = delete;
   int get() const { return m_fd; }
+  int release() { return std::exchange(m_fd, -1); } // the caller closes it
   friend void swap(Descriptor &a, Descriptor &b) noexcept { std::swap(a.m_fd, b.m_fd); }
 
 private:
@@ -199,7 +200,7 @@ std::string RecordingFileHandle::openedPath() const { return "/proc/self/fd/" + 
 
 void writeNewRecordingFile(const std::string &path, const std::string &bytes)
 {
-  const Descriptor fd(::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644));
+  Descriptor fd(::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666)); // the umask applies
   if (fd.get() < 0)
     throw std::system_error(errno, std::generic_category(), path);
   for (std::size_t done = 0; done < bytes.size();) {
@@ -210,6 +211,8 @@ void writeNewRecordingFile(const std::string &path, const std::string &bytes)
       throw std::system_error(errno, std::generic_category(), path);
     done += static_cast<std::size_t>(n);
   }
+  if (::close(fd.release()) != 0) // a write a file system defers may fail only here
+    throw std::system_error(errno, std::generic_category(), path);
 }
 
 bool existsInRecording(const std::string &folder, const std::string &name)

@@ -4,6 +4,8 @@
 */
 #pragma once
 
+#include <visp_active/internal/NewFile.h>
+
 #include <cstddef>
 #include <stdexcept>
 #include <string>
@@ -70,9 +72,6 @@ std::string characterAt(const std::string &text, std::size_t i);
 
 /*! \p text cut to 60 bytes, on a character's boundary ("..." at the end): a message stays one short line. */
 std::string shortened(const std::string &text);
-/*! Writes \p bytes as the new file \p path: created, never an existing file or a link replaced
-    (O_EXCL, O_NOFOLLOW). Throws std::system_error (errno, \p path its what_arg). */
-void writeNewRecordingFile(const std::string &path, const std::string &bytes);
 
 /*! The file a recorder writes last, once every other file is whole: a recording without it is
     partial (killed, or never closed) and is refused. It holds the row counts of the tables. */

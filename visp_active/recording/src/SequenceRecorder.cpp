@@ -42,12 +42,14 @@ template <typename Check> void refusedAtTheCall(const char *what, Check check)
   }
 }
 
-void openFile(std::ofstream &out, const std::string &path)
+// Opens \p name in the staging folder; a failure names it as the recording's (\p folder), where
+// the user looks for it, not the hidden folder it is written in.
+void openFile(std::ofstream &out, const std::string &staging, const std::string &folder, const std::string &name)
 {
   errno = 0;
-  out.open(path, std::ios::out | std::ios::trunc);
+  out.open(staging + "/" + name, std::ios::out | std::ios::trunc);
   if (!out)
-    writeFailed(path);
+    writeFailed(folder + "/" + name);
 }
 
 template <typename Row> std::string tomlRows(unsigned int rows, Row row)
@@ -109,13 +111,13 @@ SequenceRecorder::SequenceRecorder(const std::string &folder, const Sequence &he
   if (!problem.empty())
     throw std::invalid_argument("SequenceRecorder: " + folder + ": " + problem);
   m_staging = makeStagingFolder(folder);
-  if (frames == Frames::Images && ::mkdir((m_staging + "/images").c_str(), 0700) != 0)
-    writeFailed(m_staging + "/images");
+  if (frames == Frames::Images && ::mkdir((m_staging + "/images").c_str(), 0777) != 0)
+    writeFailed(m_folder + "/images");
 
   const Sequence &h = header;
   const unsigned int n = h.pointCount();
   std::ofstream toml;
-  openFile(toml, m_staging + "/sequence.toml");
+  openFile(toml, m_staging, m_folder, "sequence.toml");
   toml << "# A visp-active recording (docs/recordings.md), written by visp_active::SequenceRecorder\n"
        << "version = 1\n\n[units]\nlength = \"m\"\nangle = \"rad\"\ntime = \"s\"\nimage = \"px\"\n\n"
        << "[camera]\npx = " << toml::floatText(h.px) << "\npy = " << toml::floatText(h.py) << "\nu0 = " << toml::floatText(h.u0)
@@ -152,9 +154,9 @@ SequenceRecorder::SequenceRecorder(const std::string &folder, const Sequence &he
   }
   toml.close();
   if (!toml)
-    writeFailed(m_staging + "/sequence.toml");
+    writeFailed(m_folder + "/sequence.toml");
 
-  openFile(m_framesFile, m_staging + "/" + kFramesFile);
+  openFile(m_framesFile, m_staging, m_folder, kFramesFile);
   m_framesFile << "stamp,arrival";
   if (frames == Frames::Images)
     m_framesFile << ",image";
@@ -162,10 +164,10 @@ SequenceRecorder::SequenceRecorder(const std::string &folder, const Sequence &he
     for (unsigned int i = 0; i < n; ++i)
       m_framesFile << ",u_" << i << ",v_" << i;
   m_framesFile << "\n";
-  openFile(m_twistsFile, m_staging + "/" + kTwistsFile);
+  openFile(m_twistsFile, m_staging, m_folder, kTwistsFile);
   m_twistsFile << "stamp,period,vx,vy,vz,wx,wy,wz\n";
   if (poses) {
-    openFile(m_posesFile, m_staging + "/" + kPosesFile);
+    openFile(m_posesFile, m_staging, m_folder, kPosesFile);
     m_posesFile << "stamp,tx,ty,tz,rx,ry,rz\n";
   }
 }
@@ -199,7 +201,7 @@ void SequenceRecorder::writeRow(std::ofstream &out, const char *file, const doub
     out << ',' << last;
   out << '\n';
   if (!out)
-    writeFailed(m_staging + "/" + file);
+    writeFailed(m_folder + "/" + file);
 }
 
 void SequenceRecorder::period(double stamp, double elapsed, const vpColVector &u)
@@ -303,7 +305,7 @@ void SequenceRecorder::limits(double stamp, const MotionLimits &limits)
   });
   const unsigned int m = limits.rates.getRows(), p = limits.marginRates.getRows();
   if (r == 0) { // the header row, LimitsColumns' names
-    openFile(m_limitsFile, m_staging + "/" + kLimitsFile);
+    openFile(m_limitsFile, m_staging, m_folder, kLimitsFile);
     const std::vector<std::string> names = LimitsColumns(m, p).all();
     for (size_t c = 0; c < names.size(); ++c)
       m_limitsFile << (c ? "," : "") << names[c];
@@ -332,7 +334,7 @@ void SequenceRecorder::close()
     errno = 0;
     files[f]->close();
     if (!*files[f])
-      writeFailed(m_staging + "/" + names[f]);
+      writeFailed(m_folder + "/" + names[f]);
   }
   // the recording as replay will read it: what the rows' checks cannot see (no period, no frame,
   // poses out of order, an image the caller did not write) is refused now, not at the replay

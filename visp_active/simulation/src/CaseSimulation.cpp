@@ -8,6 +8,7 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <system_error>
 
 
 namespace visp_active
@@ -174,9 +175,16 @@ void CaseSimulation::recordFrame(double t, bool found)
   if (m_recorder->frames() == SequenceRecorder::Frames::Corners) {
     if (found)
       m_recorder->frame(t, m_measured);
-  } else if (m_sensor->writeFrame(m_recorder->nextImagePath())) {
-    m_recorder->imageFrame(t); // found or not: the replay searches it again
+    return;
   }
+  bool written = false;
+  try {
+    written = m_sensor->writeFrame(m_recorder->nextImagePath());
+  } catch (const std::system_error &e) { // named as the recording's image, not the hidden folder it is written in
+    throw std::system_error(e.code(), m_recorder->folder() + "/" + m_recorder->nextImageName());
+  }
+  if (written)
+    m_recorder->imageFrame(t); // found or not: the replay searches it again
 }
 
 std::shared_ptr<Robot> CaseSimulation::robotOrUnreachable(std::shared_ptr<Robot> robot)

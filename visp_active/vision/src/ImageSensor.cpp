@@ -2,8 +2,10 @@
 #include <visp_active/internal/TargetPoints.h>
 #include <visp_active/vision/ImageSensor.h>
 
-#include <visp3/core/vpException.h>
-#include <visp3/io/vpImageIo.h>
+#include <visp_active/internal/NewFile.h>
+
+#include <opencv2/core/mat.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
 #include <cerrno>
@@ -12,6 +14,7 @@
 #include <limits>
 #include <stdexcept>
 #include <system_error>
+#include <vector>
 
 namespace visp_active
 {
@@ -108,14 +111,15 @@ bool ImageSensor::writeFrame(const std::string &path) const
 {
   if (m_frames == 0 || m_dropped)
     return false;
-  errno = 0;
-  try {
-    // the embedded stb writer: libpng's, ViSP's default, prints its own lines on stderr when a
-    // write fails (a full disk), before ViSP's exception says it once
-    vpImageIo::write(m_image, path, vpImageIo::IO_STB_IMAGE_BACKEND);
-  } catch (const vpException &) { // ViSP's message does not name the file; errno says what failed
-    throw std::system_error(errno ? errno : EIO, std::generic_category(), path);
-  }
+  // encoded in memory, then written by the recording's one writer: a full disk is its errno, said
+  // once (ViSP's writers through libpng print libpng's own lines first, stb's does not check them)
+  const bool png = path.size() >= 4 && path.compare(path.size() - 4, 4, ".png") == 0;
+  const cv::Mat grey(static_cast<int>(m_image.getHeight()), static_cast<int>(m_image.getWidth()), CV_8UC1,
+                     m_image.bitmap);
+  std::vector<unsigned char> bytes;
+  if (!cv::imencode(png ? ".png" : ".pgm", grey, bytes))
+    throw std::system_error(EIO, std::generic_category(), path);
+  writeNewRecordingFile(path, std::string(bytes.begin(), bytes.end()));
   return true;
 }
 } // namespace visp_active
