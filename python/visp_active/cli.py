@@ -383,12 +383,18 @@ def _run_compare(args) -> int:
     return 0
 
 
+IMPLAUSIBLE_DT_S = 1e-4  # a recorded control period under this (10 kHz) is said: no arm's loop is that fast
+
+
 def _run_replay(args) -> int:
     from .recording import Sequence
 
     _io.check_apart([(args.out, "--out")], [(args.sequence, "the recording"), (args.config, "--config")])
     sequence = Sequence.load(args.sequence)  # ConfigError (status 2) naming the file and row
     sequence.check_replay(args.config, case=args.case)  # the inputs checked: a refused one leaves nothing
+    if sequence.dt < IMPLAUSIBLE_DT_S:  # valid, and said: a unit mistaken reads so
+        say(f"visp-active: note: {args.sequence}: control.dt = {sequence.dt:g} s, a loop at {1 / sequence.dt:.3g} Hz; "
+            f"times written in s under units.time = \"ms\" read so")
     target = _io.OutputSet(args.out, kind="replay")  # locked before the replay runs
     with target:
         result = sequence.replay(args.config, case=args.case)

@@ -118,6 +118,20 @@ KINDS = [
      "16384 x 16384 pixels: at most 67108864 (64 Mpx)"),
     ("a negative latency", "corners", replace("sequence.toml", "latency = 0.033", "latency = -0.033"),
      "camera.latency must be >= 0"),
+    # complete.toml, the marker written last (a partial or edited recording)
+    ("no marker", "corners", remove("complete.toml"), "complete.toml: missing: a partial recording"),
+    ("a marker counting more frames", "corners", replace("complete.toml", "frames = ", "frames = 1"),
+     "the tables hold 201: a partial or edited recording"),
+    ("a marker counting more periods", "corners", replace("complete.toml", "periods = ", "periods = 9"),
+     "a partial or edited recording"),
+    ("a table cut short", "corners", rows("twists.csv", lambda ls: ls[:-5]), "periods = 201, the tables hold 196"),
+    ("a marker with an unknown key", "corners", replace("complete.toml", "limits = 0", "limits = 0\nextra = 1"),
+     "unknown key 'extra'"),
+    ("a marker's count not an integer", "corners", replace("complete.toml", "poses = 201", 'poses = "201"'),
+     "key 'poses' is not an integer"),
+    ("a marker that is not TOML", "corners", write("complete.toml", b"frames = = 3\n"), "complete.toml: not valid TOML"),
+    ("a folder for the marker", "corners", lambda f: [(f / "complete.toml").unlink(), (f / "complete.toml").mkdir()],
+     "complete.toml"),
     # the tables' structure
     ("an empty table", "corners", rows("frames.csv", lambda ls: ls[:1]), "frames.csv: no rows"),
     ("an empty file", "corners", write("twists.csv", b""), "twists.csv: empty"),
@@ -196,6 +210,16 @@ def test_settings_a_replay_cannot_use_exit_2(recordings, tmp_path, capsys, kind,
     err = capsys.readouterr().err.strip()
     assert "\n" not in err and message in err, err
     assert not out.exists()
+
+
+def test_times_in_seconds_under_a_header_saying_ms_are_said(recordings, tmp_path, capsys):
+    """Stamps, dt and rate all scale with units.time, so a header saying "ms" over times in seconds
+    is a valid recording of a 1 MHz loop: replayed, and said in a note (not a refusal)."""
+    folder = shutil.copytree(recordings / "corners" / "case1", tmp_path / "rec")
+    replace("sequence.toml", 'time = "s"', 'time = "ms"')(folder)
+    assert main(["replay", str(folder), "--out", str(tmp_path / "out")]) in (0, 1)
+    err = capsys.readouterr().err
+    assert 'control.dt = 1e-06 s, a loop at 1e+06 Hz; times written in s under units.time = "ms" read so' in err, err
 
 
 def test_a_recording_that_is_not_a_folder(tmp_path, capsys):

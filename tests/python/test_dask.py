@@ -134,6 +134,31 @@ def test_a_listener_announcing_a_huge_frame_exits_3_in_one_line(tmp_path):
     assert seconds < FAIL_S, seconds
 
 
+def test_a_server_of_another_protocol_and_a_closed_port_exit_3_in_one_line(tmp_path):
+    """A web server where the scheduler should be (it answers HTTP and hangs up), and a port where
+    nothing listens: one line, exit 3, within the bound, the folder untouched."""
+    import socket
+    import threading
+
+    server = socket.create_server(("127.0.0.1", 0))
+
+    def answer():
+        conn, _ = server.accept()
+        conn.sendall(b"HTTP/1.1 400 Bad Request\r\nContent-Length: 0\r\n\r\n")
+        conn.close()
+
+    threading.Thread(target=answer, daemon=True).start()
+    spec = _write(tmp_path, _spec(4, duration=0.3))
+    closed = socket.create_server(("127.0.0.1", 0))
+    closed_port = closed.getsockname()[1]
+    closed.close()  # nothing listens there now
+    for address in (f"tcp://127.0.0.1:{server.getsockname()[1]}", f"tcp://127.0.0.1:{closed_port}"):
+        status, stdout, seconds = _timed_batch(spec, tmp_path / "out", address)
+        _one_line_failure(status, stdout, 3)
+        assert seconds < FAIL_S and not (tmp_path / "out").exists(), (address, seconds)
+    server.close()
+
+
 def test_tls_without_certificates_exits_3_and_ucx_not_installed_exits_2(tmp_path):
     spec = _write(tmp_path, _spec(4, duration=0.3))
     with LocalDaskProcesses(0) as cluster:

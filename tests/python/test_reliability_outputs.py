@@ -36,14 +36,51 @@ def recording(tmp_path_factory):
     return folder
 
 
+# --- one printer: a name holding a newline and ESC never forges a line of the tool's own --------
+FORGED = "x\nvisp-active: forged\x1b[2J"  # a newline, a line that looks like ours, a terminal's clear-screen
+
+
+@pytest.mark.parametrize("command", ["paper --out", "paper --record", "batch --out", "summarize", "compare --out",
+                                     "replay --out"])
+def test_a_name_with_a_newline_and_esc_is_printed_escaped(tmp_path, capsys, recording, command):
+    weird = tmp_path / FORGED
+    config = tmp_path / "c.toml"
+    config.write_text(SHORT)
+    spec = tmp_path / "s.toml"
+    spec.write_text(SPEC + '[base]\n"simulation.duration" = 0.2\n')
+    if command in ("summarize", "compare --out"):
+        assert main(["batch", "--spec", str(spec), "--out", str(tmp_path / "A"), "--workers", "1", "--no-progress"]) in (0, 1)
+        spec.write_text(SPEC + '[base]\n"simulation.duration" = 0.2\n"control.kp" = 1.5\n')
+        assert main(["batch", "--spec", str(spec), "--out", str(tmp_path / "B"), "--workers", "1", "--no-progress"]) in (0, 1)
+        capsys.readouterr()
+    argv = {"paper --out": ["paper", "--config", str(config), "--out", str(weird), "--no-progress"],
+            "paper --record": ["paper", "--config", str(config), "--out", str(tmp_path / "o"), "--record", str(weird),
+                               "--no-progress"],
+            "batch --out": ["batch", "--spec", str(spec), "--out", str(weird), "--workers", "1", "--no-progress"],
+            "summarize": ["summarize", str(shutil.move(tmp_path / "A", weird) if command == "summarize" else "")],
+            "compare --out": ["compare", str(tmp_path / "A"), str(tmp_path / "B"), "--out", str(weird)],
+            "replay --out": ["replay", str(recording), "--out", str(weird)]}[command]
+    assert main(argv) in (0, 1)
+    printed = capsys.readouterr()
+    text = printed.out + printed.err
+    assert "\x1b" not in text and "\\x1b" in text, text
+    assert not any(line.startswith("visp-active: forged") for line in text.splitlines()), text
+
+
 # --- settings said once: a key in two spellings, in a run's configuration and in a replay's ---
 @pytest.mark.parametrize("where", ["paper --config", "replay --config"])
 @pytest.mark.parametrize("key, text", [("control.kp", '"control.kp" = 2.0\n[control]\nkp = 3.0\n'),
                                        ("observer.alpha", '"observer.alpha" = 2.0\n[observer]\nalpha = 3.0\n'),
                                        ("camera.latency", '"camera.latency" = 0.01\n[camera]\nlatency = 0.02\n'),
                                        ("tracking.max_latency",
-                                        '"tracking.max_latency" = 0.2\n[tracking]\nmax_latency = 0.3\n')],
-                         ids=["control.kp", "observer.alpha", "camera.latency", "tracking.max_latency"])
+                                        '"tracking.max_latency" = 0.2\n[tracking]\nmax_latency = 0.3\n'),
+                                       ("detector.quad_decimate",
+                                        '"detector.quad_decimate" = 1.0\n[detector]\nquad_decimate = 2.0\n'),
+                                       ("active.activation",
+                                        '"active.activation" = "always"\n[active]\nactivation = "excitation"\n'),
+                                       ("switching.nu_switch", '"switching.nu_switch" = 0.1\n[switching]\nnu_switch = 0.2\n')],
+                         ids=["control.kp", "observer.alpha", "camera.latency", "tracking.max_latency",
+                              "detector.quad_decimate", "active.activation", "switching.nu_switch"])
 def test_a_key_given_dotted_and_in_its_table_is_refused_naming_both(tmp_path, capsys, recording, where, key, text):
     config = tmp_path / "c.toml"
     config.write_text(text)
@@ -80,6 +117,19 @@ def _overlaps(tmp: Path, rec: Path):
         "batch: --out holds --spec": (["batch", "--spec", spec, "--out", tmp / "S"], ("--out", "--spec")),
         "batch: --out is --spec's folder through ..": (["batch", "--spec", spec, "--out", tmp / "S/x/.."],
                                                      ("--out", "--spec")),
+        "compare: --out holds A": (["compare", tmp / "R/B", tmp / "B", "--out", tmp / "R"], ("--out", "DIR_A")),
+        "compare: --out inside B": (["compare", tmp / "A", tmp / "B", "--out", tmp / "B/cmp"], ("--out", "DIR_B")),
+        "compare: --out is B": (["compare", tmp / "A", tmp / "B", "--out", tmp / "B"], ("--out", "DIR_B")),
+        "compare: --out holds both": (["compare", tmp / "R/B", tmp / "R/B2", "--out", tmp / "R"], ("--out", "DIR_A")),
+        # a link names the input under another name: the folders are compared where they are
+        "paper: --record a link to --out": (["paper", "--out", tmp / "R", "--record", tmp / "L/R"], ("--out", "--record")),
+        "replay: --out a link to the recording": (["replay", rec, "--out", tmp / "L/rec"], ("--out", "the recording")),
+        "compare: --out a link to A": (["compare", tmp / "A", tmp / "B", "--out", tmp / "L/A"], ("--out", "DIR_A")),
+        "batch: --out a link to --spec's folder": (["batch", "--spec", spec, "--out", tmp / "L/S"], ("--out", "--spec")),
+        "paper: --record a link holding --config": (["paper", "--out", tmp / "O", "--record", tmp / "L/R",
+                                                     "--config", config], ("--record", "--config")),
+        "paper: --config through a link inside --out": (["paper", "--out", tmp / "R", "--config", tmp / "L/R/c.toml"],
+                                                        ("--out", "--config")),
     }
 
 
@@ -89,8 +139,10 @@ OVERLAPS = list(_overlaps(Path("/t"), Path("/r")))
 @pytest.mark.parametrize("kind", OVERLAPS)
 def test_folders_that_overlap_are_refused_before_any_lock_or_work(tmp_path, capsys, recording, kind):
     work = tmp_path / "work"
-    for folder in ("R", "S", "A", "B", "R/B"):
+    for folder in ("R", "S", "A", "B", "R/B", "R/B2", "L"):
         (work / folder).mkdir(parents=True, exist_ok=True)
+    for name, target in (("rec", recording), ("A", work / "A"), ("S", work / "S"), ("R", work / "R")):
+        (work / "L" / name).symlink_to(target)
     (work / "R" / "c.toml").write_text(SHORT)
     (work / "S" / "s.toml").write_text(SPEC)
     before = sorted(p for p in tmp_path.rglob("*")) + sorted(recording.rglob("*"))
@@ -346,6 +398,27 @@ def test_a_value_outside_the_range_is_refused_naming_the_field(two_studies, tmp_
     assert main(["summarize", str(tmp_path / "A")]) == 2
     err = capsys.readouterr().err
     assert f"field '{field}'" in err and "magnitude from 1e-50 to 1e+50" in err and err.count("\n") == 1, err
+
+
+REAL_FIELDS = sorted(k for k, check in METRIC_FIELDS.items() if check(1.0) and not check(True) and check(None))
+
+
+@pytest.mark.parametrize("field", REAL_FIELDS)
+def test_each_real_metric_beyond_the_range_is_refused_naming_it(two_studies, tmp_path, capsys, field):
+    root, texts = two_studies
+    shutil.copytree(root / "A", tmp_path / "A")
+    (tmp_path / "A" / "runs.jsonl").write_text(_edited_field(texts["A"], field, 1.7e308))
+    assert main(["summarize", str(tmp_path / "A")]) == 2
+    err = capsys.readouterr().err
+    assert f"field '{field}' = 1.7e+308" in err and err.count("\n") == 1, err
+
+
+def _edited_field(text: str, field: str, value) -> str:
+    """The journal ``text`` with ``field`` of case 1 of its first record set to ``value``."""
+    lines = text.splitlines()
+    record = __import__("json").loads(lines[0])
+    record["cases"]["1"][field] = value
+    return "\n".join([__import__("json").dumps(record)] + lines[1:]) + "\n"
 
 
 @pytest.mark.parametrize("x, held", [(5e-324, 0.0), (1e-51, 0.0), (-1e-51, 0.0), (1e-50, 1e-50), (1e51, 1e50),
