@@ -11,6 +11,7 @@ import os
 import signal
 import subprocess
 import sys
+import tempfile
 import threading
 import time
 from pathlib import Path
@@ -677,10 +678,11 @@ def test_objects_that_hold_the_interpreter_are_safe_to_share_between_threads():
 
 
 # --- state that survives a refusal: every mutating method, a bad call then a good one -----------
-def _servo():
+def _servo(depth=va.DepthSource.OBSERVER):
     sc = va.Scenario()
     s_star, chi_star = sc.project(sc.cdMo)
-    return va.ActiveServo(s_star, chi_star, va.ControlLaw.ACTIVE, va.DepthSource.OBSERVER, sc)
+    law = va.ControlLaw.ACTIVE if depth == va.DepthSource.OBSERVER else va.ControlLaw.CLASSICAL
+    return va.ActiveServo(s_star, chi_star, law, depth, sc)
 
 
 S0, _ = va.Scenario().project(va.Scenario().cMo)
@@ -714,7 +716,31 @@ REFUSALS = {
     "ActivationCriterion.update": (lambda: va.ActivationCriterion(va.ActivationCriterion.Mode.EXCITATION, 0.1, 0.01, 500),
                                    lambda o: o.update(np.ones(4), np.zeros(6), np.ones(4)),
                                    lambda o: o.update(np.ones(4), np.zeros(8), np.ones(4))),
+    # the third round's surfaces: the caller's clock, the truth's source, the recorder, the tracker
+    "ActiveServo.update(external, no truth)": (lambda: _servo(va.DepthSource.EXTERNAL), lambda o: o.update(S0, 0.0, U),
+                                               lambda o: (o.set_true_depths(np.full(4, 1.5)), o.update(S0, 0.0, U))[1]),
+    "ActiveServo.update_at(stamp after now)": (_servo, lambda o: o.update_at(100.0, S0, 100.5, U),
+                                               lambda o: o.update_at(100.0, S0, 100.0, U)),
+    "ActiveServo.update_at(now not finite)": (_servo, lambda o: o.update_at(float("nan"), U), lambda o: o.update_at(7.0, U)),
+    "ActiveServo.update_at(s)": (_servo, lambda o: o.update_at(3.0, S0[:6], 3.0, U), lambda o: o.update_at(3.0, S0, 3.0, U)),
+    "SequenceRecorder.period": (lambda: _recorder(), lambda o: o.period(0.0, -1.0, U), lambda o: o.period(0.0, 0.001, U)),
+    "SequenceRecorder.frame": (lambda: _recorder(), lambda o: o.frame(0.0, S0[:6]),
+                               lambda o: (o.period(0.0, 0.001, U), o.frame(0.0, S0))[1]),
+    "SequenceRecorder.limits": (lambda: _recorder(), lambda o: o.limits(0.0, _bad_limits()), lambda o: o.period(0.0, 0.001, U)),
+    "TagTracker.predict": (lambda: va.TagTracker(800.0, 800.0, 320.0, 240.0), lambda o: o.predict(S0[:6]),
+                           lambda o: o.predict(S0)),
 }
+
+_RECORDING_FOLDERS = []  # the recorders' temporary folders, removed when the tests end
+
+
+def _recorder():
+    from visp_active.recording import recording_header
+
+    folder = tempfile.TemporaryDirectory(prefix="visp-active-refusal-")
+    _RECORDING_FOLDERS.append(folder)
+    sc = va.Scenario()
+    return va.SequenceRecorder(str(Path(folder.name) / "rec"), recording_header(sc, sc.camera, 0.0))
 
 
 def _observer():
@@ -734,10 +760,15 @@ def _bad_limits():
     return limits
 
 
+# what differs between two objects made alike: the recorder's staging folder is named at random
+# (mkdtemp), and each recorder here has a folder of its own
+NOT_STATE = {"next_image_path", "folder"}
+
+
 def _state(obj) -> dict:
     out = {}
     for name in dir(type(obj)):
-        if name.startswith("_") or not isinstance(getattr(type(obj), name), property):
+        if name.startswith("_") or name in NOT_STATE or not isinstance(getattr(type(obj), name), property):
             continue
         try:
             value = getattr(obj, name)

@@ -427,3 +427,37 @@ def test_a_runs_metric_is_written_as_its_readers_take_it(x, held):
     assert representable(x) == held
     assert METRIC_FIELDS["nu_decay_rate"](representable(x))
     assert np.isnan(representable(float("nan"))), "not finite: left to json_safe (null)"
+
+
+# --- any combination of the real loop's settings that load_config accepts runs ------------------
+@settings(max_examples=40, deadline=None)
+@given(latency=st.sampled_from([0.0, 0.001, 0.0333, 0.05, 0.099, 0.1, 0.2]),
+       jitter=st.sampled_from([0.0, 0.1, 0.2, 0.5]),
+       max_latency=st.sampled_from([0.01, 0.05, 0.1, 0.2, 0.3]),
+       rate=st.sampled_from([0.0, 10.0, 30.0, 60.0, 1000.0]),
+       dt=st.sampled_from([0.001, 0.002, 0.005]),
+       lost=st.sampled_from([0.05, 0.2, 1.0]),
+       startup=st.sampled_from([0.0, 0.01, 0.2]),
+       robot=st.sampled_from(["free_camera", "viper850"]),
+       mode=st.sampled_from(["geometric", "geometric", "geometric", "image"]))
+def test_any_real_loop_settings_load_config_accepts_run(latency, jitter, max_latency, rate, dt, lost, startup, robot,
+                                                        mode):
+    """Latency, jitter, the servo's history, the camera's rate, the period and the timeouts drawn
+    together, in either mode: either load_config refuses them (ConfigError naming a key) or a run of
+    every case completes with a status, never an exception (the combination that made the servo refuse
+    a frame mid-run, exit 4, was checked only at run time)."""
+    from visp_active.config import ConfigError, load_config
+
+    camera_rate = ("rate", rate or 30.0) if mode == "image" else ("geometric_rate", rate)  # image mode has frames
+    table = {"camera": {"latency": latency, camera_rate[0]: camera_rate[1]},
+             "simulation": {"dt": dt, "period_jitter": jitter, "duration": 0.25},
+             "tracking": {"max_latency": max_latency, "lost_timeout": lost, "startup_timeout": startup},
+             "robot": {"kind": robot}}
+    try:
+        config = load_config(table, mode=mode)
+    except ConfigError as err:
+        assert "\n" not in str(err) and any(k in str(err) for k in ("camera.", "simulation.", "tracking.")), err
+        return
+    exp = PaperExperiment(config.scenario, mode=mode, image=config.image if mode == "image" else None).run(progress=False)
+    for result in exp.results.values():
+        assert result.metrics()["status"] in ("completed", "target_lost", "diverged", "unreachable"), result.metrics()
