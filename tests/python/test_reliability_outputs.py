@@ -220,6 +220,33 @@ def test_a_latency_the_servo_cannot_keep_with_jittered_periods_is_refused_at_loa
     assert main(argv + ["--out", str(tmp_path / "o2")]) in (0, 1), capsys.readouterr().err
 
 
+# --- a recording's file that is not a regular file: exit 2 at once, little memory ---------------
+@pytest.mark.parametrize("special", ["pipe", "device", "sparse 3 GB"])
+@pytest.mark.parametrize("name", ["frames.csv", "images/000001.png"])
+def test_replay_of_a_recording_with_a_special_file_exits_2_at_once(tmp_path, recording, special, name):
+    """The command line over RecordingFileHandle (tests/cpp/test_recording_files.cpp has every file):
+    exit 2 in one line naming the file within 5 s (a bound on a hang), peak memory under 512 MB."""
+    rec = shutil.copytree(recording, tmp_path / "rec")
+    (rec / name).unlink()
+    if special == "pipe":
+        os.mkfifo(rec / name)
+    elif special == "device":  # /dev/zero's numbers: endless bytes if it were read
+        os.mknod(rec / name, 0o644 | __import__("stat").S_IFCHR, os.makedev(1, 5))
+    else:
+        with open(rec / name, "wb") as f:
+            f.truncate(3 << 30)
+    start = time.perf_counter()
+    script = ("import resource, sys\nfrom visp_active.cli import main\ncode = main(sys.argv[1:])\n"
+              "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss // 1024, file=sys.stderr)\nsys.exit(code)")
+    proc = subprocess.run([sys.executable, "-c", script, "replay", str(rec), "--out", str(tmp_path / "out")],
+                          capture_output=True, text=True, timeout=60)
+    seconds = time.perf_counter() - start
+    message, peak = proc.stderr.strip().rsplit("\n", 1)
+    assert proc.returncode == 2 and "\n" not in message and name in message, proc.stderr
+    assert seconds < 5 and int(peak) < 512, (seconds, peak)
+    assert not (tmp_path / "out").exists()
+
+
 # --- a run that records nothing publishes nothing ----------------------------------------------
 def test_an_arm_pose_out_of_reach_records_nothing_and_publishes_nothing(tmp_path, capsys):
     """Every case of a Viper 850 run from a pose it cannot reach ends at once (unreachable): no
