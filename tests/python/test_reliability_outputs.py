@@ -236,8 +236,10 @@ def test_replay_of_a_recording_with_a_special_file_exits_2_at_once(tmp_path, rec
         with open(rec / name, "wb") as f:
             f.truncate(3 << 30)
     start = time.perf_counter()
-    script = ("import resource, sys\nfrom visp_active.cli import main\ncode = main(sys.argv[1:])\n"
-              "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss // 1024, file=sys.stderr)\nsys.exit(code)")
+    # the peak of this process's own memory: VmHWM (ru_maxrss would count the forking pytest's pages)
+    script = ("import sys\nfrom visp_active.cli import main\ncode = main(sys.argv[1:])\n"
+              "hwm = [l for l in open('/proc/self/status') if l.startswith('VmHWM:')][0].split()[1]\n"
+              "print(int(hwm) // 1024, file=sys.stderr)\nsys.exit(code)")
     proc = subprocess.run([sys.executable, "-c", script, "replay", str(rec), "--out", str(tmp_path / "out")],
                           capture_output=True, text=True, timeout=60)
     seconds = time.perf_counter() - start
